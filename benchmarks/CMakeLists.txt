@@ -1,0 +1,1 @@
+# Google Benchmark programs (results go to docs/benchmarks.md with machine and command).

@@ -1,0 +1,11 @@
+# The hjtab command-line tool: one cmd_*.cpp per subcommand, each registering itself.
+file(GLOB HJTAB_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_executable(hjtab ${HJTAB_CLI_SOURCES})
+target_include_directories(hjtab PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(hjtab PRIVATE hjtab::formats CLI11::CLI11 nlohmann_json::nlohmann_json)
+foreach(module hjb compress sim)
+  if(TARGET hjtab_${module})
+    target_link_libraries(hjtab PRIVATE hjtab::${module})
+  endif()
+endforeach()
+hjtab_warnings(hjtab)

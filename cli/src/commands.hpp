@@ -1,0 +1,23 @@
+// Registration of the hjtab subcommands; each lives in its own cmd_*.cpp.
+#pragma once
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace hjtab::cli {
+
+// A subcommand's work, run after parsing; it throws hjtab::Error on failure.
+using Action = std::function<void()>;
+
+// Each cmd_*.cpp registers itself with a file-scope `const CommandRegistrar r{"name", fn};`, so a
+// new subcommand is one new file (cli/CMakeLists.txt globs src/*.cpp). Subcommands are added to
+// the app in the order of their names.
+using RegisterFn = void (*)(CLI::App& app, Action& action);
+struct CommandRegistrar {
+  CommandRegistrar(const char* name, RegisterFn fn);
+};
+void register_all(CLI::App& app, Action& action);
+
+// The command line as typed, recorded in the provenance of files we write.
+const std::string& command_line();
+
+}  // namespace hjtab::cli

@@ -1,0 +1,109 @@
+/* On-disk layout of the .hjt container, version 1 (docs/format.md is the prose specification).
+ * Owned by the runtime; formats/ includes it to write, so the reader and the writer cannot drift. */
+#ifndef HJTAB_HJT_LAYOUT_H
+#define HJTAB_HJT_LAYOUT_H
+
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* All multi-byte integers and floats are little-endian IEEE-754; structs have no implicit padding. */
+
+#define HJT_MAGIC_BYTES "\x89HJT\r\n\x1a\n" /* 8 bytes: high bit, name, CRLF, EOF, LF catch mangling */
+#define HJT_MAGIC_SIZE 8
+#define HJT_FORMAT_MAJOR 1
+#define HJT_FORMAT_MINOR 0
+#define HJT_ENDIAN_TAG 0x01020304u /* reads as 0x04030201 on a byte-swapped file */
+#define HJT_ALIGNMENT 64           /* every payload offset is a multiple of this */
+#define HJT_MAX_SECTIONS 65536u    /* a larger count is refused as absurd */
+#define HJT_MAX_DIMS 8
+#define HJT_NAME_SIZE 32
+#define HJT_UNIT_SIZE 16
+#define HJT_NO_SITUATION 0xFFFFFFFFu
+
+/* File header, at offset 0. header_hash covers these 64 bytes (with header_hash read as zero)
+ * followed by the whole section table, so any flipped byte in either is detected. */
+typedef struct hjt_file_header {
+  uint8_t magic[HJT_MAGIC_SIZE];
+  uint16_t format_major;
+  uint16_t format_minor;
+  uint32_t endian_tag;
+  uint32_t header_size;        /* sizeof(hjt_file_header) = 64 */
+  uint32_t section_entry_size; /* sizeof(hjt_section_entry) = 48 */
+  uint32_t section_count;
+  uint32_t flags;              /* reserved, 0 */
+  uint64_t section_table_offset;
+  uint64_t file_size; /* total bytes; a shorter file is truncated */
+  uint64_t header_hash;
+  uint64_t reserved;
+} hjt_file_header;
+
+/* Section types. */
+enum {
+  HJT_SECTION_METADATA = 1,   /* UTF-8 JSON, codec NONE */
+  HJT_SECTION_GRID = 2,       /* hjt_grid_header + ndim hjt_axis_record, codec NONE */
+  HJT_SECTION_SITUATIONS = 3, /* hjt_situations_header + names + values, codec NONE */
+  HJT_SECTION_VALUES = 4,     /* one per situation: the value table, codec says how it is stored */
+  HJT_SECTION_CLOUD = 5       /* attainable-set cloud (runtime issue) */
+};
+
+/* Codecs of a section's payload. */
+enum {
+  HJT_CODEC_NONE = 0,    /* structured bytes as described by the section type */
+  HJT_CODEC_RAW_F64 = 1, /* grid-sized array of float64, row-major, last axis fastest */
+  HJT_CODEC_RAW_F32 = 2  /* grid-sized array of float32, row-major, last axis fastest */
+  /* 16 and up: compressed codecs (compress/ issue). */
+};
+
+/* One entry of the section table. */
+typedef struct hjt_section_entry {
+  uint32_t type;
+  uint32_t codec;
+  uint32_t situation; /* index for VALUES sections, HJT_NO_SITUATION otherwise */
+  uint32_t flags;     /* reserved, 0 */
+  uint64_t offset;    /* from the start of the file, multiple of HJT_ALIGNMENT */
+  uint64_t length;    /* stored payload bytes */
+  uint64_t decoded_length; /* bytes once decoded (= length for uncompressed codecs) */
+  uint64_t hash;           /* XXH64 of the stored payload, seed 0 */
+} hjt_section_entry;
+
+/* GRID payload: this header, then ndim axis records. */
+typedef struct hjt_grid_header {
+  uint32_t ndim;
+  uint32_t flags;           /* reserved, 0 */
+  double outside_slope;     /* out-of-domain penalty per unit of distance (see docs/format.md) */
+} hjt_grid_header;
+
+#define HJT_AXIS_PERIODIC 1u
+
+typedef struct hjt_axis_record {
+  double lo;
+  double hi; /* a periodic axis excludes hi: spacing (hi - lo) / n; otherwise (hi - lo) / (n - 1) */
+  uint32_t n;
+  uint32_t flags; /* HJT_AXIS_PERIODIC */
+  char name[HJT_NAME_SIZE]; /* NUL-padded UTF-8 */
+  char unit[HJT_UNIT_SIZE]; /* NUL-padded UTF-8 */
+} hjt_axis_record;
+
+/* SITUATIONS payload: this header, then param_count names (HJT_NAME_SIZE bytes each), then
+ * count * param_count float64 parameter values, situation-major. */
+typedef struct hjt_situations_header {
+  uint32_t count;
+  uint32_t param_count;
+} hjt_situations_header;
+
+#ifdef __cplusplus
+} /* extern "C" */
+#endif
+
+#ifdef __cplusplus
+static_assert(sizeof(hjt_file_header) == 64, "hjt_file_header must be 64 bytes");
+static_assert(sizeof(hjt_section_entry) == 48, "hjt_section_entry must be 48 bytes");
+static_assert(sizeof(hjt_grid_header) == 16, "hjt_grid_header must be 16 bytes");
+static_assert(sizeof(hjt_axis_record) == 72, "hjt_axis_record must be 72 bytes");
+static_assert(sizeof(hjt_situations_header) == 8, "hjt_situations_header must be 8 bytes");
+#endif
+
+#endif /* HJTAB_HJT_LAYOUT_H */

@@ -1,0 +1,85 @@
+/* hjtab onboard runtime: open a .hjt table (mmap or caller buffer) and query values.
+ * C99 API, no dependency beyond libc/libm, no exceptions, no allocation after open. */
+#ifndef HJTAB_HJTAB_H
+#define HJTAB_HJTAB_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Every call reports through hjt_status; hjt_status_message() gives the text.
+ * HJT_OUTSIDE is a warning: the value was written, following the out-of-domain policy. */
+typedef enum hjt_status {
+  HJT_OK = 0,
+  HJT_OUTSIDE = 1,
+  HJT_ERR_ARGUMENT = -1,     /* a NULL pointer, a bad index, a non-finite coordinate */
+  HJT_ERR_IO = -2,           /* the file could not be opened, sized or mapped */
+  HJT_ERR_NO_MEMORY = -3,    /* allocation at open failed */
+  HJT_ERR_TRUNCATED = -4,    /* shorter than its header says */
+  HJT_ERR_MAGIC = -5,        /* not a .hjt file */
+  HJT_ERR_VERSION = -6,      /* a format major version this runtime does not read */
+  HJT_ERR_ENDIAN = -7,       /* written with the other byte order */
+  HJT_ERR_HEADER_HASH = -8,  /* header or section table corrupted */
+  HJT_ERR_CHECKSUM = -9,     /* a section payload corrupted */
+  HJT_ERR_LAYOUT = -10,      /* an absurd or inconsistent size, offset, count or shape */
+  HJT_ERR_CODEC = -11,       /* a codec this runtime cannot decode */
+  HJT_ERR_MISSING = -12,     /* a required section is absent */
+  HJT_ERR_ALIGNMENT = -13    /* a caller buffer that is not 8-byte aligned */
+} hjt_status;
+
+const char* hjt_status_message(hjt_status status);
+
+typedef struct hjt_table hjt_table;
+
+/* Opens and fully validates a file (every checksum is verified here, once). Returns NULL on error.
+ * `status` may be NULL. hjt_open_ex also writes a one-line detail (which section, which field). */
+hjt_table* hjt_open(const char* path, hjt_status* status);
+hjt_table* hjt_open_ex(const char* path, hjt_status* status, char* detail, size_t detail_size);
+/* The buffer must stay valid and unchanged until hjt_close; it is never written. */
+hjt_table* hjt_open_buffer(const void* data, size_t size, hjt_status* status);
+hjt_table* hjt_open_buffer_ex(const void* data, size_t size, hjt_status* status, char* detail,
+                              size_t detail_size);
+void hjt_close(hjt_table* table);
+
+/* Shape. */
+typedef struct hjt_axis_info {
+  const char* name;
+  const char* unit;
+  double lo, hi, spacing;
+  uint32_t n;
+  int periodic;
+} hjt_axis_info;
+
+uint32_t hjt_ndim(const hjt_table* table);
+hjt_status hjt_axis(const hjt_table* table, uint32_t axis, hjt_axis_info* info);
+/* Penalty per unit of distance outside the grid's box (see hjt_value). */
+double hjt_outside_slope(const hjt_table* table);
+uint32_t hjt_situation_count(const hjt_table* table);
+uint32_t hjt_param_count(const hjt_table* table);
+const char* hjt_param_name(const hjt_table* table, uint32_t param); /* NULL when out of range */
+hjt_status hjt_situation_params(const hjt_table* table, uint32_t situation, double* params);
+/* The metadata JSON text (not NUL-terminated), for tools; the runtime itself never parses it. */
+const char* hjt_metadata(const hjt_table* table, size_t* length);
+
+/* Raw view of a section, for tools that decode further (formats/, compress/). */
+typedef struct hjt_section_view {
+  uint32_t type, codec, situation;
+  const void* data;
+  uint64_t length, decoded_length;
+} hjt_section_view;
+uint32_t hjt_section_count(const hjt_table* table);
+hjt_status hjt_section(const hjt_table* table, uint32_t index, hjt_section_view* view);
+
+/* Value at a state x (hjt_ndim entries) by multilinear interpolation. Periodic axes wrap. Outside
+ * a non-periodic axis the state is clamped to the box, the grid's outside_slope times the distance
+ * to the box is added, and HJT_OUTSIDE is returned with the value written. Thread-safe. */
+hjt_status hjt_value(const hjt_table* table, uint32_t situation, const double* x, double* value);
+
+#ifdef __cplusplus
+} /* extern "C" */
+#endif
+
+#endif /* HJTAB_HJTAB_H */

@@ -1,0 +1,123 @@
+// Accessors and the value query: multilinear interpolation with periodic wrap and the outside policy.
+#include <cmath>
+#include <cstring>
+
+#include "table_internal.h"
+
+namespace {
+
+using hjtab::detail::RuntimeAxis;
+
+// Cell of x on one axis: lower node index i0, upper i1 (wrapped), weight w of the upper node.
+// Returns the squared distance by which x lies outside a non-periodic axis (0 inside).
+inline double locate_axis(const RuntimeAxis& a, double x, std::uint32_t& i0, std::uint32_t& i1, double& w) {
+  double outside2 = 0.0;
+  if (a.periodic) {
+    double t = (x - a.lo) * a.inv_spacing;
+    t -= a.n * std::floor(t / a.n);
+    if (t >= a.n) t = 0.0;  // rounding of a tiny negative t
+    i0 = static_cast<std::uint32_t>(t);
+    w = t - i0;
+    i1 = i0 + 1 == a.n ? 0 : i0 + 1;
+    return 0.0;
+  }
+  if (x < a.lo) {
+    outside2 = (a.lo - x) * (a.lo - x);
+    x = a.lo;
+  } else if (x > a.hi) {
+    outside2 = (x - a.hi) * (x - a.hi);
+    x = a.hi;
+  }
+  const double t = (x - a.lo) * a.inv_spacing;
+  std::uint32_t i = static_cast<std::uint32_t>(t);
+  if (i > a.n - 2) i = a.n - 2;
+  i0 = i;
+  i1 = i + 1;
+  w = t - i;
+  if (w > 1.0) w = 1.0;  // x == hi with rounding
+  return outside2;
+}
+
+template <typename T>
+double blend(const T* v, const std::uint64_t* lo, const std::uint64_t* hi, const double* w, std::uint32_t ndim) {
+  double sum = 0.0;
+  const std::uint32_t corners = 1u << ndim;
+  for (std::uint32_t c = 0; c < corners; ++c) {
+    std::uint64_t index = 0;
+    double weight = 1.0;
+    for (std::uint32_t k = 0; k < ndim; ++k) {
+      const bool upper = (c >> k) & 1u;
+      index += upper ? hi[k] : lo[k];
+      weight *= upper ? w[k] : 1.0 - w[k];
+    }
+    sum += weight * static_cast<double>(v[index]);
+  }
+  return sum;
+}
+
+}  // namespace
+
+extern "C" {
+
+uint32_t hjt_ndim(const hjt_table* t) { return t ? t->ndim : 0; }
+
+hjt_status hjt_axis(const hjt_table* t, uint32_t axis, hjt_axis_info* info) {
+  if (!t || !info || axis >= t->ndim) return HJT_ERR_ARGUMENT;
+  const RuntimeAxis& a = t->axes[axis];
+  *info = {a.name, a.unit, a.lo, a.hi, a.spacing, a.n, a.periodic ? 1 : 0};
+  return HJT_OK;
+}
+
+double hjt_outside_slope(const hjt_table* t) { return t ? t->outside_slope : 0.0; }
+uint32_t hjt_situation_count(const hjt_table* t) { return t ? t->situation_count : 0; }
+uint32_t hjt_param_count(const hjt_table* t) { return t ? t->param_count : 0; }
+
+const char* hjt_param_name(const hjt_table* t, uint32_t param) {
+  return t && param < t->param_count ? t->param_names[param] : nullptr;
+}
+
+hjt_status hjt_situation_params(const hjt_table* t, uint32_t situation, double* params) {
+  if (!t || situation >= t->situation_count || (t->param_count > 0 && !params)) return HJT_ERR_ARGUMENT;
+  std::memcpy(params, t->params + std::size_t{situation} * t->param_count, t->param_count * sizeof(double));
+  return HJT_OK;
+}
+
+const char* hjt_metadata(const hjt_table* t, size_t* length) {
+  if (!t) return nullptr;
+  if (length) *length = t->metadata_length;
+  return t->metadata;
+}
+
+uint32_t hjt_section_count(const hjt_table* t) { return t ? t->section_count : 0; }
+
+hjt_status hjt_section(const hjt_table* t, uint32_t index, hjt_section_view* view) {
+  if (!t || !view || index >= t->section_count) return HJT_ERR_ARGUMENT;
+  const hjt_section_entry& s = t->sections[index];
+  *view = {s.type, s.codec, s.situation, t->base + s.offset, s.length, s.decoded_length};
+  return HJT_OK;
+}
+
+hjt_status hjt_value(const hjt_table* t, uint32_t situation, const double* x, double* value) {
+  if (!t || !x || !value || situation >= t->situation_count) return HJT_ERR_ARGUMENT;
+  std::uint64_t lo[HJT_MAX_DIMS], hi[HJT_MAX_DIMS];
+  double w[HJT_MAX_DIMS];
+  double outside2 = 0.0;
+  for (std::uint32_t k = 0; k < t->ndim; ++k) {
+    if (!std::isfinite(x[k])) return HJT_ERR_ARGUMENT;
+    std::uint32_t i0, i1;
+    outside2 += locate_axis(t->axes[k], x[k], i0, i1, w[k]);
+    lo[k] = i0 * t->strides[k];
+    hi[k] = i1 * t->strides[k];
+  }
+  const hjtab::detail::ValueArray& va = t->values[situation];
+  double v = va.codec == HJT_CODEC_RAW_F64 ? blend(static_cast<const double*>(va.data), lo, hi, w, t->ndim)
+                                           : blend(static_cast<const float*>(va.data), lo, hi, w, t->ndim);
+  if (outside2 > 0.0) {
+    *value = v + t->outside_slope * std::sqrt(outside2);
+    return HJT_OUTSIDE;
+  }
+  *value = v;
+  return HJT_OK;
+}
+
+}  // extern "C"

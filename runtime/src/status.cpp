@@ -1,0 +1,23 @@
+// The message table behind hjt_status_message: one fixed sentence per status code.
+#include "hjtab/hjtab.h"
+
+extern "C" const char* hjt_status_message(hjt_status status) {
+  switch (status) {
+    case HJT_OK: return "ok";
+    case HJT_OUTSIDE: return "state outside the grid: clamped to the domain, outside penalty added";
+    case HJT_ERR_ARGUMENT: return "invalid argument (null pointer, index out of range or non-finite number)";
+    case HJT_ERR_IO: return "cannot open, size or map the file";
+    case HJT_ERR_NO_MEMORY: return "out of memory while opening the table";
+    case HJT_ERR_TRUNCATED: return "file is truncated (shorter than its header says)";
+    case HJT_ERR_MAGIC: return "not a .hjt file (wrong magic bytes)";
+    case HJT_ERR_VERSION: return "unsupported .hjt format major version";
+    case HJT_ERR_ENDIAN: return "file has the wrong byte order (big-endian)";
+    case HJT_ERR_HEADER_HASH: return "header or section table is corrupted (hash mismatch)";
+    case HJT_ERR_CHECKSUM: return "a section payload is corrupted (checksum mismatch)";
+    case HJT_ERR_LAYOUT: return "inconsistent or absurd size, offset, count or shape in the file";
+    case HJT_ERR_CODEC: return "a section uses a codec this runtime cannot decode";
+    case HJT_ERR_MISSING: return "a required section is missing";
+    case HJT_ERR_ALIGNMENT: return "buffer is not 8-byte aligned";
+  }
+  return "unknown status";
+}

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# The main job end to end on the shipped default: install, build, write the sample table
+# (closed-form minimum time to a target, one situation per vehicle speed), then inspect and query it.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=${1:-out}
+
+./scripts/install-deps.sh
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j"$(nproc)" --target hjtab
+
+mkdir -p "$out"
+./build/cli/hjtab sample -o "$out/sample.hjt"
+./build/cli/hjtab info "$out/sample.hjt"
+printf 'x,y\n2.0,8.0\n2.0,5.0\n0.5,0.5\n3.9,9.9\n' > "$out/points.csv"
+echo "values at $out/points.csv (situation 1, speed 1 m/s):"
+./build/cli/hjtab query "$out/sample.hjt" --points "$out/points.csv" --situation 1
