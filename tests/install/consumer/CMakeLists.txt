@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.20)
+project(hjtab_consumer C)
+find_package(hjtab CONFIG REQUIRED)
+add_executable(consumer main.c)
+target_link_libraries(consumer PRIVATE hjtab::runtime)
