@@ -14,7 +14,7 @@ namespace {
 // Returns false when the factorisation's estimated peak memory exceeds the limit.
 bool solve_umfpack(std::size_t n, const std::vector<int>& rows, const std::vector<int>& cols,
                    const std::vector<double>& vals, const std::vector<double>& rhs,
-                   std::vector<double>& x, double memory_limit, bool forced) {
+                   std::vector<double>& x, double memory_limit, double flop_limit, bool forced) {
   const int ni = static_cast<int>(n), nz = static_cast<int>(rows.size());
   std::vector<int> ap(n + 1), ai(rows.size());
   std::vector<double> ax(rows.size());
@@ -28,7 +28,8 @@ bool solve_umfpack(std::size_t n, const std::vector<int>& rows, const std::vecto
       UMFPACK_OK)
     throw Error(ErrorCode::kNumerical, "UMFPACK: symbolic analysis failed");
   const double bytes = info[UMFPACK_PEAK_MEMORY_ESTIMATE] * info[UMFPACK_SIZE_OF_UNIT];
-  if (!forced && bytes > memory_limit) {
+  // The symbolic flop estimate catches 3-D grids, whose LU fill makes a factorisation take minutes.
+  if (!forced && (bytes > memory_limit || info[UMFPACK_FLOPS_ESTIMATE] > flop_limit)) {
     umfpack_di_free_symbolic(&symbolic);
     return false;
   }
@@ -81,7 +82,7 @@ std::string solve_policy_system(std::size_t n, const std::vector<int>& rows,
                                 const std::vector<double>& rhs, std::vector<double>& x,
                                 const SolverOptions& options) {
   if (options.linear_solver != LinearSolver::kBicgstab &&
-      solve_umfpack(n, rows, cols, vals, rhs, x, options.direct_memory_limit,
+      solve_umfpack(n, rows, cols, vals, rhs, x, options.direct_memory_limit, options.direct_flop_limit,
                     options.linear_solver == LinearSolver::kUmfpack))
     return "umfpack";
   solve_bicgstab(n, rows, cols, vals, rhs, x, options.linear_tolerance);

@@ -62,6 +62,7 @@ struct SolverOptions {
   std::size_t warm_sweeps = 10;              // value iterations before the first policy solve
   LinearSolver linear_solver = LinearSolver::kAuto;
   double direct_memory_limit = 4e9;  // [bytes] UMFPACK estimate above which BiCGSTAB is used
+  double direct_flop_limit = 2e10;   // UMFPACK flop estimate above which BiCGSTAB is used
   double linear_tolerance = 1e-13;   // BiCGSTAB relative residual
 };
 

@@ -1,0 +1,52 @@
+// Build specs (docs/spec.md): a TOML file with a model, a grid, a problem, solver settings and
+// parameter sweeps, expanded into typified situations that any registered solver can solve.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hjtab/hjb/problem.hpp"
+#include "hjtab/tables/table.hpp"
+
+namespace hjtab::hjb {
+
+// One typified situation: its sweep parameters and its complete spec (TOML text, sweeps applied).
+struct SituationSpec {
+  std::vector<double> parameters;
+  std::string toml;
+  std::uint64_t hash = 0;  // FNV-1a of `toml`, so a resumed build only reuses identical work
+};
+
+struct BuildPlan {
+  std::string source;  // file name, for messages
+  std::string solver;  // "semi_lagrangian" (default) or another registered solver
+  Grid grid;
+  std::vector<std::string> parameter_names;  // sweep keys, in sweep order
+  std::vector<SituationSpec> situations;     // the product of the sweeps, first sweep slowest
+  std::string metadata_json;                 // model, problem, solver, sweeps (for the TableSet)
+  double outside_slope = 0.0;
+};
+
+// Parses `text` (from `source`), applies overrides "key.path=value" (a TOML value; bare words are
+// strings; `a.b[1]` indexes an array), expands the sweeps, and validates every situation with
+// its solver. Throws hjtab::Error (kInvalidSpec) naming the source, the field, the value found
+// and what is allowed.
+BuildPlan plan_build(const std::string& text, const std::string& source,
+                     const std::vector<std::string>& overrides = {});
+
+// Solves situation k of the plan. The Table's metadata_json holds the solve summary.
+Table solve_situation(const BuildPlan& plan, std::size_t k, const SolveObserver& observer = {});
+
+// Solver registry for `solver = "NAME"`. A solver validates and solves one situation's TOML text.
+// The built-in list (src/spec/solvers.cpp) is the hook a new solver adds its line to.
+struct SolverEntry {
+  const char* name;
+  void (*validate)(const std::string& situation_toml, const std::string& source);
+  Table (*solve)(const std::string& situation_toml, const std::string& source, const Grid& grid,
+                 const SolveObserver& observer);
+};
+const SolverEntry& find_solver(const std::string& name, const std::string& source);
+
+std::uint64_t fnv1a64(const std::string& text);
+
+}  // namespace hjtab::hjb

@@ -1,0 +1,314 @@
+// The semi-Lagrangian solver behind a spec: [model], [problem] and [solver] tables read into
+// the model type, Problem and SolverOptions, then solved and stored with the solve summary.
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "fields.hpp"
+#include "hjtab/hjb/models.hpp"
+#include "hjtab/hjb/semi_lagrangian.hpp"
+#include "hjtab/hjb/spec.hpp"
+
+namespace hjtab::hjb::detail {
+namespace {
+
+// A world-frame current: current = [wx, wy(, wz)] or current_speed with current_direction [deg].
+template <std::size_t N>
+std::array<double, N> read_current(Fields& f) {
+  std::array<double, N> w{};
+  if (f.has("current")) {
+    const auto v = f.numbers("current", {}, N);
+    std::copy(v.begin(), v.end(), w.begin());
+  }
+  if (f.has("current_speed") || f.has("current_direction")) {
+    if (f.has("current")) f.fail("current_speed", "both current and current_speed", "one of them");
+    const double s = f.number("current_speed", 0.0, 0.0);
+    const double d = f.number("current_direction", 0.0) * std::numbers::pi / 180.0;
+    w[0] = s * std::cos(d);
+    w[1] = s * std::sin(d);
+  }
+  return w;
+}
+
+Integrator2 read_model(Fields& f, Integrator2) {
+  Integrator2 m;
+  m.vmax = f.number("vmax", m.vmax, 0.0, INFINITY, true);
+  m.current = read_current<2>(f);
+  return m;
+}
+Integrator3 read_model(Fields& f, Integrator3) {
+  Integrator3 m;
+  m.vmax = f.number("vmax", m.vmax, 0.0, INFINITY, true);
+  m.current = read_current<3>(f);
+  return m;
+}
+Unicycle read_model(Fields& f, Unicycle) {
+  Unicycle m;
+  m.vmin = f.number("vmin", m.vmin);
+  m.vmax = f.number("vmax", m.vmax, m.vmin);
+  m.wmax = f.number("wmax", m.wmax, 0.0);
+  return m;
+}
+Dubins read_model(Fields& f, Dubins) {
+  Dubins m;
+  m.v = f.number("v", m.v);
+  m.wmax = f.number("wmax", m.wmax, 0.0);
+  return m;
+}
+DoubleIntegrator read_model(Fields& f, DoubleIntegrator) {
+  DoubleIntegrator m;
+  m.umax = f.number("umax", m.umax, 0.0, INFINITY, true);
+  m.vbound = f.number("vbound", m.vbound, 0.0);
+  return m;
+}
+std::array<double, 2> interval(Fields& f, const std::string& key, std::array<double, 2> def) {
+  const auto v = f.numbers(key, {def[0], def[1]}, 2);
+  if (!(v[1] >= v[0])) f.fail(key, Fields::show(*f.node(key)), "[lo, hi] with lo <= hi");
+  return {v[0], v[1]};
+}
+Auv3dof read_model(Fields& f, Auv3dof) {
+  Auv3dof m;
+  m.m = f.number("m", m.m, 0.0, INFINITY, true);
+  m.izz = f.number("izz", m.izz, 0.0, INFINITY, true);
+  m.x_udot = f.number("x_udot", m.x_udot, -INFINITY, 0.0);
+  m.y_vdot = f.number("y_vdot", m.y_vdot, -INFINITY, 0.0);
+  m.n_rdot = f.number("n_rdot", m.n_rdot, -INFINITY, 0.0);
+  m.x_uu = f.number("x_uu", m.x_uu, -INFINITY, 0.0);
+  m.y_vv = f.number("y_vv", m.y_vv, -INFINITY, 0.0);
+  m.n_rr = f.number("n_rr", m.n_rr, -INFINITY, 0.0);
+  m.tau_u = interval(f, "tau_u", m.tau_u);
+  m.tau_r = interval(f, "tau_r", m.tau_r);
+  m.current = read_current<2>(f);
+  m.u_bound = f.number("u_bound", m.u_bound, 0.0);
+  m.v_bound = f.number("v_bound", m.v_bound, 0.0);
+  m.r_bound = f.number("r_bound", m.r_bound, 0.0);
+  return m;
+}
+AuvKinematic read_model(Fields& f, AuvKinematic) {
+  AuvKinematic m;
+  m.umin = f.number("umin", m.umin);
+  m.umax = f.number("umax", m.umax, m.umin);
+  m.rmax = f.number("rmax", m.rmax, 0.0);
+  m.current = read_current<2>(f);
+  return m;
+}
+
+template <class M>
+std::size_t state_axis(Fields& f, const std::string& key, const std::string& name) {
+  for (std::size_t k = 0; k < M::kStateDim; ++k)
+    if (M::kStateNames[k] == name) return k;
+  std::string list;
+  for (auto n : M::kStateNames) list += (list.empty() ? "\"" : ", \"") + std::string(n) + "\"";
+  f.fail(key, "\"" + name + "\"", "a state of " + std::string(M::kName) + ": " + list);
+}
+
+struct Settings {
+  Problem problem;
+  SolverOptions options;
+  std::string store;  // "time", "kruzkov" or "cost"
+  double time_cap = 1e3;
+};
+
+template <class M>
+Settings read_settings(const toml::table& root, const std::string& source, const Grid& grid) {
+  Settings s;
+  Problem& p = s.problem;
+  Fields top(root, "", source);
+  top.string("solver", "");
+  top.string("title", "");
+  top.string("description", "");
+  top.table("grid");
+  top.table("model");
+  const toml::table* pt = top.table("problem");
+  if (!pt) top.fail("problem", "nothing", "a [problem] table");
+  Fields f(*pt, "problem", source);
+  p.kind = static_cast<ProblemKind>(
+      f.choice("kind", {"minimum_time", "discounted", "finite_horizon"}, 0));
+  if (const toml::table* t = f.table("target")) {
+    Fields tf(*t, "problem.target", source);
+    p.target_center = tf.numbers("center", {});
+    if (p.target_center.empty() || p.target_center.size() > M::kStateDim)
+      tf.fail("center", "nothing", "1 to " + std::to_string(M::kStateDim) + " coordinates");
+    p.target_radius = tf.number("radius", 0.0, 0.0);
+    tf.finish();
+  } else if (p.kind == ProblemKind::kMinimumTime) {
+    f.fail("target", "nothing", "a target {center = [...], radius = r} for minimum time");
+  }
+  const std::size_t nd = M::kStateDim, nc = M::kControlDim;
+  p.q = f.numbers("q", std::vector<double>(nd, 0.0), nd);
+  p.r = f.numbers("r", std::vector<double>(nc, 0.0), nc);
+  p.x_ref = f.numbers("x_ref", std::vector<double>(nd, 0.0), nd);
+  p.u_ref = f.numbers("u_ref", std::vector<double>(nc, 0.0), nc);
+  p.discount_rate = f.number("discount_rate", p.discount_rate, 0.0,
+                             INFINITY, p.kind == ProblemKind::kDiscounted);
+  p.horizon = f.number("horizon", p.horizon, 0.0, INFINITY, true);
+  p.q_terminal = f.numbers("q_terminal", std::vector<double>(nd, 0.0), nd);
+  p.terminal_distance_weight = f.number("terminal_distance_weight", 0.0, 0.0);
+  p.out_of_domain = static_cast<OutOfDomain>(f.choice("out_of_domain", {"clamp", "exit_cost"}, 0));
+  p.exit_cost = f.number("exit_cost", 1.0);
+  s.time_cap = f.number("time_cap", s.time_cap, 0.0, INFINITY, true);
+  const std::vector<std::string> stores = p.kind == ProblemKind::kMinimumTime
+                                              ? std::vector<std::string>{"time", "kruzkov"}
+                                              : std::vector<std::string>{"cost"};
+  s.store = stores[f.choice("store", stores, 0)];
+  if (const toml::table* t = f.table("penalty")) {
+    Fields pf(*t, "problem.penalty", source);
+    p.penalty_weight = pf.number("weight", p.penalty_weight, 0.0);
+    p.penalty_margin = pf.number("margin", p.penalty_margin, 0.0);
+    pf.finish();
+  }
+  if (const toml::array* a = f.array("obstacles")) {
+    for (std::size_t k = 0; k < a->size(); ++k) {
+      const std::string path = "problem.obstacles[" + std::to_string(k) + "]";
+      const toml::table* t = a->get(k)->as_table();
+      if (!t) f.fail("obstacles", Fields::show(*a), "an array of obstacle tables");
+      Fields of(*t, path, source);
+      if (of.choice("type", {"circle", "box"}, 0) == 0) {
+        const auto c = of.numbers("center", {}, 2);
+        if (c.empty()) of.fail("center", "nothing", "[x, y]");
+        p.circles.push_back({c[0], c[1], of.required_number("radius", 0.0)});
+      } else {
+        const auto lo = of.numbers("lo", {}, 2), hi = of.numbers("hi", {}, 2);
+        if (lo.empty() || hi.empty() || !(hi[0] > lo[0] && hi[1] > lo[1]))
+          of.fail("hi", "a box without lo < hi", "lo = [x, y] and hi = [x, y] with lo < hi");
+        p.boxes.push_back({lo[0], lo[1], hi[0], hi[1]});
+      }
+      of.finish();
+    }
+  }
+  if (const toml::array* a = f.array("constraints")) {
+    for (std::size_t k = 0; k < a->size(); ++k) {
+      const toml::table* t = a->get(k)->as_table();
+      if (!t) f.fail("constraints", Fields::show(*a), "an array of {state, lo, hi} tables");
+      Fields cf(*t, "problem.constraints[" + std::to_string(k) + "]", source);
+      StateConstraint c;
+      c.axis = state_axis<M>(cf, "state", cf.string("state", ""));
+      c.lo = cf.number("lo", -INFINITY);
+      c.hi = cf.number("hi", INFINITY, c.lo);
+      cf.finish();
+      p.constraints.push_back(c);
+    }
+  }
+  f.finish();
+
+  SolverOptions& o = s.options;
+  if (const toml::table* t = top.table("solver_options")) {
+    Fields sf(*t, "solver_options", source);
+    o.scheme = static_cast<Scheme>(sf.choice("scheme", {"value_iteration", "policy_iteration"}, 1));
+    o.foot = static_cast<FootScheme>(sf.choice("foot", {"euler", "heun"}, 0));
+    o.dt = sf.number("dt", 0.0, 0.0);
+    o.cfl = sf.number("cfl", o.cfl, 0.0, INFINITY, true);
+    if (const toml::node* n = sf.node("controls")) {
+      const toml::array* a = n->as_array();
+      if (!a || a->size() != nc)
+        sf.fail("controls", Fields::show(*n),
+                "an array of " + std::to_string(nc) + " sample counts (" + std::string(M::kName) + ")");
+      for (const auto& e : *a) {
+        if (!e.is_integer() || *e.value<std::int64_t>() < 1)
+          sf.fail("controls", Fields::show(*n), "integers >= 1");
+        o.control_samples.push_back(static_cast<std::size_t>(*e.value<std::int64_t>()));
+      }
+    }
+    o.tolerance = sf.number("tolerance", o.tolerance, 0.0, INFINITY, true);
+    o.max_iterations = sf.count("max_iterations", o.max_iterations, 1);
+    o.warm_sweeps = sf.count("warm_sweeps", o.warm_sweeps);
+    o.linear_solver = static_cast<LinearSolver>(
+        sf.choice("linear_solver", {"auto", "umfpack", "bicgstab"}, 0));
+    o.direct_memory_limit = sf.number("direct_memory_limit_gb", o.direct_memory_limit / 1e9, 0.0) * 1e9;
+    o.direct_flop_limit = sf.number("direct_flop_limit", o.direct_flop_limit, 0.0);
+    o.linear_tolerance = sf.number("linear_tolerance", o.linear_tolerance, 0.0, 1.0, true);
+    sf.finish();
+  }
+  top.finish();
+  if (grid.ndim() != nd)
+    throw Error(ErrorCode::kInvalidSpec,
+                source + ": field 'grid.axes': found " + std::to_string(grid.ndim()) +
+                    " axes, expected " + std::to_string(nd) + " for model " + std::string(M::kName));
+  return s;
+}
+
+template <class Fn>
+void with_model(const toml::table& root, const std::string& source, Fn&& fn) {
+  Fields top(root, "", source);
+  const toml::table* mt = top.table("model");
+  if (!mt) top.fail("model", "nothing", "a [model] table with name = ...");
+  Fields mf(*mt, "model", source);
+  const std::string name = mf.string("name", "");
+  std::string list;
+  for (auto n : kModelNames) list += (list.empty() ? "\"" : ", \"") + std::string(n) + "\"";
+  const bool known = visit_model_type(name, [&](auto tag) {
+    auto model = read_model(mf, tag);
+    mf.finish();
+    fn(model);
+  });
+  if (!known) mf.fail("name", "\"" + name + "\"", "one of " + list);
+}
+
+toml::table parse(const std::string& text, const std::string& source) {
+  try {
+    return toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw Error(ErrorCode::kInvalidSpec, source + ": " + std::string(e.description()));
+  }
+}
+
+}  // namespace
+
+void validate_semi_lagrangian(const std::string& text, const std::string& source) {
+  const toml::table root = parse(text, source);
+  with_model(root, source, [&](const auto& model) {
+    using M = std::decay_t<decltype(model)>;
+    (void)model;
+    std::size_t nd = 0;
+    if (const toml::node* g = root.get("grid"))
+      if (const toml::node* a = g->as_table() ? g->as_table()->get("axes") : nullptr)
+        nd = a->as_array() ? a->as_array()->size() : 0;
+    std::vector<Axis> axes(nd);
+    for (std::size_t k = 0; k < nd; ++k) axes[k] = Axis{"a" + std::to_string(k), 0, 1, 2, false, ""};
+    read_settings<M>(root, source, nd ? Grid(axes) : Grid());
+  });
+}
+
+Table solve_semi_lagrangian_spec(const std::string& text, const std::string& source,
+                                 const Grid& grid, const SolveObserver& observer) {
+  const toml::table root = parse(text, source);
+  Table table;
+  with_model(root, source, [&](const auto& model) {
+    using M = std::decay_t<decltype(model)>;
+    const Settings s = read_settings<M>(root, source, grid);
+    SolveSummary sum;
+    std::vector<double> v = solve_semi_lagrangian(model, grid, s.problem, s.options, sum, observer);
+    if (s.store == "time")
+      for (double& x : v) x = kruzkov_to_time(x, s.time_cap);
+    nlohmann::json meta = {
+        {"values", s.store == "time" ? "minimum time T [s]"
+                   : s.store == "kruzkov" ? "Kruzkov transform v = 1 - exp(-T)"
+                                          : "cost"},
+        {"store", s.store},
+        {"solver", "semi_lagrangian"},
+        {"scheme", sum.scheme},
+        {"termination", sum.termination},
+        {"iterations", sum.iterations},
+        {"linear_solves", sum.linear_solves},
+        {"linear_solvers", sum.linear_solvers},
+        {"residuals", sum.residuals},
+        {"wall_seconds", sum.wall_seconds},
+        {"dt", sum.dt},
+        {"foot", s.options.foot == FootScheme::kEuler ? "euler" : "heun"},
+        {"controls", sum.controls},
+        {"nodes", sum.nodes},
+        {"node_control_updates", sum.node_control_updates},
+        {"shape", grid.shape()},
+        {"model", std::string(M::kName)},
+        {"lipschitz_bound", model.lipschitz_bound()},
+        {"speed_bound", model.speed_bound()},
+        {"se2_invariant", model.se2_invariant()},
+    };
+    if (s.store == "time") meta["time_cap"] = s.time_cap;
+    table = Table(grid, std::move(v), meta.dump());
+  });
+  return table;
+}
+
+}  // namespace hjtab::hjb::detail

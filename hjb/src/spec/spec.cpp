@@ -1,0 +1,229 @@
+// Build plans: TOML parsing, --set overrides, sweep expansion into situations, the grid, and the
+// dispatch of each situation to its solver.
+#include "hjtab/hjb/spec.hpp"
+
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "fields.hpp"
+
+namespace hjtab::hjb {
+
+std::uint64_t fnv1a64(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+namespace {
+
+using detail::Fields;
+
+toml::table parse_toml(const std::string& text, const std::string& source) {
+  try {
+    return toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw Error(ErrorCode::kInvalidSpec,
+                source + ":" + std::to_string(e.source().begin.line) + ": " +
+                    std::string(e.description()));
+  }
+}
+
+// Path segments of "a.b[2].c": ("a", -1), ("b", 2), ("c", -1).
+struct Segment {
+  std::string key;
+  long index = -1;
+};
+std::vector<Segment> split_path(const std::string& path, const std::string& what) {
+  std::vector<Segment> out;
+  std::stringstream ss(path);
+  std::string part;
+  while (std::getline(ss, part, '.')) {
+    Segment s;
+    const auto b = part.find('[');
+    s.key = part.substr(0, b);
+    if (b != std::string::npos) {
+      const auto e = part.find(']', b);
+      try {
+        s.index = e == std::string::npos ? -1 : std::stol(part.substr(b + 1, e - b - 1));
+      } catch (const std::exception&) {
+        s.index = -1;
+      }
+      if (s.index < 0)
+        throw Error(ErrorCode::kInvalidSpec, what + ": bad index in key path '" + path + "'");
+    }
+    if (s.key.empty())
+      throw Error(ErrorCode::kInvalidSpec, what + ": empty segment in key path '" + path + "'");
+    out.push_back(s);
+  }
+  if (out.empty()) throw Error(ErrorCode::kInvalidSpec, what + ": empty key path");
+  return out;
+}
+
+// Sets root[path] = value, creating missing tables; an index must name an existing element.
+void set_path(toml::table& root, const std::string& path, const toml::node& value,
+              const std::string& what) {
+  const auto segs = split_path(path, what);
+  toml::table* t = &root;
+  for (std::size_t k = 0; k < segs.size(); ++k) {
+    const bool last = k + 1 == segs.size();
+    const Segment& s = segs[k];
+    if (s.index < 0) {
+      if (last) {
+        value.visit([&](auto&& v) { t->insert_or_assign(s.key, v); });
+        return;
+      }
+      if (!t->contains(s.key)) t->insert(s.key, toml::table{});
+      t = t->get(s.key)->as_table();
+      if (!t) throw Error(ErrorCode::kInvalidSpec, what + ": '" + s.key + "' in '" + path +
+                                                       "' is not a table");
+      continue;
+    }
+    toml::array* a = t->contains(s.key) ? t->get(s.key)->as_array() : nullptr;
+    if (!a || static_cast<std::size_t>(s.index) >= a->size())
+      throw Error(ErrorCode::kInvalidSpec, what + ": '" + path + "' indexes past the array '" +
+                                               s.key + "'");
+    toml::node& e = *a->get(static_cast<std::size_t>(s.index));
+    if (last) {
+      value.visit([&](auto&& v) { a->replace(a->cbegin() + s.index, v); });
+      return;
+    }
+    t = e.as_table();
+    if (!t) throw Error(ErrorCode::kInvalidSpec, what + ": '" + path + "' is not a table path");
+  }
+}
+
+// "key.path=value": the value is TOML (numbers, arrays, quoted strings); a bare word is a string.
+void apply_override(toml::table& root, const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw Error(ErrorCode::kInvalidArgument,
+                "--set '" + text + "': expected key.path=value, e.g. model.vmax=1.5");
+  const std::string key = text.substr(0, eq), value = text.substr(eq + 1);
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    parsed = toml::table{{"v", value}};
+  }
+  set_path(root, key, *parsed.get("v"), "--set '" + text + "'");
+}
+
+Grid parse_grid(const toml::table& root, const std::string& source) {
+  Fields top(root, "", source);
+  const toml::table* g = top.table("grid");
+  if (!g) top.fail("grid", "nothing", "a [grid] table with axes = [...]");
+  Fields f(*g, "grid", source);
+  const toml::array* axes = f.array("axes");
+  if (!axes || axes->empty()) f.fail("axes", "nothing", "an array of axis tables {name, lo, hi, n}");
+  std::vector<Axis> out;
+  for (std::size_t k = 0; k < axes->size(); ++k) {
+    const toml::table* t = axes->get(k)->as_table();
+    if (!t) f.fail("axes[" + std::to_string(k) + "]", Fields::show(*axes->get(k)), "a table");
+    Fields a(*t, "grid.axes[" + std::to_string(k) + "]", source);
+    Axis ax;
+    ax.name = a.string("name", "x" + std::to_string(k));
+    ax.lo = a.required_number("lo");
+    ax.hi = a.required_number("hi");
+    if (!(ax.hi > ax.lo)) a.fail("hi", std::to_string(ax.hi), "a number > lo = " + std::to_string(ax.lo));
+    ax.periodic = a.boolean("periodic", false);
+    ax.n = a.count("n", 0, ax.periodic ? 1 : 2);
+    if (ax.n == 0) a.fail("n", "nothing", "a node count (integer >= 2)");
+    ax.unit = a.string("unit", "");
+    a.finish();
+    out.push_back(ax);
+  }
+  f.finish();
+  return Grid(std::move(out));
+}
+
+std::string to_json(const toml::table& t) {
+  std::ostringstream s;
+  s << toml::json_formatter{t};
+  return s.str();
+}
+
+}  // namespace
+
+BuildPlan plan_build(const std::string& text, const std::string& source,
+                     const std::vector<std::string>& overrides) {
+  toml::table root = parse_toml(text, source);
+  for (const auto& o : overrides) apply_override(root, o);
+  BuildPlan plan;
+  plan.source = source;
+  {
+    Fields top(root, "", source);
+    plan.solver = top.string("solver", "semi_lagrangian");
+  }
+  const SolverEntry& solver = find_solver(plan.solver, source);
+  plan.grid = parse_grid(root, source);
+
+  // Sweeps: [[sweep]] key = "model.vmax", values = [...], optional name.
+  struct Sweep {
+    std::string key, name;
+    std::vector<double> values;
+  };
+  std::vector<Sweep> sweeps;
+  if (const toml::node* n = root.get("sweep")) {
+    const toml::array* a = n->as_array();
+    if (!a) Fields(root, "", source).fail("sweep", Fields::show(*n), "an array of [[sweep]] tables");
+    for (std::size_t k = 0; k < a->size(); ++k) {
+      const toml::table* t = a->get(k)->as_table();
+      if (!t) Fields(root, "", source).fail("sweep[" + std::to_string(k) + "]", "not a table", "a [[sweep]] table");
+      Fields f(*t, "sweep[" + std::to_string(k) + "]", source);
+      Sweep s;
+      s.key = f.string("key", "");
+      if (s.key.empty()) f.fail("key", "nothing", "the key path of a number, e.g. \"model.vmax\"");
+      s.name = f.string("name", s.key);
+      if (s.name.empty() || s.name.size() > 32)
+        f.fail("name", "\"" + s.name + "\"", "a parameter name of 1 to 32 bytes");
+      s.values = f.numbers("values", {});
+      if (s.values.empty()) f.fail("values", "nothing", "a non-empty array of numbers");
+      f.finish();
+      sweeps.push_back(std::move(s));
+      plan.parameter_names.push_back(sweeps.back().name);
+    }
+  }
+  toml::table base = root;
+  base.erase("sweep");
+  {
+    toml::table meta = base;
+    meta.erase("grid");
+    meta.insert("source", source);
+    if (const toml::node* n = root.get("sweep")) n->visit([&](auto&& v) { meta.insert("sweep", v); });
+    plan.metadata_json = to_json(meta);
+  }
+  std::size_t total = 1;
+  for (const auto& s : sweeps) total *= s.values.size();
+  for (std::size_t k = 0; k < total; ++k) {
+    toml::table t = base;
+    SituationSpec sit;
+    std::size_t rest = k;
+    std::vector<std::size_t> pick(sweeps.size());
+    for (std::size_t j = sweeps.size(); j-- > 0;) {
+      pick[j] = rest % sweeps[j].values.size();
+      rest /= sweeps[j].values.size();
+    }
+    for (std::size_t j = 0; j < sweeps.size(); ++j) {
+      const double v = sweeps[j].values[pick[j]];
+      set_path(t, sweeps[j].key, toml::value<double>(v),
+               source + ": sweep[" + std::to_string(j) + "].key");
+      sit.parameters.push_back(v);
+    }
+    std::ostringstream s;
+    s << t;
+    sit.toml = s.str();
+    sit.hash = fnv1a64(sit.toml);
+    solver.validate(sit.toml, source);
+    plan.situations.push_back(std::move(sit));
+  }
+  return plan;
+}
+
+Table solve_situation(const BuildPlan& plan, std::size_t k, const SolveObserver& observer) {
+  const SolverEntry& solver = find_solver(plan.solver, plan.source);
+  Table t = solver.solve(plan.situations.at(k).toml, plan.source, plan.grid, observer);
+  return t;
+}
+
+}  // namespace hjtab::hjb
