@@ -25,6 +25,7 @@ class Fields {
   }
   static std::string show(const toml::node& n) {
     if (n.is_table()) return "a table";
+    if (n.is_string()) return "\"" + *n.value<std::string>() + "\"";
     std::ostringstream s;
     n.visit([&](auto&& v) { s << v; });
     std::string out = s.str();
