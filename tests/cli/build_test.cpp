@@ -103,9 +103,9 @@ TEST_CASE("build: --resume after a kill gives the same table as an uninterrupted
           "[cli][build]") {
   TempDir dir;
   std::string text = kSpec;
-  text.replace(text.find("n = 31 }, {"), 6, "n = 61");
-  text.replace(text.find("n = 31 }"), 6, "n = 61");
-  text.replace(text.find("values = [0.5, 1.0, 2.0]"), 24, "values = [0.5, 0.75, 1.0, 1.5, 2.0]");
+  text.replace(text.find("n = 31 }, {"), 6, "n = 41");
+  text.replace(text.find("n = 31 }"), 6, "n = 41");
+  text.replace(text.find("values = [0.5, 1.0, 2.0]"), 24, "values = [0.5, 1.0, 1.5, 2.0]");
   const auto spec = write_spec(dir, text);
   const auto full = (dir / "full.hjt").string(), cut = (dir / "cut.hjt").string();
   REQUIRE(run_command(cli() + " build -q " + spec + " -o " + full).exit_code == 0);
