@@ -249,3 +249,14 @@ TEST_CASE("Heun feet and BiCGSTAB policy evaluation on the unicycle; thread inde
   const std::array<double, 3> back{-0.8, 0.0, std::numbers::pi - 0.2};
   CHECK(kruzkov_to_time(g.interpolate(v1, back), 1e3) > 1.2);
 }
+
+TEST_CASE("refinement study: min time to a disk at 49, 97, 193 nodes", "[hjb][sl][slow]") {
+  const double e1 = disk_error(49, Scheme::kPolicyIteration, FootScheme::kEuler);
+  const double e2 = disk_error(97, Scheme::kPolicyIteration, FootScheme::kEuler);
+  const double e3 = disk_error(193, Scheme::kPolicyIteration, FootScheme::kEuler);
+  INFO("errors " << e1 << " " << e2 << " " << e3);
+  CHECK(std::log2(e1 / e2) > 0.8);
+  CHECK(std::log2(e2 / e3) > 0.8);
+  // Heun feet: the same O(dx) floor from the target's edge, no worse than Euler.
+  CHECK(disk_error(97, Scheme::kPolicyIteration, FootScheme::kHeun) <= 1.05 * e2);
+}
