@@ -63,8 +63,8 @@ TEST_CASE("Dubins car BRT: times to reach and values", "[hjb][levelset][dubins]"
 
   // Heading at the target (th = -pi is a node): straight line, TTR = x - 1, V = max(x - 2, 0) - 1.
   // Tolerance 0.06 (a quarter cell, dx = 0.25): measured TTR errors are below 0.002, V errors
-  // below 0.02; V is
-  // compared off the cone's tip (V = -1 at the origin), whose kink the scheme rounds off.
+  // below 0.02; V is compared off the cone's tip (V = -1 at the origin), a kink the scheme
+  // rounds off.
   for (double px : {1.5, 2.0, 2.5, 3.0, 3.5}) {
     const double p[3] = {px, 0.0, -M_PI};
     std::printf("dubins ray x=%.1f: ttr %.4f (exact %.4f) V %.4f (exact %.4f)\n", px, ttr(p),

@@ -148,6 +148,16 @@ Shape parse_shape(const toml::table& t, const Grid& g, const std::string& src,
   return s;
 }
 
+// Enum parsers throw kInvalidArgument; in a spec the same message is a kInvalidSpec.
+template <class F>
+auto in_spec(F&& f) {
+  try {
+    return f();
+  } catch (const Error& e) {
+    throw Error(ErrorCode::kInvalidSpec, e.what());
+  }
+}
+
 }  // namespace
 
 std::vector<double> Shape::evaluate(const Grid& g) const {
@@ -196,7 +206,7 @@ LevelSetSpec parse_levelset_spec(const toml::table& t, const std::string& src) {
     x.unit = get_string(*a, src, path, "unit", "");
     const std::string b = get_string(*a, src, path, "boundary",
                                      x.periodic ? "periodic" : "extrapolate_away");
-    bc.push_back(parse_boundary(b, src + ": levelset." + path + "boundary"));
+    bc.push_back(in_spec([&] { return parse_boundary(b, src + ": levelset." + path + "boundary"); }));
     ax.push_back(x);
   }
   try {
@@ -229,11 +239,17 @@ LevelSetSpec parse_levelset_spec(const toml::table& t, const std::string& src) {
 
   LevelSetOptions& o = spec.options;
   const std::string pre = src + ": levelset.";
-  o.scheme = parse_scheme(get_string(t, src, "", "scheme", "weno5"), pre + "scheme");
-  o.dissipation = parse_dissipation(get_string(t, src, "", "dissipation", "global"), pre + "dissipation");
-  o.integrator = parse_integrator(get_string(t, src, "", "integrator", "rk3"), pre + "integrator");
-  o.set = parse_set_kind(get_string(t, src, "", "set", "brt"), pre + "set");
-  o.precision = parse_precision(get_string(t, src, "", "precision", "double"), pre + "precision");
+  o.scheme = in_spec([&] { return parse_scheme(get_string(t, src, "", "scheme", "weno5"), pre + "scheme"); });
+  o.dissipation = in_spec([&] {
+    return parse_dissipation(get_string(t, src, "", "dissipation", "global"), pre + "dissipation");
+  });
+  o.integrator = in_spec([&] {
+    return parse_integrator(get_string(t, src, "", "integrator", "rk3"), pre + "integrator");
+  });
+  o.set = in_spec([&] { return parse_set_kind(get_string(t, src, "", "set", "brt"), pre + "set"); });
+  o.precision = in_spec([&] {
+    return parse_precision(get_string(t, src, "", "precision", "double"), pre + "precision");
+  });
   o.cfl = get_number(t, src, "", "cfl", 0.75);
   o.final_time = get_number(t, src, "", "final_time", std::nullopt);
   o.output_times = get_numbers(t, src, "", "output_times", 0, false);
