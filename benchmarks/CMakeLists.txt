@@ -1,1 +1,6 @@
 # Google Benchmark programs (results go to docs/benchmarks.md with machine and command).
+
+if(TARGET hjtab::hjb)
+  add_executable(levelset_benchmark levelset_benchmark.cpp)
+  target_link_libraries(levelset_benchmark PRIVATE hjtab::hjb benchmark::benchmark)
+endif()

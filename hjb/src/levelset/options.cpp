@@ -102,6 +102,7 @@ std::string LevelSetSummary::to_json() const {
   o << "{\"solver\":\"levelset\",\"model\":\"" << model << "\",\"nodes\":" << nodes
     << ",\"steps\":" << steps << ",\"stages\":" << stages << ",\"threads\":" << threads
     << ",\"dt\":" << dt << ",\"wall_seconds\":" << wall_seconds
+    << ",\"cpu_seconds\":" << cpu_seconds
     << ",\"node_steps_per_second\":" << node_steps_per_second << ",\"min_value\":" << min_value
     << ",\"negative_nodes\":" << negative_nodes << ",\"alpha\":[";
   for (std::size_t i = 0; i < alpha.size(); ++i) o << (i ? "," : "") << alpha[i];

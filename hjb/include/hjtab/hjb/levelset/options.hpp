@@ -56,6 +56,7 @@ struct LevelSetSummary {
   int threads = 0;
   double dt = 0.0;                  // the CFL step (the last step before an output may be shorter)
   double wall_seconds = 0.0;        // time loop only
+  double cpu_seconds = 0.0;         // process CPU time of the time loop, all threads
   double node_steps_per_second = 0.0;  // nodes x steps / wall_seconds
   double min_value = 0.0;           // of the final value function
   std::size_t negative_nodes = 0;   // nodes with V < 0 at the final time

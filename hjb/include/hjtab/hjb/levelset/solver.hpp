@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -275,6 +276,7 @@ LevelSetResult solve(const Model& model, const LevelSetProblem& prob, const Leve
   double tau = 0.0;
   std::size_t steps = 0, next = 0;
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   auto keep = [&]() {
     while (next < res.times.size() && res.times[next] <= tau + 1e-12 * (1.0 + tau)) {
       const std::vector<R>& phi = engine.phi();
@@ -298,6 +300,7 @@ LevelSetResult solve(const Model& model, const LevelSetProblem& prob, const Leve
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
 
   LevelSetSummary& s = res.summary;
   s.model = std::string(Model::kName);
@@ -307,6 +310,7 @@ LevelSetResult solve(const Model& model, const LevelSetProblem& prob, const Leve
   s.threads = engine.threads();
   s.dt = dt;
   s.wall_seconds = wall;
+  s.cpu_seconds = cpu;
   s.node_steps_per_second = wall > 0 ? static_cast<double>(n) * static_cast<double>(steps) / wall : 0;
   const std::vector<R>& phi = engine.phi();
   s.min_value = static_cast<double>(*std::min_element(phi.begin(), phi.end()));

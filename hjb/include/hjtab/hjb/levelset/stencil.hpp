@@ -97,15 +97,17 @@ void window_sweep(Scheme scheme, const R* const* r, R* __restrict left, R* __res
         right[j] = c - h;
       }
       break;
-    case Scheme::kEno3:
+    case Scheme::kEno3:  // the closed form of eno<R, 3> for both sides, written with selects
+#pragma omp simd
       for (std::size_t j = 0; j < L; ++j) {
-        const R u[5] = {(r1[j] - r0[j]) * inv, (r2[j] - r1[j]) * inv, (r3[j] - r2[j]) * inv,
-                        (r4[j] - r3[j]) * inv, (r5[j] - r4[j]) * inv};
-        // d1[k] is the difference at node offset k-3 -> k-2 of the node the derivative is for.
-        const R dl1[6] = {u[0], u[1], u[2], u[3], u[4], R(0)};
-        const R dr1[6] = {R(0), u[0], u[1], u[2], u[3], u[4]};
-        left[j] = eno<R, 3>(dl1, dx, true);
-        right[j] = eno<R, 3>(dr1, dx, false);
+        const R u0 = (r1[j] - r0[j]) * inv, u1 = (r2[j] - r1[j]) * inv, u2 = (r3[j] - r2[j]) * inv;
+        const R u3 = (r4[j] - r3[j]) * inv, u4 = (r5[j] - r4[j]) * inv;
+        const R e0 = u1 - u0, e1 = u2 - u1, e2 = u3 - u2, e3 = u4 - u3;
+        const bool lo = std::abs(e1) <= std::abs(e2);  // the same second-order choice both sides
+        const R h = R(0.5) * (lo ? e1 : e2);
+        const R t = smaller_abs(lo ? e1 - e0 : e2 - e1, lo ? e2 - e1 : e3 - e2) * R(1.0 / 6);
+        left[j] = u2 + h + (lo ? R(2) : R(-1)) * t;
+        right[j] = u2 - h + (lo ? R(-1) : R(2)) * t;
       }
       break;
     case Scheme::kWeno5:
