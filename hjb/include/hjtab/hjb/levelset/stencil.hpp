@@ -103,11 +103,15 @@ void window_sweep(Scheme scheme, const R* const* r, R* __restrict left, R* __res
         const R u0 = (r1[j] - r0[j]) * inv, u1 = (r2[j] - r1[j]) * inv, u2 = (r3[j] - r2[j]) * inv;
         const R u3 = (r4[j] - r3[j]) * inv, u4 = (r5[j] - r4[j]) * inv;
         const R e0 = u1 - u0, e1 = u2 - u1, e2 = u3 - u2, e3 = u4 - u3;
-        const bool lo = std::abs(e1) <= std::abs(e2);  // the same second-order choice both sides
-        const R h = R(0.5) * (lo ? e1 : e2);
-        const R t = smaller_abs(lo ? e1 - e0 : e2 - e1, lo ? e2 - e1 : e3 - e2) * R(1.0 / 6);
-        left[j] = u2 + h + (lo ? R(2) : R(-1)) * t;
-        right[j] = u2 - h + (lo ? R(-1) : R(2)) * t;
+        // The same second-order choice on both sides, as a 0/1 weight: GCC vectorises blends.
+        const R w = std::abs(e1) <= std::abs(e2) ? R(1) : R(0);
+        const R e = e2 + w * (e1 - e2);
+        const R fa = (e2 - e1) + w * ((e1 - e0) - (e2 - e1));
+        const R fb = (e3 - e2) + w * ((e2 - e1) - (e3 - e2));
+        const R cl = R(-1) + R(3) * w, cr = R(2) - R(3) * w;
+        const R t = smaller_abs(fa, fb) * R(1.0 / 6);
+        left[j] = u2 + R(0.5) * e + cl * t;
+        right[j] = u2 - R(0.5) * e + cr * t;
       }
       break;
     case Scheme::kWeno5:
