@@ -1,7 +1,6 @@
 // air3D as ToolboxLS defines it (Examples/Reachability/air3D.m): the published minimum value and
 // count of negative nodes, first order/Euler (fast) and WENO5/RK3 ([slow]), optimal controls.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <cstdio>
 
@@ -39,11 +38,12 @@ LevelSetResult air3d(Scheme scheme, Integrator integrator, Dissipation dissipati
   opt.output_times.back() = 2.8;
   opt.threads = 1;
   LevelSetResult r = solve_levelset(Air3D{}, air3d_problem(51, 40, 50), opt);
-  std::printf("air3d %s/%s %s %s: min %.5f negative %zu steps %zu wall %.3f s, %.2f M node-steps/s\n",
-              std::string(to_string(scheme)).c_str(), std::string(to_string(integrator)).c_str(),
-              std::string(to_string(dissipation)).c_str(), std::string(to_string(precision)).c_str(), r.summary.min_value,
-              r.summary.negative_nodes, r.summary.steps, r.summary.wall_seconds,
-              r.summary.node_steps_per_second * 1e-6);
+  std::printf(
+      "air3d %s/%s %s %s: min %.5f negative %zu steps %zu wall %.3f s, %.2f M node-steps/s\n",
+      std::string(to_string(scheme)).c_str(), std::string(to_string(integrator)).c_str(),
+      std::string(to_string(dissipation)).c_str(), std::string(to_string(precision)).c_str(),
+      r.summary.min_value, r.summary.negative_nodes, r.summary.steps, r.summary.wall_seconds,
+      r.summary.node_steps_per_second * 1e-6);
   return r;
 }
 
@@ -63,7 +63,8 @@ TEST_CASE("air3D, first order / Euler, matches the reference", "[hjb][levelset][
   CHECK(r.times.size() == 8);
   // The tube only shrinks V: every kept time is below the one before.
   for (std::size_t k = 1; k < r.values.size(); ++k)
-    for (std::size_t i = 0; i < r.values[k].size(); i += 97) REQUIRE(r.values[k][i] <= r.values[k - 1][i]);
+    for (std::size_t i = 0; i < r.values[k].size(); i += 97)
+      REQUIRE(r.values[k][i] <= r.values[k - 1][i]);
   const LevelSetResult g = air3d(Scheme::kUpwind1, Integrator::kEuler, Dissipation::kGlobal);
   CHECK(g.summary.min_value == Approx(-4.64879).margin(1e-4));
   CHECK(std::abs(static_cast<double>(g.summary.negative_nodes) - 22646.0) <= 5.0);

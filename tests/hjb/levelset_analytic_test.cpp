@@ -1,7 +1,6 @@
 // Level-set solver against the analytic expanding circle: error and convergence order per scheme,
 // plus reach-avoid around a wall (geodesic time to reach), float vs double, threads, gradient.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <cstdio>
 
@@ -109,8 +108,8 @@ TEST_CASE("reach-avoid: time to reach around a wall is the geodesic distance", "
   // Behind the wall at (1.2, 0): around the corner (0.7, 0.6), along the wall top, then straight.
   const double geodesic = std::hypot(0.5, 0.6) + 0.2 + (std::hypot(0.5, 0.6) - r0);
   const double p[2] = {1.2, 0.0}, q[2] = {-1.2, 0.0};
-  std::printf("wall: ttr %.4f geodesic %.4f, free side %.4f exact %.4f\n", ttr(p), geodesic,
-              ttr(q), 1.2 - r0);
+  std::printf("wall: ttr %.4f geodesic %.4f, free side %.4f exact %.4f\n", ttr(p), geodesic, ttr(q),
+              1.2 - r0);
   // max(V, -obstacle) on a grid smears the wall by up to a cell (dx = 0.025): the front then goes
   // around the wall grown by one cell, whose geodesic is the upper bound.
   const double thick = std::hypot(0.525, 0.625) + 0.25 + (std::hypot(0.475, 0.625) - r0);

@@ -1,7 +1,6 @@
 // Dubins car BRT (helperOC tutorial grid): time to reach along a straight ray and after a turn
 // against exact Dubins path lengths, the tube's values, and the optimal turn direction.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -29,9 +28,12 @@ double dubins_time_to_disc(double px, double py, double th0, double R) {
       // Straight: smallest t >= 0 with |q + t d| <= R.
       const double b = qx * dx + qy * dy, c = qx * qx + qy * qy - R * R;
       double t;
-      if (c <= 0) t = 0;
-      else if (b >= 0 || b * b < c) continue;
-      else t = -b - std::sqrt(b * b - c);
+      if (c <= 0)
+        t = 0;
+      else if (b >= 0 || b * b < c)
+        continue;
+      else
+        t = -b - std::sqrt(b * b - c);
       best = std::min(best, s + t);
     }
   }

@@ -1,7 +1,6 @@
 // [levelset] spec section: parsing into the same problem as the C++ API (same numbers), and
 // errors that name the file and the field.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "hjtab/error.hpp"
@@ -68,8 +67,8 @@ TEST_CASE("levelset spec solves the same problem as the API", "[hjb][levelset][s
   for (std::size_t f = 0; f < prob.grid.size(); ++f) {
     prob.grid.node_coordinates(f, x);
     prob.target.push_back(std::hypot(x[0], x[1]) - 1.0);
-    prob.obstacle.push_back(std::max({1.5 - x[0], x[0] - 2.0, -0.5 - x[1], x[1] - 0.5,
-                                      -10.0 - x[2], x[2] - 10.0}));
+    prob.obstacle.push_back(
+        std::max({1.5 - x[0], x[0] - 2.0, -0.5 - x[1], x[1] - 0.5, -10.0 - x[2], x[2] - 10.0}));
   }
   LevelSetOptions opt;
   opt.scheme = Scheme::kEno2;

@@ -23,7 +23,9 @@ struct Expansion2D {
     void alpha(const R*, const std::size_t*, R* a) const { a[0] = a[1] = R(1); }
   };
   template <class R>
-  Kernel<R> kernel(const Grid&) const { return {}; }
+  Kernel<R> kernel(const Grid&) const {
+    return {};
+  }
   std::vector<double> optimal_control(std::span<const double>, std::span<const double> p) const {
     const double n = std::hypot(p[0], p[1]);
     return n > 0 ? std::vector<double>{-p[0] / n, -p[1] / n} : std::vector<double>{0.0, 0.0};

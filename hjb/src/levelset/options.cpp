@@ -25,19 +25,23 @@ E parse_of(const std::array<std::pair<E, std::string_view>, N>& names, std::stri
     if (n == s) return e;
   std::string expected;
   for (const auto& [e, n] : names) expected += (expected.empty() ? "" : ", ") + std::string(n);
-  throw Error(ErrorCode::kInvalidArgument, std::string(field) + ": found '" + std::string(s) +
-                                               "', expected one of " + expected);
+  throw Error(ErrorCode::kInvalidArgument,
+              std::string(field) + ": found '" + std::string(s) + "', expected one of " + expected);
 }
 
 constexpr std::array<std::pair<Scheme, std::string_view>, 5> kSchemes{
-    {{Scheme::kUpwind1, "upwind1"}, {Scheme::kEno2, "eno2"}, {Scheme::kEno3, "eno3"},
-     {Scheme::kWeno5, "weno5"}, {Scheme::kUpwind1, "eno1"}}};
+    {{Scheme::kUpwind1, "upwind1"},
+     {Scheme::kEno2, "eno2"},
+     {Scheme::kEno3, "eno3"},
+     {Scheme::kWeno5, "weno5"},
+     {Scheme::kUpwind1, "eno1"}}};
 constexpr std::array<std::pair<Dissipation, std::string_view>, 2> kDissipations{
     {{Dissipation::kGlobal, "global"}, {Dissipation::kLocal, "local"}}};
 constexpr std::array<std::pair<Integrator, std::string_view>, 3> kIntegrators{
     {{Integrator::kEuler, "euler"}, {Integrator::kRk2, "rk2"}, {Integrator::kRk3, "rk3"}}};
 constexpr std::array<std::pair<Boundary, std::string_view>, 3> kBoundaries{
-    {{Boundary::kPeriodic, "periodic"}, {Boundary::kExtrapolate, "extrapolate"},
+    {{Boundary::kPeriodic, "periodic"},
+     {Boundary::kExtrapolate, "extrapolate"},
      {Boundary::kExtrapolateAway, "extrapolate_away"}}};
 constexpr std::array<std::pair<SetKind, std::string_view>, 2> kSets{
     {{SetKind::kReachSet, "brs"}, {SetKind::kReachTube, "brt"}}};
@@ -102,9 +106,8 @@ std::string LevelSetSummary::to_json() const {
   o << "{\"solver\":\"levelset\",\"model\":\"" << model << "\",\"nodes\":" << nodes
     << ",\"steps\":" << steps << ",\"stages\":" << stages << ",\"threads\":" << threads
     << ",\"dt\":" << dt << ",\"wall_seconds\":" << wall_seconds
-    << ",\"cpu_seconds\":" << cpu_seconds
-    << ",\"node_steps_per_second\":" << node_steps_per_second << ",\"min_value\":" << min_value
-    << ",\"negative_nodes\":" << negative_nodes << ",\"alpha\":[";
+    << ",\"cpu_seconds\":" << cpu_seconds << ",\"node_steps_per_second\":" << node_steps_per_second
+    << ",\"min_value\":" << min_value << ",\"negative_nodes\":" << negative_nodes << ",\"alpha\":[";
   for (std::size_t i = 0; i < alpha.size(); ++i) o << (i ? "," : "") << alpha[i];
   o << "]}";
   return o.str();

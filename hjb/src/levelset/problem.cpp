@@ -33,15 +33,17 @@ void LevelSetProblem::validate() const {
   const std::vector<Boundary> b = resolved_boundary();
   for (std::size_t k = 0; k < grid.ndim(); ++k) {
     const Axis& a = grid.axis(k);
-    if (a.n < 4) bad("levelset axis '" + a.name + "': found n = " + std::to_string(a.n) +
-                     ", expected n >= 4 for the derivative stencils");
+    if (a.n < 4)
+      bad("levelset axis '" + a.name + "': found n = " + std::to_string(a.n) +
+          ", expected n >= 4 for the derivative stencils");
     if ((b[k] == Boundary::kPeriodic) != a.periodic)
       bad("levelset boundary of axis '" + a.name + "': found '" + std::string(to_string(b[k])) +
           "' on a " + (a.periodic ? "periodic" : "non-periodic") +
           " axis, expected periodic exactly for periodic axes");
   }
   for (std::size_t i = 0; i < target.size(); ++i)
-    if (!std::isfinite(target[i])) bad("levelset target: value " + std::to_string(i) + " is not finite");
+    if (!std::isfinite(target[i]))
+      bad("levelset target: value " + std::to_string(i) + " is not finite");
   for (std::size_t i = 0; i < obstacle.size(); ++i)
     if (!std::isfinite(obstacle[i]))
       bad("levelset obstacle: value " + std::to_string(i) + " is not finite");
@@ -67,8 +69,8 @@ Table LevelSetResult::time_to_reach_table(double unreached) const {
   std::vector<double> v(time_to_reach);
   for (double& t : v)
     if (!std::isfinite(t)) t = unreached;
-  return Table(grid, std::move(v), "{\"quantity\":\"time_to_reach\",\"unreached\":" +
-                                       std::to_string(unreached) + "}");
+  return Table(grid, std::move(v),
+               "{\"quantity\":\"time_to_reach\",\"unreached\":" + std::to_string(unreached) + "}");
 }
 
 std::vector<double> gradient_at(const Table& table, std::span<const double> x) {
@@ -76,8 +78,8 @@ std::vector<double> gradient_at(const Table& table, std::span<const double> x) {
   const std::size_t d = g.ndim();
   if (x.size() != d)
     throw Error(ErrorCode::kInvalidArgument, "gradient_at: found a point of " +
-                                                 std::to_string(x.size()) + " coordinates, expected " +
-                                                 std::to_string(d));
+                                                 std::to_string(x.size()) +
+                                                 " coordinates, expected " + std::to_string(d));
   const Location loc = g.locate(x);
   std::vector<double> grad(d, 0.0);
   std::vector<std::size_t> idx(d);

@@ -12,7 +12,8 @@
 namespace hjtab::levelset {
 namespace {
 
-[[noreturn]] void bad(const std::string& source, const std::string& field, const std::string& what) {
+[[noreturn]] void bad(const std::string& source, const std::string& field,
+                      const std::string& what) {
   throw Error(ErrorCode::kInvalidSpec, source + ": levelset." + field + ": " + what);
 }
 
@@ -24,8 +25,9 @@ double get_number(const toml::table& t, const std::string& src, const std::strin
     bad(src, path + key, "missing, expected a number");
   }
   if (auto v = n->value<double>()) return *v;
-  bad(src, path + key, "found a " + std::string(toml::impl::node_type_friendly_names[
-                                        static_cast<int>(n->type())]) + ", expected a number");
+  bad(src, path + key,
+      "found a " + std::string(toml::impl::node_type_friendly_names[static_cast<int>(n->type())]) +
+          ", expected a number");
 }
 
 std::string get_string(const toml::table& t, const std::string& src, const std::string& path,
@@ -56,8 +58,9 @@ std::vector<double> get_numbers(const toml::table& t, const std::string& src,
     out.push_back(*v);
   }
   if (expected && out.size() != expected)
-    bad(src, path + key, "found " + std::to_string(out.size()) + " entries, expected " +
-                             std::to_string(expected) + " (one per axis)");
+    bad(src, path + key,
+        "found " + std::to_string(out.size()) + " entries, expected " + std::to_string(expected) +
+            " (one per axis)");
   return out;
 }
 
@@ -125,7 +128,8 @@ Shape parse_shape(const toml::table& t, const Grid& g, const std::string& src,
     if (!(s.radius > 0)) bad(src, path + "radius", "expected a radius > 0");
     s.ignore.assign(d, false);
     if (const toml::node* n = t.get("ignore")) {
-      if (s.kind != Shape::Kind::kCylinder) bad(src, path + "ignore", "only a cylinder ignores axes");
+      if (s.kind != Shape::Kind::kCylinder)
+        bad(src, path + "ignore", "only a cylinder ignores axes");
       const toml::array* a = n->as_array();
       if (!a) bad(src, path + "ignore", "expected an array of axis names");
       for (const auto& e : *a) {
@@ -181,9 +185,10 @@ std::vector<double> Shape::evaluate(const Grid& g) const {
 }
 
 LevelSetSpec parse_levelset_spec(const toml::table& t, const std::string& src) {
-  reject_unknown(t, src, "", {"model", "model_params", "axes", "target", "obstacles", "scheme",
-                              "dissipation", "integrator", "set", "precision", "cfl", "final_time",
-                              "output_times", "time_to_reach", "threads"});
+  reject_unknown(t, src, "",
+                 {"model", "model_params", "axes", "target", "obstacles", "scheme", "dissipation",
+                  "integrator", "set", "precision", "cfl", "final_time", "output_times",
+                  "time_to_reach", "threads"});
   LevelSetSpec spec;
   spec.source = src;
   const toml::array* axes = t.get_as<toml::array>("axes");
@@ -200,13 +205,15 @@ LevelSetSpec parse_levelset_spec(const toml::table& t, const std::string& src) {
     x.lo = get_number(*a, src, path, "lo", std::nullopt);
     x.hi = get_number(*a, src, path, "hi", std::nullopt);
     const double n = get_number(*a, src, path, "n", std::nullopt);
-    if (!(n >= 4 && n == std::floor(n) && n < 1e9)) bad(src, path + "n", "expected an integer >= 4");
+    if (!(n >= 4 && n == std::floor(n) && n < 1e9))
+      bad(src, path + "n", "expected an integer >= 4");
     x.n = static_cast<std::size_t>(n);
     x.periodic = a->get("periodic") ? a->get("periodic")->value_or(false) : false;
     x.unit = get_string(*a, src, path, "unit", "");
-    const std::string b = get_string(*a, src, path, "boundary",
-                                     x.periodic ? "periodic" : "extrapolate_away");
-    bc.push_back(in_spec([&] { return parse_boundary(b, src + ": levelset." + path + "boundary"); }));
+    const std::string b =
+        get_string(*a, src, path, "boundary", x.periodic ? "periodic" : "extrapolate_away");
+    bc.push_back(
+        in_spec([&] { return parse_boundary(b, src + ": levelset." + path + "boundary"); }));
     ax.push_back(x);
   }
   try {
@@ -217,7 +224,8 @@ LevelSetSpec parse_levelset_spec(const toml::table& t, const std::string& src) {
   spec.problem.boundary = bc;
   const Grid& g = spec.problem.grid;
 
-  spec.model = parse_model(get_string(t, src, "", "model", std::nullopt), t.get_as<toml::table>("model_params"), src);
+  spec.model = parse_model(get_string(t, src, "", "model", std::nullopt),
+                           t.get_as<toml::table>("model_params"), src);
   const toml::table* target = t.get_as<toml::table>("target");
   if (!target) bad(src, "target", "missing, expected a table with a shape");
   spec.problem.target = parse_shape(*target, g, src, "target.").evaluate(g);
@@ -230,7 +238,8 @@ LevelSetSpec parse_levelset_spec(const toml::table& t, const std::string& src) {
       if (!o) bad(src, "obstacles[" + std::to_string(k) + "]", "expected a table");
       const std::vector<double> v = parse_shape(*o, g, src, path).evaluate(g);
       // Several obstacles: their union, the pointwise minimum of the implicit functions.
-      if (spec.problem.obstacle.empty()) spec.problem.obstacle = v;
+      if (spec.problem.obstacle.empty())
+        spec.problem.obstacle = v;
       else
         for (std::size_t i = 0; i < v.size(); ++i)
           spec.problem.obstacle[i] = std::min(spec.problem.obstacle[i], v[i]);
@@ -239,14 +248,16 @@ LevelSetSpec parse_levelset_spec(const toml::table& t, const std::string& src) {
 
   LevelSetOptions& o = spec.options;
   const std::string pre = src + ": levelset.";
-  o.scheme = in_spec([&] { return parse_scheme(get_string(t, src, "", "scheme", "weno5"), pre + "scheme"); });
+  o.scheme = in_spec(
+      [&] { return parse_scheme(get_string(t, src, "", "scheme", "weno5"), pre + "scheme"); });
   o.dissipation = in_spec([&] {
     return parse_dissipation(get_string(t, src, "", "dissipation", "global"), pre + "dissipation");
   });
   o.integrator = in_spec([&] {
     return parse_integrator(get_string(t, src, "", "integrator", "rk3"), pre + "integrator");
   });
-  o.set = in_spec([&] { return parse_set_kind(get_string(t, src, "", "set", "brt"), pre + "set"); });
+  o.set =
+      in_spec([&] { return parse_set_kind(get_string(t, src, "", "set", "brt"), pre + "set"); });
   o.precision = in_spec([&] {
     return parse_precision(get_string(t, src, "", "precision", "double"), pre + "precision");
   });

@@ -33,8 +33,8 @@ void check_dims(const Grid& g, std::size_t dims, std::string_view model);
 }  // namespace detail
 
 // air3D (ToolboxLS Examples/Reachability/air3D.m), relative coordinates (x, y, psi):
-// x' = -vA + vB cos psi + a y, y' = vB sin psi - a x, psi' = b - a; the pursuer's turn rate b is the
-// control (|b| <= b_max), the evader's a the disturbance (|a| <= a_max).
+// x' = -vA + vB cos psi + a y, y' = vB sin psi - a x, psi' = b - a; the pursuer's turn rate b is
+// the control (|b| <= b_max), the evader's a the disturbance (|a| <= a_max).
 struct Air3D {
   static constexpr std::size_t kDim = 3;
   static constexpr std::string_view kName = "air3d";
@@ -60,7 +60,7 @@ struct Air3D {
   template <class R>
   Kernel<R> kernel(const Grid& g) const {
     detail::check_dims(g, kDim, kName);
-    return {detail::HeadingTable<R>(g, 2), R(v_a), R(v_b), R(a_max), R(b_max),
+    return {detail::HeadingTable<R>(g, 2),        R(v_a), R(v_b), R(a_max), R(b_max),
             R(mode == ControlMode::kMin ? -1 : 1)};
   }
   std::vector<double> optimal_control(std::span<const double>, std::span<const double> p) const {
@@ -128,8 +128,11 @@ struct Unicycle {
   template <class R>
   Kernel<R> kernel(const Grid& g) const {
     detail::check_dims(g, kDim, kName);
-    return {detail::HeadingTable<R>(g, 2), R(v_min), R(v_max),
-            R(std::fmax(std::abs(v_min), std::abs(v_max))), R(w_max),
+    return {detail::HeadingTable<R>(g, 2),
+            R(v_min),
+            R(v_max),
+            R(std::fmax(std::abs(v_min), std::abs(v_max))),
+            R(w_max),
             R(mode == ControlMode::kMin ? -1 : 1)};
   }
   // (v, omega) optimising p . f at state x = (x, y, theta).

@@ -8,11 +8,11 @@
 
 namespace hjtab::levelset {
 
-enum class Scheme { kUpwind1, kEno2, kEno3, kWeno5 };           // one-sided spatial derivatives
-enum class Dissipation { kGlobal, kLocal };                      // Lax-Friedrichs alpha: grid max or per node
-enum class Integrator { kEuler, kRk2, kRk3 };                    // TVD Runge-Kutta
+enum class Scheme { kUpwind1, kEno2, kEno3, kWeno5 };  // one-sided spatial derivatives
+enum class Dissipation { kGlobal, kLocal };            // Lax-Friedrichs alpha: grid max or per node
+enum class Integrator { kEuler, kRk2, kRk3 };          // TVD Runge-Kutta
 enum class Boundary { kPeriodic, kExtrapolate, kExtrapolateAway };  // ghost cells per axis
-enum class SetKind { kReachSet, kReachTube };                    // BRS, or BRT (value only decreases)
+enum class SetKind { kReachSet, kReachTube };  // BRS, or BRT (value only decreases)
 enum class Precision { kDouble, kFloat };
 
 std::string_view to_string(Scheme v);
@@ -37,11 +37,11 @@ struct LevelSetOptions {
   Integrator integrator = Integrator::kRk3;
   SetKind set = SetKind::kReachTube;
   Precision precision = Precision::kDouble;
-  double cfl = 0.75;                // dt = cfl / max_x sum_k alpha_k(x) / dx_k
-  double final_time = 1.0;          // horizon T (time to go); the solve runs tau from 0 to T
-  std::vector<double> output_times; // times to go to keep, ascending in (0, T]; empty: only T
-  bool time_to_reach = false;       // also record the first tau at which V(x) <= 0
-  int threads = 0;                  // OpenMP threads; 0: the OpenMP default
+  double cfl = 0.75;                 // dt = cfl / max_x sum_k alpha_k(x) / dx_k
+  double final_time = 1.0;           // horizon T (time to go); the solve runs tau from 0 to T
+  std::vector<double> output_times;  // times to go to keep, ascending in (0, T]; empty: only T
+  bool time_to_reach = false;        // also record the first tau at which V(x) <= 0
+  int threads = 0;                   // OpenMP threads; 0: the OpenMP default
 
   // Ceres-style check: false with a message naming the field, the value and what is expected.
   bool is_valid(std::string* why) const;
@@ -51,17 +51,17 @@ struct LevelSetOptions {
 struct LevelSetSummary {
   std::string model;
   std::size_t nodes = 0;
-  std::size_t steps = 0;            // time steps (each of `stages` stages)
+  std::size_t steps = 0;  // time steps (each of `stages` stages)
   int stages = 0;
   int threads = 0;
-  double dt = 0.0;                  // the CFL step (the last step before an output may be shorter)
-  double wall_seconds = 0.0;        // time loop only
-  double cpu_seconds = 0.0;         // process CPU time of the time loop, all threads
+  double dt = 0.0;            // the CFL step (the last step before an output may be shorter)
+  double wall_seconds = 0.0;  // time loop only
+  double cpu_seconds = 0.0;   // process CPU time of the time loop, all threads
   double node_steps_per_second = 0.0;  // nodes x steps / wall_seconds
-  double min_value = 0.0;           // of the final value function
-  std::size_t negative_nodes = 0;   // nodes with V < 0 at the final time
-  std::vector<double> alpha;        // per-axis Lax-Friedrichs bound (global max over the grid)
-  std::string to_json() const;      // for Table metadata
+  double min_value = 0.0;              // of the final value function
+  std::size_t negative_nodes = 0;      // nodes with V < 0 at the final time
+  std::vector<double> alpha;           // per-axis Lax-Friedrichs bound (global max over the grid)
+  std::string to_json() const;         // for Table metadata
 };
 
 }  // namespace hjtab::levelset

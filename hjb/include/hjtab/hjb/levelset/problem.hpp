@@ -12,7 +12,8 @@ namespace hjtab::levelset {
 
 struct LevelSetProblem {
   Grid grid;
-  // One per axis; empty: periodic axes periodic, the others extrapolated away from zero (ToolboxLS).
+  // One per axis; empty: periodic axes periodic, the others extrapolated away from zero
+  // (ToolboxLS).
   std::vector<Boundary> boundary;
   std::vector<double> target;    // phi_0 at the nodes, negative inside the target set
   std::vector<double> obstacle;  // optional, negative inside obstacles: V = max(V, -obstacle)

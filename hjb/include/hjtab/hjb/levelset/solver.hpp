@@ -1,13 +1,14 @@
 // The level-set solver: phi_tau = H(x, grad phi) marched in time to go tau from phi_0 = target,
-// Lax-Friedrichs flux, upwind/ENO/WENO derivatives, TVD-RK; a template over the model's Hamiltonian.
+// Lax-Friedrichs flux, upwind/ENO/WENO derivatives, TVD-RK; a template over the model's
+// Hamiltonian.
 #pragma once
 #include <omp.h>
 
 #include <algorithm>
 #include <array>
 #include <chrono>
-#include <ctime>
 #include <cmath>
+#include <ctime>
 #include <limits>
 #include <vector>
 
@@ -35,7 +36,8 @@ class Engine {
       n_[a] = g.axis(a).n;
       stride_[a] = g.stride(a);
       dx_[a] = static_cast<R>(g.axis(a).spacing());
-      for (std::size_t i = 0; i < n_[a]; ++i) xs_[a].push_back(static_cast<R>(g.axis(a).coordinate(i)));
+      for (std::size_t i = 0; i < n_[a]; ++i)
+        xs_[a].push_back(static_cast<R>(g.axis(a).coordinate(i)));
       dl_[a].assign(n_total_, R(0));
       dr_[a].assign(n_total_, R(0));
     }
@@ -49,7 +51,8 @@ class Engine {
     stage_.assign(n_total_, R(0));
     if (!prob.obstacle.empty()) {
       neg_obstacle_.resize(n_total_);
-      for (std::size_t i = 0; i < n_total_; ++i) neg_obstacle_[i] = static_cast<R>(-prob.obstacle[i]);
+      for (std::size_t i = 0; i < n_total_; ++i)
+        neg_obstacle_[i] = static_cast<R>(-prob.obstacle[i]);
       apply_obstacle();
     }
     compute_alpha();
@@ -152,7 +155,8 @@ class Engine {
   // axis sweeps n+1 windows; the two edge windows write their missing half to a dump row.
   void derivatives(const R* in, R* scratch) {
     for (std::size_t a = 0; a + 1 < D; ++a) {
-      const std::size_t L = stride_[a], n = n_[a], block = n * L, items = n_total_ / block * (n + 1);
+      const std::size_t L = stride_[a], n = n_[a], block = n * L,
+                        items = n_total_ / block * (n + 1);
       R* dump = scratch + 6 * L;
       // No barrier between axes: each writes its own arrays from the same input.
 #pragma omp for schedule(static) nowait
@@ -177,7 +181,8 @@ class Engine {
       const R* line = in + l * n;
       std::copy(line, line + n, buf + 3);
       for (int g = 1; g <= 3; ++g) {
-        const std::size_t lo = static_cast<std::size_t>(3 - g), hi = n + 2 + static_cast<std::size_t>(g);
+        const std::size_t lo = static_cast<std::size_t>(3 - g),
+                          hi = n + 2 + static_cast<std::size_t>(g);
         if (bc_[D - 1] == Boundary::kPeriodic) {
           buf[lo] = line[(n - static_cast<std::size_t>(g) % n) % n];
           buf[hi] = line[(static_cast<std::size_t>(g) - 1) % n];
@@ -298,8 +303,7 @@ LevelSetResult solve(const Model& model, const LevelSetProblem& prob, const Leve
     }
     keep();
   }
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
 
   LevelSetSummary& s = res.summary;
@@ -311,11 +315,12 @@ LevelSetResult solve(const Model& model, const LevelSetProblem& prob, const Leve
   s.dt = dt;
   s.wall_seconds = wall;
   s.cpu_seconds = cpu;
-  s.node_steps_per_second = wall > 0 ? static_cast<double>(n) * static_cast<double>(steps) / wall : 0;
+  s.node_steps_per_second =
+      wall > 0 ? static_cast<double>(n) * static_cast<double>(steps) / wall : 0;
   const std::vector<R>& phi = engine.phi();
   s.min_value = static_cast<double>(*std::min_element(phi.begin(), phi.end()));
-  s.negative_nodes = static_cast<std::size_t>(
-      std::count_if(phi.begin(), phi.end(), [](R v) { return v < R(0); }));
+  s.negative_nodes =
+      static_cast<std::size_t>(std::count_if(phi.begin(), phi.end(), [](R v) { return v < R(0); }));
   for (std::size_t d = 0; d < D; ++d) s.alpha.push_back(static_cast<double>(engine.alpha()[d]));
   return res;
 }

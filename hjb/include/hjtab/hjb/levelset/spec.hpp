@@ -1,11 +1,11 @@
 // The [levelset] section of a spec file: model, axes, target/obstacle shapes, scheme options;
 // parsed into a LevelSetSpec and solved through the compile-time model registry.
 #pragma once
+#include <toml++/toml.h>
+
 #include <string>
 #include <variant>
 #include <vector>
-
-#include <toml++/toml.h>
 
 #include "hjtab/hjb/levelset/models.hpp"
 #include "hjtab/hjb/levelset/problem.hpp"
@@ -18,10 +18,10 @@ using AnyModel = std::variant<Air3D, Dubins, Unicycle>;
 struct Shape {
   enum class Kind { kCylinder, kSphere, kBox };
   Kind kind = Kind::kCylinder;
-  std::vector<double> center;            // cylinder, sphere: one per axis
-  double radius = 1.0;                   // cylinder, sphere
-  std::vector<bool> ignore;              // cylinder: axes left out of the distance
-  std::vector<double> lo, hi;            // box corners
+  std::vector<double> center;                         // cylinder, sphere: one per axis
+  double radius = 1.0;                                // cylinder, sphere
+  std::vector<bool> ignore;                           // cylinder: axes left out of the distance
+  std::vector<double> lo, hi;                         // box corners
   std::vector<double> evaluate(const Grid& g) const;  // one value per node
 };
 
@@ -35,7 +35,8 @@ struct LevelSetSpec {
 // `section` is the [levelset] table; `source` names the file in error messages (kInvalidSpec).
 LevelSetSpec parse_levelset_spec(const toml::table& section, const std::string& source = "spec");
 // Parses a whole TOML document and reads its [levelset] section.
-LevelSetSpec parse_levelset_spec_text(std::string_view toml_text, const std::string& source = "spec");
+LevelSetSpec parse_levelset_spec_text(std::string_view toml_text,
+                                      const std::string& source = "spec");
 LevelSetResult run_levelset_spec(const LevelSetSpec& spec);
 
 }  // namespace hjtab::levelset

@@ -9,7 +9,9 @@
 namespace hjtab::levelset::detail {
 
 template <class R>
-inline R smaller_abs(R a, R b) { return std::abs(a) <= std::abs(b) ? a : b; }
+inline R smaller_abs(R a, R b) {
+  return std::abs(a) <= std::abs(b) ? a : b;
+}
 
 // WENO5 (Jiang-Peng, Osher-Fedkiw ch. 3.4) for one window of first differences u0..u4 =
 // D_{c-2}..D_{c+2} around the cell c+1/2: it gives D- at node c+1 (left) and D+ at node c (right).
