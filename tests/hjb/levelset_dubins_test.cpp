@@ -95,3 +95,39 @@ TEST_CASE("Dubins car BRT: times to reach and values", "[hjb][levelset][dubins]"
   CHECK(v(far) > 0.5);
   CHECK(ttr(far) == 99.0);
 }
+
+TEST_CASE("Unicycle: one speed is the Dubins car, a speed range reaches more",
+          "[hjb][levelset][unicycle]") {
+  LevelSetProblem prob;
+  prob.grid = Grid({Axis{"x", -3, 3, 21, false, ""}, Axis{"y", -3, 3, 21, false, ""},
+                    Axis{"th", -M_PI, M_PI, 20, true, "rad"}});
+  std::vector<double> x(3);
+  for (std::size_t f = 0; f < prob.grid.size(); ++f) {
+    prob.grid.node_coordinates(f, x);
+    prob.target.push_back(std::hypot(x[0], x[1]) - 1.0);
+  }
+  // First order / Euler under CFL <= 1 is a monotone scheme: the discrete solutions then obey
+  // the comparison principle node by node (H_unicycle <= H_dubins gives V_unicycle <= V_dubins).
+  LevelSetOptions opt;
+  opt.scheme = Scheme::kUpwind1;
+  opt.integrator = Integrator::kEuler;
+  opt.final_time = 1.0;
+  opt.threads = 1;
+  const std::vector<double> dub = solve_levelset(Dubins{}, prob, opt).values.back();
+  Unicycle one;
+  one.v_min = one.v_max = 1.0;
+  CHECK(solve_levelset(one, prob, opt).values.back() == dub);  // min(q, q) = q: same arithmetic
+  Unicycle range;
+  range.v_min = -0.5;  // reversing too: a superset of Dubins' controls, so V can only be lower
+  const std::vector<double> uni = solve_levelset(range, prob, opt).values.back();
+  double lower = 0.0;
+  for (std::size_t i = 0; i < dub.size(); ++i) {
+    REQUIRE(uni[i] <= dub[i] + 1e-12);
+    lower = std::max(lower, dub[i] - uni[i]);
+  }
+  CHECK(lower > 0.1);  // and strictly lower somewhere (heading away, reversing helps)
+  // Reversing at speed 0.5 from (1.5, 0) heading away: 0.5 / 0.5 = 1 s to the disc.
+  const double p[3] = {1.5, 0.0, 0.0};
+  const std::vector<double> c = optimal_control_at(range, Table(prob.grid, uni), p);
+  CHECK(c[0] == -0.5);
+}
