@@ -203,6 +203,36 @@ class Engine {
     }
   }
 
+  // Flux, tube clip and Runge-Kutta combination along one line of the last axis; the switches are
+  // template parameters and the derivative rows are hoisted, so the inner loop has no branches.
+  template <bool kLocal, bool kTube>
+  void line(std::size_t l, const R* in, const R* base, R* out, R wa, R wb, R h) const {
+    const std::size_t n = n_[D - 1], f0 = l * n;
+    std::array<std::size_t, D> idx{};
+    std::array<R, D> x{}, p{}, a = alpha_;
+    std::array<const R*, D> pl, pr;
+    for (std::size_t d = 0; d < D; ++d) {
+      pl[d] = dl_[d].data() + f0;
+      pr[d] = dr_[d].data() + f0;
+    }
+    locate(f0, idx.data(), x.data());
+    const R* xl = xs_[D - 1].data();
+    for (std::size_t i = 0; i < n; ++i) {
+      idx[D - 1] = i;
+      x[D - 1] = xl[i];
+      if constexpr (kLocal) k_.alpha(x.data(), idx.data(), a.data());
+      R diss = R(0);
+      for (std::size_t d = 0; d < D; ++d) {
+        const R lo = pl[d][i], hi = pr[d][i];
+        p[d] = R(0.5) * (lo + hi);
+        diss += a[d] * R(0.5) * (hi - lo);
+      }
+      R rate = k_.hamiltonian(x.data(), idx.data(), p.data()) + diss;
+      if constexpr (kTube) rate = std::min(rate, R(0));
+      out[f0 + i] = wa * base[f0 + i] + wb * (in[f0 + i] + h * rate);
+    }
+  }
+
   // out = wa * base + wb * (in + h * rate(in)); in == out or base == out is allowed.
   void stage(const R* in, const R* base, R* out, R wa, R wb, R h) {
     const bool tube = opt_.set == SetKind::kReachTube;
@@ -214,23 +244,16 @@ class Engine {
       const std::size_t n = n_[D - 1], lines = n_total_ / n;
 #pragma omp for schedule(static)
       for (std::size_t l = 0; l < lines; ++l) {
-        std::array<std::size_t, D> idx{};
-        std::array<R, D> x{}, p{}, a = alpha_;
-        locate(l * n, idx.data(), x.data());
-        for (std::size_t i = 0; i < n; ++i) {
-          const std::size_t f = l * n + i;
-          idx[D - 1] = i;
-          x[D - 1] = xs_[D - 1][i];
-          if (local) k_.alpha(x.data(), idx.data(), a.data());
-          R diss = R(0);
-          for (std::size_t d = 0; d < D; ++d) {
-            const R lo = dl_[d][f], hi = dr_[d][f];
-            p[d] = R(0.5) * (lo + hi);
-            diss += a[d] * R(0.5) * (hi - lo);
-          }
-          R rate = k_.hamiltonian(x.data(), idx.data(), p.data()) + diss;
-          if (tube) rate = std::min(rate, R(0));
-          out[f] = wa * base[f] + wb * (in[f] + h * rate);
+        if (local) {
+          if (tube)
+            line<true, true>(l, in, base, out, wa, wb, h);
+          else
+            line<true, false>(l, in, base, out, wa, wb, h);
+        } else {
+          if (tube)
+            line<false, true>(l, in, base, out, wa, wb, h);
+          else
+            line<false, false>(l, in, base, out, wa, wb, h);
         }
       }
     }
