@@ -1,6 +1,5 @@
-// The level-set solver: phi_tau = H(x, grad phi) marched in time to go tau from phi_0 = target,
-// Lax-Friedrichs flux, upwind/ENO/WENO derivatives, TVD-RK; a template over the model's
-// Hamiltonian.
+// The level-set solver: phi_tau = H(x, grad phi) marched in time to go tau from phi_0 = target;
+// Lax-Friedrichs flux, upwind/ENO/WENO derivatives, TVD-RK, a template over the model's kernel.
 #pragma once
 #include <omp.h>
 
