@@ -1,1 +1,2 @@
-hjtab_add_test(test_formats SOURCES hjt_roundtrip_test.cpp atomic_file_test.cpp LIBS hjtab::formats)
+hjtab_add_test(test_formats SOURCES hjt_roundtrip_test.cpp atomic_file_test.cpp npy_test.cpp convert_test.cpp
+  archive_test.cpp interop_test.cpp LIBS hjtab::formats)

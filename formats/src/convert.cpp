@@ -1,0 +1,117 @@
+// Reading and writing any supported format by extension; errors always name the file.
+#include "hjtab/formats/convert.hpp"
+
+#include <algorithm>
+#include <cctype>
+
+#include "hjtab/error.hpp"
+#include "hjtab/formats/archive.hpp"
+#include "hjtab/formats/hdf5.hpp"
+#include "hjtab/formats/npy.hpp"
+
+namespace hjtab::formats {
+
+namespace {
+// Prefixes the file name to errors from lower layers that did not name it.
+template <typename F>
+auto naming(const std::filesystem::path& path, F&& f) {
+  try {
+    return f();
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    if (msg.find(path.string()) != std::string::npos) throw;
+    throw Error(e.code(), path.string() + ": " + msg);
+  }
+}
+
+TableSet pick(const TableSet& set, const ConvertOptions& o) {
+  if (!o.situation) return set;
+  if (*o.situation >= set.size())
+    throw Error(ErrorCode::kInvalidArgument, "--situation " + std::to_string(*o.situation) + " out of range, the set has " +
+                                                 std::to_string(set.size()) + " situations");
+  TableSet one(set.grid(), set.parameter_names());
+  one.add(set.parameters(*o.situation), set.table(*o.situation));
+  one.metadata_json = set.metadata_json;
+  one.outside_slope = set.outside_slope;
+  return one;
+}
+}  // namespace
+
+FileFormat format_from_extension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".hjt") return FileFormat::kHjt;
+  if (ext == ".npy") return FileFormat::kNpy;
+  if (ext == ".npz") return FileFormat::kNpz;
+  if (ext == ".h5" || ext == ".hdf5") return FileFormat::kH5;
+  if (ext == ".mat") return FileFormat::kMat;
+  if (ext == ".xml") return FileFormat::kXml;
+  if (ext == ".txt") return FileFormat::kText;
+  if (ext == ".bin") return FileFormat::kBinary;
+  throw Error(ErrorCode::kInvalidArgument, path.string() + ": unknown extension '" + ext +
+                                               "', expected .hjt .npy .npz .h5 .mat .xml .txt .bin");
+}
+
+const char* format_name(FileFormat f) {
+  switch (f) {
+    case FileFormat::kHjt: return "hjt";
+    case FileFormat::kNpy: return "npy";
+    case FileFormat::kNpz: return "npz";
+    case FileFormat::kH5: return "hdf5";
+    case FileFormat::kMat: return "mat";
+    case FileFormat::kXml: return "xml archive";
+    case FileFormat::kText: return "text archive";
+    case FileFormat::kBinary: return "binary archive";
+  }
+  return "?";
+}
+
+TableSet read_table_set(const std::filesystem::path& path, const ConvertOptions& o) {
+  const FileFormat f = format_from_extension(path);
+  return naming(path, [&] {
+    switch (f) {
+      case FileFormat::kHjt: return read_hjt(path);
+      case FileFormat::kNpy: return read_npy(path);
+      case FileFormat::kNpz: return read_npz(path, o.variable);
+      case FileFormat::kH5: return read_h5(path, o.variable);
+      case FileFormat::kMat: return read_mat(path, o.variable.empty() ? "data" : o.variable);
+      case FileFormat::kXml: return load_archive(path, ArchiveKind::kXml);
+      case FileFormat::kText: return load_archive(path, ArchiveKind::kText);
+      case FileFormat::kBinary: return load_archive(path, ArchiveKind::kBinary);
+    }
+    return TableSet{};
+  });
+}
+
+void write_table_set(const std::filesystem::path& path, const TableSet& input, const ConvertOptions& o) {
+  const FileFormat f = format_from_extension(path);
+  naming(path, [&] {
+    const TableSet set = pick(input, o);
+    switch (f) {
+      case FileFormat::kHjt: write_hjt(path, set, {o.value_type, o.command}); break;
+      case FileFormat::kNpy: write_npy(path, set, {o.value_type, o.npy_version, o.fortran_order, false, true}); break;
+      case FileFormat::kNpz: write_npz(path, set, {o.value_type, o.npy_version, false, o.compression > 0, false}); break;
+      case FileFormat::kH5: write_h5(path, set, {o.value_type, o.compression}); break;
+      case FileFormat::kMat:
+        if (o.value_type != ValueType::kFloat64) throw Error(ErrorCode::kUnsupported, "the .mat writer stores float64 only");
+        write_mat(path, set, {o.mat_version, o.variable.empty() ? "data" : o.variable, o.compression > 0, o.time_parameter});
+        break;
+      case FileFormat::kXml: save_archive(path, set, ArchiveKind::kXml); break;
+      case FileFormat::kText: save_archive(path, set, ArchiveKind::kText); break;
+      case FileFormat::kBinary: save_archive(path, set, ArchiveKind::kBinary); break;
+    }
+    return 0;
+  });
+}
+
+std::vector<std::string> conversion_losses(FileFormat out, const TableSet& set, const ConvertOptions& o) {
+  std::vector<std::string> lost;
+  if (o.value_type == ValueType::kFloat32 && out != FileFormat::kMat && out != FileFormat::kXml &&
+      out != FileFormat::kText && out != FileFormat::kBinary)
+    lost.push_back("values rounded to float32");
+  if (o.situation && set.size() > 1) lost.push_back("only situation " + std::to_string(*o.situation) + " of " + std::to_string(set.size()) + " written");
+  if (out == FileFormat::kNpy) lost.push_back("grid, parameters and metadata written to the sidecar .npy.json (numpy.load reads only the values)");
+  return lost;
+}
+
+}  // namespace hjtab::formats
