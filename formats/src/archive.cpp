@@ -10,13 +10,16 @@
 #include <boost/archive/xml_iarchive.hpp>
 #include <boost/archive/xml_oarchive.hpp>
 #include <boost/serialization/array_wrapper.hpp>
+#include <boost/serialization/binary_object.hpp>
 #include <boost/serialization/nvp.hpp>
 #include <boost/serialization/split_free.hpp>
 #include <boost/serialization/string.hpp>
 #include <boost/serialization/version.hpp>
 #include <cctype>
 #include <cstdint>
+#include <cstring>
 #include <string_view>
+#include <type_traits>
 #include <sstream>
 
 #include "hjtab/error.hpp"
@@ -55,12 +58,38 @@ using boost::serialization::make_nvp;
 // Last field of a TableSet record: a text archive cut inside a number would otherwise parse.
 constexpr std::uint32_t kEndMarker = 0x484A5442u;
 
+// Strings: XML keeps boost's own (parsed text, safe); text and binary archives would resize to
+// a corrupt length before reading, so there a checked length precedes the bytes (base64 in text).
+template <class Ar>
+void save_text(Ar& ar, const char* name, const std::string& s) {
+  if constexpr (std::is_same_v<Ar, boost::archive::xml_oarchive>) {
+    ar << make_nvp(name, s);
+  } else {
+    const std::uint64_t n = s.size();
+    ar << make_nvp("length", n) << make_nvp(name, make_binary_object(const_cast<char*>(s.data()), s.size()));
+  }
+}
+
+template <class Ar>
+void load_text(Ar& ar, const char* name, std::string& s) {
+  if constexpr (std::is_same_v<Ar, boost::archive::xml_iarchive>) {
+    ar >> make_nvp(name, s);
+  } else {
+    std::uint64_t n = 0;
+    ar >> make_nvp("length", n);
+    hjtab::detail::check_count(n, std::uint64_t{1} << 30, name);
+    s.assign(static_cast<std::size_t>(n), '\0');
+    ar >> make_nvp(name, make_binary_object(s.data(), s.size()));
+  }
+}
+
 template <class Ar>
 void save(Ar& ar, const hjtab::Axis& a, unsigned) {
   const std::uint64_t n = a.n;
   const std::uint32_t periodic = a.periodic ? 1 : 0;
-  ar << make_nvp("name", a.name) << make_nvp("lo", a.lo) << make_nvp("hi", a.hi) << make_nvp("n", n)
-     << make_nvp("periodic", periodic) << make_nvp("unit", a.unit);
+  save_text(ar, "name", a.name);
+  ar << make_nvp("lo", a.lo) << make_nvp("hi", a.hi) << make_nvp("n", n) << make_nvp("periodic", periodic);
+  save_text(ar, "unit", a.unit);
 }
 
 template <class Ar>
@@ -68,8 +97,9 @@ void load(Ar& ar, hjtab::Axis& a, unsigned version) {
   if (version < 1 || version > 1) hjtab::detail::corrupt("Axis record version " + std::to_string(version) + " unsupported (1 expected)");
   std::uint64_t n = 0;
   std::uint32_t periodic = 0;
-  ar >> make_nvp("name", a.name) >> make_nvp("lo", a.lo) >> make_nvp("hi", a.hi) >> make_nvp("n", n) >>
-      make_nvp("periodic", periodic) >> make_nvp("unit", a.unit);
+  load_text(ar, "name", a.name);
+  ar >> make_nvp("lo", a.lo) >> make_nvp("hi", a.hi) >> make_nvp("n", n) >> make_nvp("periodic", periodic);
+  load_text(ar, "unit", a.unit);
   if (periodic > 1) hjtab::detail::corrupt("field 'periodic' = " + std::to_string(periodic) + ", expected 0 or 1");
   if (n > (std::uint64_t{1} << 30)) hjtab::detail::corrupt("field 'n' = " + std::to_string(n) + ", expected 2 .. 2^30");
   a.n = static_cast<std::size_t>(n);
@@ -82,17 +112,17 @@ void save(Ar& ar, const hjtab::TableSet& set, unsigned) {
   ar << make_nvp("ndim", ndim);
   for (const auto& a : set.grid().axes()) ar << make_nvp("axis", a);
   ar << make_nvp("parameter_count", npar);
-  for (const auto& s : set.parameter_names()) ar << make_nvp("parameter_name", s);
+  for (const auto& s : set.parameter_names()) save_text(ar, "parameter_name", s);
   ar << make_nvp("situation_count", nsit);
   for (std::size_t k = 0; k < set.size(); ++k) {
     ar << make_nvp("parameters", make_array(set.parameters(k).data(), set.parameters(k).size()));
-    ar << make_nvp("table_metadata", set.table(k).metadata_json);
+    save_text(ar, "table_metadata", set.table(k).metadata_json);
     const auto& v = set.table(k).values;
     ar << make_nvp("values", make_array(v.data(), v.size()));
   }
   const std::uint32_t end = kEndMarker;
-  ar << make_nvp("metadata", set.metadata_json) << make_nvp("outside_slope", set.outside_slope)
-     << make_nvp("end_marker", end);
+  save_text(ar, "metadata", set.metadata_json);
+  ar << make_nvp("outside_slope", set.outside_slope) << make_nvp("end_marker", end);
 }
 
 template <class Ar>
@@ -110,7 +140,7 @@ void load(Ar& ar, hjtab::TableSet& set, unsigned version) {
   ar >> make_nvp("parameter_count", npar);
   check_count(npar, 1024, "parameter_count");
   std::vector<std::string> names(static_cast<std::size_t>(npar));
-  for (auto& s : names) ar >> make_nvp("parameter_name", s);
+  for (auto& s : names) load_text(ar, "parameter_name", s);
   hjtab::TableSet out(grid, names);
   ar >> make_nvp("situation_count", nsit);
   check_count(nsit, std::uint64_t{1} << 24, "situation_count");
@@ -118,15 +148,15 @@ void load(Ar& ar, hjtab::TableSet& set, unsigned version) {
     std::vector<double> params(names.size());
     ar >> make_nvp("parameters", make_array(params.data(), params.size()));
     std::string meta;
-    ar >> make_nvp("table_metadata", meta);
+    load_text(ar, "table_metadata", meta);
     check_count(grid.size(), std::uint64_t{1} << 40, "values");
     std::vector<double> v(grid.size());
     ar >> make_nvp("values", make_array(v.data(), v.size()));
     out.add(std::move(params), hjtab::Table(grid, std::move(v), std::move(meta)));
   }
   std::uint32_t end = 0;
-  ar >> make_nvp("metadata", out.metadata_json) >> make_nvp("outside_slope", out.outside_slope) >>
-      make_nvp("end_marker", end);
+  load_text(ar, "metadata", out.metadata_json);
+  ar >> make_nvp("outside_slope", out.outside_slope) >> make_nvp("end_marker", end);
   if (end != kEndMarker) hjtab::detail::corrupt("field 'end_marker' = " + std::to_string(end) + ", expected " +
                                                 std::to_string(kEndMarker) + " (truncated or corrupt)");
   set = std::move(out);
@@ -187,6 +217,16 @@ TableSet load_archive_bytes(std::span<const unsigned char> bytes, ArchiveKind ki
   } reset;
   TableSet set;
   const char* kind_name = kind == ArchiveKind::kText ? "text" : kind == ArchiveKind::kXml ? "XML" : "binary";
+  // Boost reads the signature string with a length taken from the input: check it first.
+  constexpr std::string_view kSignature = "serialization::archive";
+  const std::string_view all(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  if (kind == ArchiveKind::kText && all.substr(0, 3 + kSignature.size()) != "22 " + std::string(kSignature))
+    throw Error(ErrorCode::kFormat, name + ": not a Boost text archive (signature '22 serialization::archive' missing)");
+  if (kind == ArchiveKind::kBinary) {
+    const unsigned char len[8] = {22, 0, 0, 0, 0, 0, 0, 0};
+    if (bytes.size() < 8 + kSignature.size() || std::memcmp(bytes.data(), len, 8) != 0 || all.substr(8, kSignature.size()) != kSignature)
+      throw Error(ErrorCode::kFormat, name + ": not a Boost binary archive (signature 'serialization::archive' missing)");
+  }
   try {
     switch (kind) {
       case ArchiveKind::kText: {
@@ -201,7 +241,9 @@ TableSet load_archive_bytes(std::span<const unsigned char> bytes, ArchiveKind ki
         constexpr std::string_view kClose = "</boost_serialization>";
         if (text.size() < kClose.size() || text.substr(text.size() - kClose.size()) != kClose)
           detail::corrupt("does not end with " + std::string(kClose) + " (truncated)");
-        boost::archive::xml_iarchive ar(is, kFlags);
+        // Boost 1.74's end-tag check reads past the expected name when a tag is longer (ASan);
+        // values still parse in order and every count and value is validated here.
+        boost::archive::xml_iarchive ar(is, kFlags | boost::archive::no_xml_tag_checking);
         ar >> boost::serialization::make_nvp("table_set", set);
         break;
       }

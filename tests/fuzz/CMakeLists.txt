@@ -1,0 +1,52 @@
+# libFuzzer targets for the readers of untrusted bytes (.hjt, .npy, Boost archives). They need
+# clang (-fsanitize=fuzzer): as part of the main (g++) build this file registers ctest tests that
+# configure and build this same folder as a separate clang project, then run each target for a
+# bounded time over the seed corpus in corpus/. Run alone, it is that clang project.
+cmake_minimum_required(VERSION 3.20)
+
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  project(hjtab_fuzz LANGUAGES C CXX)
+  set(CMAKE_CXX_STANDARD 20)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "the fuzz targets need clang++ (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  get_filename_component(root ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
+  find_package(nlohmann_json 3 CONFIG REQUIRED)
+  find_library(BOOST_SERIALIZATION boost_serialization REQUIRED)
+  set(san -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
+  file(GLOB tables_src ${root}/tables/src/*.cpp)
+  file(GLOB runtime_src ${root}/runtime/src/*.cpp)
+  add_library(fuzz_code STATIC ${tables_src} ${runtime_src} ${root}/formats/src/npy.cpp
+    ${root}/formats/src/archive.cpp ${root}/formats/src/set_description.cpp ${root}/formats/src/atomic_file.cpp)
+  target_include_directories(fuzz_code PUBLIC ${root}/tables/include ${root}/runtime/include ${root}/formats/include)
+  target_compile_options(fuzz_code PUBLIC ${san} PRIVATE -fsanitize=fuzzer-no-link)
+  target_link_options(fuzz_code PUBLIC -fsanitize=address,undefined)
+  target_link_libraries(fuzz_code PUBLIC nlohmann_json::nlohmann_json ${BOOST_SERIALIZATION})
+  foreach(t hjt npy archive)
+    add_executable(fuzz_${t} fuzz_${t}.cpp)
+    target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+    target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(fuzz_${t} PRIVATE fuzz_code)
+  endforeach()
+  return()
+endif()
+
+find_program(HJTAB_CLANGXX NAMES clang++ clang++-14)
+find_program(HJTAB_CLANG NAMES clang clang-14)
+option(HJTAB_FUZZ_TESTS "Build and run the libFuzzer targets as ctest tests (needs clang)" ON)
+set(HJTAB_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz target runs in the test suite")
+if(NOT HJTAB_FUZZ_TESTS OR NOT HJTAB_CLANGXX OR NOT HJTAB_CLANG OR HJTAB_SANITIZE)
+  # The fuzz targets carry their own ASan+UBSan; the sanitizer build of the suite skips them.
+  return()
+endif()
+set(fuzz_build ${CMAKE_BINARY_DIR}/fuzz)
+add_test(NAME fuzz_build COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh build ${fuzz_build}
+  ${CMAKE_CURRENT_SOURCE_DIR} ${HJTAB_CLANG} ${HJTAB_CLANGXX})
+set_tests_properties(fuzz_build PROPERTIES FIXTURES_SETUP fuzz LABELS "fuzz;no-sanitize" TIMEOUT 900)
+foreach(t hjt npy archive)
+  add_test(NAME fuzz_${t} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh run ${fuzz_build}
+    ${CMAKE_CURRENT_SOURCE_DIR} ${t} ${HJTAB_FUZZ_SECONDS})
+  set_tests_properties(fuzz_${t} PROPERTIES FIXTURES_REQUIRED fuzz LABELS "fuzz;no-sanitize"
+    TIMEOUT 300 RUN_SERIAL ON)
+endforeach()

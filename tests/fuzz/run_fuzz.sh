@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# run_fuzz.sh build BUILD_DIR SRC_DIR CC CXX: configures and builds the clang fuzz project.
+# run_fuzz.sh run BUILD_DIR SRC_DIR TARGET SECONDS: fuzzes TARGET for SECONDS over the committed
+# seeds (read-only) plus a scratch corpus in BUILD_DIR; fails on any crash, leak or timeout.
+set -euo pipefail
+mode=$1 build=$2 src=$3
+if [ "$mode" = build ]; then
+  cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_C_COMPILER="$4" -DCMAKE_CXX_COMPILER="$5" >/dev/null
+  cmake --build "$build" -j"$(nproc)"
+  exit 0
+fi
+target=$4 seconds=$5
+mkdir -p "$build/corpus-$target" "$build/artifacts-$target"
+# Allocations past 256 MiB return null (bad_alloc, which the readers turn into hjtab::Error).
+export ASAN_OPTIONS=allocator_may_return_null=1:max_allocation_size_mb=256:detect_leaks=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+exec "$build/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  -malloc_limit_mb=512 -print_final_stats=1 -artifact_prefix="$build/artifacts-$target/" \
+  "$build/corpus-$target" "$src/corpus/$target"
