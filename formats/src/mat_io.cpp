@@ -1,4 +1,5 @@
 // MATLAB .mat files through matio in helperOC's layout; every variable read is shape-checked.
+#include <hdf5.h>
 #include <matio.h>
 
 #include <cstdio>
@@ -109,7 +110,14 @@ void check_v5_structure(const std::filesystem::path& path) {
   const bool big = head[126] == 'M' && head[127] == 'I';
   if (!little && !big) fail(file, "MAT header endian indicator is neither 'IM' nor 'MI'");
   const std::uint16_t version = little ? version_le : static_cast<std::uint16_t>((version_le >> 8) | (version_le << 8));
-  if (version != 0x0100) return;  // v7.3 is HDF5: its own checks apply
+  if (version == 0x0200) {  // v7.3 is HDF5 behind a 512-byte header: HDF5 checks its own length
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    const hid_t h = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (h < 0) fail(file, "MAT v7.3 (HDF5) file cannot be opened (truncated or corrupt)");
+    H5Fclose(h);
+    return;
+  }
+  if (version != 0x0100) fail(file, "MAT header version " + std::to_string(version) + ", expected 0x0100 (v5) or 0x0200 (v7.3)");
   std::fseek(f, 0, SEEK_END);
   const auto size = static_cast<std::uint64_t>(std::ftell(f));
   std::uint64_t at = 128;
@@ -202,6 +210,7 @@ void write_mat(const std::filesystem::path& path, const TableSet& set, const Mat
   for (const auto& v : vars)
     if (!v) throw Error(ErrorCode::kIo, path.string() + ": matio cannot create a variable");
 
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   AtomicFile out(path);
   {
     std::unique_ptr<mat_t, MatClose> mat(Mat_CreateVer(out.temporary_path().c_str(), "MATLAB 5.0 MAT-file, written by hjtab",

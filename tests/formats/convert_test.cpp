@@ -95,6 +95,10 @@ TEST_CASE("truncated and corrupted inputs of every reader give named errors", "[
   for (std::size_t k = 1; k < names.size(); ++k) formats::write_table_set(dir / names[k], a);
   formats::write_table_set(dir / "c.npy", test::sample_set(10, 1));
   names.push_back("c.npy");
+  formats::ConvertOptions v73;
+  v73.mat_version = formats::MatVersion::kV73;
+  formats::write_table_set(dir / "d.mat", a, v73);
+  names.push_back("d.mat");
   std::size_t errors = 0, cases = 0;
   for (const auto& name : names) {
     INFO(name);
