@@ -16,6 +16,8 @@ Error format_error(const std::string& file, const std::string& what) {
 }
 }  // namespace
 
+std::vector<Axis> axes_from_description_unchecked(const nlohmann::json& d, const std::string& file);
+
 nlohmann::json parse_json_object(const std::string& text, const std::string& file,
                                  const std::string& field) {
   auto j = nlohmann::json::parse(text.empty() ? std::string("{}") : text, nullptr, false);
@@ -48,6 +50,14 @@ nlohmann::json describe_set(const TableSet& set) {
 }
 
 std::vector<Axis> axes_from_description(const nlohmann::json& d, const std::string& file) {
+  try {
+    return axes_from_description_unchecked(d, file);
+  } catch (const nlohmann::json::exception& e) {
+    throw format_error(file, std::string("hjtab description 'axes': ") + e.what());
+  }
+}
+
+std::vector<Axis> axes_from_description_unchecked(const nlohmann::json& d, const std::string& file) {
   if (!d.is_object() || !d.contains("axes") || !d["axes"].is_array())
     throw format_error(file, "hjtab description has no 'axes' array");
   std::vector<Axis> axes;
