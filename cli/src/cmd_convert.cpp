@@ -18,23 +18,34 @@ struct ConvertArgs {
 };
 
 void register_convert(CLI::App& app, Action& action) {
-  auto* cmd = app.add_subcommand("convert", "Convert a table between .hjt .npy .npz .h5 .mat .xml .txt .bin (by extension)");
+  auto* cmd = app.add_subcommand(
+      "convert", "Convert a table between .hjt .npy .npz .h5 .mat .xml .txt .bin (by extension)");
   auto a = std::make_shared<ConvertArgs>();
   cmd->add_option("IN", a->in, "input file")->required();
   cmd->add_option("OUT", a->out, "output file")->required();
-  cmd->add_option("--var", a->options.variable, "array/dataset/variable to read from a foreign file (mat: also the name written)");
+  cmd->add_option(
+      "--var", a->options.variable,
+      "array/dataset/variable to read from a foreign file (mat: also the name written)");
   cmd->add_option("--situation", a->situation, "write only this situation (index)");
-  cmd->add_option("--time-param", a->options.time_parameter, "mat: the situation parameter written as tau");
-  cmd->add_option("--type", a->type, "value type of the output: float64 or float32")->check(CLI::IsMember({"float64", "float32"}));
-  cmd->add_option("--mat-version", a->mat_version, "MATLAB file version: 5 or 7.3")->check(CLI::IsMember({"5", "7.3"}));
-  cmd->add_option("--npy-version", a->options.npy_version, "npy format version 1, 2 or 3")->check(CLI::Range(1, 3));
+  cmd->add_option("--time-param", a->options.time_parameter,
+                  "mat: the situation parameter written as tau");
+  cmd->add_option("--type", a->type, "value type of the output: float64 or float32")
+      ->check(CLI::IsMember({"float64", "float32"}));
+  cmd->add_option("--mat-version", a->mat_version, "MATLAB file version: 5 or 7.3")
+      ->check(CLI::IsMember({"5", "7.3"}));
+  cmd->add_option("--npy-version", a->options.npy_version, "npy format version 1, 2 or 3")
+      ->check(CLI::Range(1, 3));
   cmd->add_flag("--fortran", a->options.fortran_order, "npy: store column-major (Fortran order)");
-  cmd->add_option("--compress", a->options.compression, "h5: deflate level 0-9; npz/mat: compress when > 0")->check(CLI::Range(0, 9));
+  cmd->add_option("--compress", a->options.compression,
+                  "h5: deflate level 0-9; npz/mat: compress when > 0")
+      ->check(CLI::Range(0, 9));
   cmd->add_flag("--quiet", a->quiet, "do not report what the output format cannot hold");
   cmd->callback([&action, a] {
     action = [a] {
-      a->options.value_type = a->type == "float32" ? formats::ValueType::kFloat32 : formats::ValueType::kFloat64;
-      a->options.mat_version = a->mat_version == "7.3" ? formats::MatVersion::kV73 : formats::MatVersion::kV5;
+      a->options.value_type =
+          a->type == "float32" ? formats::ValueType::kFloat32 : formats::ValueType::kFloat64;
+      a->options.mat_version =
+          a->mat_version == "7.3" ? formats::MatVersion::kV73 : formats::MatVersion::kV5;
       if (a->situation >= 0) a->options.situation = static_cast<std::size_t>(a->situation);
       a->options.command = command_line();
       const auto out_format = formats::format_from_extension(a->out);

@@ -18,9 +18,9 @@
 #include <cctype>
 #include <cstdint>
 #include <cstring>
+#include <sstream>
 #include <string_view>
 #include <type_traits>
-#include <sstream>
 
 #include "hjtab/error.hpp"
 #include "hjtab/formats/atomic_file.hpp"
@@ -41,9 +41,12 @@ thread_local LoadContext load_context;
 [[noreturn]] void corrupt(const std::string& what) { throw Error(ErrorCode::kFormat, what); }
 
 void check_count(std::uint64_t n, std::uint64_t limit, const char* field) {
-  if (n > limit) corrupt(std::string("field '") + field + "' count " + std::to_string(n) + " exceeds " + std::to_string(limit));
+  if (n > limit)
+    corrupt(std::string("field '") + field + "' count " + std::to_string(n) + " exceeds " +
+            std::to_string(limit));
   if (load_context.in && n > load_context.remaining())
-    corrupt(std::string("field '") + field + "' count " + std::to_string(n) + " exceeds the bytes left (truncated)");
+    corrupt(std::string("field '") + field + "' count " + std::to_string(n) +
+            " exceeds the bytes left (truncated)");
 }
 }  // namespace hjtab::detail
 
@@ -66,7 +69,8 @@ void save_text(Ar& ar, const char* name, const std::string& s) {
     ar << make_nvp(name, s);
   } else {
     const std::uint64_t n = s.size();
-    ar << make_nvp("length", n) << make_nvp(name, make_binary_object(const_cast<char*>(s.data()), s.size()));
+    ar << make_nvp("length", n)
+       << make_nvp(name, make_binary_object(const_cast<char*>(s.data()), s.size()));
   }
 }
 
@@ -88,27 +92,34 @@ void save(Ar& ar, const hjtab::Axis& a, unsigned) {
   const std::uint64_t n = a.n;
   const std::uint32_t periodic = a.periodic ? 1 : 0;
   save_text(ar, "name", a.name);
-  ar << make_nvp("lo", a.lo) << make_nvp("hi", a.hi) << make_nvp("n", n) << make_nvp("periodic", periodic);
+  ar << make_nvp("lo", a.lo) << make_nvp("hi", a.hi) << make_nvp("n", n)
+     << make_nvp("periodic", periodic);
   save_text(ar, "unit", a.unit);
 }
 
 template <class Ar>
 void load(Ar& ar, hjtab::Axis& a, unsigned version) {
-  if (version < 1 || version > 1) hjtab::detail::corrupt("Axis record version " + std::to_string(version) + " unsupported (1 expected)");
+  if (version < 1 || version > 1)
+    hjtab::detail::corrupt("Axis record version " + std::to_string(version) +
+                           " unsupported (1 expected)");
   std::uint64_t n = 0;
   std::uint32_t periodic = 0;
   load_text(ar, "name", a.name);
-  ar >> make_nvp("lo", a.lo) >> make_nvp("hi", a.hi) >> make_nvp("n", n) >> make_nvp("periodic", periodic);
+  ar >> make_nvp("lo", a.lo) >> make_nvp("hi", a.hi) >> make_nvp("n", n) >>
+      make_nvp("periodic", periodic);
   load_text(ar, "unit", a.unit);
-  if (periodic > 1) hjtab::detail::corrupt("field 'periodic' = " + std::to_string(periodic) + ", expected 0 or 1");
-  if (n > (std::uint64_t{1} << 30)) hjtab::detail::corrupt("field 'n' = " + std::to_string(n) + ", expected 2 .. 2^30");
+  if (periodic > 1)
+    hjtab::detail::corrupt("field 'periodic' = " + std::to_string(periodic) + ", expected 0 or 1");
+  if (n > (std::uint64_t{1} << 30))
+    hjtab::detail::corrupt("field 'n' = " + std::to_string(n) + ", expected 2 .. 2^30");
   a.n = static_cast<std::size_t>(n);
   a.periodic = periodic != 0;
 }
 
 template <class Ar>
 void save(Ar& ar, const hjtab::TableSet& set, unsigned) {
-  const std::uint64_t ndim = set.grid().ndim(), npar = set.parameter_names().size(), nsit = set.size();
+  const std::uint64_t ndim = set.grid().ndim(), npar = set.parameter_names().size(),
+                      nsit = set.size();
   ar << make_nvp("ndim", ndim);
   for (const auto& a : set.grid().axes()) ar << make_nvp("axis", a);
   ar << make_nvp("parameter_count", npar);
@@ -129,7 +140,8 @@ template <class Ar>
 void load(Ar& ar, hjtab::TableSet& set, unsigned version) {
   using hjtab::detail::check_count;
   if (version < 1 || version > hjtab::formats::kArchiveVersion)
-    hjtab::detail::corrupt("TableSet record version " + std::to_string(version) + " is newer than this release reads (1 .. " +
+    hjtab::detail::corrupt("TableSet record version " + std::to_string(version) +
+                           " is newer than this release reads (1 .. " +
                            std::to_string(hjtab::formats::kArchiveVersion) + ")");
   std::uint64_t ndim = 0, npar = 0, nsit = 0;
   ar >> make_nvp("ndim", ndim);
@@ -157,8 +169,9 @@ void load(Ar& ar, hjtab::TableSet& set, unsigned version) {
   std::uint32_t end = 0;
   load_text(ar, "metadata", out.metadata_json);
   ar >> make_nvp("outside_slope", out.outside_slope) >> make_nvp("end_marker", end);
-  if (end != kEndMarker) hjtab::detail::corrupt("field 'end_marker' = " + std::to_string(end) + ", expected " +
-                                                std::to_string(kEndMarker) + " (truncated or corrupt)");
+  if (end != kEndMarker)
+    hjtab::detail::corrupt("field 'end_marker' = " + std::to_string(end) + ", expected " +
+                           std::to_string(kEndMarker) + " (truncated or corrupt)");
   set = std::move(out);
 }
 
@@ -209,23 +222,33 @@ void save_archive(const std::filesystem::path& path, const Table& table, Archive
   save_archive(path, set, kind);
 }
 
-TableSet load_archive_bytes(std::span<const unsigned char> bytes, ArchiveKind kind, const std::string& name) {
-  std::istringstream is(std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size()), std::ios::binary);
+TableSet load_archive_bytes(std::span<const unsigned char> bytes, ArchiveKind kind,
+                            const std::string& name) {
+  std::istringstream is(std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
+                        std::ios::binary);
   detail::load_context = {&is, bytes.size()};
   struct Reset {
     ~Reset() { detail::load_context = {}; }
   } reset;
   TableSet set;
-  const char* kind_name = kind == ArchiveKind::kText ? "text" : kind == ArchiveKind::kXml ? "XML" : "binary";
+  const char* kind_name = kind == ArchiveKind::kText  ? "text"
+                          : kind == ArchiveKind::kXml ? "XML"
+                                                      : "binary";
   // Boost reads the signature string with a length taken from the input: check it first.
   constexpr std::string_view kSignature = "serialization::archive";
   const std::string_view all(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-  if (kind == ArchiveKind::kText && all.substr(0, 3 + kSignature.size()) != "22 " + std::string(kSignature))
-    throw Error(ErrorCode::kFormat, name + ": not a Boost text archive (signature '22 serialization::archive' missing)");
+  if (kind == ArchiveKind::kText &&
+      all.substr(0, 3 + kSignature.size()) != "22 " + std::string(kSignature))
+    throw Error(
+        ErrorCode::kFormat,
+        name + ": not a Boost text archive (signature '22 serialization::archive' missing)");
   if (kind == ArchiveKind::kBinary) {
     const unsigned char len[8] = {22, 0, 0, 0, 0, 0, 0, 0};
-    if (bytes.size() < 8 + kSignature.size() || std::memcmp(bytes.data(), len, 8) != 0 || all.substr(8, kSignature.size()) != kSignature)
-      throw Error(ErrorCode::kFormat, name + ": not a Boost binary archive (signature 'serialization::archive' missing)");
+    if (bytes.size() < 8 + kSignature.size() || std::memcmp(bytes.data(), len, 8) != 0 ||
+        all.substr(8, kSignature.size()) != kSignature)
+      throw Error(
+          ErrorCode::kFormat,
+          name + ": not a Boost binary archive (signature 'serialization::archive' missing)");
   }
   try {
     switch (kind) {
@@ -237,7 +260,8 @@ TableSet load_archive_bytes(std::span<const unsigned char> bytes, ArchiveKind ki
       case ArchiveKind::kXml: {
         // xml_iarchive parses the closing tag in its destructor, where an error would terminate.
         std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-        while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.remove_suffix(1);
+        while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back())))
+          text.remove_suffix(1);
         constexpr std::string_view kClose = "</boost_serialization>";
         if (text.size() < kClose.size() || text.substr(text.size() - kClose.size()) != kClose)
           detail::corrupt("does not end with " + std::string(kClose) + " (truncated)");
@@ -256,11 +280,15 @@ TableSet load_archive_bytes(std::span<const unsigned char> bytes, ArchiveKind ki
   } catch (const Error& e) {
     throw Error(ErrorCode::kFormat, name + ": " + kind_name + " archive: " + e.what());
   } catch (const boost::archive::archive_exception& e) {
-    throw Error(ErrorCode::kFormat, name + ": not a valid hjtab " + std::string(kind_name) + " archive (" + e.what() + ")");
+    throw Error(ErrorCode::kFormat, name + ": not a valid hjtab " + std::string(kind_name) +
+                                        " archive (" + e.what() + ")");
   } catch (const std::bad_alloc&) {
-    throw Error(ErrorCode::kFormat, name + ": " + kind_name + " archive asks for more memory than is available (corrupt length)");
+    throw Error(ErrorCode::kFormat,
+                name + ": " + kind_name +
+                    " archive asks for more memory than is available (corrupt length)");
   } catch (const std::exception& e) {
-    throw Error(ErrorCode::kFormat, name + ": " + kind_name + " archive is malformed (" + e.what() + ")");
+    throw Error(ErrorCode::kFormat,
+                name + ": " + kind_name + " archive is malformed (" + e.what() + ")");
   }
   return set;
 }

@@ -27,7 +27,8 @@ auto naming(const std::filesystem::path& path, F&& f) {
 TableSet pick(const TableSet& set, const ConvertOptions& o) {
   if (!o.situation) return set;
   if (*o.situation >= set.size())
-    throw Error(ErrorCode::kInvalidArgument, "--situation " + std::to_string(*o.situation) + " out of range, the set has " +
+    throw Error(ErrorCode::kInvalidArgument, "--situation " + std::to_string(*o.situation) +
+                                                 " out of range, the set has " +
                                                  std::to_string(set.size()) + " situations");
   TableSet one(set.grid(), set.parameter_names());
   one.add(set.parameters(*o.situation), set.table(*o.situation));
@@ -39,7 +40,8 @@ TableSet pick(const TableSet& set, const ConvertOptions& o) {
 
 FileFormat format_from_extension(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext == ".hjt") return FileFormat::kHjt;
   if (ext == ".npy") return FileFormat::kNpy;
   if (ext == ".npz") return FileFormat::kNpz;
@@ -48,20 +50,29 @@ FileFormat format_from_extension(const std::filesystem::path& path) {
   if (ext == ".xml") return FileFormat::kXml;
   if (ext == ".txt") return FileFormat::kText;
   if (ext == ".bin") return FileFormat::kBinary;
-  throw Error(ErrorCode::kInvalidArgument, path.string() + ": unknown extension '" + ext +
-                                               "', expected .hjt .npy .npz .h5 .mat .xml .txt .bin");
+  throw Error(ErrorCode::kInvalidArgument,
+              path.string() + ": unknown extension '" + ext +
+                  "', expected .hjt .npy .npz .h5 .mat .xml .txt .bin");
 }
 
 const char* format_name(FileFormat f) {
   switch (f) {
-    case FileFormat::kHjt: return "hjt";
-    case FileFormat::kNpy: return "npy";
-    case FileFormat::kNpz: return "npz";
-    case FileFormat::kH5: return "hdf5";
-    case FileFormat::kMat: return "mat";
-    case FileFormat::kXml: return "xml archive";
-    case FileFormat::kText: return "text archive";
-    case FileFormat::kBinary: return "binary archive";
+    case FileFormat::kHjt:
+      return "hjt";
+    case FileFormat::kNpy:
+      return "npy";
+    case FileFormat::kNpz:
+      return "npz";
+    case FileFormat::kH5:
+      return "hdf5";
+    case FileFormat::kMat:
+      return "mat";
+    case FileFormat::kXml:
+      return "xml archive";
+    case FileFormat::kText:
+      return "text archive";
+    case FileFormat::kBinary:
+      return "binary archive";
   }
   return "?";
 }
@@ -70,47 +81,79 @@ TableSet read_table_set(const std::filesystem::path& path, const ConvertOptions&
   const FileFormat f = format_from_extension(path);
   return naming(path, [&] {
     switch (f) {
-      case FileFormat::kHjt: return read_hjt(path);
-      case FileFormat::kNpy: return read_npy(path);
-      case FileFormat::kNpz: return read_npz(path, o.variable);
-      case FileFormat::kH5: return read_h5(path, o.variable);
-      case FileFormat::kMat: return read_mat(path, o.variable.empty() ? "data" : o.variable);
-      case FileFormat::kXml: return load_archive(path, ArchiveKind::kXml);
-      case FileFormat::kText: return load_archive(path, ArchiveKind::kText);
-      case FileFormat::kBinary: return load_archive(path, ArchiveKind::kBinary);
+      case FileFormat::kHjt:
+        return read_hjt(path);
+      case FileFormat::kNpy:
+        return read_npy(path);
+      case FileFormat::kNpz:
+        return read_npz(path, o.variable);
+      case FileFormat::kH5:
+        return read_h5(path, o.variable);
+      case FileFormat::kMat:
+        return read_mat(path, o.variable.empty() ? "data" : o.variable);
+      case FileFormat::kXml:
+        return load_archive(path, ArchiveKind::kXml);
+      case FileFormat::kText:
+        return load_archive(path, ArchiveKind::kText);
+      case FileFormat::kBinary:
+        return load_archive(path, ArchiveKind::kBinary);
     }
     return TableSet{};
   });
 }
 
-void write_table_set(const std::filesystem::path& path, const TableSet& input, const ConvertOptions& o) {
+void write_table_set(const std::filesystem::path& path, const TableSet& input,
+                     const ConvertOptions& o) {
   const FileFormat f = format_from_extension(path);
   naming(path, [&] {
     const TableSet set = pick(input, o);
     switch (f) {
-      case FileFormat::kHjt: write_hjt(path, set, {o.value_type, o.command}); break;
-      case FileFormat::kNpy: write_npy(path, set, {o.value_type, o.npy_version, o.fortran_order, false, true}); break;
-      case FileFormat::kNpz: write_npz(path, set, {o.value_type, o.npy_version, false, o.compression > 0, false}); break;
-      case FileFormat::kH5: write_h5(path, set, {o.value_type, o.compression}); break;
-      case FileFormat::kMat:
-        if (o.value_type != ValueType::kFloat64) throw Error(ErrorCode::kUnsupported, "the .mat writer stores float64 only");
-        write_mat(path, set, {o.mat_version, o.variable.empty() ? "data" : o.variable, o.compression > 0, o.time_parameter});
+      case FileFormat::kHjt:
+        write_hjt(path, set, {o.value_type, o.command});
         break;
-      case FileFormat::kXml: save_archive(path, set, ArchiveKind::kXml); break;
-      case FileFormat::kText: save_archive(path, set, ArchiveKind::kText); break;
-      case FileFormat::kBinary: save_archive(path, set, ArchiveKind::kBinary); break;
+      case FileFormat::kNpy:
+        write_npy(path, set, {o.value_type, o.npy_version, o.fortran_order, false, true});
+        break;
+      case FileFormat::kNpz:
+        write_npz(path, set, {o.value_type, o.npy_version, false, o.compression > 0, false});
+        break;
+      case FileFormat::kH5:
+        write_h5(path, set, {o.value_type, o.compression});
+        break;
+      case FileFormat::kMat:
+        if (o.value_type != ValueType::kFloat64)
+          throw Error(ErrorCode::kUnsupported, "the .mat writer stores float64 only");
+        write_mat(path, set,
+                  {o.mat_version, o.variable.empty() ? "data" : o.variable, o.compression > 0,
+                   o.time_parameter});
+        break;
+      case FileFormat::kXml:
+        save_archive(path, set, ArchiveKind::kXml);
+        break;
+      case FileFormat::kText:
+        save_archive(path, set, ArchiveKind::kText);
+        break;
+      case FileFormat::kBinary:
+        save_archive(path, set, ArchiveKind::kBinary);
+        break;
     }
     return 0;
   });
 }
 
-std::vector<std::string> conversion_losses(FileFormat out, const TableSet& set, const ConvertOptions& o) {
+std::vector<std::string> conversion_losses(FileFormat out, const TableSet& set,
+                                           const ConvertOptions& o) {
   std::vector<std::string> lost;
   if (o.value_type == ValueType::kFloat32 && out != FileFormat::kMat && out != FileFormat::kXml &&
       out != FileFormat::kText && out != FileFormat::kBinary)
     lost.push_back("values rounded to float32");
-  if (o.situation && set.size() > 1) lost.push_back("only situation " + std::to_string(*o.situation) + " of " + std::to_string(set.size()) + " written");
-  if (out == FileFormat::kNpy) lost.push_back("grid, parameters and metadata written to the sidecar .npy.json (numpy.load reads only the values)");
+  if (o.situation && set.size() > 1)
+    lost.push_back("only situation " + std::to_string(*o.situation) + " of " +
+                   std::to_string(set.size()) + " written");
+  if (out == FileFormat::kNpy)
+    lost.push_back(
+        "grid, parameters and metadata written to the sidecar .npy.json (numpy.load reads only the "
+        "values)");
   return lost;
 }
 

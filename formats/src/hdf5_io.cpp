@@ -47,15 +47,23 @@ void silence_hdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 
 void write_attr_doubles(const Ctx& c, hid_t obj, const char* name, const std::vector<double>& v) {
   const hsize_t dims[1] = {std::max<hsize_t>(v.size(), 0)};
-  Handle space(c.check(v.empty() ? H5Screate(H5S_NULL) : H5Screate_simple(1, dims, nullptr), "dataspace"), H5Sclose);
-  Handle a(c.check(H5Acreate2(obj, name, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), std::string("attribute ") + name), H5Aclose);
-  if (!v.empty()) c.check(H5Awrite(a.get(), H5T_NATIVE_DOUBLE, v.data()), std::string("writing attribute ") + name);
+  Handle space(
+      c.check(v.empty() ? H5Screate(H5S_NULL) : H5Screate_simple(1, dims, nullptr), "dataspace"),
+      H5Sclose);
+  Handle a(c.check(H5Acreate2(obj, name, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                   std::string("attribute ") + name),
+           H5Aclose);
+  if (!v.empty())
+    c.check(H5Awrite(a.get(), H5T_NATIVE_DOUBLE, v.data()),
+            std::string("writing attribute ") + name);
 }
 
 void write_attr_ints(const Ctx& c, hid_t obj, const char* name, const std::vector<long long>& v) {
   const hsize_t dims[1] = {v.size()};
   Handle space(c.check(H5Screate_simple(1, dims, nullptr), "dataspace"), H5Sclose);
-  Handle a(c.check(H5Acreate2(obj, name, H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), std::string("attribute ") + name), H5Aclose);
+  Handle a(c.check(H5Acreate2(obj, name, H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                   std::string("attribute ") + name),
+           H5Aclose);
   c.check(H5Awrite(a.get(), H5T_NATIVE_LLONG, v.data()), std::string("writing attribute ") + name);
 }
 
@@ -64,7 +72,9 @@ void write_attr_string(const Ctx& c, hid_t obj, const char* name, const std::str
   c.check(H5Tset_size(type.get(), std::max<std::size_t>(s.size(), 1)), "string size");
   c.check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "string charset");
   Handle space(c.check(H5Screate(H5S_SCALAR), "dataspace"), H5Sclose);
-  Handle a(c.check(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), std::string("attribute ") + name), H5Aclose);
+  Handle a(c.check(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                   std::string("attribute ") + name),
+           H5Aclose);
   std::string buf = s.empty() ? std::string(1, '\0') : s;
   c.check(H5Awrite(a.get(), type.get(), buf.data()), std::string("writing attribute ") + name);
 }
@@ -72,11 +82,15 @@ void write_attr_string(const Ctx& c, hid_t obj, const char* name, const std::str
 bool has_attr(hid_t obj, const char* name) { return H5Aexists(obj, name) > 0; }
 
 std::string read_attr_string(const Ctx& c, hid_t obj, const char* name) {
-  Handle a(c.check(H5Aopen(obj, name, H5P_DEFAULT), std::string("attribute '") + name + "' cannot be opened"), H5Aclose);
+  Handle a(c.check(H5Aopen(obj, name, H5P_DEFAULT),
+                   std::string("attribute '") + name + "' cannot be opened"),
+           H5Aclose);
   Handle type(c.check(H5Aget_type(a.get()), "attribute type"), H5Tclose);
-  if (H5Tget_class(type.get()) != H5T_STRING) c.fail(std::string("attribute '") + name + "' is not a string");
+  if (H5Tget_class(type.get()) != H5T_STRING)
+    c.fail(std::string("attribute '") + name + "' is not a string");
   Handle space(c.check(H5Aget_space(a.get()), "attribute space"), H5Sclose);
-  if (H5Sget_simple_extent_npoints(space.get()) != 1) c.fail(std::string("attribute '") + name + "' is not a scalar string");
+  if (H5Sget_simple_extent_npoints(space.get()) != 1)
+    c.fail(std::string("attribute '") + name + "' is not a scalar string");
   if (H5Tis_variable_str(type.get()) > 0) {
     Handle mem(H5Tcopy(type.get()), H5Tclose);
     char* p = nullptr;
@@ -86,7 +100,8 @@ std::string read_attr_string(const Ctx& c, hid_t obj, const char* name) {
     return out;
   }
   const std::size_t size = H5Tget_size(type.get());
-  if (size == 0 || size > (1u << 26)) c.fail(std::string("attribute '") + name + "' has an implausible size");
+  if (size == 0 || size > (1u << 26))
+    c.fail(std::string("attribute '") + name + "' has an implausible size");
   std::string buf(size, '\0');
   Handle mem(H5Tcopy(type.get()), H5Tclose);  // same size and charset: no conversion
   c.check(H5Aread(a.get(), mem.get(), buf.data()), std::string("reading attribute ") + name);
@@ -95,34 +110,45 @@ std::string read_attr_string(const Ctx& c, hid_t obj, const char* name) {
 }
 
 std::vector<double> read_attr_doubles(const Ctx& c, hid_t obj, const char* name) {
-  Handle a(c.check(H5Aopen(obj, name, H5P_DEFAULT), std::string("attribute '") + name + "' cannot be opened"), H5Aclose);
+  Handle a(c.check(H5Aopen(obj, name, H5P_DEFAULT),
+                   std::string("attribute '") + name + "' cannot be opened"),
+           H5Aclose);
   Handle space(c.check(H5Aget_space(a.get()), "attribute space"), H5Sclose);
   const hssize_t n = H5Sget_simple_extent_npoints(space.get());
   if (n < 0 || n > 1 << 20) c.fail(std::string("attribute '") + name + "' has an implausible size");
   std::vector<double> v(static_cast<std::size_t>(n));
-  if (n > 0) c.check(H5Aread(a.get(), H5T_NATIVE_DOUBLE, v.data()), std::string("attribute '") + name + "' is not numeric");
+  if (n > 0)
+    c.check(H5Aread(a.get(), H5T_NATIVE_DOUBLE, v.data()),
+            std::string("attribute '") + name + "' is not numeric");
   return v;
 }
 
 // Reads a float dataset as doubles in C order; checks class, rank and size.
-std::vector<double> read_dataset(const Ctx& c, hid_t file, const std::string& name, std::vector<std::size_t>& shape) {
-  Handle d(c.check(H5Dopen2(file, name.c_str(), H5P_DEFAULT), "dataset '" + name + "' cannot be opened"), H5Dclose);
+std::vector<double> read_dataset(const Ctx& c, hid_t file, const std::string& name,
+                                 std::vector<std::size_t>& shape) {
+  Handle d(
+      c.check(H5Dopen2(file, name.c_str(), H5P_DEFAULT), "dataset '" + name + "' cannot be opened"),
+      H5Dclose);
   Handle type(c.check(H5Dget_type(d.get()), "dataset type"), H5Tclose);
   if (H5Tget_class(type.get()) != H5T_FLOAT) c.fail("dataset '" + name + "' is not floating point");
   Handle space(c.check(H5Dget_space(d.get()), "dataset space"), H5Sclose);
   const int rank = H5Sget_simple_extent_ndims(space.get());
-  if (rank < 1 || rank > static_cast<int>(kMaxDims)) c.fail("dataset '" + name + "' has rank " + std::to_string(rank) + ", expected 1 .. 8");
+  if (rank < 1 || rank > static_cast<int>(kMaxDims))
+    c.fail("dataset '" + name + "' has rank " + std::to_string(rank) + ", expected 1 .. 8");
   hsize_t dims[kMaxDims];
   H5Sget_simple_extent_dims(space.get(), dims, nullptr);
   shape.assign(dims, dims + rank);
   std::size_t n = 1;
   for (auto s : shape) {
-    if (s < 2) c.fail("dataset '" + name + "' has an axis of " + std::to_string(s) + " nodes, expected >= 2");
+    if (s < 2)
+      c.fail("dataset '" + name + "' has an axis of " + std::to_string(s) +
+             " nodes, expected >= 2");
     if (n > (std::size_t{1} << 40) / s) c.fail("dataset '" + name + "' is too large");
     n *= s;
   }
   std::vector<double> v(n);
-  c.check(H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "reading dataset '" + name + "' failed");
+  c.check(H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()),
+          "reading dataset '" + name + "' failed");
   return v;
 }
 
@@ -140,7 +166,8 @@ void write_h5(const std::filesystem::path& path, const TableSet& set, const H5Wr
   const Ctx c{path.string()};
   const Grid& g = set.grid();
   {
-    Handle f(H5Fcreate(out.temporary_path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    Handle f(H5Fcreate(out.temporary_path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
+             H5Fclose);
     if (!f.ok()) c.fail("HDF5 cannot create the file", ErrorCode::kIo);
     std::vector<hsize_t> dims(g.ndim()), chunk(g.ndim());
     hsize_t chunk_nodes = 1;
@@ -149,18 +176,26 @@ void write_h5(const std::filesystem::path& path, const TableSet& set, const H5Wr
       chunk[k] = std::max<hsize_t>(1, std::min<hsize_t>(dims[k], (1u << 16) / chunk_nodes));
       chunk_nodes *= chunk[k];
     }
-    Handle space(c.check(H5Screate_simple(static_cast<int>(g.ndim()), dims.data(), nullptr), "dataspace"), H5Sclose);
+    Handle space(
+        c.check(H5Screate_simple(static_cast<int>(g.ndim()), dims.data(), nullptr), "dataspace"),
+        H5Sclose);
     Handle dcpl(c.check(H5Pcreate(H5P_DATASET_CREATE), "property list"), H5Pclose);
     c.check(H5Pset_chunk(dcpl.get(), static_cast<int>(g.ndim()), chunk.data()), "chunking");
     if (o.deflate_level > 0) {
       c.check(H5Pset_shuffle(dcpl.get()), "shuffle filter");
-      c.check(H5Pset_deflate(dcpl.get(), static_cast<unsigned>(std::min(o.deflate_level, 9))), "deflate filter");
+      c.check(H5Pset_deflate(dcpl.get(), static_cast<unsigned>(std::min(o.deflate_level, 9))),
+              "deflate filter");
     }
     const hid_t file_type = o.value_type == ValueType::kFloat64 ? H5T_IEEE_F64LE : H5T_IEEE_F32LE;
     for (std::size_t k = 0; k < set.size(); ++k) {
       const std::string name = "situation_" + std::to_string(k);
-      Handle d(c.check(H5Dcreate2(f.get(), name.c_str(), file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), "creating " + name), H5Dclose);
-      c.check(H5Dwrite(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, set.table(k).values.data()), "writing " + name);
+      Handle d(c.check(H5Dcreate2(f.get(), name.c_str(), file_type, space.get(), H5P_DEFAULT,
+                                  dcpl.get(), H5P_DEFAULT),
+                       "creating " + name),
+               H5Dclose);
+      c.check(H5Dwrite(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                       set.table(k).values.data()),
+              "writing " + name);
       write_attr_doubles(c, d.get(), "parameters", set.parameters(k));
       write_attr_string(c, d.get(), "metadata", set.table(k).metadata_json);
     }
@@ -172,8 +207,12 @@ void write_h5(const std::filesystem::path& path, const TableSet& set, const H5Wr
       const hsize_t cd[1] = {a.n};
       Handle cs(c.check(H5Screate_simple(1, cd, nullptr), "dataspace"), H5Sclose);
       const std::string name = "coord_" + std::to_string(k);
-      Handle d(c.check(H5Dcreate2(f.get(), name.c_str(), H5T_IEEE_F64LE, cs.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "creating " + name), H5Dclose);
-      c.check(H5Dwrite(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, x.data()), "writing " + name);
+      Handle d(c.check(H5Dcreate2(f.get(), name.c_str(), H5T_IEEE_F64LE, cs.get(), H5P_DEFAULT,
+                                  H5P_DEFAULT, H5P_DEFAULT),
+                       "creating " + name),
+               H5Dclose);
+      c.check(H5Dwrite(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, x.data()),
+              "writing " + name);
       write_attr_string(c, d.get(), "name", a.name);
       write_attr_string(c, d.get(), "unit", a.unit);
       lo.push_back(a.lo);
@@ -201,14 +240,17 @@ TableSet read_h5(const std::filesystem::path& path, const std::string& variable)
   Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!f.ok()) c.fail("HDF5 cannot open the file (truncated or corrupt)");
   std::vector<std::string> names;
-  if (H5Literate(f.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_name, &names) < 0) c.fail("cannot list the root group");
+  if (H5Literate(f.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_name, &names) < 0)
+    c.fail("cannot list the root group");
 
   std::vector<std::string> value_names;
   const bool ours = variable.empty() && has_attr(f.get(), "hjtab");
   if (!variable.empty()) {
     value_names.push_back(variable);
   } else if (ours) {
-    for (std::size_t k = 0; std::find(names.begin(), names.end(), "situation_" + std::to_string(k)) != names.end(); ++k)
+    for (std::size_t k = 0;
+         std::find(names.begin(), names.end(), "situation_" + std::to_string(k)) != names.end();
+         ++k)
       value_names.push_back("situation_" + std::to_string(k));
   } else if (names.size() == 1) {
     value_names.push_back(names[0]);
@@ -223,21 +265,26 @@ TableSet read_h5(const std::filesystem::path& path, const std::string& variable)
   for (const auto& n : value_names) {
     std::vector<std::size_t> s;
     values.push_back(read_dataset(c, f.get(), n, s));
-    if (!shape.empty() && s != shape) c.fail("dataset '" + n + "' has a different shape than '" + value_names[0] + "'");
+    if (!shape.empty() && s != shape)
+      c.fail("dataset '" + n + "' has a different shape than '" + value_names[0] + "'");
     shape = s;
   }
   if (ours) {
-    const auto d = detail::parse_json_object(read_attr_string(c, f.get(), "hjtab"), c.file, "hjtab");
-    if (Grid(detail::axes_from_description(d, c.file)).shape() != shape) c.fail("attribute 'hjtab' axes do not match dataset 'situation_0'");
+    const auto d =
+        detail::parse_json_object(read_attr_string(c, f.get(), "hjtab"), c.file, "hjtab");
+    if (Grid(detail::axes_from_description(d, c.file)).shape() != shape)
+      c.fail("attribute 'hjtab' axes do not match dataset 'situation_0'");
     return detail::set_from_description(d, std::move(values), c.file);
   }
   std::vector<Axis> axes = detail::index_axes(shape);
   if (has_attr(f.get(), "grid_min") && has_attr(f.get(), "grid_max")) {
-    const auto lo = read_attr_doubles(c, f.get(), "grid_min"), hi = read_attr_doubles(c, f.get(), "grid_max");
+    const auto lo = read_attr_doubles(c, f.get(), "grid_min"),
+               hi = read_attr_doubles(c, f.get(), "grid_max");
     std::vector<double> per(shape.size(), 0.0);
     if (has_attr(f.get(), "grid_periodic")) per = read_attr_doubles(c, f.get(), "grid_periodic");
     if (lo.size() != shape.size() || hi.size() != shape.size() || per.size() != shape.size())
-      c.fail("attributes grid_min/grid_max/grid_periodic do not have one entry per axis of '" + value_names[0] + "'");
+      c.fail("attributes grid_min/grid_max/grid_periodic do not have one entry per axis of '" +
+             value_names[0] + "'");
     for (std::size_t k = 0; k < shape.size(); ++k) {
       axes[k].lo = lo[k];
       axes[k].hi = hi[k];

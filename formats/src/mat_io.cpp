@@ -55,31 +55,94 @@ std::vector<double> numbers(const matvar_t* v, const std::string& file, const st
   const std::size_t n = numel(v);
   std::size_t size = 0;
   switch (v->class_type) {
-    case MAT_C_DOUBLE: size = 8; break;
-    case MAT_C_SINGLE: size = 4; break;
-    case MAT_C_INT32: case MAT_C_UINT32: size = 4; break;
-    case MAT_C_INT16: case MAT_C_UINT16: size = 2; break;
-    case MAT_C_INT8: case MAT_C_UINT8: size = 1; break;
-    case MAT_C_INT64: case MAT_C_UINT64: size = 8; break;
-    default: fail(file, "variable '" + field + "' is not numeric (class " + std::to_string(v->class_type) + ")");
+    case MAT_C_DOUBLE:
+      size = 8;
+      break;
+    case MAT_C_SINGLE:
+      size = 4;
+      break;
+    case MAT_C_INT32:
+    case MAT_C_UINT32:
+      size = 4;
+      break;
+    case MAT_C_INT16:
+    case MAT_C_UINT16:
+      size = 2;
+      break;
+    case MAT_C_INT8:
+    case MAT_C_UINT8:
+      size = 1;
+      break;
+    case MAT_C_INT64:
+    case MAT_C_UINT64:
+      size = 8;
+      break;
+    default:
+      fail(file,
+           "variable '" + field + "' is not numeric (class " + std::to_string(v->class_type) + ")");
   }
   if (n && (!v->data || static_cast<std::size_t>(v->data_size) != size || v->nbytes < n * size))
-    fail(file, "variable '" + field + "' holds " + std::to_string(v->nbytes) + " bytes, its dimensions need " + std::to_string(n * size));
+    fail(file, "variable '" + field + "' holds " + std::to_string(v->nbytes) +
+                   " bytes, its dimensions need " + std::to_string(n * size));
   std::vector<double> out(n);
   const auto* p = static_cast<const unsigned char*>(v->data);
   for (std::size_t k = 0; k < n; ++k) {
     const unsigned char* q = p + k * size;
     switch (v->class_type) {
-      case MAT_C_DOUBLE: { double x; std::memcpy(&x, q, 8); out[k] = x; break; }
-      case MAT_C_SINGLE: { float x; std::memcpy(&x, q, 4); out[k] = x; break; }
-      case MAT_C_INT32: { std::int32_t x; std::memcpy(&x, q, 4); out[k] = x; break; }
-      case MAT_C_UINT32: { std::uint32_t x; std::memcpy(&x, q, 4); out[k] = x; break; }
-      case MAT_C_INT16: { std::int16_t x; std::memcpy(&x, q, 2); out[k] = x; break; }
-      case MAT_C_UINT16: { std::uint16_t x; std::memcpy(&x, q, 2); out[k] = x; break; }
-      case MAT_C_INT8: out[k] = static_cast<std::int8_t>(*q); break;
-      case MAT_C_UINT8: out[k] = *q; break;
-      case MAT_C_INT64: { std::int64_t x; std::memcpy(&x, q, 8); out[k] = static_cast<double>(x); break; }
-      default: { std::uint64_t x; std::memcpy(&x, q, 8); out[k] = static_cast<double>(x); break; }
+      case MAT_C_DOUBLE: {
+        double x;
+        std::memcpy(&x, q, 8);
+        out[k] = x;
+        break;
+      }
+      case MAT_C_SINGLE: {
+        float x;
+        std::memcpy(&x, q, 4);
+        out[k] = x;
+        break;
+      }
+      case MAT_C_INT32: {
+        std::int32_t x;
+        std::memcpy(&x, q, 4);
+        out[k] = x;
+        break;
+      }
+      case MAT_C_UINT32: {
+        std::uint32_t x;
+        std::memcpy(&x, q, 4);
+        out[k] = x;
+        break;
+      }
+      case MAT_C_INT16: {
+        std::int16_t x;
+        std::memcpy(&x, q, 2);
+        out[k] = x;
+        break;
+      }
+      case MAT_C_UINT16: {
+        std::uint16_t x;
+        std::memcpy(&x, q, 2);
+        out[k] = x;
+        break;
+      }
+      case MAT_C_INT8:
+        out[k] = static_cast<std::int8_t>(*q);
+        break;
+      case MAT_C_UINT8:
+        out[k] = *q;
+        break;
+      case MAT_C_INT64: {
+        std::int64_t x;
+        std::memcpy(&x, q, 8);
+        out[k] = static_cast<double>(x);
+        break;
+      }
+      default: {
+        std::uint64_t x;
+        std::memcpy(&x, q, 8);
+        out[k] = static_cast<double>(x);
+        break;
+      }
     }
   }
   return out;
@@ -92,7 +155,9 @@ std::string chars(const matvar_t* v, const std::string& file, const std::string&
     fail(file, "variable '" + field + "' is shorter than its dimensions");
   std::string s(n, '\0');
   const auto* p = static_cast<const unsigned char*>(v->data);
-  for (std::size_t k = 0; k < n; ++k) s[k] = static_cast<char>(p[k * static_cast<std::size_t>(v->data_size)]);  // UTF-16 code units: low byte
+  for (std::size_t k = 0; k < n; ++k)
+    s[k] = static_cast<char>(
+        p[k * static_cast<std::size_t>(v->data_size)]);  // UTF-16 code units: low byte
   return s;
 }
 
@@ -109,7 +174,8 @@ void check_v5_structure(const std::filesystem::path& path) {
   const bool little = head[126] == 'I' && head[127] == 'M';
   const bool big = head[126] == 'M' && head[127] == 'I';
   if (!little && !big) fail(file, "MAT header endian indicator is neither 'IM' nor 'MI'");
-  const std::uint16_t version = little ? version_le : static_cast<std::uint16_t>((version_le >> 8) | (version_le << 8));
+  const std::uint16_t version =
+      little ? version_le : static_cast<std::uint16_t>((version_le >> 8) | (version_le << 8));
   if (version == 0x0200) {  // v7.3 is HDF5 behind a 512-byte header: HDF5 checks its own length
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     const hid_t h = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
@@ -117,25 +183,33 @@ void check_v5_structure(const std::filesystem::path& path) {
     H5Fclose(h);
     return;
   }
-  if (version != 0x0100) fail(file, "MAT header version " + std::to_string(version) + ", expected 0x0100 (v5) or 0x0200 (v7.3)");
+  if (version != 0x0100)
+    fail(file, "MAT header version " + std::to_string(version) +
+                   ", expected 0x0100 (v5) or 0x0200 (v7.3)");
   std::fseek(f, 0, SEEK_END);
   const auto size = static_cast<std::uint64_t>(std::ftell(f));
   std::uint64_t at = 128;
   while (at < size) {
     unsigned char tag[8];
     std::fseek(f, static_cast<long>(at), SEEK_SET);
-    if (size - at < 8 || std::fread(tag, 1, 8, f) != 8) fail(file, "variable element at offset " + std::to_string(at) + " is truncated");
+    if (size - at < 8 || std::fread(tag, 1, 8, f) != 8)
+      fail(file, "variable element at offset " + std::to_string(at) + " is truncated");
     auto u32 = [&](const unsigned char* p) {
-      return little ? std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 | std::uint32_t(p[3]) << 24
-                    : std::uint32_t(p[3]) | std::uint32_t(p[2]) << 8 | std::uint32_t(p[1]) << 16 | std::uint32_t(p[0]) << 24;
+      return little ? std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 |
+                          std::uint32_t(p[3]) << 24
+                    : std::uint32_t(p[3]) | std::uint32_t(p[2]) << 8 | std::uint32_t(p[1]) << 16 |
+                          std::uint32_t(p[0]) << 24;
     };
     const std::uint32_t type = u32(tag), bytes = u32(tag + 4);
-    if (type != 14 && type != 15) fail(file, "element at offset " + std::to_string(at) + " has type " + std::to_string(type) + ", expected a matrix or compressed variable");
+    if (type != 14 && type != 15)
+      fail(file, "element at offset " + std::to_string(at) + " has type " + std::to_string(type) +
+                     ", expected a matrix or compressed variable");
     std::uint64_t next = at + 8 + bytes;
     if (type == 14) next = at + 8 + (std::uint64_t{bytes} + 7) / 8 * 8;
     if (next > size && !(type == 15 && at + 8 + bytes <= size))
-      fail(file, "variable at offset " + std::to_string(at) + " claims " + std::to_string(bytes) + " bytes, the file ends after " +
-                     std::to_string(size - at - 8) + " (truncated)");
+      fail(file, "variable at offset " + std::to_string(at) + " claims " + std::to_string(bytes) +
+                     " bytes, the file ends after " + std::to_string(size - at - 8) +
+                     " (truncated)");
     at = std::min(next, size);
   }
 }
@@ -172,7 +246,9 @@ void write_mat(const std::filesystem::path& path, const TableSet& set, const Mat
   std::size_t one[2] = {1, 1};
   Var gv(Mat_VarCreateStruct("g", 2, one, fields, 7));
   const double dim = static_cast<double>(d);
-  Mat_VarSetStructFieldByName(gv.get(), "dim", 0, Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, one, const_cast<double*>(&dim), 0));
+  Mat_VarSetStructFieldByName(
+      gv.get(), "dim", 0,
+      Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, one, const_cast<double*>(&dim), 0));
   Mat_VarSetStructFieldByName(gv.get(), "min", 0, column(nullptr, mins));
   Mat_VarSetStructFieldByName(gv.get(), "max", 0, column(nullptr, maxs));
   Mat_VarSetStructFieldByName(gv.get(), "N", 0, column(nullptr, ns));
@@ -181,14 +257,18 @@ void write_mat(const std::filesystem::path& path, const TableSet& set, const Mat
   Mat_VarSetStructFieldByName(gv.get(), "bdry", 0, cell(nullptr, bdry));
 
   std::vector<Var> vars;
-  vars.emplace_back(Mat_VarCreate(o.variable.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, static_cast<int>(dims.size()), dims.data(), data.data(), 0));
+  vars.emplace_back(Mat_VarCreate(o.variable.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE,
+                                  static_cast<int>(dims.size()), dims.data(), data.data(), 0));
   vars.push_back(std::move(gv));
   const auto& names = set.parameter_names();
   std::size_t time_index = names.size();
   for (std::size_t j = 0; j < names.size(); ++j)
-    if (o.time_parameter.empty() ? names.size() == 1 && is_time_name(names[j]) : names[j] == o.time_parameter) time_index = j;
+    if (o.time_parameter.empty() ? names.size() == 1 && is_time_name(names[j])
+                                 : names[j] == o.time_parameter)
+      time_index = j;
   if (!o.time_parameter.empty() && time_index == names.size())
-    throw Error(ErrorCode::kInvalidArgument, path.string() + ": --time-param '" + o.time_parameter + "' is not a situation parameter");
+    throw Error(ErrorCode::kInvalidArgument, path.string() + ": --time-param '" + o.time_parameter +
+                                                 "' is not a situation parameter");
   if (time_index < names.size()) {
     std::vector<double> tau;
     for (std::size_t k = 0; k < s; ++k) tau.push_back(set.parameters(k)[time_index]);
@@ -213,12 +293,15 @@ void write_mat(const std::filesystem::path& path, const TableSet& set, const Mat
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   AtomicFile out(path);
   {
-    std::unique_ptr<mat_t, MatClose> mat(Mat_CreateVer(out.temporary_path().c_str(), "MATLAB 5.0 MAT-file, written by hjtab",
-                                                       o.version == MatVersion::kV73 ? MAT_FT_MAT73 : MAT_FT_MAT5));
+    std::unique_ptr<mat_t, MatClose> mat(
+        Mat_CreateVer(out.temporary_path().c_str(), "MATLAB 5.0 MAT-file, written by hjtab",
+                      o.version == MatVersion::kV73 ? MAT_FT_MAT73 : MAT_FT_MAT5));
     if (!mat) throw Error(ErrorCode::kIo, path.string() + ": matio cannot create the file");
     for (const auto& v : vars)
-      if (Mat_VarWrite(mat.get(), v.get(), o.compress ? MAT_COMPRESSION_ZLIB : MAT_COMPRESSION_NONE) != 0)
-        throw Error(ErrorCode::kIo, path.string() + ": matio cannot write variable '" + (v->name ? v->name : "?") + "'");
+      if (Mat_VarWrite(mat.get(), v.get(),
+                       o.compress ? MAT_COMPRESSION_ZLIB : MAT_COMPRESSION_NONE) != 0)
+        throw Error(ErrorCode::kIo, path.string() + ": matio cannot write variable '" +
+                                        (v->name ? v->name : "?") + "'");
   }
   out.commit();
 }
@@ -240,12 +323,15 @@ TableSet read_mat(const std::filesystem::path& path, const std::string& variable
     const Grid g(detail::axes_from_description(d, file));
     const std::size_t s = d.value("parameters", nlohmann::json::array()).size();
     if (values.size() != g.size() * s)
-      fail(file, "variable '" + var + "' has " + std::to_string(values.size()) + " elements, expected " +
-                     std::to_string(g.size()) + " nodes x " + std::to_string(s) + " situations");
+      fail(file, "variable '" + var + "' has " + std::to_string(values.size()) +
+                     " elements, expected " + std::to_string(g.size()) + " nodes x " +
+                     std::to_string(s) + " situations");
     std::vector<std::vector<double>> per;
     for (std::size_t k = 0; k < s; ++k)
-      per.push_back(detail::fortran_to_c({values.begin() + static_cast<std::ptrdiff_t>(k * g.size()),
-                                          values.begin() + static_cast<std::ptrdiff_t>((k + 1) * g.size())}, g.shape()));
+      per.push_back(
+          detail::fortran_to_c({values.begin() + static_cast<std::ptrdiff_t>(k * g.size()),
+                                values.begin() + static_cast<std::ptrdiff_t>((k + 1) * g.size())},
+                               g.shape()));
     return detail::set_from_description(d, std::move(per), file);
   }
 
@@ -254,18 +340,26 @@ TableSet read_mat(const std::filesystem::path& path, const std::string& variable
   if (gv) {
     if (gv->class_type != MAT_C_STRUCT) fail(file, "variable 'g' is not a struct");
     auto field = [&](const char* name) { return Mat_VarGetStructFieldByName(gv.get(), name, 0); };
-    const auto mins = numbers(field("min"), file, "g.min"), maxs = numbers(field("max"), file, "g.max");
+    const auto mins = numbers(field("min"), file, "g.min"),
+               maxs = numbers(field("max"), file, "g.max");
     const auto ns = numbers(field("N"), file, "g.N");
     const std::size_t d = ns.size();
     if (d < 1 || d > kMaxDims || mins.size() != d || maxs.size() != d)
-      fail(file, "g.min, g.max and g.N have " + std::to_string(mins.size()) + ", " + std::to_string(maxs.size()) + " and " +
-                     std::to_string(d) + " entries, expected one per dimension (1 .. 8)");
+      fail(file, "g.min, g.max and g.N have " + std::to_string(mins.size()) + ", " +
+                     std::to_string(maxs.size()) + " and " + std::to_string(d) +
+                     " entries, expected one per dimension (1 .. 8)");
     matvar_t* bdry = field("bdry");
     for (std::size_t k = 0; k < d; ++k) {
-      if (!(ns[k] >= 2 && ns[k] <= 1 << 30)) fail(file, "g.N(" + std::to_string(k + 1) + ") = " + std::to_string(ns[k]) + ", expected 2 .. 2^30");
-      Axis a{"x" + std::to_string(k + 1), mins[k], maxs[k], static_cast<std::size_t>(ns[k]), false, ""};
-      matvar_t* b = bdry && bdry->class_type == MAT_C_CELL ? Mat_VarGetCell(bdry, static_cast<int>(k)) : nullptr;
-      if (b && b->class_type == MAT_C_CHAR && chars(b, file, "g.bdry").find("Periodic") != std::string::npos) {
+      if (!(ns[k] >= 2 && ns[k] <= 1 << 30))
+        fail(file, "g.N(" + std::to_string(k + 1) + ") = " + std::to_string(ns[k]) +
+                       ", expected 2 .. 2^30");
+      Axis a{"x" + std::to_string(k + 1),     mins[k], maxs[k],
+             static_cast<std::size_t>(ns[k]), false,   ""};
+      matvar_t* b = bdry && bdry->class_type == MAT_C_CELL
+                        ? Mat_VarGetCell(bdry, static_cast<int>(k))
+                        : nullptr;
+      if (b && b->class_type == MAT_C_CHAR &&
+          chars(b, file, "g.bdry").find("Periodic") != std::string::npos) {
         a.periodic = true;
         a.hi = a.lo + (maxs[k] - mins[k]) / (ns[k] - 1) * ns[k];  // helperOC's max is the last node
       }
@@ -283,19 +377,25 @@ TableSet read_mat(const std::filesystem::path& path, const std::string& variable
     fail(file, std::string("variable 'g': ") + e.what());
   }
   if (values.size() % g.size() != 0)
-    fail(file, "variable '" + var + "' has " + std::to_string(values.size()) + " elements, not a multiple of the " +
-                   std::to_string(g.size()) + " grid nodes");
+    fail(file, "variable '" + var + "' has " + std::to_string(values.size()) +
+                   " elements, not a multiple of the " + std::to_string(g.size()) + " grid nodes");
   const std::size_t s = values.size() / g.size();
   std::vector<double> tau;
   if (Var t{Mat_VarRead(mat.get(), "tau")}) tau = numbers(t.get(), file, "tau");
   const bool timed = !tau.empty() && tau.size() == s;
-  TableSet set(g, timed ? std::vector<std::string>{"t"} : s > 1 ? std::vector<std::string>{"situation"} : std::vector<std::string>{});
+  TableSet set(g, timed   ? std::vector<std::string>{"t"}
+                  : s > 1 ? std::vector<std::string>{"situation"}
+                          : std::vector<std::string>{});
   for (std::size_t k = 0; k < s; ++k) {
-    auto c = detail::fortran_to_c({values.begin() + static_cast<std::ptrdiff_t>(k * g.size()),
-                                   values.begin() + static_cast<std::ptrdiff_t>((k + 1) * g.size())}, g.shape());
+    auto c =
+        detail::fortran_to_c({values.begin() + static_cast<std::ptrdiff_t>(k * g.size()),
+                              values.begin() + static_cast<std::ptrdiff_t>((k + 1) * g.size())},
+                             g.shape());
     std::vector<double> p;
-    if (timed) p = {tau[k]};
-    else if (s > 1) p = {static_cast<double>(k)};
+    if (timed)
+      p = {tau[k]};
+    else if (s > 1)
+      p = {static_cast<double>(k)};
     try {
       set.add(std::move(p), Table(g, std::move(c)));
     } catch (const Error& e) {

@@ -24,25 +24,32 @@ std::filesystem::path sidecar_path(const std::filesystem::path& p) {
 }
 
 std::vector<std::size_t> check_value_array(const NpyArray& a, const std::string& name) {
-  if (a.kind != 'f') throw Error(ErrorCode::kFormat, name + ": values must be float32 or float64, found kind '" + std::string(1, a.kind) + "'");
+  if (a.kind != 'f')
+    throw Error(ErrorCode::kFormat, name + ": values must be float32 or float64, found kind '" +
+                                        std::string(1, a.kind) + "'");
   if (a.shape.empty() || a.shape.size() > kMaxDims)
-    throw Error(ErrorCode::kFormat, name + ": values have " + std::to_string(a.shape.size()) + " dimensions, expected 1 .. 8");
+    throw Error(ErrorCode::kFormat, name + ": values have " + std::to_string(a.shape.size()) +
+                                        " dimensions, expected 1 .. 8");
   for (auto n : a.shape)
-    if (n < 2) throw Error(ErrorCode::kFormat, name + ": 'shape' has an axis of " + std::to_string(n) + " nodes, expected >= 2");
+    if (n < 2)
+      throw Error(ErrorCode::kFormat,
+                  name + ": 'shape' has an axis of " + std::to_string(n) + " nodes, expected >= 2");
   return a.shape;
 }
 
 // The grid a foreign npz carries as grid_min/grid_max/grid_n[/grid_periodic], or index axes.
-std::vector<Axis> grid_from_arrays(const std::map<std::string, NpyArray>& arrays, const std::vector<std::size_t>& shape,
+std::vector<Axis> grid_from_arrays(const std::map<std::string, NpyArray>& arrays,
+                                   const std::vector<std::size_t>& shape,
                                    const std::filesystem::path& path) {
   if (!arrays.count("grid_min") || !arrays.count("grid_max")) return detail::index_axes(shape);
   const auto lo = arrays.at("grid_min").to_doubles(), hi = arrays.at("grid_max").to_doubles();
   std::vector<double> periodic(shape.size(), 0.0);
   if (arrays.count("grid_periodic")) periodic = arrays.at("grid_periodic").to_doubles();
   if (lo.size() != shape.size() || hi.size() != shape.size() || periodic.size() != shape.size())
-    throw format_error(path, "grid_min/grid_max/grid_periodic have " + std::to_string(lo.size()) + "/" +
-                                 std::to_string(hi.size()) + "/" + std::to_string(periodic.size()) +
-                                 " entries, the values " + std::to_string(shape.size()) + " axes");
+    throw format_error(path, "grid_min/grid_max/grid_periodic have " + std::to_string(lo.size()) +
+                                 "/" + std::to_string(hi.size()) + "/" +
+                                 std::to_string(periodic.size()) + " entries, the values " +
+                                 std::to_string(shape.size()) + " axes");
   std::vector<Axis> axes = detail::index_axes(shape);
   for (std::size_t k = 0; k < shape.size(); ++k) {
     axes[k].lo = lo[k];
@@ -60,9 +67,12 @@ struct ZipCloser {
 
 void write_npy(const std::filesystem::path& path, const TableSet& set, const NpyWriteOptions& o) {
   if (set.size() != 1)
-    throw Error(ErrorCode::kInvalidArgument, path.string() + ": a .npy file holds one situation, this set has " +
-                                                 std::to_string(set.size()) + " (use .npz, .h5 or .mat, or pick one with --situation)");
-  const auto bytes = encode_npy(set.table(0).values, set.grid().shape(), o.value_type, o.version, o.fortran_order);
+    throw Error(ErrorCode::kInvalidArgument,
+                path.string() + ": a .npy file holds one situation, this set has " +
+                    std::to_string(set.size()) +
+                    " (use .npz, .h5 or .mat, or pick one with --situation)");
+  const auto bytes =
+      encode_npy(set.table(0).values, set.grid().shape(), o.value_type, o.version, o.fortran_order);
   AtomicFile out(path);
   out.write(bytes);
   if (o.sidecar) {
@@ -80,15 +90,20 @@ TableSet read_npy(const std::filesystem::path& path) {
   const auto shape = check_value_array(a, path.string());
   std::vector<double> values = a.to_doubles();
   const auto side = sidecar_path(path);
-  if (!std::filesystem::exists(side)) return detail::single_table_set(Grid(detail::index_axes(shape)), std::move(values), path.string());
+  if (!std::filesystem::exists(side))
+    return detail::single_table_set(Grid(detail::index_axes(shape)), std::move(values),
+                                    path.string());
   const auto text = detail::read_file(side);
-  const auto d = detail::parse_json_object(std::string(text.begin(), text.end()), side.string(), "sidecar");
+  const auto d =
+      detail::parse_json_object(std::string(text.begin(), text.end()), side.string(), "sidecar");
   const Grid g(detail::axes_from_description(d, side.string()));
-  if (g.shape() != shape) throw format_error(side, "sidecar grid does not match the shape of " + path.string());
+  if (g.shape() != shape)
+    throw format_error(side, "sidecar grid does not match the shape of " + path.string());
   std::vector<std::vector<double>> vs;
   vs.push_back(std::move(values));
   auto desc = d;
-  if (!desc.contains("parameters")) desc["parameters"] = nlohmann::json::array({nlohmann::json::array()});
+  if (!desc.contains("parameters"))
+    desc["parameters"] = nlohmann::json::array({nlohmann::json::array()});
   return detail::set_from_description(desc, std::move(vs), side.string());
 }
 
@@ -97,13 +112,15 @@ void write_npz(const std::filesystem::path& path, const TableSet& set, const Npy
   const Grid& g = set.grid();
   std::vector<std::pair<std::string, std::vector<unsigned char>>> entries;
   for (std::size_t k = 0; k < set.size(); ++k)
-    entries.emplace_back("value_" + std::to_string(k), encode_npy(set.table(k).values, g.shape(), o.value_type, o.version));
+    entries.emplace_back("value_" + std::to_string(k),
+                         encode_npy(set.table(k).values, g.shape(), o.value_type, o.version));
   std::vector<double> lo, hi;
   std::vector<long long> n;
   std::vector<bool> periodic;
   for (std::size_t k = 0; k < g.ndim(); ++k) {
     const Axis& a = g.axis(k);
-    entries.emplace_back("coord_" + std::to_string(k), encode_npy(a.coordinates(), {a.n}, ValueType::kFloat64));
+    entries.emplace_back("coord_" + std::to_string(k),
+                         encode_npy(a.coordinates(), {a.n}, ValueType::kFloat64));
     lo.push_back(a.lo);
     hi.push_back(a.hi);
     n.push_back(static_cast<long long>(a.n));
@@ -114,24 +131,32 @@ void write_npz(const std::filesystem::path& path, const TableSet& set, const Npy
   entries.emplace_back("grid_n", encode_npy_int64(n, {n.size()}));
   entries.emplace_back("grid_periodic", encode_npy_bool(periodic));
   std::vector<double> params;
-  for (std::size_t k = 0; k < set.size(); ++k) params.insert(params.end(), set.parameters(k).begin(), set.parameters(k).end());
-  entries.emplace_back("parameters", encode_npy(params, {set.size(), set.parameter_names().size()}, ValueType::kFloat64));
+  for (std::size_t k = 0; k < set.size(); ++k)
+    params.insert(params.end(), set.parameters(k).begin(), set.parameters(k).end());
+  entries.emplace_back("parameters", encode_npy(params, {set.size(), set.parameter_names().size()},
+                                                ValueType::kFloat64));
   entries.emplace_back("hjtab", encode_npy_bytes(detail::describe_set(set).dump()));
 
   AtomicFile out(path);
   int err = 0;
-  std::unique_ptr<zip_t, ZipCloser> z(zip_open(out.temporary_path().c_str(), ZIP_CREATE | ZIP_TRUNCATE, &err));
-  if (!z) throw Error(ErrorCode::kIo, path.string() + ": libzip cannot create the archive (error " + std::to_string(err) + ")");
+  std::unique_ptr<zip_t, ZipCloser> z(
+      zip_open(out.temporary_path().c_str(), ZIP_CREATE | ZIP_TRUNCATE, &err));
+  if (!z)
+    throw Error(ErrorCode::kIo, path.string() + ": libzip cannot create the archive (error " +
+                                    std::to_string(err) + ")");
   for (const auto& [name, bytes] : entries) {
     zip_source_t* src = zip_source_buffer(z.get(), bytes.data(), bytes.size(), 0);
-    const zip_int64_t idx = src ? zip_file_add(z.get(), (name + ".npy").c_str(), src, ZIP_FL_OVERWRITE) : -1;
+    const zip_int64_t idx =
+        src ? zip_file_add(z.get(), (name + ".npy").c_str(), src, ZIP_FL_OVERWRITE) : -1;
     if (idx < 0) {
       if (src) zip_source_free(src);
       throw Error(ErrorCode::kIo, path.string() + ": libzip: " + zip_strerror(z.get()));
     }
-    zip_set_file_compression(z.get(), static_cast<zip_uint64_t>(idx), o.compress ? ZIP_CM_DEFLATE : ZIP_CM_STORE, 0);
+    zip_set_file_compression(z.get(), static_cast<zip_uint64_t>(idx),
+                             o.compress ? ZIP_CM_DEFLATE : ZIP_CM_STORE, 0);
   }
-  if (zip_close(z.get()) != 0) throw Error(ErrorCode::kIo, path.string() + ": libzip: " + zip_strerror(z.get()));
+  if (zip_close(z.get()) != 0)
+    throw Error(ErrorCode::kIo, path.string() + ": libzip: " + zip_strerror(z.get()));
   z.release();
   out.commit();
 }
@@ -151,17 +176,21 @@ TableSet read_npz(const std::filesystem::path& path, const std::string& variable
   const zip_int64_t count = zip_get_num_entries(z.get(), 0);
   for (zip_int64_t i = 0; i < count; ++i) {
     zip_stat_t st;
-    if (zip_stat_index(z.get(), static_cast<zip_uint64_t>(i), 0, &st) != 0 || !(st.valid & ZIP_STAT_SIZE) || !st.name)
-      throw format_error(path, "zip entry " + std::to_string(i) + " cannot be read: " + zip_strerror(z.get()));
+    if (zip_stat_index(z.get(), static_cast<zip_uint64_t>(i), 0, &st) != 0 ||
+        !(st.valid & ZIP_STAT_SIZE) || !st.name)
+      throw format_error(
+          path, "zip entry " + std::to_string(i) + " cannot be read: " + zip_strerror(z.get()));
     std::string name = st.name;
     if (name.size() < 4 || name.substr(name.size() - 4) != ".npy") continue;
-    if (st.size > (std::uint64_t{1} << 36)) throw format_error(path, "entry '" + name + "' is larger than 64 GiB");
+    if (st.size > (std::uint64_t{1} << 36))
+      throw format_error(path, "entry '" + name + "' is larger than 64 GiB");
     std::vector<unsigned char> bytes(static_cast<std::size_t>(st.size));
     zip_file_t* f = zip_fopen_index(z.get(), static_cast<zip_uint64_t>(i), 0);
     const zip_int64_t got = f ? zip_fread(f, bytes.data(), bytes.size()) : -1;
     if (f) zip_fclose(f);
     if (got < 0 || static_cast<std::uint64_t>(got) != st.size)
-      throw format_error(path, "entry '" + name + "' is truncated or corrupt: " + zip_strerror(z.get()));
+      throw format_error(path,
+                         "entry '" + name + "' is truncated or corrupt: " + zip_strerror(z.get()));
     name.resize(name.size() - 4);
     arrays.emplace(name, parse_npy(bytes, path.string() + ":" + name));
   }
@@ -172,11 +201,14 @@ TableSet read_npz(const std::filesystem::path& path, const std::string& variable
     if (!arrays.count(variable)) throw format_error(path, "no array named '" + variable + "'");
     value_names.push_back(variable);
   } else {
-    for (std::size_t k = 0; arrays.count("value_" + std::to_string(k)); ++k) value_names.push_back("value_" + std::to_string(k));
+    for (std::size_t k = 0; arrays.count("value_" + std::to_string(k)); ++k)
+      value_names.push_back("value_" + std::to_string(k));
     if (value_names.empty()) {  // a foreign npz: the one array that is not grid or parameters
       std::vector<std::string> candidates;
       for (const auto& [n, a] : arrays)
-        if (n.rfind("grid_", 0) != 0 && n.rfind("coord_", 0) != 0 && n != "parameters" && n != "hjtab") candidates.push_back(n);
+        if (n.rfind("grid_", 0) != 0 && n.rfind("coord_", 0) != 0 && n != "parameters" &&
+            n != "hjtab")
+          candidates.push_back(n);
       if (candidates.size() == 1) value_names.push_back(candidates[0]);
     }
     if (value_names.empty()) {
@@ -189,7 +221,9 @@ TableSet read_npz(const std::filesystem::path& path, const std::string& variable
   std::vector<std::size_t> shape;
   for (const auto& n : value_names) {
     const auto s = check_value_array(arrays.at(n), path.string() + ":" + n);
-    if (!shape.empty() && s != shape) throw format_error(path, "array '" + n + "' has a different shape than '" + value_names[0] + "'");
+    if (!shape.empty() && s != shape)
+      throw format_error(path,
+                         "array '" + n + "' has a different shape than '" + value_names[0] + "'");
     shape = s;
     values.push_back(arrays.at(n).to_doubles());
   }
@@ -202,7 +236,8 @@ TableSet read_npz(const std::filesystem::path& path, const std::string& variable
   Grid g(grid_from_arrays(arrays, shape, path));
   if (values.size() == 1) return detail::single_table_set(g, std::move(values[0]), path.string());
   TableSet set(g, {"situation"});
-  for (std::size_t k = 0; k < values.size(); ++k) set.add({static_cast<double>(k)}, Table(g, std::move(values[k])));
+  for (std::size_t k = 0; k < values.size(); ++k)
+    set.add({static_cast<double>(k)}, Table(g, std::move(values[k])));
   return set;
 }
 

@@ -22,7 +22,8 @@ nlohmann::json parse_json_object(const std::string& text, const std::string& fil
                                  const std::string& field) {
   auto j = nlohmann::json::parse(text.empty() ? std::string("{}") : text, nullptr, false);
   if (j.is_discarded() || !j.is_object())
-    throw format_error(file, "field '" + field + "' is not a JSON object: '" + text.substr(0, 60) + "'");
+    throw format_error(file,
+                       "field '" + field + "' is not a JSON object: '" + text.substr(0, 60) + "'");
   return j;
 }
 
@@ -31,8 +32,12 @@ nlohmann::json describe_set(const TableSet& set) {
   d["hjtab_layout"] = 1;
   nlohmann::json axes = nlohmann::json::array();
   for (const Axis& a : set.grid().axes())
-    axes.push_back({{"name", a.name}, {"lo", a.lo}, {"hi", a.hi}, {"n", a.n},
-                    {"periodic", a.periodic}, {"unit", a.unit}});
+    axes.push_back({{"name", a.name},
+                    {"lo", a.lo},
+                    {"hi", a.hi},
+                    {"n", a.n},
+                    {"periodic", a.periodic},
+                    {"unit", a.unit}});
   d["axes"] = axes;
   d["parameter_names"] = set.parameter_names();
   nlohmann::json params = nlohmann::json::array();
@@ -57,7 +62,8 @@ std::vector<Axis> axes_from_description(const nlohmann::json& d, const std::stri
   }
 }
 
-std::vector<Axis> axes_from_description_unchecked(const nlohmann::json& d, const std::string& file) {
+std::vector<Axis> axes_from_description_unchecked(const nlohmann::json& d,
+                                                  const std::string& file) {
   if (!d.is_object() || !d.contains("axes") || !d["axes"].is_array())
     throw format_error(file, "hjtab description has no 'axes' array");
   std::vector<Axis> axes;
@@ -109,7 +115,8 @@ TableSet set_from_description(const nlohmann::json& d, std::vector<std::vector<d
         throw format_error(file, "situation " + std::to_string(k) + ": " + e.what());
       }
     }
-    if (d.contains("metadata") && d["metadata"].is_object()) set.metadata_json = d["metadata"].dump();
+    if (d.contains("metadata") && d["metadata"].is_object())
+      set.metadata_json = d["metadata"].dump();
     if (d.contains("outside_slope") && d["outside_slope"].is_number())
       set.outside_slope = d["outside_slope"].get<double>();
     return set;
@@ -124,7 +131,8 @@ TableSet set_from_description(const nlohmann::json& d, std::vector<std::vector<d
 std::vector<Axis> index_axes(const std::vector<std::size_t>& shape) {
   std::vector<Axis> axes;
   for (std::size_t k = 0; k < shape.size(); ++k)
-    axes.push_back({"x" + std::to_string(k), 0.0, static_cast<double>(shape[k] - 1), shape[k], false, ""});
+    axes.push_back(
+        {"x" + std::to_string(k), 0.0, static_cast<double>(shape[k] - 1), shape[k], false, ""});
   return axes;
 }
 
@@ -153,13 +161,15 @@ void for_each_index(const std::vector<std::size_t>& shape, F&& f) {
 }
 }  // namespace
 
-std::vector<double> c_to_fortran(const std::vector<double>& c, const std::vector<std::size_t>& shape) {
+std::vector<double> c_to_fortran(const std::vector<double>& c,
+                                 const std::vector<std::size_t>& shape) {
   std::vector<double> f(c.size());
   for_each_index(shape, [&](std::size_t ci, std::size_t fi) { f[fi] = c[ci]; });
   return f;
 }
 
-std::vector<double> fortran_to_c(const std::vector<double>& f, const std::vector<std::size_t>& shape) {
+std::vector<double> fortran_to_c(const std::vector<double>& f,
+                                 const std::vector<std::size_t>& shape) {
   std::vector<double> c(f.size());
   for_each_index(shape, [&](std::size_t ci, std::size_t fi) { c[ci] = f[fi]; });
   return c;

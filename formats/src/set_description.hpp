@@ -29,8 +29,10 @@ nlohmann::json parse_json_object(const std::string& text, const std::string& fil
                                  const std::string& field);
 
 // Row-major (C) <-> column-major (Fortran) reordering of a d-dimensional array.
-std::vector<double> c_to_fortran(const std::vector<double>& c, const std::vector<std::size_t>& shape);
-std::vector<double> fortran_to_c(const std::vector<double>& f, const std::vector<std::size_t>& shape);
+std::vector<double> c_to_fortran(const std::vector<double>& c,
+                                 const std::vector<std::size_t>& shape);
+std::vector<double> fortran_to_c(const std::vector<double>& f,
+                                 const std::vector<std::size_t>& shape);
 
 // The whole file; throws kIo naming it when it cannot be read.
 std::vector<unsigned char> read_file(const std::filesystem::path& path);

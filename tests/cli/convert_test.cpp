@@ -8,10 +8,12 @@
 
 using namespace hjtab::test;
 
-TEST_CASE("convert chains through every format and back without changing a value", "[cli][convert]") {
+TEST_CASE("convert chains through every format and back without changing a value",
+          "[cli][convert]") {
   TempDir dir;
   const auto src = (dir / "s.hjt").string();
-  REQUIRE(run_command(cli() + " sample -o " + src + " --speeds 0.5,2 --target 2,8 --radius 0.3").exit_code == 0);
+  REQUIRE(run_command(cli() + " sample -o " + src + " --speeds 0.5,2 --target 2,8 --radius 0.3")
+              .exit_code == 0);
   std::string prev = src;
   for (const char* ext : {".npz", ".h5", ".mat", ".xml", ".txt", ".bin"}) {
     const auto next = (dir / (std::string("c") + ext)).string();
@@ -22,7 +24,8 @@ TEST_CASE("convert chains through every format and back without changing a value
   }
   const auto back = (dir / "back.hjt").string();
   REQUIRE(run_command(cli() + " convert " + prev + " " + back).exit_code == 0);
-  write_bytes(dir / "p.csv", {'1', '.', '2', '3', '4', ',', '5', '.', '6', '7', '8', '\n', '0', ',', '0', '\n'});
+  write_bytes(dir / "p.csv",
+              {'1', '.', '2', '3', '4', ',', '5', '.', '6', '7', '8', '\n', '0', ',', '0', '\n'});
   const auto q = " --points " + (dir / "p.csv").string() + " --situation 1";
   const auto a = run_command(cli() + " query " + src + q, false);
   const auto b = run_command(cli() + " query " + back + q, false);
@@ -31,7 +34,8 @@ TEST_CASE("convert chains through every format and back without changing a value
   CHECK(a.out.size() > 10);
   CHECK(std::filesystem::file_size(dir / "c.h5") > 0);
 
-  auto r = run_command(cli() + " convert " + src + " " + (dir / "one.npy").string() + " --situation 1");
+  auto r =
+      run_command(cli() + " convert " + src + " " + (dir / "one.npy").string() + " --situation 1");
   CHECK(r.exit_code == 0);
   CHECK_THAT(r.out, Catch::Contains("sidecar"));
   CHECK(std::filesystem::exists(dir / "one.npy.json"));
@@ -40,13 +44,15 @@ TEST_CASE("convert chains through every format and back without changing a value
 TEST_CASE("convert errors are one line naming the file, and leave no output", "[cli][convert]") {
   TempDir dir;
   const auto src = (dir / "s.hjt").string();
-  REQUIRE(run_command(cli() + " sample -o " + src + " --speeds 0.5,2 --target 2,8 --radius 0.3").exit_code == 0);
+  REQUIRE(run_command(cli() + " sample -o " + src + " --speeds 0.5,2 --target 2,8 --radius 0.3")
+              .exit_code == 0);
   auto r = run_command(cli() + " convert " + src + " " + (dir / "all.npy").string());
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.out, Catch::Contains("all.npy") && Catch::Contains("one situation, this set has 2"));
   CHECK(std::count(r.out.begin(), r.out.end(), '\n') == 1);
   write_bytes(dir / "junk.h5", {1, 2, 3, 4, 5, 6, 7, 8});
-  r = run_command(cli() + " convert " + (dir / "junk.h5").string() + " " + (dir / "x.npz").string());
+  r = run_command(cli() + " convert " + (dir / "junk.h5").string() + " " +
+                  (dir / "x.npz").string());
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.out, Catch::Contains("junk.h5") && Catch::Contains("not an HDF5 file"));
   r = run_command(cli() + " convert " + src + " " + (dir / "x.csv").string());

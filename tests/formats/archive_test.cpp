@@ -1,9 +1,10 @@
 // Boost archives: class versions recorded, today's archive (committed) still loads, a newer
 // version or a corrupt count is refused by name.
+#include "hjtab/formats/archive.hpp"
+
 #include <catch2/catch.hpp>
 
 #include "hjtab/error.hpp"
-#include "hjtab/formats/archive.hpp"
 #include "sample_set.hpp"
 #include "support/temp_dir.hpp"
 
@@ -11,9 +12,11 @@ using namespace hjtab;
 
 TEST_CASE("archives of every kind round-trip bit-exactly", "[formats][archive]") {
   const TableSet a = test::sample_set(11, 2);
-  for (auto kind : {formats::ArchiveKind::kText, formats::ArchiveKind::kXml, formats::ArchiveKind::kBinary}) {
+  for (auto kind :
+       {formats::ArchiveKind::kText, formats::ArchiveKind::kXml, formats::ArchiveKind::kBinary}) {
     const std::string bytes = formats::save_archive_bytes(a, kind);
-    const std::span<const unsigned char> s{reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()};
+    const std::span<const unsigned char> s{reinterpret_cast<const unsigned char*>(bytes.data()),
+                                           bytes.size()};
     CHECK(test::same_bits(formats::load_archive_bytes(s, kind, "mem"), a));
   }
   const std::string xml = formats::save_archive_bytes(a, formats::ArchiveKind::kXml);
@@ -39,16 +42,19 @@ TEST_CASE("a newer class version and corrupt counts are refused by name", "[form
   const TableSet a = test::sample_set(12, 1);
   std::string xml = formats::save_archive_bytes(a, formats::ArchiveKind::kXml);
   auto load = [](const std::string& text, formats::ArchiveKind kind) {
-    formats::load_archive_bytes({reinterpret_cast<const unsigned char*>(text.data()), text.size()}, kind, "t.arch");
+    formats::load_archive_bytes({reinterpret_cast<const unsigned char*>(text.data()), text.size()},
+                                kind, "t.arch");
   };
   std::string newer = xml;
   newer.replace(newer.find("version=\"1\">"), 12, "version=\"2\">");
-  CHECK_THROWS_WITH(load(newer, formats::ArchiveKind::kXml), Catch::Contains("t.arch") && Catch::Contains("version"));
+  CHECK_THROWS_WITH(load(newer, formats::ArchiveKind::kXml),
+                    Catch::Contains("t.arch") && Catch::Contains("version"));
   std::string many = xml;
   many.replace(many.find("<situation_count>1<"), 19, "<situation_count>999999<");
   CHECK_THROWS_WITH(load(many, formats::ArchiveKind::kXml), Catch::Contains("situation_count"));
   std::string big = xml;
   big.replace(big.find("<n>5</n>"), 8, "<n>4000000000</n>");
   CHECK_THROWS_WITH(load(big, formats::ArchiveKind::kXml), Catch::Contains("field 'n'"));
-  CHECK_THROWS_WITH(load("22 serialization::archive 19 garbage", formats::ArchiveKind::kText), Catch::Contains("t.arch"));
+  CHECK_THROWS_WITH(load("22 serialization::archive 19 garbage", formats::ArchiveKind::kText),
+                    Catch::Contains("t.arch"));
 }

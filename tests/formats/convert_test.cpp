@@ -1,9 +1,10 @@
 // hjt -> every format -> hjt is bit-exact for float64; corrupt and truncated inputs of every
 // reader give an hjtab::Error naming the file, and a failed write leaves no output behind.
+#include "hjtab/formats/convert.hpp"
+
 #include <catch2/catch.hpp>
 
 #include "hjtab/error.hpp"
-#include "hjtab/formats/convert.hpp"
 #include "sample_set.hpp"
 #include "support/temp_dir.hpp"
 
@@ -70,7 +71,8 @@ TEST_CASE("float32 output rounds each value once", "[formats][convert]") {
     formats::write_table_set(dir / (std::string("f") + ext), a, f32);
     const TableSet b = formats::read_table_set(dir / (std::string("f") + ext));
     for (std::size_t i = 0; i < a.grid().size(); ++i)
-      REQUIRE(b.table(1).values[i] == static_cast<double>(static_cast<float>(a.table(1).values[i])));
+      REQUIRE(b.table(1).values[i] ==
+              static_cast<double>(static_cast<float>(a.table(1).values[i])));
   }
 }
 
@@ -82,12 +84,15 @@ TEST_CASE("a failed write leaves no output and no temporary", "[formats][convert
     INFO(ext);
     CHECK_THROWS_AS(formats::write_table_set(dir / (std::string("x") + ext), a), Error);
   }
-  CHECK_THROWS_WITH(formats::write_table_set(dir / "x.npy", test::sample_set(9, 2)), Catch::Contains("one situation"));
-  CHECK_THROWS_WITH(formats::write_table_set(dir / "x.csv", a), Catch::Contains("unknown extension '.csv'"));
+  CHECK_THROWS_WITH(formats::write_table_set(dir / "x.npy", test::sample_set(9, 2)),
+                    Catch::Contains("one situation"));
+  CHECK_THROWS_WITH(formats::write_table_set(dir / "x.csv", a),
+                    Catch::Contains("unknown extension '.csv'"));
   CHECK(entries(dir.path()) == 0);
 }
 
-TEST_CASE("truncated and corrupted inputs of every reader give named errors", "[formats][convert]") {
+TEST_CASE("truncated and corrupted inputs of every reader give named errors",
+          "[formats][convert]") {
   test::TempDir dir;
   const TableSet a = test::sample_set(10, 2);
   std::vector<std::string> names = {"c.hjt", "c.npz", "c.h5", "c.mat", "c.xml", "c.txt", "c.bin"};
@@ -107,8 +112,10 @@ TEST_CASE("truncated and corrupted inputs of every reader give named errors", "[
     const auto bad = dir / ("bad" + std::filesystem::path(name).extension().string());
     if (name == "c.npy") std::filesystem::copy_file(dir / "c.npy.json", dir / "bad.npy.json");
     // The last 2 bytes of the text archives are the end tag / newline after the end marker.
-    const std::size_t last = name == "c.xml" || name == "c.txt" ? bytes.size() - 3 : bytes.size() - 1;
-    for (std::size_t len : {std::size_t{0}, std::size_t{7}, bytes.size() / 3, bytes.size() / 2, last}) {
+    const std::size_t last =
+        name == "c.xml" || name == "c.txt" ? bytes.size() - 3 : bytes.size() - 1;
+    for (std::size_t len :
+         {std::size_t{0}, std::size_t{7}, bytes.size() / 3, bytes.size() / 2, last}) {
       test::write_bytes(bad, {bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(len)});
       ++cases;
       INFO("truncated to " << len << " of " << bytes.size());
@@ -123,15 +130,18 @@ TEST_CASE("truncated and corrupted inputs of every reader give named errors", "[
     INFO(name);
     const auto bytes = test::read_bytes(dir / name);
     const auto bad = dir / (std::string("flip") + std::filesystem::path(name).extension().string());
-    if (std::string(name) == "c.npy") std::filesystem::copy_file(dir / "c.npy.json", dir / "flip.npy.json");
-    for (std::size_t at : {std::size_t{3}, std::size_t{9}, std::size_t{40}, bytes.size() / 2, bytes.size() * 3 / 4}) {
+    if (std::string(name) == "c.npy")
+      std::filesystem::copy_file(dir / "c.npy.json", dir / "flip.npy.json");
+    for (std::size_t at : {std::size_t{3}, std::size_t{9}, std::size_t{40}, bytes.size() / 2,
+                           bytes.size() * 3 / 4}) {
       auto b = bytes;
       b[at] ^= 0x5A;
       test::write_bytes(bad, b);
       INFO("flipped byte " << at << " of " << bytes.size());
       try {
         const TableSet r = formats::read_table_set(bad);
-        // Accepted flips hit bytes without a checksum (npy/archive text, zip metadata); .hjt has none.
+        // Accepted flips hit bytes without a checksum (npy/archive text, zip metadata); .hjt has
+        // none.
         CHECK(std::string(name) != "c.hjt");
         CHECK(r.size() == (std::string(name) == "c.npy" ? 1u : a.size()));
       } catch (const Error& e) {
@@ -140,8 +150,18 @@ TEST_CASE("truncated and corrupted inputs of every reader give named errors", "[
     }
   }
   CHECK_THAT(read_error(dir / "missing.h5"), Catch::Contains("no such file"));
-  CHECK_THAT(read_error(dir / "c.npz", [] { formats::ConvertOptions o; o.variable = "nope"; return o; }()),
+  CHECK_THAT(read_error(dir / "c.npz",
+                        [] {
+                          formats::ConvertOptions o;
+                          o.variable = "nope";
+                          return o;
+                        }()),
              Catch::Contains("no array named 'nope'"));
-  CHECK_THAT(read_error(dir / "c.mat", [] { formats::ConvertOptions o; o.variable = "nope"; return o; }()),
+  CHECK_THAT(read_error(dir / "c.mat",
+                        [] {
+                          formats::ConvertOptions o;
+                          o.variable = "nope";
+                          return o;
+                        }()),
              Catch::Contains("variable 'nope'"));
 }

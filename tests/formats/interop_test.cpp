@@ -11,7 +11,9 @@ using namespace hjtab;
 
 namespace {
 const std::string kPython = "/usr/bin/python3";
-std::string script(const char* name) { return std::string(HJTAB_SOURCE_DIR) + "/tests/formats/python/" + name; }
+std::string script(const char* name) {
+  return std::string(HJTAB_SOURCE_DIR) + "/tests/formats/python/" + name;
+}
 }  // namespace
 
 TEST_CASE("numpy, h5py and scipy.io read hjtab's files", "[formats][interop]") {
@@ -20,7 +22,8 @@ TEST_CASE("numpy, h5py and scipy.io read hjtab's files", "[formats][interop]") {
   for (std::size_t k = 0; k < 3; ++k) {
     const auto& v = a.table(k).values;
     test::write_bytes(dir / ("expected_" + std::to_string(k) + ".f64"),
-                      {reinterpret_cast<const unsigned char*>(v.data()), reinterpret_cast<const unsigned char*>(v.data() + v.size())});
+                      {reinterpret_cast<const unsigned char*>(v.data()),
+                       reinterpret_cast<const unsigned char*>(v.data() + v.size())});
   }
   formats::ConvertOptions o;
   o.situation = 0;
@@ -33,7 +36,8 @@ TEST_CASE("numpy, h5py and scipy.io read hjtab's files", "[formats][interop]") {
   formats::write_table_set(dir / "a.mat", a, all);
   all.compression = 4;
   formats::write_table_set(dir / "a.h5", a, all);
-  const auto r = test::run_command(kPython + " " + script("read_ours.py") + " " + dir.path().string());
+  const auto r =
+      test::run_command(kPython + " " + script("read_ours.py") + " " + dir.path().string());
   INFO(r.out);
   REQUIRE(r.exit_code == 0);
   CHECK_THAT(r.out, Catch::StartsWith("OK 33"));
@@ -41,14 +45,16 @@ TEST_CASE("numpy, h5py and scipy.io read hjtab's files", "[formats][interop]") {
 
 TEST_CASE("hjtab reads what numpy, h5py and scipy.io write", "[formats][interop]") {
   test::TempDir dir;
-  const auto r = test::run_command(kPython + " " + script("write_theirs.py") + " " + dir.path().string());
+  const auto r =
+      test::run_command(kPython + " " + script("write_theirs.py") + " " + dir.path().string());
   INFO(r.out);
   REQUIRE(r.exit_code == 0);
   const auto raw = test::read_bytes(dir / "expected.f64");
   std::vector<double> expected(raw.size() / 8);
   std::memcpy(expected.data(), raw.data(), raw.size());
   REQUIRE(expected.size() == 35);
-  for (const char* name : {"c.npy", "f.npy", "v1.npy", "v2.npy", "v3.npy", "u.npz", "one.npz", "u.h5", "u.mat"}) {
+  for (const char* name :
+       {"c.npy", "f.npy", "v1.npy", "v2.npy", "v3.npy", "u.npz", "one.npz", "u.h5", "u.mat"}) {
     INFO(name);
     const TableSet s = formats::read_table_set(dir / name);
     REQUIRE(s.grid().shape() == std::vector<std::size_t>{7, 5});

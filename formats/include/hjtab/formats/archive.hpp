@@ -20,7 +20,8 @@ void save_archive(const std::filesystem::path& path, const Table& table, Archive
 
 // Loads and validates; any malformed, truncated or newer archive throws hjtab::Error (kFormat)
 // naming `name` (the file) and what was wrong.
-TableSet load_archive_bytes(std::span<const unsigned char> bytes, ArchiveKind kind, const std::string& name);
+TableSet load_archive_bytes(std::span<const unsigned char> bytes, ArchiveKind kind,
+                            const std::string& name);
 TableSet load_archive(const std::filesystem::path& path, ArchiveKind kind);
 
 }  // namespace hjtab::formats

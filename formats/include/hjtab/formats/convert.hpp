@@ -19,21 +19,23 @@ FileFormat format_from_extension(const std::filesystem::path& path);
 const char* format_name(FileFormat f);
 
 struct ConvertOptions {
-  std::string variable;                 // read: array/dataset/variable of a foreign file; mat write: data name
+  std::string variable;  // read: array/dataset/variable of a foreign file; mat write: data name
   std::optional<std::size_t> situation;  // write only this situation
-  std::string time_parameter;           // mat: the parameter written as tau
+  std::string time_parameter;            // mat: the parameter written as tau
   ValueType value_type = ValueType::kFloat64;
   MatVersion mat_version = MatVersion::kV5;
   int npy_version = 1;
-  bool fortran_order = false;           // .npy
-  int compression = 0;                  // h5 deflate level; npz/mat: compress when > 0
-  std::string command;                  // provenance of .hjt output
+  bool fortran_order = false;  // .npy
+  int compression = 0;         // h5 deflate level; npz/mat: compress when > 0
+  std::string command;         // provenance of .hjt output
 };
 
 TableSet read_table_set(const std::filesystem::path& path, const ConvertOptions& o = {});
-void write_table_set(const std::filesystem::path& path, const TableSet& set, const ConvertOptions& o = {});
+void write_table_set(const std::filesystem::path& path, const TableSet& set,
+                     const ConvertOptions& o = {});
 
 // What the output format cannot hold, one line each (empty when nothing is lost).
-std::vector<std::string> conversion_losses(FileFormat out, const TableSet& set, const ConvertOptions& o);
+std::vector<std::string> conversion_losses(FileFormat out, const TableSet& set,
+                                           const ConvertOptions& o);
 
 }  // namespace hjtab::formats

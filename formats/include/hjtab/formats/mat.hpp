@@ -19,7 +19,8 @@ struct MatWriteOptions {
 
 // Writes data, g, tau (when the one parameter is a time t/time/tau) or parameters +
 // parameter_names, and `hjtab` (a char JSON description that makes the round trip exact).
-void write_mat(const std::filesystem::path& path, const TableSet& set, const MatWriteOptions& o = {});
+void write_mat(const std::filesystem::path& path, const TableSet& set,
+               const MatWriteOptions& o = {});
 // Reads ours exactly, or a helperOC result: g gives the grid (bdry 'addGhostPeriodic' or a
 // function handle, taken as non-periodic), data's trailing axis the situations, tau their times.
 TableSet read_mat(const std::filesystem::path& path, const std::string& variable = "data");

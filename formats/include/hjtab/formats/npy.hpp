@@ -16,7 +16,7 @@ namespace hjtab::formats {
 struct NpyArray {
   std::vector<std::size_t> shape;  // empty for a 0-d array
   bool fortran_order = false;
-  char kind = 'f';                 // 'f' float, 'i' int, 'u' unsigned, 'b' bool, 'S' bytes
+  char kind = 'f';  // 'f' float, 'i' int, 'u' unsigned, 'b' bool, 'S' bytes
   std::size_t item_size = 8;
   bool big_endian = false;
   std::vector<unsigned char> data;
@@ -49,12 +49,14 @@ struct NpyWriteOptions {
 };
 
 // .npy holds one situation: a set with several is refused (kInvalidArgument) naming the count.
-void write_npy(const std::filesystem::path& path, const TableSet& set, const NpyWriteOptions& o = {});
+void write_npy(const std::filesystem::path& path, const TableSet& set,
+               const NpyWriteOptions& o = {});
 // Reads the array; the grid comes from the sidecar FILE.json when present, else index axes 0..n-1.
 TableSet read_npy(const std::filesystem::path& path);
 
 // npz: value_<k> per situation, coord_<k>, grid_min/max/n/periodic, parameters, hjtab (JSON).
-void write_npz(const std::filesystem::path& path, const TableSet& set, const NpyWriteOptions& o = {});
+void write_npz(const std::filesystem::path& path, const TableSet& set,
+               const NpyWriteOptions& o = {});
 // `variable` picks one array of a foreign npz; empty: value_<k>, else the only array.
 TableSet read_npz(const std::filesystem::path& path, const std::string& variable = "");
 
