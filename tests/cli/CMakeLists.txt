@@ -1,2 +1,4 @@
-hjtab_add_test(test_cli SOURCES cli_test.cpp build_test.cpp LIBS hjtab::formats nlohmann_json::nlohmann_json)
+# End-to-end tests of the hjtab binary: every *_test.cpp in this folder.
+file(GLOB HJTAB_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+hjtab_add_test(test_cli SOURCES ${HJTAB_CLI_TESTS} LIBS hjtab::formats nlohmann_json::nlohmann_json)
 add_dependencies(test_cli hjtab)
