@@ -7,7 +7,10 @@ if(HJTAB_COMPRESS_SOURCES)
   add_library(hjtab_compress ${HJTAB_COMPRESS_SOURCES})
   target_include_directories(hjtab_compress PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_link_libraries(hjtab_compress PUBLIC hjtab::tables PRIVATE Eigen3::Eigen zfp::zfp zstd::libzstd_shared)
+  target_link_libraries(hjtab_compress PUBLIC hjtab::tables PRIVATE Eigen3::Eigen zfp::zfp zstd::libzstd_shared
+  nlohmann_json::nlohmann_json hjtab::runtime)
+# The TILED encoder shares the runtime's coding order and range-coder model headers (one definition).
+target_include_directories(hjtab_compress PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
   set_target_properties(hjtab_compress PROPERTIES EXPORT_NAME compress)
   hjtab_warnings(hjtab_compress)
   add_library(hjtab::compress ALIAS hjtab_compress)

@@ -53,9 +53,12 @@ TableSet read_hjt(const std::filesystem::path& path) {
     v.resize(grid.size());
     if (s.codec == HJT_CODEC_RAW_F64) {
       std::memcpy(v.data(), s.data, v.size() * sizeof(double));
-    } else {  // HJT_CODEC_RAW_F32: the runtime accepts no other codec at open
+    } else if (s.codec == HJT_CODEC_RAW_F32) {
       const auto* f = static_cast<const float*>(s.data);
       for (std::size_t n = 0; n < v.size(); ++n) v[n] = f[n];
+    } else if (hjt_decode_values(t.get(), s.situation, v.data(), v.size()) != HJT_OK) {
+      throw fail("situation " + std::to_string(s.situation) + ": codec " + std::to_string(s.codec) +
+                 " is archival (zfp/zstd); decode it with hjtab::compress::decode");
     }
   }
   for (std::uint32_t k = 0; k < hjt_situation_count(t.get()); ++k) {

@@ -61,6 +61,7 @@ void free_table(hjt_table* t) {
   std::free(t->params);
   std::free(t->values);
   std::free(t->sections);
+  hjtab::detail::cache_destroy(t->cache);
   if (t->mapping) munmap(t->mapping, t->mapping_size);
   std::free(t);
 }
@@ -223,15 +224,31 @@ hjt_table* open_validated(const unsigned char* data, std::size_t size, void* map
     if (s.situation >= t->situation_count)
       return bail(r.fail(HJT_ERR_LAYOUT, "section %u (VALUES) names situation %u of %u", i, s.situation, t->situation_count));
     if (t->values[s.situation].data) return bail(r.fail(HJT_ERR_LAYOUT, "section %u: a second VALUES section for situation %u", i, s.situation));
-    std::uint64_t elem = s.codec == HJT_CODEC_RAW_F64 ? 8 : s.codec == HJT_CODEC_RAW_F32 ? 4 : 0;
-    if (elem == 0) return bail(r.fail(HJT_ERR_CODEC, "section %u (VALUES, situation %u) has codec %u", i, s.situation, s.codec));
-    if (s.length != t->node_count * elem || s.decoded_length != s.length)
+    const std::uint64_t elem = s.codec == HJT_CODEC_RAW_F64 ? 8 : s.codec == HJT_CODEC_RAW_F32 ? 4 : 0;
+    hjtab::detail::ValueArray va{};
+    va.data = data + s.offset;
+    va.codec = s.codec;
+    va.length = s.length;
+    if (elem == 0) {
+      if (s.codec < HJT_CODEC_TILED || s.codec > HJT_CODEC_ZSTD)
+        return bail(r.fail(HJT_ERR_CODEC, "section %u (VALUES, situation %u) has codec %u", i, s.situation, s.codec));
+      if (s.decoded_length != t->node_count * 8)
+        return bail(r.fail(HJT_ERR_LAYOUT, "section %u (VALUES, situation %u) decodes to %llu bytes, the grid needs %llu",
+                           i, s.situation, static_cast<unsigned long long>(s.decoded_length), static_cast<unsigned long long>(t->node_count * 8)));
+      if (const char* why = hjtab::detail::parse_compressed(t, va))
+        return bail(r.fail(HJT_ERR_LAYOUT, "section %u (VALUES, situation %u, codec %u): %s", i, s.situation, s.codec, why));
+    } else if (s.length != t->node_count * elem || s.decoded_length != s.length) {
       return bail(r.fail(HJT_ERR_LAYOUT, "section %u (VALUES, situation %u) is %llu bytes, the grid needs %llu",
                          i, s.situation, static_cast<unsigned long long>(s.length), static_cast<unsigned long long>(t->node_count * elem)));
-    t->values[s.situation] = {data + s.offset, s.codec};
+    }
+    t->values[s.situation] = va;
   }
   for (std::uint32_t k = 0; k < t->situation_count; ++k)
     if (!t->values[k].data) return bail(r.fail(HJT_ERR_MISSING, "no VALUES section for situation %u", k));
+  bool tiled = false;
+  for (std::uint32_t k = 0; k < t->situation_count; ++k) tiled = tiled || t->values[k].codec == HJT_CODEC_TILED;
+  if (tiled && !(t->cache = hjtab::detail::cache_create(t, HJT_DEFAULT_CACHE_SLOTS)))
+    return bail(r.fail(HJT_ERR_NO_MEMORY, "cannot allocate the decoded-tile cache"));
   if (r.status) *r.status = HJT_OK;
   if (r.detail && r.detail_size) r.detail[0] = '\0';
   return t;

@@ -59,6 +59,7 @@ double blend(const T* v, const std::uint64_t* lo, const std::uint64_t* hi, const
 
 extern "C" {
 
+
 uint32_t hjt_ndim(const hjt_table* t) { return t ? t->ndim : 0; }
 
 hjt_status hjt_axis(const hjt_table* t, uint32_t axis, hjt_axis_info* info) {
@@ -97,27 +98,111 @@ hjt_status hjt_section(const hjt_table* t, uint32_t index, hjt_section_view* vie
   return HJT_OK;
 }
 
-hjt_status hjt_value(const hjt_table* t, uint32_t situation, const double* x, double* value) {
+}  // extern "C"
+
+namespace {
+
+// Value through the codec: the 2^d corners one by one (TILED via `cache`), TT without decompression.
+double compressed_blend(const hjt_table* t, hjt_cache* cache, std::uint32_t situation, const std::uint32_t* i0,
+                        const std::uint32_t* i1, const double* w) {
+  const hjtab::detail::ValueArray& va = t->values[situation];
+  if (va.codec == HJT_CODEC_TT) return hjtab::detail::tt_interpolate(t, va, i0, i1, w);
+  double sum = 0.0;
+  const std::uint32_t corners = 1u << t->ndim;
+  std::uint32_t g[HJT_MAX_DIMS];
+  for (std::uint32_t c = 0; c < corners; ++c) {
+    double weight = 1.0;
+    for (std::uint32_t k = 0; k < t->ndim; ++k) {
+      const bool upper = (c >> k) & 1u;
+      g[k] = upper ? i1[k] : i0[k];
+      weight *= upper ? w[k] : 1.0 - w[k];
+    }
+    sum += weight * hjtab::detail::node_value(t, cache, situation, g);
+  }
+  return sum;
+}
+
+hjt_status value_impl(const hjt_table* t, hjt_cache* cache, uint32_t situation, const double* x, double* value) {
   if (!t || !x || !value || situation >= t->situation_count) return HJT_ERR_ARGUMENT;
   std::uint64_t lo[HJT_MAX_DIMS], hi[HJT_MAX_DIMS];
+  std::uint32_t l0[HJT_MAX_DIMS], l1[HJT_MAX_DIMS];
   double w[HJT_MAX_DIMS];
   double outside2 = 0.0;
   for (std::uint32_t k = 0; k < t->ndim; ++k) {
     if (!std::isfinite(x[k])) return HJT_ERR_ARGUMENT;
-    std::uint32_t i0, i1;
-    outside2 += locate_axis(t->axes[k], x[k], i0, i1, w[k]);
-    lo[k] = i0 * t->strides[k];
-    hi[k] = i1 * t->strides[k];
+    outside2 += locate_axis(t->axes[k], x[k], l0[k], l1[k], w[k]);
+    lo[k] = l0[k] * t->strides[k];
+    hi[k] = l1[k] * t->strides[k];
   }
   const hjtab::detail::ValueArray& va = t->values[situation];
-  double v = va.codec == HJT_CODEC_RAW_F64 ? blend(static_cast<const double*>(va.data), lo, hi, w, t->ndim)
-                                           : blend(static_cast<const float*>(va.data), lo, hi, w, t->ndim);
+  double v;
+  if (va.codec == HJT_CODEC_RAW_F64) {
+    v = blend(static_cast<const double*>(va.data), lo, hi, w, t->ndim);
+  } else if (va.codec == HJT_CODEC_RAW_F32) {
+    v = blend(static_cast<const float*>(va.data), lo, hi, w, t->ndim);
+  } else if (va.codec == HJT_CODEC_TILED) {
+    if (cache) {
+      if (cache->table != t) return HJT_ERR_ARGUMENT;
+      v = compressed_blend(t, cache, situation, l0, l1, w);
+    } else {
+      auto* lock = const_cast<int*>(&t->cache_lock);
+      while (__atomic_exchange_n(lock, 1, __ATOMIC_ACQUIRE)) {
+      }
+      v = compressed_blend(t, t->cache, situation, l0, l1, w);
+      __atomic_store_n(lock, 0, __ATOMIC_RELEASE);
+    }
+  } else if (va.codec == HJT_CODEC_BLOCKQ || va.codec == HJT_CODEC_TT) {
+    v = compressed_blend(t, nullptr, situation, l0, l1, w);
+  } else {
+    return HJT_ERR_CODEC;
+  }
   if (outside2 > 0.0) {
     *value = v + t->outside_slope * std::sqrt(outside2);
     return HJT_OUTSIDE;
   }
   *value = v;
   return HJT_OK;
+}
+
+}  // namespace
+
+extern "C" {
+
+hjt_status hjt_value(const hjt_table* t, uint32_t situation, const double* x, double* value) {
+  return value_impl(t, nullptr, situation, x, value);
+}
+
+hjt_status hjt_value_cached(const hjt_table* t, hjt_cache* cache, uint32_t situation, const double* x, double* value) {
+  if (!cache) return HJT_ERR_ARGUMENT;
+  return value_impl(t, cache, situation, x, value);
+}
+
+uint64_t hjt_node_count(const hjt_table* t) { return t ? t->node_count : 0; }
+
+hjt_status hjt_decode_values(const hjt_table* t, uint32_t situation, double* out, uint64_t count) {
+  if (!t || !out || situation >= t->situation_count || count != t->node_count) return HJT_ERR_ARGUMENT;
+  return hjtab::detail::decode_all(t, t->values[situation], out);
+}
+
+hjt_status hjt_decode_payload(uint32_t codec, const void* payload, uint64_t length, uint32_t ndim,
+                              const uint32_t* shape, double* out) {
+  if (!payload || !shape || !out || ndim < 1 || ndim > HJT_MAX_DIMS) return HJT_ERR_ARGUMENT;
+  hjt_table t{};  // just the shape: the decoders read nothing else
+  t.ndim = ndim;
+  t.node_count = 1;
+  for (std::uint32_t k = ndim; k-- > 0;) {
+    if (shape[k] < 1) return HJT_ERR_ARGUMENT;
+    t.axes[k].n = shape[k];
+    t.strides[k] = t.node_count;
+    t.node_count *= shape[k];
+  }
+  hjtab::detail::ValueArray va{};
+  va.data = payload;
+  va.codec = codec;
+  va.length = length;
+  if (codec != HJT_CODEC_RAW_F64 && codec != HJT_CODEC_RAW_F32 && hjtab::detail::parse_compressed(&t, va))
+    return HJT_ERR_LAYOUT;
+  return hjtab::detail::decode_all(&t, va, out);
 }
 
 }  // extern "C"

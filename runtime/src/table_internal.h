@@ -16,12 +16,35 @@ struct RuntimeAxis {
   char unit[HJT_UNIT_SIZE + 1];
 };
 
+// One situation's values; the compressed fields are parsed and checked once at open.
 struct ValueArray {
   const void* data;
-  std::uint32_t codec;  // HJT_CODEC_RAW_F64 or HJT_CODEC_RAW_F32
+  std::uint32_t codec;  // HJT_CODEC_*
+  std::uint64_t length;
+  std::uint32_t block[HJT_MAX_DIMS];       // TILED/BLOCKQ/ZFP block edge per axis
+  std::uint32_t block_grid[HJT_MAX_DIMS];  // blocks per axis
+  std::uint64_t block_stride[HJT_MAX_DIMS];  // row-major strides of the block grid
+  std::uint64_t block_count;
+  std::uint64_t block_values;  // nodes in a full block
+  double step;
+  std::uint32_t rank[HJT_MAX_DIMS + 1];  // TT
+  const unsigned char* cores[HJT_MAX_DIMS];  // TT cores (8-aligned float64)
 };
 
 }  // namespace hjtab::detail
+
+// A decoded-tile cache: `slots` tiles of `slot_values` doubles, least-recently-used replacement.
+struct hjt_cache {
+  const hjt_table* table;
+  std::uint32_t slots;
+  std::uint32_t last;          // slot of the latest hit, tried first
+  std::uint64_t slot_values;
+  std::uint64_t clock;
+  std::uint64_t hits, decodes;
+  double* data;                // slots * slot_values
+  std::uint64_t* keys;         // 0 = empty, else (situation << 40 | tile) + 1
+  std::uint64_t* stamps;
+};
 
 struct hjt_table {
   const unsigned char* base;
@@ -42,4 +65,23 @@ struct hjt_table {
   std::uint32_t section_count;
   const char* metadata;
   std::size_t metadata_length;
+  hjt_cache* cache;     // shared cache for hjt_value on TILED situations (null if none)
+  int cache_lock;       // spin lock guarding `cache` (__atomic builtins)
 };
+
+namespace hjtab::detail {
+
+// Checks a compressed VALUES payload against the grid and fills the parsed fields of `va`;
+// returns nullptr when it is consistent, else a static message for the open report.
+const char* parse_compressed(const hjt_table* t, ValueArray& va);
+// Decodes every node of a situation into out (row-major, node_count doubles).
+hjt_status decode_all(const hjt_table* t, const ValueArray& va, double* out);
+// Value of node (multi-index g) through the codec; `cache` serves TILED situations.
+double node_value(const hjt_table* t, hjt_cache* cache, std::uint32_t situation, const std::uint32_t* g);
+// Multilinear interpolation of a TT situation at cell i0/i1 with weights w (no decompression).
+double tt_interpolate(const hjt_table* t, const ValueArray& va, const std::uint32_t* i0,
+                      const std::uint32_t* i1, const double* w);
+hjt_cache* cache_create(const hjt_table* t, std::uint32_t slots);
+void cache_destroy(hjt_cache* c);
+
+}  // namespace hjtab::detail

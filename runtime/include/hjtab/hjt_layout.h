@@ -53,9 +53,57 @@ enum {
 enum {
   HJT_CODEC_NONE = 0,    /* structured bytes as described by the section type */
   HJT_CODEC_RAW_F64 = 1, /* grid-sized array of float64, row-major, last axis fastest */
-  HJT_CODEC_RAW_F32 = 2  /* grid-sized array of float32, row-major, last axis fastest */
-  /* 16 and up: compressed codecs (compress/ issue). */
+  HJT_CODEC_RAW_F32 = 2, /* grid-sized array of float32, row-major, last axis fastest */
+  /* Compressed VALUES codecs (docs/format.md, "Compressed codecs"). The runtime decodes TILED,
+   * BLOCKQ and TT; ZFP and ZSTD are archival: they open, but hjt_value answers HJT_ERR_CODEC. */
+  HJT_CODEC_TILED = 16,  /* hjt_tiled_header, tile index, range-coded interpolation residuals */
+  HJT_CODEC_BLOCKQ = 17, /* hjt_blockq_header, block index, bit-packed quantised blocks */
+  HJT_CODEC_TT = 18,     /* hjt_tt_header, tensor-train cores (float64) */
+  HJT_CODEC_ZFP = 19,    /* hjt_zfp_header, block index, libzfp fixed-accuracy streams */
+  HJT_CODEC_ZSTD = 20    /* zstd frame of the RAW_F64 bytes (lossless) */
 };
+
+/* TILED payload: this header; tile_count + 1 uint64 offsets (from the payload start; the last is
+ * the payload length); the tiles in row-major tile order. Each tile: one predictor byte
+ * (0 linear, 1 cubic), then a binary range-coded stream of quantised residuals. */
+typedef struct hjt_tiled_header {
+  uint32_t ndim;
+  uint32_t tile_count;
+  uint32_t tile[HJT_MAX_DIMS]; /* tile edge in nodes per axis; edge tiles are clipped */
+  double step;                 /* quantisation step, 2 eps (slightly less, see docs) */
+  uint64_t reserved[2];
+} hjt_tiled_header;
+
+/* BLOCKQ payload: this header; block_count uint32 offsets (from the payload start); block records
+ * (float32 base, uint8 bits, then node-count * bits packed LSB-first); 8 zero bytes of padding. */
+typedef struct hjt_blockq_header {
+  uint32_t ndim;
+  uint32_t block_count;
+  uint32_t block[HJT_MAX_DIMS]; /* block edge in nodes per axis; edge blocks are clipped */
+  double step;
+  uint64_t reserved[2];
+} hjt_blockq_header;
+#define HJT_BLOCKQ_RAW_BITS 64 /* a block stored as float64 values instead of quantised */
+
+/* TT payload: this header, then for each axis k the core, n_k x rank[k] x rank[k+1] float64,
+ * index-major ([i][a][b]). V(i_0..i_d-1) = G_0[i_0] G_1[i_1] ... (rank[0] = rank[ndim] = 1). */
+#define HJT_TT_MAX_RANK 256
+typedef struct hjt_tt_header {
+  uint32_t ndim;
+  uint32_t reserved;
+  uint32_t rank[HJT_MAX_DIMS + 1];
+  uint32_t reserved2;
+} hjt_tt_header;
+
+/* ZFP payload: this header; block_count + 1 uint64 offsets; one zfp stream per block
+ * (zfp_stream_set_accuracy(tolerance), no zfp header; block extents as BLOCKQ). */
+typedef struct hjt_zfp_header {
+  uint32_t ndim;
+  uint32_t block_count;
+  uint32_t block[HJT_MAX_DIMS];
+  double tolerance;
+  uint64_t reserved[2];
+} hjt_zfp_header;
 
 /* One entry of the section table. */
 typedef struct hjt_section_entry {
@@ -104,6 +152,10 @@ static_assert(sizeof(hjt_section_entry) == 48, "hjt_section_entry must be 48 byt
 static_assert(sizeof(hjt_grid_header) == 16, "hjt_grid_header must be 16 bytes");
 static_assert(sizeof(hjt_axis_record) == 72, "hjt_axis_record must be 72 bytes");
 static_assert(sizeof(hjt_situations_header) == 8, "hjt_situations_header must be 8 bytes");
+static_assert(sizeof(hjt_tiled_header) == 64, "hjt_tiled_header must be 64 bytes");
+static_assert(sizeof(hjt_blockq_header) == 64, "hjt_blockq_header must be 64 bytes");
+static_assert(sizeof(hjt_tt_header) == 48, "hjt_tt_header must be 48 bytes");
+static_assert(sizeof(hjt_zfp_header) == 64, "hjt_zfp_header must be 64 bytes");
 #endif
 
 #endif /* HJTAB_HJT_LAYOUT_H */

@@ -78,6 +78,30 @@ hjt_status hjt_section(const hjt_table* table, uint32_t index, hjt_section_view*
  * to the box is added, and HJT_OUTSIDE is returned with the value written. Thread-safe. */
 hjt_status hjt_value(const hjt_table* table, uint32_t situation, const double* x, double* value);
 
+/* Compressed tables (docs/compression.md). TILED situations are served from decoded-tile caches:
+ * hjt_open allocates a shared one of HJT_DEFAULT_CACHE_SLOTS tiles, which hjt_value uses behind
+ * a spin lock (thread-safe, but threads then take turns). For parallel queries give each thread
+ * its own cache, created before the control loop; hjt_value_cached then takes no lock and
+ * allocates nothing. A cache is used by one thread at a time and belongs to one table. */
+#define HJT_DEFAULT_CACHE_SLOTS 8
+typedef struct hjt_cache hjt_cache;
+hjt_cache* hjt_cache_create(const hjt_table* table, uint32_t slots); /* NULL on failure */
+void hjt_cache_destroy(hjt_cache* cache);
+hjt_status hjt_value_cached(const hjt_table* table, hjt_cache* cache, uint32_t situation,
+                            const double* x, double* value);
+/* Tile lookups served without decoding, and tiles decoded, since the cache was created. */
+void hjt_cache_stats(const hjt_cache* cache, uint64_t* hits, uint64_t* decodes);
+const hjt_cache* hjt_shared_cache(const hjt_table* table); /* NULL without TILED situations */
+
+/* Every node of a situation, decoded (row-major, last axis fastest), for tools: `count` must be
+ * the grid's node count. HJT_ERR_CODEC for codecs the runtime does not decode (ZFP, ZSTD). */
+uint64_t hjt_node_count(const hjt_table* table);
+hjt_status hjt_decode_values(const hjt_table* table, uint32_t situation, double* out, uint64_t count);
+/* The same for a bare VALUES payload of a grid with the given shape (ndim node counts), so the
+ * offline encoder verifies its output with the very decoder the vehicle runs. */
+hjt_status hjt_decode_payload(uint32_t codec, const void* payload, uint64_t length, uint32_t ndim,
+                              const uint32_t* shape, double* out);
+
 #ifdef __cplusplus
 } /* extern "C" */
 #endif

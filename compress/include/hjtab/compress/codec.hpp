@@ -1,0 +1,60 @@
+// Error-bounded codecs for value tables: encode with a tolerance, verify by decoding, decode.
+// Every encoding is checked node by node after the fact; one violating its bound is refused.
+#pragma once
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "hjtab/tables/grid.hpp"
+
+namespace hjtab::compress {
+
+enum class Codec { kAuto, kTiled, kBlockq, kZfp, kTt, kLossless };
+
+Codec parse_codec(const std::string& name);  // throws hjtab::Error on an unknown name
+const char* codec_name(Codec codec);
+Codec codec_of_id(std::uint32_t codec_id);   // HJT_CODEC_* -> Codec
+// True when the onboard runtime decodes the codec (so hjt_value answers on it).
+bool runtime_decodable(Codec codec);
+
+struct EncodeOptions {
+  Codec codec = Codec::kAuto;
+  double tolerance = 0.0;    // absolute max |V - V'| over the nodes
+  std::uint32_t tile = 32;   // TILED tile edge (nodes per axis)
+  std::uint32_t block = 4;   // BLOCKQ block edge
+  std::uint32_t zfp_block = 16;
+};
+
+struct Encoded {
+  Codec codec = Codec::kTiled;
+  std::uint32_t codec_id = 0;            // HJT_CODEC_*
+  std::vector<unsigned char> payload;
+  double tolerance = 0.0;
+  double max_error = 0.0;                // measured over every node after decoding
+  std::string parameters_json = "{}";    // codec parameters (tile, step, ranks, ...)
+  double encode_seconds = 0.0;
+  double decode_seconds = 0.0;           // the verifying full decode
+};
+
+// Encodes and verifies; throws hjtab::Error(kNumerical) if the measured error exceeds the
+// tolerance (never returns an encoding that violates it). kAuto tries every runtime-decodable
+// codec and returns the smallest.
+Encoded encode(const Grid& grid, std::span<const double> values, const EncodeOptions& options);
+
+// Full decode of a payload (runtime codecs through the runtime's own decoder).
+std::vector<double> decode(const Grid& grid, std::uint32_t codec_id, std::span<const unsigned char> payload);
+
+// The individual encoders (no verification; encode() calls them and verifies).
+std::vector<unsigned char> encode_tiled(const Grid& grid, std::span<const double> v, double tol, std::uint32_t tile);
+std::vector<unsigned char> encode_blockq(const Grid& grid, std::span<const double> v, double tol, std::uint32_t block);
+std::vector<unsigned char> encode_tt(const Grid& grid, std::span<const double> v, double tol, std::string& params);
+std::vector<unsigned char> encode_zfp(const Grid& grid, std::span<const double> v, double tol, std::uint32_t block);
+std::vector<unsigned char> encode_lossless(std::span<const double> v);
+std::vector<double> decode_zfp(const Grid& grid, std::span<const unsigned char> payload);
+std::vector<double> decode_lossless(const Grid& grid, std::span<const unsigned char> payload);
+
+// The quantisation step used for a tolerance: a hair under 2 tol, so rounding cannot exceed it.
+double quant_step(double tol);
+
+}  // namespace hjtab::compress

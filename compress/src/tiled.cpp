@@ -1,0 +1,83 @@
+// TILED encoder: independent tiles, multilevel interpolation predictor, quantisation with a step
+// of 2 eps, adaptive binary range coding of the residuals (layout in docs/format.md).
+#include <cmath>
+#include <cstring>
+
+#include "blocks.hpp"
+#include "hjtab/compress/codec.hpp"
+#include "hjtab/error.hpp"
+#include "interp_order.h"
+#include "range_encoder.hpp"
+
+namespace hjtab::compress {
+namespace {
+
+using detail::Box;
+
+constexpr double kEscapeBound = 1125899906842624.0;  // 2^50: larger residuals are sent verbatim
+
+std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, const std::vector<double>& orig, double tol,
+                                       double step, bool cubic) {
+  std::vector<unsigned char> out{static_cast<unsigned char>(cubic ? 1 : 0)};
+  detail::RangeEncoder re(out);
+  detail::ResidualModel model;
+  model.reset();
+  int prev_nz = 0;
+  std::int64_t str[HJT_MAX_DIMS];
+  std::int64_t s = 1;
+  for (std::size_t k = d; k-- > 0;) {
+    str[k] = s;
+    s *= box.ext[k];
+  }
+  std::vector<double> rec(box.nodes);
+  hjtab::detail::interp_order(static_cast<std::uint32_t>(d), box.ext, str, cubic, rec.data(),
+                              [&](std::int64_t off, double pred, int level) {
+    const double x = orig[static_cast<std::size_t>(off)];
+    const double dq = (x - pred) / step;
+    if (std::fabs(dq) < kEscapeBound) {
+      const auto q = static_cast<std::int64_t>(std::llround(dq));
+      const double r = pred + step * static_cast<double>(q);
+      if (std::fabs(r - x) <= tol) {
+        detail::encode_residual(re, model, level, prev_nz, false, q, 0.0);
+        return r;
+      }
+    }
+    detail::encode_residual(re, model, level, prev_nz, true, 0, x);  // keeps the bound whatever happens
+    return x;
+  });
+  re.finish();
+  return out;
+}
+
+}  // namespace
+
+double quant_step(double tol) { return 2.0 * tol * (1.0 - 1e-9); }
+
+std::vector<unsigned char> encode_tiled(const Grid& grid, std::span<const double> v, double tol, std::uint32_t tile) {
+  if (!(tol > 0)) throw Error(ErrorCode::kInvalidArgument, "tiled codec: tolerance must be > 0, got " + std::to_string(tol));
+  if (tile < 2) throw Error(ErrorCode::kInvalidArgument, "tiled codec: tile edge must be >= 2, got " + std::to_string(tile));
+  hjt_tiled_header h{};
+  h.ndim = static_cast<std::uint32_t>(grid.ndim());
+  const std::vector<Box> boxes = detail::cut_boxes(grid, tile, h.tile);
+  h.tile_count = static_cast<std::uint32_t>(boxes.size());
+  h.step = quant_step(tol);
+  std::vector<std::vector<unsigned char>> streams(boxes.size());
+  for (std::size_t b = 0; b < boxes.size(); ++b) {
+    const std::vector<double> orig = detail::gather(grid, boxes[b], v.data());
+    auto lin = encode_tile(grid.ndim(), boxes[b], orig, tol, h.step, false);
+    auto cub = encode_tile(grid.ndim(), boxes[b], orig, tol, h.step, true);
+    streams[b] = cub.size() < lin.size() ? std::move(cub) : std::move(lin);
+  }
+  std::vector<unsigned char> out;
+  detail::put(out, h);
+  std::uint64_t offset = sizeof h + (boxes.size() + 1) * 8;
+  for (const auto& s : streams) {
+    detail::put(out, offset);
+    offset += s.size();
+  }
+  detail::put(out, offset);
+  for (const auto& s : streams) out.insert(out.end(), s.begin(), s.end());
+  return out;
+}
+
+}  // namespace hjtab::compress

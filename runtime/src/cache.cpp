@@ -1,0 +1,55 @@
+// Decoded-tile caches: the table's shared one (behind a spin lock) and per-thread handles.
+#include <cstdlib>
+
+#include "table_internal.h"
+
+namespace hjtab::detail {
+
+hjt_cache* cache_create(const hjt_table* t, std::uint32_t slots) {
+  if (!t || slots == 0) return nullptr;
+  std::uint64_t slot_values = 0;
+  for (std::uint32_t s = 0; s < t->situation_count; ++s)
+    if (t->values[s].codec == HJT_CODEC_TILED && t->values[s].block_values > slot_values)
+      slot_values = t->values[s].block_values;
+  if (slot_values == 0) slot_values = 1;  // no TILED situation: a valid, unused cache
+  auto* c = static_cast<hjt_cache*>(std::calloc(1, sizeof(hjt_cache)));
+  if (!c) return nullptr;
+  c->table = t;
+  c->slots = slots;
+  c->slot_values = slot_values;
+  c->data = static_cast<double*>(std::malloc(slots * slot_values * sizeof(double)));
+  c->keys = static_cast<std::uint64_t*>(std::calloc(slots, sizeof(std::uint64_t)));
+  c->stamps = static_cast<std::uint64_t*>(std::calloc(slots, sizeof(std::uint64_t)));
+  if (!c->data || !c->keys || !c->stamps) {
+    cache_destroy(c);
+    return nullptr;
+  }
+  return c;
+}
+
+void cache_destroy(hjt_cache* c) {
+  if (!c) return;
+  std::free(c->data);
+  std::free(c->keys);
+  std::free(c->stamps);
+  std::free(c);
+}
+
+}  // namespace hjtab::detail
+
+extern "C" {
+
+hjt_cache* hjt_cache_create(const hjt_table* table, uint32_t slots) {
+  return hjtab::detail::cache_create(table, slots);
+}
+
+void hjt_cache_destroy(hjt_cache* cache) { hjtab::detail::cache_destroy(cache); }
+
+void hjt_cache_stats(const hjt_cache* cache, uint64_t* hits, uint64_t* decodes) {
+  if (hits) *hits = cache ? cache->hits : 0;
+  if (decodes) *decodes = cache ? cache->decodes : 0;
+}
+
+const hjt_cache* hjt_shared_cache(const hjt_table* table) { return table ? table->cache : nullptr; }
+
+}  // extern "C"

@@ -1,0 +1,292 @@
+// Runtime decoders of the compressed VALUES codecs: TILED (through the cache), BLOCKQ, TT.
+#include <cmath>
+#include <cstring>
+
+#include "interp_order.h"
+#include "range_decoder.h"
+#include "table_internal.h"
+
+namespace hjtab::detail {
+namespace {
+
+constexpr std::uint64_t kMaxTileValues = 1ULL << 24;  // a decoded tile must fit a cache slot
+
+std::uint64_t read_u64(const unsigned char* p) {
+  std::uint64_t v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+std::uint32_t read_u32(const unsigned char* p) {
+  std::uint32_t v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+// Shared by TILED, BLOCKQ and ZFP: block edges, block grid, strides; nullptr when consistent.
+const char* parse_blocks(const hjt_table* t, ValueArray& va, std::uint32_t ndim, std::uint32_t count, const std::uint32_t* block) {
+  if (ndim != t->ndim) return "header ndim differs from the grid";
+  std::uint64_t n = 1, vals = 1;
+  for (std::uint32_t k = 0; k < ndim; ++k) {
+    if (block[k] < 1 || block[k] > t->axes[k].n) return "block edge outside 1..n of its axis";
+    va.block[k] = block[k];
+    va.block_grid[k] = (t->axes[k].n + block[k] - 1) / block[k];
+    n *= va.block_grid[k];
+    vals *= block[k];
+    if (vals > kMaxTileValues) return "block larger than 2^24 nodes";
+  }
+  if (n != count) return "block count does not match the grid and block edges";
+  std::uint64_t stride = 1;
+  for (std::uint32_t k = ndim; k-- > 0;) {
+    va.block_stride[k] = stride;
+    stride *= va.block_grid[k];
+  }
+  va.block_count = n;
+  va.block_values = vals;
+  return nullptr;
+}
+
+// Offset table of count+1 uint64 entries after a 64-byte header: increasing, inside the payload.
+const char* check_offsets64(const ValueArray& va, std::uint64_t count) {
+  const auto* p = static_cast<const unsigned char*>(va.data);
+  const std::uint64_t first = sizeof(hjt_tiled_header) + (count + 1) * 8;
+  if (va.length < first) return "payload shorter than its block index";
+  std::uint64_t prev = first;
+  for (std::uint64_t i = 0; i <= count; ++i) {
+    const std::uint64_t o = read_u64(p + sizeof(hjt_tiled_header) + i * 8);
+    if (o < prev || o > va.length) return "block index not increasing or outside the payload";
+    prev = o;
+  }
+  if (prev != va.length) return "last block offset is not the payload length";
+  return nullptr;
+}
+
+// Nodes of block b: origin and extents (edge blocks clipped to the grid).
+void block_box(const hjt_table* t, const ValueArray& va, std::uint64_t b, std::uint32_t* origin, std::uint32_t* ext) {
+  for (std::uint32_t k = 0; k < t->ndim; ++k) {
+    const std::uint32_t bk = static_cast<std::uint32_t>((b / va.block_stride[k]) % va.block_grid[k]);
+    origin[k] = bk * va.block[k];
+    const std::uint32_t left = t->axes[k].n - origin[k];
+    ext[k] = left < va.block[k] ? left : va.block[k];
+  }
+}
+
+}  // namespace
+
+const char* parse_compressed(const hjt_table* t, ValueArray& va) {
+  const auto* p = static_cast<const unsigned char*>(va.data);
+  switch (va.codec) {
+    case HJT_CODEC_TILED:
+    case HJT_CODEC_ZFP: {
+      hjt_tiled_header h;  // hjt_zfp_header has the same layout
+      if (va.length < sizeof h) return "payload shorter than its header";
+      std::memcpy(&h, p, sizeof h);
+      if (const char* e = parse_blocks(t, va, h.ndim, h.tile_count, h.tile)) return e;
+      if (!(std::isfinite(h.step) && h.step >= 0)) return "step/tolerance not finite and >= 0";
+      va.step = h.step;
+      return check_offsets64(va, va.block_count);
+    }
+    case HJT_CODEC_BLOCKQ: {
+      hjt_blockq_header h;
+      if (va.length < sizeof h + 8) return "payload shorter than its header";
+      std::memcpy(&h, p, sizeof h);
+      if (const char* e = parse_blocks(t, va, h.ndim, h.block_count, h.block)) return e;
+      if (!(std::isfinite(h.step) && h.step > 0)) return "step not finite and > 0";
+      va.step = h.step;
+      const std::uint64_t first = sizeof h + va.block_count * 4;
+      if (va.length < first + 8) return "payload shorter than its block index";
+      std::uint32_t ext[HJT_MAX_DIMS], origin[HJT_MAX_DIMS];
+      for (std::uint64_t b = 0; b < va.block_count; ++b) {
+        const std::uint64_t o = read_u32(p + sizeof h + b * 4);
+        if (o < first || o + 5 > va.length - 8) return "block offset outside the payload";
+        const std::uint32_t bits = p[o + 4];
+        if (bits > 56 && bits != HJT_BLOCKQ_RAW_BITS) return "block bit width above 56";
+        block_box(t, va, b, origin, ext);
+        std::uint64_t nodes = 1;
+        for (std::uint32_t k = 0; k < t->ndim; ++k) nodes *= ext[k];
+        if (o + 5 + (nodes * bits + 7) / 8 > va.length - 8) return "block data runs past the payload";
+      }
+      return nullptr;
+    }
+    case HJT_CODEC_TT: {
+      hjt_tt_header h;
+      if (va.length < sizeof h) return "payload shorter than its header";
+      std::memcpy(&h, p, sizeof h);
+      if (h.ndim != t->ndim) return "header ndim differs from the grid";
+      if (h.rank[0] != 1 || h.rank[h.ndim] != 1) return "boundary ranks are not 1";
+      std::uint64_t off = sizeof h;
+      for (std::uint32_t k = 0; k <= h.ndim; ++k) {
+        if (h.rank[k] < 1 || h.rank[k] > HJT_TT_MAX_RANK) return "rank outside 1..HJT_TT_MAX_RANK";
+        va.rank[k] = h.rank[k];
+      }
+      for (std::uint32_t k = 0; k < h.ndim; ++k) {
+        va.cores[k] = p + off;
+        off += std::uint64_t{t->axes[k].n} * h.rank[k] * h.rank[k + 1] * 8;
+      }
+      if (off != va.length) return "payload length differs from the cores' size";
+      return nullptr;
+    }
+    case HJT_CODEC_ZSTD:
+      return nullptr;  // opaque to the runtime
+  }
+  return "unknown codec";
+}
+
+// Decodes tile b of a TILED situation into out (strides ostr, in doubles).
+void decode_tile(const hjt_table* t, const ValueArray& va, std::uint64_t b, double* out, const std::int64_t* ostr) {
+  const auto* p = static_cast<const unsigned char*>(va.data);
+  const std::uint64_t beg = read_u64(p + sizeof(hjt_tiled_header) + b * 8);
+  const std::uint64_t end = read_u64(p + sizeof(hjt_tiled_header) + (b + 1) * 8);
+  std::uint32_t origin[HJT_MAX_DIMS], ext[HJT_MAX_DIMS];
+  block_box(t, va, b, origin, ext);
+  const bool cubic = end > beg && p[beg] == 1;
+  RangeDecoder rd(p + beg + 1, p + end);
+  ResidualModel model;
+  model.reset();
+  int prev_nz = 0;
+  const double step = va.step;
+  interp_order(t->ndim, ext, ostr, cubic, out, [&](std::int64_t, double pred, int level) {
+    std::int64_t q;
+    double raw;
+    if (!decode_residual(rd, model, level, prev_nz, q, raw)) return raw;
+    return pred + step * static_cast<double>(q);
+  });
+}
+
+namespace {
+
+double blockq_node(const hjt_table* t, const ValueArray& va, const std::uint32_t* g) {
+  std::uint64_t b = 0, local = 0;
+  for (std::uint32_t k = 0; k < t->ndim; ++k) {
+    const std::uint32_t bk = g[k] / va.block[k];
+    b += bk * va.block_stride[k];
+  }
+  const auto* p = static_cast<const unsigned char*>(va.data);
+  const std::uint32_t o = read_u32(p + sizeof(hjt_blockq_header) + b * 4);
+  // Local row-major index inside the (possibly clipped) block.
+  for (std::uint32_t k = 0; k < t->ndim; ++k) {
+    const std::uint32_t org = g[k] / va.block[k] * va.block[k];
+    const std::uint32_t left = t->axes[k].n - org;
+    const std::uint32_t ext = left < va.block[k] ? left : va.block[k];
+    local = local * ext + (g[k] - org);
+  }
+  float base;
+  std::memcpy(&base, p + o, sizeof base);
+  const std::uint32_t bits = p[o + 4];
+  const unsigned char* data = p + o + 5;
+  if (bits == HJT_BLOCKQ_RAW_BITS) {
+    double v;
+    std::memcpy(&v, data + local * 8, sizeof v);
+    return v;
+  }
+  if (bits == 0) return static_cast<double>(base);
+  const std::uint64_t bit = local * bits;
+  std::uint64_t word;
+  std::memcpy(&word, data + bit / 8, sizeof word);  // the payload's 8-byte tail pad keeps this inside
+  const std::uint64_t q = (word >> (bit % 8)) & ((std::uint64_t{1} << bits) - 1);
+  return static_cast<double>(base) + va.step * static_cast<double>(q);
+}
+
+}  // namespace
+
+double tt_interpolate(const hjt_table* t, const ValueArray& va, const std::uint32_t* i0, const std::uint32_t* i1,
+                      const double* w) {
+  double x[HJT_TT_MAX_RANK], y[HJT_TT_MAX_RANK];
+  x[0] = 1.0;
+  for (std::uint32_t k = 0; k < t->ndim; ++k) {
+    const std::uint32_t ra = va.rank[k], rb = va.rank[k + 1];
+    const auto* g0 = reinterpret_cast<const double*>(va.cores[k]) + std::uint64_t{i0[k]} * ra * rb;
+    const auto* g1 = reinterpret_cast<const double*>(va.cores[k]) + std::uint64_t{i1[k]} * ra * rb;
+    const double wk = w[k], vk = 1.0 - w[k];
+    for (std::uint32_t b = 0; b < rb; ++b) y[b] = 0.0;
+    for (std::uint32_t a = 0; a < ra; ++a) {
+      const double xa0 = x[a] * vk, xa1 = x[a] * wk;
+      const double* r0 = g0 + std::uint64_t{a} * rb;
+      const double* r1 = g1 + std::uint64_t{a} * rb;
+      for (std::uint32_t b = 0; b < rb; ++b) y[b] += xa0 * r0[b] + xa1 * r1[b];
+    }
+    for (std::uint32_t b = 0; b < rb; ++b) x[b] = y[b];
+  }
+  return x[0];
+}
+
+double node_value(const hjt_table* t, hjt_cache* cache, std::uint32_t situation, const std::uint32_t* g) {
+  const ValueArray& va = t->values[situation];
+  switch (va.codec) {
+    case HJT_CODEC_BLOCKQ: return blockq_node(t, va, g);
+    case HJT_CODEC_TT: {
+      double w[HJT_MAX_DIMS] = {};
+      return tt_interpolate(t, va, g, g, w);
+    }
+    default: break;
+  }
+  // TILED through the cache.
+  std::uint64_t b = 0, local = 0;
+  for (std::uint32_t k = 0; k < t->ndim; ++k) {
+    const std::uint32_t bk = g[k] / va.block[k];
+    b += bk * va.block_stride[k];
+    local = local * va.block[k] + (g[k] - bk * va.block[k]);
+  }
+  const std::uint64_t key = ((std::uint64_t{situation} << 40) | b) + 1;
+  if (cache->keys[cache->last] == key) {
+    ++cache->hits;
+    return cache->data[cache->last * cache->slot_values + local];
+  }
+  std::uint32_t victim = 0;
+  for (std::uint32_t s = 0; s < cache->slots; ++s) {
+    if (cache->keys[s] == key) {
+      cache->last = s;
+      cache->stamps[s] = ++cache->clock;
+      ++cache->hits;
+      return cache->data[s * cache->slot_values + local];
+    }
+    if (cache->stamps[s] < cache->stamps[victim]) victim = s;
+  }
+  std::int64_t str[HJT_MAX_DIMS];
+  std::int64_t stride = 1;
+  for (std::uint32_t k = t->ndim; k-- > 0;) {
+    str[k] = stride;
+    stride *= va.block[k];
+  }
+  double* slot = cache->data + victim * cache->slot_values;
+  decode_tile(t, va, b, slot, str);
+  cache->keys[victim] = key;
+  cache->stamps[victim] = ++cache->clock;
+  cache->last = victim;
+  ++cache->decodes;
+  return slot[local];
+}
+
+hjt_status decode_all(const hjt_table* t, const ValueArray& va, double* out) {
+  std::int64_t gstr[HJT_MAX_DIMS];
+  for (std::uint32_t k = 0; k < t->ndim; ++k) gstr[k] = static_cast<std::int64_t>(t->strides[k]);
+  switch (va.codec) {
+    case HJT_CODEC_RAW_F64: std::memcpy(out, va.data, t->node_count * 8); return HJT_OK;
+    case HJT_CODEC_RAW_F32:
+      for (std::uint64_t i = 0; i < t->node_count; ++i) out[i] = static_cast<const float*>(va.data)[i];
+      return HJT_OK;
+    case HJT_CODEC_TILED:
+      for (std::uint64_t b = 0; b < va.block_count; ++b) {
+        std::uint32_t origin[HJT_MAX_DIMS], ext[HJT_MAX_DIMS];
+        block_box(t, va, b, origin, ext);
+        std::uint64_t o = 0;
+        for (std::uint32_t k = 0; k < t->ndim; ++k) o += origin[k] * t->strides[k];
+        decode_tile(t, va, b, out + o, gstr);
+      }
+      return HJT_OK;
+    case HJT_CODEC_BLOCKQ:
+    case HJT_CODEC_TT: {
+      std::uint32_t g[HJT_MAX_DIMS] = {};
+      const double zero[HJT_MAX_DIMS] = {};
+      for (std::uint64_t i = 0; i < t->node_count; ++i) {
+        out[i] = va.codec == HJT_CODEC_BLOCKQ ? blockq_node(t, va, g) : tt_interpolate(t, va, g, g, zero);
+        for (std::uint32_t k = t->ndim; k-- > 0;)
+          if (++g[k] < t->axes[k].n) break;
+          else g[k] = 0;
+      }
+      return HJT_OK;
+    }
+  }
+  return HJT_ERR_CODEC;
+}
+
+}  // namespace hjtab::detail

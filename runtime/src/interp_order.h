@@ -1,0 +1,71 @@
+// The TILED coding order and predictor (SZ3-style multilevel interpolation), shared by the
+// runtime decoder and the compress/ encoder so that both visit nodes identically.
+#pragma once
+#include <cstdint>
+
+#include "hjtab/hjt_layout.h"
+
+namespace hjtab::detail {
+
+// Visits every node of a box with extents e[0..ndim) whose values live at v[sum idx_k * str_k].
+// For each node in coding order it computes the prediction from already visited nodes and stores
+// v[off] = code(off, prediction, level). Level 0 is the finest half-stride; anchors get the top level.
+template <class Code>
+void interp_order(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t* str, bool cubic, double* v,
+                  Code&& code) {
+  std::uint32_t emax = 1;
+  for (std::uint32_t k = 0; k < ndim; ++k) emax = e[k] > emax ? e[k] : emax;
+  std::uint32_t s = 1;
+  int top = 0;
+  while (s + 1 < emax) s <<= 1, ++top;  // s >= emax - 1
+  std::uint32_t start[HJT_MAX_DIMS], step[HJT_MAX_DIMS], idx[HJT_MAX_DIMS];
+  auto sweep = [&](auto&& visit) {
+    for (std::uint32_t k = 0; k < ndim; ++k) {
+      if (start[k] >= e[k]) return;
+      idx[k] = start[k];
+    }
+    for (;;) {
+      std::int64_t off = 0;
+      for (std::uint32_t k = 0; k < ndim; ++k) off += idx[k] * str[k];
+      visit(off);
+      std::uint32_t k = ndim;
+      while (k-- > 0) {
+        idx[k] += step[k];
+        if (idx[k] < e[k]) break;
+        idx[k] = start[k];
+      }
+      if (k == static_cast<std::uint32_t>(-1)) return;
+    }
+  };
+  // Anchors: the nodes on the coarsest lattice, each predicted by the previous one.
+  for (std::uint32_t k = 0; k < ndim; ++k) start[k] = 0, step[k] = s;
+  double prev = 0.0;
+  sweep([&](std::int64_t off) { prev = v[off] = code(off, prev, top + 1); });
+  for (std::uint32_t h = s / 2, level = top - 1; h >= 1; h /= 2, --level) {
+    for (std::uint32_t k = 0; k < ndim; ++k) {
+      for (std::uint32_t j = 0; j < ndim; ++j) {
+        start[j] = j == k ? h : 0;
+        step[j] = j < k ? h : 2 * h;
+      }
+      const std::int64_t d = std::int64_t{h} * str[k];
+      sweep([&](std::int64_t off) {
+        const std::uint32_t i = idx[k];
+        double pred;
+        if (i + h < e[k]) {
+          if (cubic && i >= 3 * h && i + 3 * h < e[k])
+            pred = (-v[off - 3 * d] + 9.0 * v[off - d] + 9.0 * v[off + d] - v[off + 3 * d]) * 0.0625;
+          else
+            pred = 0.5 * (v[off - d] + v[off + d]);
+        } else if (i >= 3 * h) {
+          pred = 1.5 * v[off - d] - 0.5 * v[off - 3 * d];
+        } else {
+          pred = v[off - d];
+        }
+        v[off] = code(off, pred, static_cast<int>(level));
+      });
+    }
+    if (h == 1) break;
+  }
+}
+
+}  // namespace hjtab::detail

@@ -1,0 +1,102 @@
+// Binary adaptive range decoder and the residual model of the TILED codec (docs/format.md).
+// The encoder in compress/ mirrors it bit for bit; the verification after encoding proves it.
+#pragma once
+#include <cstdint>
+#include <cstring>
+
+namespace hjtab::detail {
+
+inline constexpr int kProbBits = 15;
+inline constexpr std::uint32_t kProbInit = 1u << (kProbBits - 1);
+inline constexpr int kAdaptShift = 5;
+inline constexpr std::uint32_t kTopValue = 1u << 24;
+inline constexpr int kModelLevels = 16;  // interpolation levels with their own contexts
+inline constexpr int kMagSlots = 16;     // unary exponent positions with their own contexts
+inline constexpr int kEscapeExponent = 63;
+
+class RangeDecoder {
+ public:
+  RangeDecoder(const unsigned char* p, const unsigned char* end) : p_(p), end_(end) {
+    for (int i = 0; i < 5; ++i) code_ = (code_ << 8) | next();
+  }
+  std::uint32_t bit(std::uint16_t& prob) {
+    const std::uint32_t bound = (range_ >> kProbBits) * prob;
+    std::uint32_t b;
+    if (code_ < bound) {
+      range_ = bound;
+      prob = static_cast<std::uint16_t>(prob + (((1u << kProbBits) - prob) >> kAdaptShift));
+      b = 0;
+    } else {
+      code_ -= bound;
+      range_ -= bound;
+      prob = static_cast<std::uint16_t>(prob - (prob >> kAdaptShift));
+      b = 1;
+    }
+    normalize();
+    return b;
+  }
+  std::uint64_t direct(int count) {
+    std::uint64_t v = 0;
+    for (int i = 0; i < count; ++i) {
+      range_ >>= 1;
+      std::uint32_t b = 0;
+      if (code_ >= range_) {
+        code_ -= range_;
+        b = 1;
+      }
+      v = (v << 1) | b;
+      normalize();
+    }
+    return v;
+  }
+
+ private:
+  std::uint32_t next() { return p_ < end_ ? *p_++ : 0u; }  // past the end reads zeros, never faults
+  void normalize() {
+    while (range_ < kTopValue) {  // a 15-bit probability can shrink the range by more than 8 bits
+      range_ <<= 8;
+      code_ = (code_ << 8) | next();
+    }
+  }
+  const unsigned char* p_;
+  const unsigned char* end_;
+  std::uint32_t code_ = 0;
+  std::uint32_t range_ = 0xFFFFFFFFu;
+};
+
+// Contexts of one tile: zero flag by (level, previous residual nonzero), sign and unary exponent by level.
+struct ResidualModel {
+  std::uint16_t zero[kModelLevels][2];
+  std::uint16_t sign[kModelLevels];
+  std::uint16_t mag[kModelLevels][kMagSlots];
+  void reset() {
+    for (auto& z : zero) z[0] = z[1] = kProbInit;
+    for (auto& s : sign) s = kProbInit;
+    for (auto& m : mag)
+      for (auto& b : m) b = kProbInit;
+  }
+};
+
+// One residual: returns false and sets `raw` for an escaped (verbatim float64) node, else sets q.
+inline bool decode_residual(RangeDecoder& rd, ResidualModel& m, int level, int& prev_nz, std::int64_t& q, double& raw) {
+  if (level >= kModelLevels) level = kModelLevels - 1;
+  if (rd.bit(m.zero[level][prev_nz]) == 0) {
+    prev_nz = 0;
+    q = 0;
+    return true;
+  }
+  prev_nz = 1;
+  const std::uint32_t negative = rd.bit(m.sign[level]);
+  int k = 0;
+  while (k < kEscapeExponent && rd.bit(m.mag[level][k < kMagSlots ? k : kMagSlots - 1])) ++k;
+  if (k == kEscapeExponent) {
+    const std::uint64_t bits = rd.direct(64);
+    std::memcpy(&raw, &bits, sizeof raw);
+    return false;
+  }
+  const std::int64_t mag = static_cast<std::int64_t>((std::uint64_t{1} << k) | rd.direct(k));
+  q = negative ? -mag : mag;
+  return true;
+}
+
+}  // namespace hjtab::detail
