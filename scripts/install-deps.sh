@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build pkgconf git ccache
   libeigen3-dev libsuitesparse-dev libboost-serialization-dev
   catch2 libbenchmark-dev
-  libzfp-dev libzstd-dev libxxhash-dev
+  libzfp-dev zfp libzstd-dev libxxhash-dev
   libhdf5-dev libmatio-dev libzip-dev
   libnanoflann-dev libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   pybind11-dev python3-dev python3-numpy python3-h5py python3-scipy python3-matplotlib

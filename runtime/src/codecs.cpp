@@ -226,10 +226,15 @@ double node_value(const hjt_table* t, hjt_cache* cache, std::uint32_t situation,
     b += bk * va.block_stride[k];
     local = local * va.block[k] + (g[k] - bk * va.block[k]);
   }
+  return tile_data(t, cache, situation, b)[local];
+}
+
+const double* tile_data(const hjt_table* t, hjt_cache* cache, std::uint32_t situation, std::uint64_t b) {
+  const ValueArray& va = t->values[situation];
   const std::uint64_t key = ((std::uint64_t{situation} << 40) | b) + 1;
   if (cache->keys[cache->last] == key) {
     ++cache->hits;
-    return cache->data[cache->last * cache->slot_values + local];
+    return cache->data + cache->last * cache->slot_values;
   }
   std::uint32_t victim = 0;
   for (std::uint32_t s = 0; s < cache->slots; ++s) {
@@ -237,7 +242,7 @@ double node_value(const hjt_table* t, hjt_cache* cache, std::uint32_t situation,
       cache->last = s;
       cache->stamps[s] = ++cache->clock;
       ++cache->hits;
-      return cache->data[s * cache->slot_values + local];
+      return cache->data + s * cache->slot_values;
     }
     if (cache->stamps[s] < cache->stamps[victim]) victim = s;
   }
@@ -253,7 +258,7 @@ double node_value(const hjt_table* t, hjt_cache* cache, std::uint32_t situation,
   cache->stamps[victim] = ++cache->clock;
   cache->last = victim;
   ++cache->decodes;
-  return slot[local];
+  return slot;
 }
 
 hjt_status decode_all(const hjt_table* t, const ValueArray& va, double* out) {

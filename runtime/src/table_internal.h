@@ -78,6 +78,8 @@ const char* parse_compressed(const hjt_table* t, ValueArray& va);
 hjt_status decode_all(const hjt_table* t, const ValueArray& va, double* out);
 // Value of node (multi-index g) through the codec; `cache` serves TILED situations.
 double node_value(const hjt_table* t, hjt_cache* cache, std::uint32_t situation, const std::uint32_t* g);
+// Decoded values of tile b (row-major with the full tile edges as strides), via the cache.
+const double* tile_data(const hjt_table* t, hjt_cache* cache, std::uint32_t situation, std::uint64_t b);
 // Multilinear interpolation of a TT situation at cell i0/i1 with weights w (no decompression).
 double tt_interpolate(const hjt_table* t, const ValueArray& va, const std::uint32_t* i0,
                       const std::uint32_t* i1, const double* w);

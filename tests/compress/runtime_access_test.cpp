@@ -80,7 +80,8 @@ TEST_CASE("the tile cache serves a slowly moving cloud of queries", "[compress][
   CHECK(worst <= 1e-3);
   std::uint64_t hits = 0, decodes = 0;
   hjt_cache_stats(cache, &hits, &decodes);
-  CHECK(hits + decodes == 200u * 50u * 8u);  // one lookup per corner
+  CHECK(hits + decodes >= 200u * 50u);      // one lookup per query when the cell is in one tile,
+  CHECK(hits + decodes <= 200u * 50u * 8u);  // one per corner when it straddles tiles
   CHECK(decodes < 100u);                     // 10^4 queries, a handful of tiles along the path
   hjt_cache_destroy(cache);
 }
