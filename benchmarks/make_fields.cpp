@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <string>
 
 #include "hjtab/formats/hjt.hpp"
 #include "support/fields.hpp"
@@ -17,8 +19,14 @@ int main(int argc, char** argv) {
   const std::size_t ny = argc > 3 ? std::strtoul(argv[3], nullptr, 10) : 101;
   const std::size_t nt = argc > 4 ? std::strtoul(argv[4], nullptr, 10) : 64;
   std::filesystem::create_directories(dir);
-  hjtab::formats::write_hjt(dir / "min_time.hjt", hjtab::test::min_time_field(nx, ny, nt));
-  hjtab::formats::write_hjt(dir / "smooth.hjt", hjtab::test::smooth_field(nx, ny, nt));
+  const auto write = [&](const char* name, const hjtab::Table& t) {
+    hjtab::formats::write_hjt(dir / (std::string(name) + ".hjt"), t);
+    // The bare float64 values too, for the zfp and zstd command-line tools.
+    std::ofstream raw(dir / (std::string(name) + ".f64"), std::ios::binary);
+    raw.write(reinterpret_cast<const char*>(t.values.data()), static_cast<std::streamsize>(t.values.size() * sizeof(double)));
+  };
+  write("min_time", hjtab::test::min_time_field(nx, ny, nt));
+  write("smooth", hjtab::test::smooth_field(nx, ny, nt));
   std::printf("wrote %s/{min_time,smooth}.hjt (%zux%zux%zu)\n", dir.c_str(), nx, ny, nt);
   return 0;
 }

@@ -17,8 +17,10 @@ using detail::Box;
 constexpr double kEscapeBound = 1125899906842624.0;  // 2^50: larger residuals are sent verbatim
 
 std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, const std::vector<double>& orig, double tol,
-                                       double step, bool cubic) {
-  std::vector<unsigned char> out{static_cast<unsigned char>(cubic ? 1 : 0)};
+                                       double step, bool cubic, int scheme) {
+  std::vector<unsigned char> out{static_cast<unsigned char>((cubic ? 1 : 0) | (scheme << 1))};
+  double steps[hjtab::detail::kMaxLevels];
+  hjtab::detail::level_steps(step, scheme, steps);
   detail::RangeEncoder re(out);
   detail::ResidualModel model;
   model.reset();
@@ -33,10 +35,10 @@ std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, const std:
   hjtab::detail::interp_order(static_cast<std::uint32_t>(d), box.ext, str, cubic, rec.data(),
                               [&](std::int64_t off, double pred, int level) {
     const double x = orig[static_cast<std::size_t>(off)];
-    const double dq = (x - pred) / step;
+    const double dq = (x - pred) / steps[level];
     if (std::fabs(dq) < kEscapeBound) {
       const auto q = static_cast<std::int64_t>(std::llround(dq));
-      const double r = pred + step * static_cast<double>(q);
+      const double r = pred + steps[level] * static_cast<double>(q);
       if (std::fabs(r - x) <= tol) {
         detail::encode_residual(re, model, level, prev_nz, false, q, 0.0);
         return r;
@@ -64,9 +66,11 @@ std::vector<unsigned char> encode_tiled(const Grid& grid, std::span<const double
   std::vector<std::vector<unsigned char>> streams(boxes.size());
   for (std::size_t b = 0; b < boxes.size(); ++b) {
     const std::vector<double> orig = detail::gather(grid, boxes[b], v.data());
-    auto lin = encode_tile(grid.ndim(), boxes[b], orig, tol, h.step, false);
-    auto cub = encode_tile(grid.ndim(), boxes[b], orig, tol, h.step, true);
-    streams[b] = cub.size() < lin.size() ? std::move(cub) : std::move(lin);
+    // Every predictor and step scheme; the smallest stream wins (the tile byte records which).
+    for (int mode = 0; mode < 2 * hjtab::detail::kStepSchemes; ++mode) {
+      auto s = encode_tile(grid.ndim(), boxes[b], orig, tol, h.step, (mode & 1) != 0, mode >> 1);
+      if (mode == 0 || s.size() < streams[b].size()) streams[b] = std::move(s);
+    }
   }
   std::vector<unsigned char> out;
   detail::put(out, h);

@@ -138,17 +138,18 @@ void decode_tile(const hjt_table* t, const ValueArray& va, std::uint64_t b, doub
   const std::uint64_t end = read_u64(p + sizeof(hjt_tiled_header) + (b + 1) * 8);
   std::uint32_t origin[HJT_MAX_DIMS], ext[HJT_MAX_DIMS];
   block_box(t, va, b, origin, ext);
-  const bool cubic = end > beg && p[beg] == 1;
+  const unsigned mode = end > beg ? p[beg] : 0u;
+  double steps[kMaxLevels];
+  level_steps(va.step, static_cast<int>((mode >> 1) & 3u), steps);
   RangeDecoder rd(p + beg + 1, p + end);
   ResidualModel model;
   model.reset();
   int prev_nz = 0;
-  const double step = va.step;
-  interp_order(t->ndim, ext, ostr, cubic, out, [&](std::int64_t, double pred, int level) {
+  interp_order(t->ndim, ext, ostr, (mode & 1u) != 0, out, [&](std::int64_t, double pred, int level) {
     std::int64_t q;
     double raw;
     if (!decode_residual(rd, model, level, prev_nz, q, raw)) return raw;
-    return pred + step * static_cast<double>(q);
+    return pred + steps[level] * static_cast<double>(q);
   });
 }
 

@@ -7,6 +7,21 @@
 
 namespace hjtab::detail {
 
+// Level-wise steps (as SZ3/QoZ): coarse nodes, few and predicting all others, get a finer step,
+// step / min(alpha^level, beta). The tile byte's bits 1-2 pick (alpha, beta); bit 0 is cubic.
+inline constexpr int kStepSchemes = 4;
+inline constexpr double kStepAlpha[kStepSchemes] = {1.0, 1.25, 1.5, 2.0};
+inline constexpr double kStepBeta[kStepSchemes] = {1.0, 2.0, 4.0, 8.0};
+inline constexpr int kMaxLevels = 34;
+
+inline void level_steps(double step, int scheme, double* steps) {
+  double f = 1.0;
+  for (int l = 0; l < kMaxLevels; ++l) {
+    steps[l] = step / (f < kStepBeta[scheme] ? f : kStepBeta[scheme]);
+    f *= kStepAlpha[scheme];
+  }
+}
+
 // Visits every node of a box with extents e[0..ndim) whose values live at v[sum idx_k * str_k].
 // For each node in coding order it computes the prediction from already visited nodes and stores
 // v[off] = code(off, prediction, level). Level 0 is the finest half-stride; anchors get the top level.

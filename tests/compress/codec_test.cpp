@@ -49,9 +49,7 @@ double off_grid_error(const Table& raw, const compress::Encoded& e, int n) {
   return worst;
 }
 
-}  // namespace
-
-TEST_CASE("every codec meets its bound on nodes and off-grid points", "[compress][codec]") {
+void check_bounds(int off_grid_points) {
   const Table kinked = min_time_field(25, 27, 16);
   const Table smooth = smooth_field(25, 27, 16);
   const auto codec = GENERATE(compress::Codec::kTiled, compress::Codec::kBlockq, compress::Codec::kTt,
@@ -74,8 +72,18 @@ TEST_CASE("every codec meets its bound on nodes and off-grid points", "[compress
     CHECK(worst == e.max_error);
     CHECK(e.payload.size() < table->values.size() * sizeof(double));  // it does compress
     // Interpolation is a convex combination of node values, so the bound carries off the grid.
-    CHECK(off_grid_error(*table, e, 100000) <= eps * (1 + 1e-12) + 1e-12);
+    CHECK(off_grid_error(*table, e, off_grid_points) <= eps * (1 + 1e-12) + 1e-12);
   }
+}
+
+}  // namespace
+
+TEST_CASE("every codec meets its bound on nodes and 2x10^4 off-grid points", "[compress][codec]") {
+  check_bounds(20000);
+}
+
+TEST_CASE("every codec meets its bound on nodes and 10^5 off-grid points", "[compress][codec][slow]") {
+  check_bounds(100000);
 }
 
 TEST_CASE("auto picks the smallest runtime-decodable encoding", "[compress][codec]") {
