@@ -1,4 +1,6 @@
 // Accessors and the value query: multilinear interpolation with periodic wrap and the outside policy.
+#include <sched.h>
+
 #include <cmath>
 #include <cstring>
 
@@ -159,8 +161,9 @@ hjt_status value_impl(const hjt_table* t, hjt_cache* cache, uint32_t situation, 
       v = compressed_blend(t, cache, situation, l0, l1, w);
     } else {
       auto* lock = const_cast<int*>(&t->cache_lock);
-      while (__atomic_exchange_n(lock, 1, __ATOMIC_ACQUIRE)) {
-      }
+      // Spin briefly, then yield: a preempted holder (a tile decode) must not burn a whole slice.
+      for (int spins = 0; __atomic_exchange_n(lock, 1, __ATOMIC_ACQUIRE); ++spins)
+        if (spins > 64) sched_yield();
       v = compressed_blend(t, t->cache, situation, l0, l1, w);
       __atomic_store_n(lock, 0, __ATOMIC_RELEASE);
     }

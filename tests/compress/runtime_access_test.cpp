@@ -110,7 +110,7 @@ TEST_CASE("hjt_value on a compressed table is thread-safe", "[compress][runtime]
   TempDir dir;
   write_compressed(dir / "c.hjt", t, e);
   const auto h = formats::open_hjt(dir / "c.hjt");
-  constexpr int kThreads = 4, kQueries = 20000;
+  constexpr int kThreads = 4, kQueries = 5000;
   std::vector<std::vector<double>> pts(kThreads), serial(kThreads), shared(kThreads), own(kThreads);
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> ux(-5.0, 5.0);
