@@ -29,6 +29,11 @@ const char* codec_name(std::uint32_t codec) {
     case HJT_CODEC_NONE: return "none";
     case HJT_CODEC_RAW_F64: return "raw-f64";
     case HJT_CODEC_RAW_F32: return "raw-f32";
+    case HJT_CODEC_TILED: return "tiled";
+    case HJT_CODEC_BLOCKQ: return "blockq";
+    case HJT_CODEC_TT: return "tt";
+    case HJT_CODEC_ZFP: return "zfp";
+    case HJT_CODEC_ZSTD: return "zstd";
   }
   return "unknown";
 }
