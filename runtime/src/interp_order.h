@@ -34,16 +34,21 @@ void interp_order(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t
   int top = 0;
   while (s + 1 < emax) s <<= 1, ++top;  // s >= emax - 1
   std::uint32_t start[HJT_MAX_DIMS], step[HJT_MAX_DIMS], idx[HJT_MAX_DIMS];
+  // Rows along the last axis are walked in a tight loop; the odometer runs over the others.
   auto sweep = [&](auto&& visit) {
     for (std::uint32_t k = 0; k < ndim; ++k) {
       if (start[k] >= e[k]) return;
       idx[k] = start[k];
     }
+    const std::uint32_t last = ndim - 1;
+    const std::int64_t inner = std::int64_t{step[last]} * str[last];
     for (;;) {
       std::int64_t off = 0;
-      for (std::uint32_t k = 0; k < ndim; ++k) off += idx[k] * str[k];
-      visit(off);
-      std::uint32_t k = ndim;
+      for (std::uint32_t k = 0; k < last; ++k) off += idx[k] * str[k];
+      off += idx[last] * str[last];
+      for (idx[last] = start[last]; idx[last] < e[last]; idx[last] += step[last], off += inner) visit(off);
+      idx[last] = start[last];
+      std::uint32_t k = last;
       while (k-- > 0) {
         idx[k] += step[k];
         if (idx[k] < e[k]) break;
