@@ -105,7 +105,8 @@ hjt_status hjt_section(const hjt_table* t, uint32_t index, hjt_section_view* vie
 namespace {
 
 // Value through the codec: the 2^d corners one by one (TILED via `cache`), TT without decompression.
-double compressed_blend(const hjt_table* t, hjt_cache* cache, std::uint32_t situation, const std::uint32_t* i0,
+// Kept out of line so the raw path of value_impl stays as small as before compression existed.
+__attribute__((noinline)) double compressed_blend(const hjt_table* t, hjt_cache* cache, std::uint32_t situation, const std::uint32_t* i0,
                         const std::uint32_t* i1, const double* w) {
   const hjtab::detail::ValueArray& va = t->values[situation];
   if (va.codec == HJT_CODEC_TT) return hjtab::detail::tt_interpolate(t, va, i0, i1, w);
