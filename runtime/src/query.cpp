@@ -81,7 +81,8 @@ const char* hjt_param_name(const hjt_table* t, uint32_t param) {
 
 hjt_status hjt_situation_params(const hjt_table* t, uint32_t situation, double* params) {
   if (!t || situation >= t->situation_count || (t->param_count > 0 && !params)) return HJT_ERR_ARGUMENT;
-  std::memcpy(params, t->params + std::size_t{situation} * t->param_count, t->param_count * sizeof(double));
+  if (t->param_count > 0)  // memcpy with a null pointer is undefined even for 0 bytes
+    std::memcpy(params, t->params + std::size_t{situation} * t->param_count, t->param_count * sizeof(double));
   return HJT_OK;
 }
 
