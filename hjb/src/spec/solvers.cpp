@@ -9,11 +9,15 @@ namespace detail {
 void validate_semi_lagrangian(const std::string& toml, const std::string& source);
 Table solve_semi_lagrangian_spec(const std::string& toml, const std::string& source,
                                  const Grid& grid, const SolveObserver& observer);
+void validate_levelset(const std::string& toml, const std::string& source);
+Table solve_levelset_spec(const std::string& toml, const std::string& source, const Grid& grid,
+                          const SolveObserver& observer);
 }  // namespace detail
 
 namespace {
 const SolverEntry kSolvers[] = {
     {"semi_lagrangian", &detail::validate_semi_lagrangian, &detail::solve_semi_lagrangian_spec},
+    {"levelset", &detail::validate_levelset, &detail::solve_levelset_spec},
 };
 }  // namespace
 

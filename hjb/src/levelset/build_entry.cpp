@@ -1,0 +1,62 @@
+// The level-set solver behind `solver = "levelset"` in a build spec: the [levelset] section is
+// solved on the spec's [grid] (its axes are taken from there unless the section repeats them).
+#include <nlohmann/json.hpp>
+#include <toml++/toml.h>
+
+#include "hjtab/error.hpp"
+#include "hjtab/hjb/levelset/spec.hpp"
+#include "hjtab/hjb/spec.hpp"
+
+namespace hjtab::hjb::detail {
+namespace {
+
+levelset::LevelSetSpec read(const std::string& situation_toml, const std::string& source, const Grid* grid) {
+  toml::table root;
+  try {
+    root = toml::parse(situation_toml, source);
+  } catch (const toml::parse_error& e) {
+    throw Error(ErrorCode::kInvalidSpec, source + ": " + std::string(e.description()));
+  }
+  toml::table* section = root["levelset"].as_table();
+  if (!section)
+    throw Error(ErrorCode::kInvalidSpec, source + ": field 'levelset': found nothing, expected a [levelset] "
+                                                  "table (docs/spec-levelset.md) with solver = \"levelset\"");
+  if (!section->contains("axes")) {  // the grid is written once, in [grid]
+    toml::array axes;
+    if (const toml::array* g = root["grid"]["axes"].as_array())
+      for (const auto& a : *g) axes.push_back(*a.as_table());
+    section->insert("axes", axes);
+  }
+  levelset::LevelSetSpec spec = levelset::parse_levelset_spec(*section, source);
+  if (grid && !(spec.problem.grid == *grid))
+    throw Error(ErrorCode::kInvalidSpec, source + ": field 'levelset.axes': differs from [grid]; "
+                                                  "leave it out to use the [grid] axes");
+  return spec;
+}
+
+}  // namespace
+
+void validate_levelset(const std::string& situation_toml, const std::string& source) {
+  read(situation_toml, source, nullptr);
+}
+
+// One table a situation: V at the final time, or the time to reach (not reached within
+// final_time reads final_time) when the section asks for time_to_reach.
+Table solve_levelset_spec(const std::string& situation_toml, const std::string& source, const Grid& grid,
+                          const SolveObserver& /*observer: one solve, no sweeps to report*/) {
+  const levelset::LevelSetSpec spec = read(situation_toml, source, &grid);
+  const levelset::LevelSetResult r = levelset::run_levelset_spec(spec);
+  nlohmann::json meta = nlohmann::json::parse(r.summary.to_json());
+  meta["solver"] = "levelset";
+  if (spec.options.time_to_reach) {
+    Table t = r.time_to_reach_table(spec.options.final_time);
+    meta["stored"] = "time_to_reach";
+    t.metadata_json = meta.dump();
+    return t;
+  }
+  meta["stored"] = "value";
+  meta["time"] = r.times.back();
+  return Table(r.grid, r.values.back(), meta.dump());
+}
+
+}  // namespace hjtab::hjb::detail
