@@ -1,5 +1,6 @@
 # hjtab::runtime — the onboard library: C API, no dependency beyond libc/libm, no exceptions, no RTTI.
-set(HJTAB_RUNTIME_SOURCES src/xxh64.cpp src/status.cpp src/open.cpp src/query.cpp src/geometry.cpp)
+set(HJTAB_RUNTIME_SOURCES src/xxh64.cpp src/status.cpp src/open.cpp src/query.cpp src/geometry.cpp
+  src/cloud.cpp src/controller.cpp src/controller_step.cpp)
 
 function(hjtab_runtime_target name kind)
   add_library(${name} ${kind} ${HJTAB_RUNTIME_SOURCES})

@@ -94,11 +94,50 @@ typedef struct hjt_situations_header {
   uint32_t param_count;
 } hjt_situations_header;
 
+
+/* CLOUD payload (docs/format.md, "CLOUD section"): this header, family_dim family axes, the
+ * control alphabet (alphabet_size * control_dim f64), then cloud_count clouds, each: endpoints
+ * (state_dim * point_count f64, state-major), running cost (point_count f64), the alphabet index of
+ * every segment (point_count * segment_count u32, padded to 8 bytes), and when ras_steps > 0 the
+ * constant-control states at k * horizon / ras_steps, k = 1..ras_steps (alphabet_size * ras_steps *
+ * state_dim f64, alphabet-major). Codec NONE. */
+#define HJT_CLOUD_MAX_CONTROLS 4
+#define HJT_CLOUD_MAX_SEGMENTS 8
+#define HJT_CLOUD_MAX_FAMILY 4
+#define HJT_CLOUD_SE2 1u       /* endpoints are rotated by psi and translated by (x, y) */
+#define HJT_CLOUD_TRANSLATE 2u /* endpoints are offsets added to every state coordinate */
+
+typedef struct hjt_cloud_header {
+  uint32_t state_dim;     /* 1..HJT_MAX_DIMS */
+  uint32_t control_dim;   /* 1..HJT_CLOUD_MAX_CONTROLS */
+  uint32_t point_count;   /* points per cloud, >= 1 */
+  uint32_t segment_count; /* switches + 1, 1..HJT_CLOUD_MAX_SEGMENTS */
+  uint32_t alphabet_size; /* controls in Omega_eps, >= 1 */
+  uint32_t ras_steps;     /* N_T intermediate samples stored (0: none) */
+  uint32_t family_dim;    /* 0..HJT_CLOUD_MAX_FAMILY */
+  uint32_t cloud_count;   /* product of the family axes' n (1 when family_dim = 0) */
+  uint32_t flags;         /* HJT_CLOUD_SE2 or HJT_CLOUD_TRANSLATE */
+  int32_t se2_axes[3];    /* state indices of x, y, psi (SE2), -1 otherwise */
+  double horizon;         /* Delta [s] */
+  double reference[HJT_MAX_DIMS]; /* reference state; family coordinates vary per cloud */
+  uint64_t reserved;
+} hjt_cloud_header;
+
+/* A family axis: cloud c's reference has state[state_index] = lo + i (hi - lo) / (n - 1). Clouds
+ * are ordered row-major over the family axes, the last fastest. */
+typedef struct hjt_cloud_family_axis {
+  uint32_t state_index;
+  uint32_t n; /* >= 1; n = 1 uses lo */
+  double lo, hi;
+} hjt_cloud_family_axis;
+
 #ifdef __cplusplus
 } /* extern "C" */
 #endif
 
 #ifdef __cplusplus
+static_assert(sizeof(hjt_cloud_header) == 128, "hjt_cloud_header must be 128 bytes");
+static_assert(sizeof(hjt_cloud_family_axis) == 24, "hjt_cloud_family_axis must be 24 bytes");
 static_assert(sizeof(hjt_file_header) == 64, "hjt_file_header must be 64 bytes");
 static_assert(sizeof(hjt_section_entry) == 48, "hjt_section_entry must be 48 bytes");
 static_assert(sizeof(hjt_grid_header) == 16, "hjt_grid_header must be 16 bytes");

@@ -82,4 +82,6 @@ hjt_status hjt_value(const hjt_table* table, uint32_t situation, const double* x
 } /* extern "C" */
 #endif
 
+#include "hjtab/hjt_controller.h" /* attainable-set MPC over the same tables */
+
 #endif /* HJTAB_HJTAB_H */

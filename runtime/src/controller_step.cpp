@@ -1,0 +1,421 @@
+// The AS-MPC step and RAS-MPC sub-step: transform the cloud, score every point, take the argmin.
+// A templated kernel reads raw float64/float32 tables directly; other codecs go through hjt_value.
+#include <cmath>
+#include <cstring>
+
+#include "cloud_internal.h"
+
+namespace {
+
+using hjtab::detail::CloudView;
+using hjtab::detail::RuntimeAxis;
+
+// z_j = a + b e1[j] + c e2[j]: one coordinate of a transformed cloud point.
+struct Form {
+  double a, b, c;
+  const double* e1;
+  const double* e2;
+};
+
+struct Frame {
+  Form table[HJT_MAX_DIMS];
+  Form ox, oy;  // the planar position, for obstacle penalties
+  bool planar;
+};
+
+int pose_axis(const CloudView& v, int which) {
+  return v.h.flags == HJT_CLOUD_SE2 ? v.h.se2_axes[which] : (static_cast<int>(v.h.state_dim) > which ? which : -1);
+}
+
+// The affine form of state coordinate k of the cloud transformed to `state`.
+Form coordinate_form(const CloudView& v, std::uint32_t cloud, const double* state, std::uint32_t k,
+                     double cs, double sn) {
+  const double* e = v.endpoints(cloud, k);
+  if (v.h.flags == HJT_CLOUD_TRANSLATE) return {state[k], 1.0, 0.0, e, e};
+  const auto& ax = v.h.se2_axes;
+  const double* ex = v.endpoints(cloud, ax[0]);
+  const double* ey = v.endpoints(cloud, ax[1]);
+  if (static_cast<int>(k) == ax[0]) return {state[ax[0]], cs, -sn, ex, ey};
+  if (static_cast<int>(k) == ax[1]) return {state[ax[1]], sn, cs, ex, ey};
+  if (static_cast<int>(k) == ax[2]) return {state[ax[2]], 1.0, 0.0, e, e};
+  return {0.0, 1.0, 0.0, e, e};  // body-frame coordinates (u, v, r) are stored absolute
+}
+
+// Same transform applied to one stored state p (cloud frame) -> out (world frame).
+void transform_point(const CloudView& v, const double* state, const double* p, double* out) {
+  const std::uint32_t n = v.h.state_dim;
+  if (v.h.flags == HJT_CLOUD_TRANSLATE) {
+    for (std::uint32_t k = 0; k < n; ++k) out[k] = state[k] + p[k];
+    return;
+  }
+  const auto& ax = v.h.se2_axes;
+  const double cs = std::cos(state[ax[2]]), sn = std::sin(state[ax[2]]);
+  for (std::uint32_t k = 0; k < n; ++k) out[k] = p[k];
+  out[ax[0]] = state[ax[0]] + cs * p[ax[0]] - sn * p[ax[1]];
+  out[ax[1]] = state[ax[1]] + sn * p[ax[0]] + cs * p[ax[1]];
+  out[ax[2]] = state[ax[2]] + p[ax[2]];
+}
+
+struct AxisFast {
+  double lo, hi, inv_spacing, n, inv_n;
+  std::uint32_t last;  // n - 1 (periodic) or n - 2 (cell index limit)
+  bool periodic;
+  std::uint64_t stride;
+};
+
+inline double locate(const AxisFast& a, double x, std::uint64_t& o0, std::uint64_t& o1, double& w) {
+  double out2 = 0.0;
+  if (a.periodic) {
+    double t = (x - a.lo) * a.inv_spacing;
+    t -= a.n * std::floor(t * a.inv_n);
+    if (t >= a.n) t = 0.0;  // rounding of a tiny negative t
+    std::uint32_t i = static_cast<std::uint32_t>(t);
+    if (i > a.last) i = a.last;
+    w = t - i;
+    o0 = i * a.stride;
+    o1 = (i == a.last ? 0 : i + 1) * a.stride;
+    return 0.0;
+  }
+  const double lo_d = a.lo - x, hi_d = x - a.hi;
+  if (lo_d > 0) out2 = lo_d * lo_d, x = a.lo;
+  if (hi_d > 0) out2 = hi_d * hi_d, x = a.hi;
+  const double t = (x - a.lo) * a.inv_spacing;
+  std::uint32_t i = static_cast<std::uint32_t>(t);
+  if (i > a.last) i = a.last;
+  w = t - i;
+  if (w > 1.0) w = 1.0;
+  o0 = i * a.stride;
+  o1 = o0 + a.stride;
+  return out2;
+}
+
+void fast_axes(const hjt_table* t, AxisFast* f) {
+  for (std::uint32_t k = 0; k < t->ndim; ++k) {
+    const RuntimeAxis& a = t->axes[k];
+    f[k] = {a.lo, a.hi, a.inv_spacing, static_cast<double>(a.n), 1.0 / a.n,
+            a.periodic ? a.n - 1 : a.n - 2, a.periodic, t->strides[k]};
+  }
+}
+
+template <typename T, int D>
+inline double multilinear(const T* v, const std::uint64_t* o0, const std::uint64_t* o1, const double* w) {
+  double sum = 0.0;
+  for (int c = 0; c < (1 << D); ++c) {
+    std::uint64_t idx = 0;
+    double weight = 1.0;
+    for (int k = 0; k < D; ++k) {
+      const bool up = (c >> k) & 1;
+      idx += up ? o1[k] : o0[k];
+      weight *= up ? w[k] : 1.0 - w[k];
+    }
+    sum += weight * static_cast<double>(v[idx]);
+  }
+  return sum;
+}
+
+double node_value(const hjt_table* t, std::uint32_t s, std::uint64_t index) {
+  const hjtab::detail::ValueArray& va = t->values[s];
+  return va.codec == HJT_CODEC_RAW_F64 ? static_cast<const double*>(va.data)[index]
+                                       : static_cast<double>(static_cast<const float*>(va.data)[index]);
+}
+
+// Seed Proposition 3 on the Kuhn simplex of the cell: the n + 1 nodes nearest along the sorted
+// fractional coordinates, gradient from the simplex's edges, inverse-distance blend of V_i.
+double simplex_value(const hjt_controller* c, std::uint32_t s, const AxisFast* ax, const double* q) {
+  const hjt_table* t = c->table;
+  const std::uint32_t d = t->ndim;
+  std::uint64_t o0[HJT_MAX_DIMS], o1[HJT_MAX_DIMS];
+  double w[HJT_MAX_DIMS], h[HJT_MAX_DIMS], node_q[HJT_MAX_DIMS];
+  std::uint32_t order[HJT_MAX_DIMS], idx[HJT_MAX_DIMS];
+  for (std::uint32_t k = 0; k < d; ++k) {
+    locate(ax[k], q[k], o0[k], o1[k], w[k]);
+    h[k] = t->axes[k].spacing;
+    order[k] = k;
+  }
+  for (std::uint32_t i = 1; i < d; ++i)  // insertion sort, largest fraction first
+    for (std::uint32_t j = i; j > 0 && w[order[j]] > w[order[j - 1]]; --j) {
+      const std::uint32_t x = order[j];
+      order[j] = order[j - 1];
+      order[j - 1] = x;
+    }
+  double vert[HJT_MAX_DIMS + 1];
+  std::uint64_t index = 0;
+  for (std::uint32_t k = 0; k < d; ++k) index += o0[k], idx[k] = 0;
+  for (std::uint32_t i = 0; i <= d; ++i) {
+    if (i > 0) {
+      const std::uint32_t a = order[i - 1];
+      index += o1[a] - o0[a];
+      idx[a] = 1;
+    }
+    if (c->raw) {
+      vert[i] = node_value(t, s, index);
+    } else {
+      for (std::uint32_t k = 0; k < d; ++k) {
+        const double i0 = static_cast<double>(o0[k] / ax[k].stride);
+        const double i1 = static_cast<double>(o1[k] / ax[k].stride);
+        node_q[k] = ax[k].lo + (idx[k] ? i1 : i0) * h[k];
+      }
+      hjt_value(t, s, node_q, &vert[i]);
+    }
+  }
+  double g[HJT_MAX_DIMS];
+  for (std::uint32_t i = 0; i < d; ++i) g[order[i]] = (vert[i + 1] - vert[i]) / h[order[i]];
+  double num = 0.0, den = 0.0;
+  double off[HJT_MAX_DIMS];
+  for (std::uint32_t k = 0; k < d; ++k) off[k] = w[k] * h[k];  // x_bar - x_0
+  for (std::uint32_t i = 0; i <= d; ++i) {
+    if (i > 0) off[order[i - 1]] -= h[order[i - 1]];
+    double dist2 = 0.0, vi = vert[i];
+    for (std::uint32_t k = 0; k < d; ++k) dist2 += off[k] * off[k], vi += g[k] * off[k];
+    if (dist2 < 1e-24) return vert[i];
+    const double inv = 1.0 / std::sqrt(dist2);
+    num += vi * inv;
+    den += inv;
+  }
+  return num / den;
+}
+
+// V at table coordinates q: situation blend, interpolation option, outside policy.
+double value_generic(const hjt_controller* c, const AxisFast* ax, const double* q, bool& outside) {
+  const hjt_table* t = c->table;
+  const std::uint32_t d = t->ndim;
+  std::uint64_t o0[HJT_MAX_DIMS], o1[HJT_MAX_DIMS];
+  double w[HJT_MAX_DIMS];
+  double out2 = 0.0;
+  for (std::uint32_t k = 0; k < d; ++k) out2 += locate(ax[k], q[k], o0[k], o1[k], w[k]);
+  double v = 0.0;
+  for (std::uint32_t b = 0; b < c->blend_count; ++b) {
+    const std::uint32_t s = c->blend_situation[b];
+    double vs;
+    if (c->options.interpolation == HJT_INTERP_SIMPLEX) {
+      vs = simplex_value(c, s, ax, q);
+    } else if (c->raw) {
+      double sum = 0.0;
+      for (std::uint32_t corner = 0; corner < (1u << d); ++corner) {
+        std::uint64_t idx = 0;
+        double weight = 1.0;
+        for (std::uint32_t k = 0; k < d; ++k) {
+          const bool up = (corner >> k) & 1u;
+          idx += up ? o1[k] : o0[k];
+          weight *= up ? w[k] : 1.0 - w[k];
+        }
+        sum += weight * node_value(t, s, idx);
+      }
+      vs = sum;
+    } else {
+      hjt_value(t, s, q, &vs);  // includes the outside term, removed below
+      if (out2 > 0) vs -= t->outside_slope * std::sqrt(out2);
+    }
+    v += c->blend_weight[b] * vs;
+  }
+  outside = out2 > 0;
+  return outside ? v + t->outside_slope * std::sqrt(out2) : v;
+}
+
+inline double penalties(const hjt_controller* c, double px, double py) {
+  double p = 0.0;
+  for (std::uint32_t i = 0; i < c->obstacle_count; ++i) {
+    const hjt_obstacle& o = c->obstacles[i];
+    const double d = std::hypot(px - o.x, py - o.y) - o.radius;
+    p += hjt_obstacle_penalty(c->options.obstacle_weight, c->options.safety_distance, d);
+  }
+  return p;
+}
+
+struct Best {
+  double value = INFINITY;
+  std::uint32_t index = 0;
+};
+
+// The hot loop for one raw situation with multilinear interpolation.
+template <typename T, int D>
+Best scan_fast(const hjt_controller* c, const Frame& f, const AxisFast* ax, const double* cost,
+               const T* values) {
+  const double vw = c->options.value_weight, cw = c->options.cost_weight;
+  const double slope = c->table->outside_slope;
+  const std::uint32_t P = c->cloud.h.point_count;
+  const bool obstacles = c->obstacle_count > 0 && f.planar;
+  Best best;
+  for (std::uint32_t j = 0; j < P; ++j) {
+    std::uint64_t o0[D], o1[D];
+    double w[D], out2 = 0.0;
+    for (int k = 0; k < D; ++k) {
+      const Form& fk = f.table[k];
+      out2 += locate(ax[k], fk.a + fk.b * fk.e1[j] + fk.c * fk.e2[j], o0[k], o1[k], w[k]);
+    }
+    double v = multilinear<T, D>(values, o0, o1, w);
+    if (out2 > 0) v += slope * std::sqrt(out2);
+    double score = cw * cost[j] + vw * v;
+    if (obstacles)
+      score += penalties(c, f.ox.a + f.ox.b * f.ox.e1[j] + f.ox.c * f.ox.e2[j],
+                         f.oy.a + f.oy.b * f.oy.e1[j] + f.oy.c * f.oy.e2[j]);
+    if (score < best.value) best.value = score, best.index = j;
+  }
+  return best;
+}
+
+template <typename T>
+bool dispatch(const hjt_controller* c, const Frame& f, const AxisFast* ax, const double* cost,
+              const T* values, Best& best) {
+  switch (c->table_ndim) {
+    case 1: best = scan_fast<T, 1>(c, f, ax, cost, values); return true;
+    case 2: best = scan_fast<T, 2>(c, f, ax, cost, values); return true;
+    case 3: best = scan_fast<T, 3>(c, f, ax, cost, values); return true;
+    case 4: best = scan_fast<T, 4>(c, f, ax, cost, values); return true;
+  }
+  return false;
+}
+
+Best scan_generic(const hjt_controller* c, const Frame& f, const AxisFast* ax, const double* cost) {
+  const std::uint32_t P = c->cloud.h.point_count, d = c->table_ndim;
+  const bool obstacles = c->obstacle_count > 0 && f.planar;
+  Best best;
+  for (std::uint32_t j = 0; j < P; ++j) {
+    double q[HJT_MAX_DIMS];
+    for (std::uint32_t k = 0; k < d; ++k) q[k] = f.table[k].a + f.table[k].b * f.table[k].e1[j] + f.table[k].c * f.table[k].e2[j];
+    bool outside;
+    double score = c->options.cost_weight * cost[j] + c->options.value_weight * value_generic(c, ax, q, outside);
+    if (obstacles)
+      score += penalties(c, f.ox.a + f.ox.b * f.ox.e1[j] + f.ox.c * f.ox.e2[j],
+                         f.oy.a + f.oy.b * f.oy.e1[j] + f.oy.c * f.oy.e2[j]);
+    if (score < best.value) best.value = score, best.index = j;
+  }
+  return best;
+}
+
+// Weighted distance between two states, wrapping the heading of SE(2) clouds.
+double state_distance(const hjt_controller* c, const double* a, const double* b) {
+  const CloudView& v = c->cloud;
+  double d2 = 0.0;
+  for (std::uint32_t k = 0; k < v.h.state_dim; ++k) {
+    double e = a[k] - b[k];
+    if (v.h.flags == HJT_CLOUD_SE2 && static_cast<int>(k) == v.h.se2_axes[2])
+      e = std::remainder(e, 2.0 * M_PI);
+    d2 += c->options.ras_weights[k] * e * e;
+  }
+  return std::sqrt(d2);
+}
+
+bool finite_state(const double* x, std::uint32_t n) {
+  for (std::uint32_t k = 0; k < n; ++k)
+    if (!std::isfinite(x[k])) return false;
+  return true;
+}
+
+}  // namespace
+
+extern "C" {
+
+hjt_status hjt_asmpc_step(const hjt_controller* c, const double* state, hjt_asmpc_out* out) {
+  if (!c || !state || !out) return HJT_ERR_ARGUMENT;
+  const CloudView& v = c->cloud;
+  const std::uint32_t n = v.h.state_dim;
+  if (!finite_state(state, n)) return HJT_ERR_ARGUMENT;
+  const std::uint32_t cloud = hjtab::detail::pick_cloud(v, state);
+  const bool se2 = v.h.flags == HJT_CLOUD_SE2;
+  const double cs = se2 ? std::cos(state[v.h.se2_axes[2]]) : 1.0;
+  const double sn = se2 ? std::sin(state[v.h.se2_axes[2]]) : 0.0;
+  Frame f;
+  for (std::uint32_t k = 0; k < c->table_ndim; ++k) f.table[k] = coordinate_form(v, cloud, state, c->table_axes[k], cs, sn);
+  const int px = pose_axis(v, 0), py = pose_axis(v, 1);
+  f.planar = px >= 0 && py >= 0;
+  if (f.planar) {
+    f.ox = coordinate_form(v, cloud, state, px, cs, sn);
+    f.oy = coordinate_form(v, cloud, state, py, cs, sn);
+  }
+  AxisFast ax[HJT_MAX_DIMS];
+  fast_axes(c->table, ax);
+  const double* cost = v.cost(cloud);
+  Best best;
+  bool done = false;
+  if (c->raw && c->blend_count == 1 && c->options.interpolation == HJT_INTERP_MULTILINEAR) {
+    const hjtab::detail::ValueArray& va = c->table->values[c->blend_situation[0]];
+    done = va.codec == HJT_CODEC_RAW_F64
+               ? dispatch(c, f, ax, cost, static_cast<const double*>(va.data), best)
+               : dispatch(c, f, ax, cost, static_cast<const float*>(va.data), best);
+  }
+  if (!done) best = scan_generic(c, f, ax, cost);
+
+  // Describe the chosen point (recomputed once, so the loop above keeps nothing but the argmin).
+  const std::uint32_t j = best.index;
+  double p[HJT_MAX_DIMS];
+  for (std::uint32_t k = 0; k < n; ++k) p[k] = v.endpoints(cloud, k)[j];
+  transform_point(v, state, p, out->predicted);
+  for (std::uint32_t k = n; k < HJT_MAX_DIMS; ++k) out->predicted[k] = 0.0;
+  std::memcpy(out->start, state, n * sizeof(double));
+  double q[HJT_MAX_DIMS];
+  for (std::uint32_t k = 0; k < c->table_ndim; ++k) q[k] = out->predicted[c->table_axes[k]];
+  bool outside = false;
+  out->table_value = value_generic(c, ax, q, outside);
+  out->running_cost = cost[j];
+  out->penalty = f.planar ? penalties(c, out->predicted[px], out->predicted[py]) : 0.0;
+  out->value = best.value;
+  out->point = j;
+  out->cloud = cloud;
+  out->control_dim = v.h.control_dim;
+  out->segment_count = v.h.segment_count;
+  const std::uint32_t* seq = v.sequence(cloud) + std::uint64_t{j} * v.h.segment_count;
+  std::memset(out->controls, 0, sizeof out->controls);
+  std::memset(out->control, 0, sizeof out->control);
+  for (std::uint32_t s = 0; s < v.h.segment_count; ++s)
+    for (std::uint32_t m = 0; m < v.h.control_dim; ++m)
+      out->controls[s * v.h.control_dim + m] = v.alphabet[std::uint64_t{seq[s]} * v.h.control_dim + m];
+  for (std::uint32_t m = 0; m < v.h.control_dim; ++m) out->control[m] = out->controls[m];
+  out->status = outside ? HJT_OUTSIDE : HJT_OK;
+  return out->status;
+}
+
+hjt_status hjt_rasmpc_substep(const hjt_controller* c, const hjt_asmpc_out* plan, uint32_t i,
+                              const double* state, hjt_ras_out* out) {
+  if (!c || !plan || !state || !out) return HJT_ERR_ARGUMENT;
+  const CloudView& v = c->cloud;
+  const std::uint32_t n = v.h.state_dim, nt = v.h.ras_steps, K = v.h.alphabet_size;
+  if (nt == 0 || i < 1 || i > nt || !finite_state(state, n)) return HJT_ERR_ARGUMENT;
+  const std::uint32_t cloud = hjtab::detail::pick_cloud(v, state);
+  const std::uint32_t remaining = nt - i;  // sub-steps left after this one
+  double best = INFINITY;
+  std::uint32_t best_a = 0;
+  double best_target[HJT_MAX_DIMS] = {0};
+  for (std::uint32_t a = 0; a < K; ++a) {
+    double w[HJT_MAX_DIMS];
+    transform_point(v, state, v.path(cloud, a, 1), w);
+    double miss;
+    if (remaining == 0) {
+      miss = state_distance(c, w, plan->predicted);
+    } else {
+      // Distance from z* to the forward set of w over the remaining time: zero iff w lies in the
+      // (cloud-approximated) backward attainable set of z*.
+      miss = INFINITY;
+      for (std::uint32_t b = 0; b < K; ++b) {
+        double z[HJT_MAX_DIMS];
+        transform_point(v, w, v.path(cloud, b, remaining), z);
+        const double d = state_distance(c, z, plan->predicted);
+        if (d < miss) miss = d;
+      }
+    }
+    if (miss < best) {
+      best = miss;
+      best_a = a;
+      std::memcpy(best_target, w, n * sizeof(double));
+    }
+  }
+  std::memset(out, 0, sizeof *out);
+  for (std::uint32_t m = 0; m < v.h.control_dim; ++m) out->control[m] = v.alphabet[std::uint64_t{best_a} * v.h.control_dim + m];
+  out->alphabet_index = best_a;
+  std::memcpy(out->target, best_target, n * sizeof(double));
+  out->miss = best;
+  return HJT_OK;
+}
+
+hjt_status hjt_controller_value(const hjt_controller* c, const double* state, double* value) {
+  if (!c || !state || !value || !finite_state(state, c->cloud.h.state_dim)) return HJT_ERR_ARGUMENT;
+  AxisFast ax[HJT_MAX_DIMS];
+  fast_axes(c->table, ax);
+  double q[HJT_MAX_DIMS];
+  for (std::uint32_t k = 0; k < c->table_ndim; ++k) q[k] = state[c->table_axes[k]];
+  bool outside = false;
+  *value = value_generic(c, ax, q, outside);
+  return outside ? HJT_OUTSIDE : HJT_OK;
+}
+
+}  // extern "C"
