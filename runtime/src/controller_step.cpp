@@ -67,8 +67,12 @@ inline double locate(const AxisFast& a, double x, std::uint64_t& o0, std::uint64
   double out2 = 0.0;
   if (a.periodic) {
     double t = (x - a.lo) * a.inv_spacing;
-    t -= a.n * std::floor(t * a.inv_n);
-    if (t >= a.n) t = 0.0;  // rounding of a tiny negative t
+    const double turns = t * a.inv_n;
+    // floor without a libm call (baseline x86-64 has no inline floor); |turns| < 2^62 here
+    double fl = (std::fabs(turns) < 4.0e18) ? static_cast<double>(static_cast<std::int64_t>(turns)) : 0.0;
+    if (fl > turns) fl -= 1.0;
+    t -= a.n * fl;
+    if (t >= a.n || t < 0.0) t = 0.0;  // rounding of a tiny negative t
     std::uint32_t i = static_cast<std::uint32_t>(t);
     if (i > a.last) i = a.last;
     w = t - i;
@@ -99,18 +103,16 @@ void fast_axes(const hjt_table* t, AxisFast* f) {
 
 template <typename T, int D>
 inline double multilinear(const T* v, const std::uint64_t* o0, const std::uint64_t* o1, const double* w) {
-  double sum = 0.0;
-  for (int c = 0; c < (1 << D); ++c) {
+  // Gather the 2^D corners (bit k = upper on axis k), then lerp axis by axis: 2^D - 1 lerps.
+  double c[1 << D];
+  for (int i = 0; i < (1 << D); ++i) {
     std::uint64_t idx = 0;
-    double weight = 1.0;
-    for (int k = 0; k < D; ++k) {
-      const bool up = (c >> k) & 1;
-      idx += up ? o1[k] : o0[k];
-      weight *= up ? w[k] : 1.0 - w[k];
-    }
-    sum += weight * static_cast<double>(v[idx]);
+    for (int k = 0; k < D; ++k) idx += ((i >> k) & 1) ? o1[k] : o0[k];
+    c[i] = static_cast<double>(v[idx]);
   }
-  return sum;
+  for (int k = 0; k < D; ++k)
+    for (int i = 0; i < (1 << (D - k - 1)); ++i) c[i] = c[2 * i] + w[k] * (c[2 * i + 1] - c[2 * i]);
+  return c[0];
 }
 
 double node_value(const hjt_table* t, std::uint32_t s, std::uint64_t index) {
@@ -227,7 +229,39 @@ struct Best {
   std::uint32_t index = 0;
 };
 
-// The hot loop for one raw situation with multilinear interpolation.
+// One table axis of the hot loop in index units: t_j = a + b e1[j] + c e2[j] is the fractional
+// node index of cloud point j.
+struct IndexForm {
+  double a, b, c;
+  const double* e1;
+  const double* e2;
+  double n, top, spacing;  // top: n - 1 (the last node of a non-periodic axis)
+  std::uint64_t stride;
+  std::int32_t last_cell;  // n - 2 (non-periodic) or n - 1 (periodic)
+  bool periodic;
+};
+
+IndexForm index_form(const Form& f, const AxisFast& ax, const RuntimeAxis& ra) {
+  IndexForm r;
+  r.a = (f.a - ax.lo) * ax.inv_spacing;
+  r.b = f.b * ax.inv_spacing;
+  r.c = f.c * ax.inv_spacing;
+  r.e1 = f.e1;
+  r.e2 = f.e2;
+  r.n = ax.n;
+  r.top = ax.n - 1;
+  r.spacing = ra.spacing;
+  r.stride = ax.stride;
+  r.periodic = ax.periodic;
+  r.last_cell = static_cast<std::int32_t>(ax.last);
+  if (r.periodic) r.a -= r.n * std::floor(r.a / r.n);  // once per step: the base wraps to [0, n)
+  return r;
+}
+
+constexpr std::uint32_t kBlock = 64;
+
+// The hot loop for one raw situation with multilinear interpolation, in blocks: the affine
+// transform of a block first (vectorisable), then locate + lerp + score per point.
 template <typename T, int D>
 Best scan_fast(const hjt_controller* c, const Frame& f, const AxisFast* ax, const double* cost,
                const T* values) {
@@ -235,21 +269,54 @@ Best scan_fast(const hjt_controller* c, const Frame& f, const AxisFast* ax, cons
   const double slope = c->table->outside_slope;
   const std::uint32_t P = c->cloud.h.point_count;
   const bool obstacles = c->obstacle_count > 0 && f.planar;
+  IndexForm F[D];
+  for (int k = 0; k < D; ++k) F[k] = index_form(f.table[k], ax[k], c->table->axes[k]);
   Best best;
-  for (std::uint32_t j = 0; j < P; ++j) {
-    std::uint64_t o0[D], o1[D];
-    double w[D], out2 = 0.0;
+  double t[D][kBlock];
+  for (std::uint32_t j0 = 0; j0 < P; j0 += kBlock) {
+    const std::uint32_t len = P - j0 < kBlock ? P - j0 : kBlock;
     for (int k = 0; k < D; ++k) {
-      const Form& fk = f.table[k];
-      out2 += locate(ax[k], fk.a + fk.b * fk.e1[j] + fk.c * fk.e2[j], o0[k], o1[k], w[k]);
+      const double a = F[k].a, b = F[k].b, cc = F[k].c;
+      const double* e1 = F[k].e1 + j0;
+      const double* e2 = F[k].e2 + j0;
+      for (std::uint32_t i = 0; i < len; ++i) t[k][i] = a + b * e1[i] + cc * e2[i];
     }
-    double v = multilinear<T, D>(values, o0, o1, w);
-    if (out2 > 0) v += slope * std::sqrt(out2);
-    double score = cw * cost[j] + vw * v;
-    if (obstacles)
-      score += penalties(c, f.ox.a + f.ox.b * f.ox.e1[j] + f.ox.c * f.ox.e2[j],
-                         f.oy.a + f.oy.b * f.oy.e1[j] + f.oy.c * f.oy.e2[j]);
-    if (score < best.value) best.value = score, best.index = j;
+    for (std::uint32_t i = 0; i < len; ++i) {
+      std::uint64_t o0[D], o1[D];
+      double w[D], out2 = 0.0;
+      for (int k = 0; k < D; ++k) {
+        double x = t[k][i];
+        std::int32_t cell;
+        if (F[k].periodic) {
+          if (x < 0) x += F[k].n;
+          if (x >= F[k].n) x -= F[k].n;
+          if (!(x >= 0 && x < F[k].n)) x -= F[k].n * std::floor(x / F[k].n);  // rare: long horizons
+          if (!(x < F[k].n)) x = 0.0;
+          cell = static_cast<std::int32_t>(x);
+          if (cell > F[k].last_cell) cell = F[k].last_cell;
+          w[k] = x - cell;
+          o0[k] = static_cast<std::uint64_t>(cell) * F[k].stride;
+          o1[k] = cell == F[k].last_cell ? 0 : o0[k] + F[k].stride;
+        } else {
+          const double xc = x < 0 ? 0 : (x > F[k].top ? F[k].top : x);
+          const double e = (x - xc) * F[k].spacing;
+          out2 += e * e;
+          cell = static_cast<std::int32_t>(xc);
+          if (cell > F[k].last_cell) cell = F[k].last_cell;
+          w[k] = xc - cell;
+          o0[k] = static_cast<std::uint64_t>(cell) * F[k].stride;
+          o1[k] = o0[k] + F[k].stride;
+        }
+      }
+      double v = multilinear<T, D>(values, o0, o1, w);
+      if (out2 > 0) v += slope * std::sqrt(out2);
+      const std::uint32_t j = j0 + i;
+      double score = cw * cost[j] + vw * v;
+      if (obstacles)
+        score += penalties(c, f.ox.a + f.ox.b * f.ox.e1[j] + f.ox.c * f.ox.e2[j],
+                           f.oy.a + f.oy.b * f.oy.e1[j] + f.oy.c * f.oy.e2[j]);
+      if (score < best.value) best.value = score, best.index = j;
+    }
   }
   return best;
 }

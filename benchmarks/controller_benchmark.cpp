@@ -1,0 +1,201 @@
+// AS-MPC step latency (median, p99, p99.9, max over 1e5 steps) for clouds of 100, 1000, 10000
+// points on raw float64/float32 tables, and the warm-started IPOPT NMPC step in the same run.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <random>
+#include <vector>
+
+#include "hjtab/formats/hjt.hpp"
+#include "hjtab/hjb/cloud.hpp"
+#include "hjtab/hjb/models.hpp"
+#include "hjtab/hjtab.h"
+#ifdef HJTAB_HAVE_IPOPT
+#include "compare/ipopt_nmpc.hpp"
+#endif
+
+using namespace hjtab;
+
+namespace {
+
+double turn_then_go(const double* x) {
+  const double rho = std::hypot(x[0], x[1]);
+  if (rho <= 0.3) return 0.0;
+  return (rho - 0.3) + std::abs(std::remainder(std::atan2(-x[1], -x[0]) - x[2], 2 * M_PI));
+}
+
+struct Fixture {
+  hjt_table* table = nullptr;
+  hjt_controller* ctrl = nullptr;
+};
+
+// The unicycle pose table (101 x 101 x 64) with one cloud of levels[0] x levels[1] points.
+Fixture make_fixture(std::size_t lv, std::size_t lw, formats::ValueType type) {
+  static std::filesystem::path dir = [] {
+    auto d = std::filesystem::temp_directory_path() / ("hjtab-bench-" + std::to_string(getpid()));
+    std::filesystem::create_directories(d);
+    return d;
+  }();
+  Grid g({{"x", -10.0, 10.0, 101, false, "m"}, {"y", -10.0, 10.0, 101, false, "m"},
+          {"psi", -M_PI, M_PI, 64, true, "rad"}});
+  std::vector<double> v(g.size());
+  std::vector<double> x(3);
+  for (std::size_t i = 0; i < g.size(); ++i) g.node_coordinates(i, x), v[i] = turn_then_go(x.data());
+  TableSet set(g, {});
+  set.add({}, Table(g, std::move(v)));
+  set.outside_slope = 1.0;
+  hjb::CloudOptions co;
+  co.horizon = 0.5;
+  co.levels = {lv, lw};
+  auto sections = formats::table_set_sections(set, {type, "benchmark"});
+  formats::HjtSection cloud;
+  cloud.type = HJT_SECTION_CLOUD;
+  cloud.payload = hjb::make_cloud_section(hjb::Unicycle{}, co);
+  sections.push_back(std::move(cloud));
+  const auto path = dir / ("t" + std::to_string(lv * lw) + (type == formats::ValueType::kFloat32 ? "f" : "d") + ".hjt");
+  formats::write_container(path, sections);
+  Fixture f;
+  hjt_status st;
+  f.table = hjt_open(path.c_str(), &st);
+  if (!f.table) std::abort();
+  f.ctrl = hjt_controller_create(f.table, nullptr, &st);
+  if (!f.ctrl) std::abort();
+  return f;
+}
+
+std::vector<double> random_states(std::size_t n) {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-8, 8), p(-M_PI, M_PI);
+  std::vector<double> s(3 * n);
+  for (std::size_t i = 0; i < n; ++i) s[3 * i] = u(rng), s[3 * i + 1] = u(rng), s[3 * i + 2] = p(rng);
+  return s;
+}
+
+const std::size_t kSizes[3][2] = {{10, 10}, {40, 25}, {100, 100}};
+
+void BM_asmpc_step(benchmark::State& state) {
+  const std::size_t which = static_cast<std::size_t>(state.range(0));
+  const auto type = state.range(1) ? formats::ValueType::kFloat32 : formats::ValueType::kFloat64;
+  Fixture f = make_fixture(kSizes[which][0], kSizes[which][1], type);
+  const auto states = random_states(4096);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    hjt_asmpc_out out;
+    hjt_asmpc_step(f.ctrl, &states[3 * (i++ & 4095)], &out);
+    benchmark::DoNotOptimize(out.value);
+  }
+  state.counters["points"] = static_cast<double>(kSizes[which][0] * kSizes[which][1]);
+  state.counters["ns_per_point"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * kSizes[which][0] * kSizes[which][1],
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  hjt_controller_destroy(f.ctrl);
+  hjt_close(f.table);
+}
+BENCHMARK(BM_asmpc_step)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
+
+struct Percentiles {
+  double median, p99, p999, max;
+};
+
+Percentiles percentiles(std::vector<double> t) {
+  std::sort(t.begin(), t.end());
+  auto at = [&](double q) { return t[std::min(t.size() - 1, static_cast<std::size_t>(q * t.size()))]; };
+  return {at(0.5), at(0.99), at(0.999), t.back()};
+}
+
+// 1e5 individually timed steps per cloud size; prints a Markdown table.
+double latency_study() {
+  const auto states = random_states(1 << 16);
+  double median_1000 = 0;
+  std::printf("| table | points | median [us] | p99 [us] | p99.9 [us] | max [us] | ns/point (median) |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
+  for (int type = 0; type < 2; ++type)
+    for (const auto& sz : kSizes) {
+      Fixture f = make_fixture(sz[0], sz[1], type ? formats::ValueType::kFloat32 : formats::ValueType::kFloat64);
+      std::vector<double> t(100000);
+      double sink = 0;
+      for (std::size_t i = 0; i < 2000; ++i) {  // warm up caches and the branch predictor
+        hjt_asmpc_out out;
+        hjt_asmpc_step(f.ctrl, &states[3 * (i & 0xffff)], &out);
+        sink += out.value;
+      }
+      for (std::size_t i = 0; i < t.size(); ++i) {
+        hjt_asmpc_out out;
+        const auto t0 = std::chrono::steady_clock::now();
+        hjt_asmpc_step(f.ctrl, &states[3 * (i & 0xffff)], &out);
+        const auto t1 = std::chrono::steady_clock::now();
+        sink += out.value;
+        t[i] = std::chrono::duration<double, std::micro>(t1 - t0).count();
+      }
+      benchmark::DoNotOptimize(sink);
+      const Percentiles p = percentiles(t);
+      const std::size_t pts = sz[0] * sz[1];
+      if (pts == 1000 && type == 0) median_1000 = p.median;
+      std::printf("| raw %s | %zu | %.3f | %.3f | %.3f | %.1f | %.2f |\n", type ? "f32" : "f64", pts, p.median,
+                  p.p99, p.p999, p.max, 1000.0 * p.median / pts);
+      hjt_controller_destroy(f.ctrl);
+      hjt_close(f.table);
+    }
+  return median_1000;
+}
+
+#ifdef HJTAB_HAVE_IPOPT
+void ipopt_study(double asmpc_median_us) {
+  bench::NmpcSettings s;
+  bench::IpoptNmpc nmpc(s);
+  double x[3] = {-3.0, -2.0, 0.5};
+  std::vector<double> t;
+  std::vector<int> iters;
+  double cold = 0;
+  int failures = 0;
+  for (int k = 0; k < 150; ++k) {
+    double u[2];
+    int it = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    failures += !nmpc.solve(x, u, &it);
+    const auto t1 = std::chrono::steady_clock::now();
+    const double us = std::chrono::duration<double, std::micro>(t1 - t0).count();
+    if (k == 0) cold = us;
+    else t.push_back(us), iters.push_back(it);
+    const double h = s.horizon / s.steps;  // apply the first control for one stage (exact arc)
+    const double lx = std::abs(u[1]) < 1e-12 ? u[0] * h : u[0] / u[1] * std::sin(u[1] * h);
+    const double ly = std::abs(u[1]) < 1e-12 ? 0.0 : u[0] / u[1] * (1 - std::cos(u[1] * h));
+    x[0] += std::cos(x[2]) * lx - std::sin(x[2]) * ly;
+    x[1] += std::sin(x[2]) * lx + std::cos(x[2]) * ly;
+    x[2] += u[1] * h;
+  }
+  const Percentiles p = percentiles(t);
+  std::sort(iters.begin(), iters.end());
+  std::printf("\nIPOPT NMPC (unicycle, N = 20 over 2 s, RK4 multiple shooting, warm-started), 149 warm steps:\n");
+  std::printf("| solver | median [us] | p99 [us] | max [us] | cold first solve [us] | median iterations | failures |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
+  std::printf("| IPOPT %s | %.0f | %.0f | %.0f | %.0f | %d | %d |\n", "3.11 (MUMPS, L-BFGS)", p.median, p.p99, p.max, cold,
+              iters[iters.size() / 2], failures);
+  std::printf("final distance to target: %.3f m\n", std::hypot(x[0], x[1]));
+  std::printf("speed-up of the 1000-point AS-MPC step over the warm IPOPT step (medians): %.0fx\n",
+              p.median / asmpc_median_us);
+}
+#endif
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (!std::getenv("HJTAB_BENCH_SKIP_LATENCY")) {
+    const double m = latency_study();
+#ifdef HJTAB_HAVE_IPOPT
+    ipopt_study(m);
+#else
+    (void)m;
+    std::printf("(built without IPOPT: no NMPC baseline)\n");
+#endif
+    std::fflush(stdout);
+  }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  return 0;
+}
