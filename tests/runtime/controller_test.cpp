@@ -2,6 +2,7 @@
 // estimator, outside policy, concurrency and bounded work.
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <cstring>
 #include <cmath>
 #include <random>
 #include <thread>
@@ -301,4 +302,51 @@ TEST_CASE("bounded work: inside, outside and wrapped states cost the same", "[ru
   const double lo = std::min({best[0], best[1], best[2]}), hi = std::max({best[0], best[1], best[2]});
   INFO("best step times [s]: " << best[0] << " " << best[1] << " " << best[2]);
   CHECK(hi < 3.0 * lo);
+}
+
+TEST_CASE("create refuses missing or malformed clouds and bad options", "[runtime][controller]") {
+  test::TempDir dir;
+  const TableSet set = two_situations();
+  auto cloud = hjb::make_cloud_section(hjb::Unicycle{}, unicycle_cloud_options());
+  hjt_status st;
+  auto try_create = [&](const std::vector<std::vector<unsigned char>>& clouds, const hjt_controller_options* o) {
+    test::write_with_clouds(dir / "m.hjt", set, clouds);
+    hjt_table* t = hjt_open((dir / "m.hjt").c_str(), &st);
+    REQUIRE(t);
+    hjt_controller* c = hjt_controller_create(t, o, &st);
+    hjt_controller_destroy(c);
+    hjt_close(t);
+    return c != nullptr;
+  };
+  CHECK_FALSE(try_create({}, nullptr));
+  CHECK(st == HJT_ERR_MISSING);
+  auto truncated = cloud;
+  truncated.resize(truncated.size() - 8);
+  CHECK_FALSE(try_create({truncated}, nullptr));
+  CHECK(st == HJT_ERR_LAYOUT);
+  auto bad_index = cloud;  // the first sequence entry points past the alphabet
+  hjt_cloud_header h;
+  std::memcpy(&h, cloud.data(), sizeof h);
+  const std::size_t seq_at = sizeof h + h.alphabet_size * h.control_dim * 8 + h.point_count * (h.state_dim + 1) * 8;
+  const std::uint32_t k = h.alphabet_size;
+  std::memcpy(bad_index.data() + seq_at, &k, 4);
+  CHECK_FALSE(try_create({bad_index}, nullptr));
+  CHECK(st == HJT_ERR_LAYOUT);
+  auto nan_end = cloud;
+  const double nan = NAN;
+  std::memcpy(nan_end.data() + sizeof h + h.alphabet_size * h.control_dim * 8, &nan, 8);
+  CHECK_FALSE(try_create({nan_end}, nullptr));
+  CHECK(st == HJT_ERR_LAYOUT);
+  hjt_controller_options o;
+  hjt_controller_default_options(&o);
+  o.cloud = 1;  // only one cloud
+  CHECK_FALSE(try_create({cloud}, &o));
+  CHECK(st == HJT_ERR_MISSING);
+  hjt_controller_default_options(&o);
+  o.table_axes_count = 3;
+  o.table_axes[0] = 0, o.table_axes[1] = 1, o.table_axes[2] = 5;  // the unicycle has 3 states
+  CHECK_FALSE(try_create({cloud}, &o));
+  CHECK(st == HJT_ERR_ARGUMENT);
+  CHECK(try_create({cloud, cloud}, nullptr));
+  CHECK(st == HJT_OK);
 }
