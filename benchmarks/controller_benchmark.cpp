@@ -76,13 +76,28 @@ std::vector<double> random_states(std::size_t n) {
   return s;
 }
 
+// States along a wandering trajectory (what a vehicle's consecutive steps see: a warm cache).
+std::vector<double> walk_states(std::size_t n) {
+  std::mt19937 rng(2);
+  std::normal_distribution<double> turn(0.0, 0.2);
+  std::vector<double> s(3 * n);
+  double x = 0, y = 0, psi = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    psi += turn(rng);
+    x += 0.05 * std::cos(psi), y += 0.05 * std::sin(psi);
+    if (std::abs(x) > 8 || std::abs(y) > 8) psi += M_PI, x = std::clamp(x, -8.0, 8.0), y = std::clamp(y, -8.0, 8.0);
+    s[3 * i] = x, s[3 * i + 1] = y, s[3 * i + 2] = std::remainder(psi, 2 * M_PI);
+  }
+  return s;
+}
+
 const std::size_t kSizes[3][2] = {{10, 10}, {40, 25}, {100, 100}};
 
 void BM_asmpc_step(benchmark::State& state) {
   const std::size_t which = static_cast<std::size_t>(state.range(0));
   const auto type = state.range(1) ? formats::ValueType::kFloat32 : formats::ValueType::kFloat64;
   Fixture f = make_fixture(kSizes[which][0], kSizes[which][1], type);
-  const auto states = random_states(4096);
+  const auto states = walk_states(4096);
   std::size_t i = 0;
   for (auto _ : state) {
     hjt_asmpc_out out;
@@ -108,14 +123,18 @@ Percentiles percentiles(std::vector<double> t) {
   return {at(0.5), at(0.99), at(0.999), t.back()};
 }
 
-// 1e5 individually timed steps per cloud size; prints a Markdown table.
+// 1e5 individually timed steps per cloud size; prints a Markdown table. Mode 0: states along a
+// trajectory (warm cache); mode 1: independent random states (cold table cache every step).
 double latency_study() {
-  const auto states = random_states(1 << 16);
+  const auto walk = walk_states(1 << 16);
+  const auto random = random_states(1 << 16);
   double median_1000 = 0;
-  std::printf("| table | points | median [us] | p99 [us] | p99.9 [us] | max [us] | ns/point (median) |\n");
-  std::printf("|---|---|---|---|---|---|---|\n");
-  for (int type = 0; type < 2; ++type)
+  std::printf("| table | states | points | median [us] | p99 [us] | p99.9 [us] | max [us] | ns/point (median) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  for (int mode = 0; mode < 3; ++mode)
     for (const auto& sz : kSizes) {
+      const int type = mode == 1 ? 1 : 0;
+      const auto& states = mode == 2 ? random : walk;
       Fixture f = make_fixture(sz[0], sz[1], type ? formats::ValueType::kFloat32 : formats::ValueType::kFloat64);
       std::vector<double> t(100000);
       double sink = 0;
@@ -135,8 +154,9 @@ double latency_study() {
       benchmark::DoNotOptimize(sink);
       const Percentiles p = percentiles(t);
       const std::size_t pts = sz[0] * sz[1];
-      if (pts == 1000 && type == 0) median_1000 = p.median;
-      std::printf("| raw %s | %zu | %.3f | %.3f | %.3f | %.1f | %.2f |\n", type ? "f32" : "f64", pts, p.median,
+      if (pts == 1000 && mode == 0) median_1000 = p.median;
+      std::printf("| raw %s | %s | %zu | %.3f | %.3f | %.3f | %.1f | %.2f |\n", type ? "f32" : "f64",
+                  mode == 2 ? "random" : "trajectory", pts, p.median,
                   p.p99, p.p999, p.max, 1000.0 * p.median / pts);
       hjt_controller_destroy(f.ctrl);
       hjt_close(f.table);
