@@ -1,2 +1,2 @@
-hjtab_add_test(test_cli SOURCES cli_test.cpp LIBS hjtab::formats nlohmann_json::nlohmann_json)
+hjtab_add_test(test_cli SOURCES cli_test.cpp cloud_cmd_test.cpp LIBS hjtab::formats nlohmann_json::nlohmann_json)
 add_dependencies(test_cli hjtab)
