@@ -291,7 +291,7 @@ Best scan_fast(const hjt_controller* c, const Frame& f, const AxisFast* ax, cons
           if (x < 0) x += F[k].n;
           if (x >= F[k].n) x -= F[k].n;
           if (!(x >= 0 && x < F[k].n)) x -= F[k].n * std::floor(x / F[k].n);  // rare: long horizons
-          if (!(x < F[k].n)) x = 0.0;
+          if (!(x >= 0 && x < F[k].n)) x = 0.0;  // |state| so large that the wrap lost all digits
           cell = static_cast<std::int32_t>(x);
           if (cell > F[k].last_cell) cell = F[k].last_cell;
           w[k] = x - cell;

@@ -240,6 +240,10 @@ TEST_CASE("outside the grid: clamp plus slope, reported", "[runtime][controller]
   CHECK(hjt_value(h.table, 0, out.predicted, &ref) == HJT_OUTSIDE);
   CHECK(out.table_value == Approx(ref).margin(1e-12));
   CHECK(out.predicted[0] < 9.0);  // the slope pulls the vehicle back toward the box
+  // A heading so large that it has no digits left below 2 pi still gives a valid, finite step.
+  const double huge[3] = {0.0, 0.0, 1e300};
+  CHECK(hjt_asmpc_step(h.ctrl, huge, &out) == HJT_OK);
+  CHECK(std::isfinite(out.value));
   const double bad[3] = {NAN, 0, 0};
   CHECK(hjt_asmpc_step(h.ctrl, bad, &out) == HJT_ERR_ARGUMENT);
   CHECK(hjt_asmpc_step(nullptr, s, &out) == HJT_ERR_ARGUMENT);
