@@ -2,6 +2,7 @@
 // unicycle / AUV-kinematic turn-then-go times), and RAS-MPC against AS-MPC in a current.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include "controller_support.hpp"
@@ -174,4 +175,45 @@ TEST_CASE("RAS-MPC tracks z* better than AS-MPC in an unmodelled current", "[run
   INFO("mean |x(t+Delta) - z*|: AS-MPC " << err_as << " m, RAS-MPC " << err_ras << " m");
   CHECK(err_as == Approx(std::hypot(wx, wy) * co.horizon).epsilon(1e-6));  // pure drift
   CHECK(err_ras < 0.6 * err_as);
+}
+
+TEST_CASE("auv3dof family cloud: a 3-D pose table, RAS sub-steps replay the plan", "[runtime][closed_loop]") {
+  test::TempDir dir;
+  Grid g({{"x", -5.0, 5.0, 41, false, "m"}, {"y", -5.0, 5.0, 41, false, "m"},
+          {"psi", -M_PI, M_PI, 32, true, "rad"}});
+  TableSet set(g, {});
+  set.add({}, test::table_of(g, [](const double* x) { return test::turn_then_go(x, 3.0, 1.0, 0.3, 1.5, 0.5); }));
+  hjb::Auv3dof m;
+  hjb::CloudOptions co;
+  co.horizon = 1.0;
+  co.levels = {3, 5};
+  co.ras_steps = 4;
+  co.family = {{3, 0.5, 1.5, 3}, {4, -0.1, 0.1, 3}, {5, -0.2, 0.2, 3}};
+  test::write_with_clouds(dir / "a.hjt", set, {hjb::make_cloud_section(m, co)});
+  hjt_controller_options o;
+  hjt_controller_default_options(&o);
+  for (int k = 3; k < 6; ++k) o.ras_weights[k] = 0.0;  // re-steer the pose
+  Handle h = open_controller(dir / "a.hjt", &o);
+  const double s0[6] = {0.0, 0.0, 0.3, 1.0, 0.0, 0.0};  // exactly a family node's (u, v, r)
+  hjt_asmpc_out plan;
+  REQUIRE(hjt_asmpc_step(h.ctrl, s0, &plan) == HJT_OK);
+  CHECK(plan.cloud == 1 * 9 + 1 * 3 + 1);  // (u, v, r) = (1, 0, 0): the middle node
+  CHECK(plan.table_value < test::turn_then_go(s0, 3.0, 1.0, 0.3, 1.5, 0.5));  // progress
+  // Replay without disturbance: the sub-steps integrate the model like the generator did.
+  double s[6];
+  std::memcpy(s, s0, sizeof s);
+  double worst_miss = 0;
+  for (std::uint32_t i = 1; i <= 4; ++i) {
+    hjt_ras_out ro;
+    REQUIRE(hjt_rasmpc_substep(h.ctrl, &plan, i, s, &ro) == HJT_OK);
+    double next[6], unused;
+    hjb::detail::integrate<hjb::Auv3dof>(&m, s, ro.control, 1, 0.25, 0.5 / m.lipschitz_bound(), co, next, &unused);
+    std::memcpy(s, next, sizeof s);
+    worst_miss = std::max(worst_miss, ro.miss);
+    CHECK(ro.alphabet_index == plan.point);  // constant-control cloud: point j is control j
+  }
+  const double end_error = std::hypot(s[0] - plan.predicted[0], s[1] - plan.predicted[1]);
+  INFO("predicted miss " << worst_miss << ", final position error " << end_error << " m");
+  CHECK(end_error < 1e-9);   // the plan's control, integrated like the generator did
+  CHECK(worst_miss < 0.1);   // body velocities off the family node: the prediction is approximate
 }
