@@ -45,7 +45,7 @@ Parsed parse(std::vector<unsigned char> bytes) {
   std::memcpy(&p.h, b.data(), sizeof p.h);
   std::size_t off = sizeof p.h;
   p.family.resize(p.h.family_dim);
-  std::memcpy(p.family.data(), b.data() + off, p.h.family_dim * sizeof(hjt_cloud_family_axis));
+  if (p.h.family_dim > 0) std::memcpy(p.family.data(), b.data() + off, p.h.family_dim * sizeof(hjt_cloud_family_axis));
   off += p.h.family_dim * sizeof(hjt_cloud_family_axis);
   p.alphabet.resize(std::size_t{p.h.alphabet_size} * p.h.control_dim);
   std::memcpy(p.alphabet.data(), b.data() + off, p.alphabet.size() * 8);

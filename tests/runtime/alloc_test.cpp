@@ -7,7 +7,9 @@
 #include "hjtab/hjb/models.hpp"
 
 #if defined(__SANITIZE_ADDRESS__)
-#include <sanitizer/allocator_interface.h>
+// From <sanitizer/allocator_interface.h> (libasan exports it; GCC does not ship the header).
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, size_t),
+                                                         void (*free_hook)(const volatile void*));
 #endif
 
 namespace {
@@ -67,7 +69,7 @@ TEST_CASE("steps, sub-steps and settings never allocate", "[runtime][alloc]") {
     // Sanity of the counter itself: an allocation while counting is seen.
     g_allocations = 0;
     g_counting = true;
-    void* probe = std::malloc(16);
+    void* volatile probe = std::malloc(16);  // volatile: the pair must not be optimised away
     g_counting = false;
     std::free(probe);
     REQUIRE(g_allocations.load() >= 1);
