@@ -106,4 +106,6 @@ hjt_status hjt_decode_payload(uint32_t codec, const void* payload, uint64_t leng
 } /* extern "C" */
 #endif
 
+#include "hjtab/hjt_controller.h" /* attainable-set MPC over the same tables */
+
 #endif /* HJTAB_HJTAB_H */
