@@ -13,6 +13,7 @@ if(TARGET hjtab_compress)
   add_executable(compress_benchmark compress_benchmark.cpp)
   target_include_directories(compress_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(compress_benchmark PRIVATE hjtab::compress hjtab::formats benchmark::benchmark)
+endif()
 # AS-MPC step latency, with the IPOPT NMPC baseline when coinor-libipopt-dev is installed.
 if(TARGET hjtab::hjb)
   add_executable(controller_benchmark controller_benchmark.cpp)
