@@ -1,4 +1,6 @@
 // Accessors and the value query: multilinear interpolation with periodic wrap and the outside policy.
+#include <sched.h>
+
 #include <cmath>
 #include <cstring>
 
@@ -103,7 +105,8 @@ hjt_status hjt_section(const hjt_table* t, uint32_t index, hjt_section_view* vie
 namespace {
 
 // Value through the codec: the 2^d corners one by one (TILED via `cache`), TT without decompression.
-double compressed_blend(const hjt_table* t, hjt_cache* cache, std::uint32_t situation, const std::uint32_t* i0,
+// Kept out of line so the raw path of value_impl stays as small as before compression existed.
+__attribute__((noinline)) double compressed_blend(const hjt_table* t, hjt_cache* cache, std::uint32_t situation, const std::uint32_t* i0,
                         const std::uint32_t* i1, const double* w) {
   const hjtab::detail::ValueArray& va = t->values[situation];
   if (va.codec == HJT_CODEC_TT) return hjtab::detail::tt_interpolate(t, va, i0, i1, w);
@@ -159,8 +162,9 @@ hjt_status value_impl(const hjt_table* t, hjt_cache* cache, uint32_t situation, 
       v = compressed_blend(t, cache, situation, l0, l1, w);
     } else {
       auto* lock = const_cast<int*>(&t->cache_lock);
-      while (__atomic_exchange_n(lock, 1, __ATOMIC_ACQUIRE)) {
-      }
+      // Spin briefly, then yield: a preempted holder (a tile decode) must not burn a whole slice.
+      for (int spins = 0; __atomic_exchange_n(lock, 1, __ATOMIC_ACQUIRE); ++spins)
+        if (spins > 64) sched_yield();
       v = compressed_blend(t, t->cache, situation, l0, l1, w);
       __atomic_store_n(lock, 0, __ATOMIC_RELEASE);
     }
