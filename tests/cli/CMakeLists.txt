@@ -1,6 +1,4 @@
 # End-to-end tests of the hjtab binary: every *_test.cpp in this folder.
 file(GLOB HJTAB_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 hjtab_add_test(test_cli SOURCES ${HJTAB_CLI_TESTS} LIBS hjtab::formats nlohmann_json::nlohmann_json)
-hjtab_add_test(test_cli SOURCES cli_test.cpp compress_cli_test.cpp LIBS hjtab::formats nlohmann_json::nlohmann_json)
-hjtab_add_test(test_cli SOURCES cli_test.cpp cloud_cmd_test.cpp LIBS hjtab::formats nlohmann_json::nlohmann_json)
 add_dependencies(test_cli hjtab)
