@@ -13,6 +13,7 @@ packages=(
   pybind11-dev python3-dev python3-numpy python3-h5py python3-scipy python3-matplotlib
   libopenmpi-dev openmpi-bin
   clang libclang-rt-14-dev
+  chromium
   coinor-libipopt-dev
 )
 

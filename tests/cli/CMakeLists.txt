@@ -2,3 +2,8 @@
 file(GLOB HJTAB_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 hjtab_add_test(test_cli SOURCES ${HJTAB_CLI_TESTS} LIBS hjtab::formats nlohmann_json::nlohmann_json)
 add_dependencies(test_cli hjtab)
+foreach(module hjb compress)  # the report test recomputes the numbers of report.json
+  if(TARGET hjtab_${module})
+    target_link_libraries(test_cli PRIVATE hjtab::${module})
+  endif()
+endforeach()

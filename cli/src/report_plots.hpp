@@ -1,0 +1,92 @@
+// The matplotlib script of `hjtab report` (run with /usr/bin/python3 on report.json): one PNG per
+// figure, drawn only from the numbers in report.json, so every figure is machine-readable there.
+#pragma once
+
+namespace hjtab::cli {
+
+inline constexpr const char* kReportPlotScript = R"PY(
+import json, sys
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+r = json.load(open(sys.argv[1]))
+out = sys.argv[2]
+
+def save(fig, name):
+    fig.tight_layout()
+    fig.savefig(out + "/" + name, dpi=90)
+    plt.close(fig)
+
+s = r.get("value_slice")
+if s and s.get("values"):
+    fig, ax = plt.subplots(figsize=(5, 7))
+    x, y, v = np.array(s["x"]), np.array(s["y"]), np.array(s["values"])
+    cs = ax.contour(x, y, v, levels=20, cmap="viridis")
+    ax.clabel(cs, fontsize=6)
+    for key, color, label in (("cloud_switching", "tab:orange", "switching reference"),
+                              ("cloud_eps", "tab:red", "A_eps")):
+        p = np.array(s.get(key, []))
+        if len(p):
+            ax.plot(p[:, 0], p[:, 1], ".", ms=2, color=color, label=label)
+    ax.plot([s["state"][0]], [s["state"][1]], "k*", ms=10, label="state")
+    ax.set_xlabel(s["axes"][0]); ax.set_ylabel(s["axes"][1]); ax.set_aspect("equal")
+    ax.set_title("V isolines, attainable set at Delta = %g s" % s["horizon"])
+    ax.legend(fontsize=7, loc="lower left")
+    save(fig, "fig_value_attainable.png")
+
+rows = r.get("attainable", {}).get("rows", [])
+if rows:
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    for lv in sorted({q["levels"] for q in rows}):
+        q = sorted([q for q in rows if q["levels"] == lv], key=lambda q: q["horizon"])
+        h = [e["horizon"] for e in q]
+        l, = a1.loglog(h, [e["hausdorff"] for e in q], "o-", label="d_H, %d controls" % q[0]["alphabet_size"])
+        a1.loglog(h, [e["bound"] for e in q], "--", color=l.get_color())
+    a1.set_xlabel("Delta [s]"); a1.set_ylabel("distance"); a1.set_title("Hausdorff distance (solid) vs Prop. 2 bound (dashed)")
+    a1.legend(fontsize=7)
+    for hz in sorted({q["horizon"] for q in rows}):
+        q = sorted([q for q in rows if q["horizon"] == hz], key=lambda q: q["alphabet_size"])
+        n = [e["alphabet_size"] for e in q]
+        l, = a2.loglog(n, [e["hausdorff"] for e in q], "o-", label="Delta = %g" % hz)
+        a2.loglog(n, [e["bound"] for e in q], "--", color=l.get_color())
+    a2.set_xlabel("alphabet size |Omega_eps|"); a2.set_title("vs alphabet size"); a2.legend(fontsize=7)
+    save(fig, "fig_hausdorff.png")
+
+def hist(ax, h, key, label):
+    e = np.array(h["edges"])
+    ax.stairs(np.array(h[key]), e, label=label, fill=False)
+
+sits = r.get("interpolation", {}).get("situations", [])
+if sits:
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for q in sits:
+        hist(ax, q["histogram"], "multilinear", "multilinear, situation %d" % q["situation"])
+        hist(ax, q["histogram"], "simplex", "Prop. 3 simplex, situation %d" % q["situation"])
+    ax.set_yscale("log"); ax.set_xlabel("|V_table(x) - V_fine(x)|"); ax.set_ylabel("points")
+    ax.set_title("interpolation error at random points"); ax.legend(fontsize=7)
+    save(fig, "fig_interpolation.png")
+
+comp = r.get("compression", {}).get("situations", [])
+if comp:
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for q in comp:
+        hist(ax, q["histogram"], "points", "situation %d" % q["situation"])
+    ax.axvline(max(q["tolerance"] for q in comp), color="k", ls="--", label="tolerance")
+    ax.set_xlabel("|interp(decoded) - interp(raw)|"); ax.set_ylabel("points"); ax.set_yscale("log")
+    ax.set_title("compression error at random points"); ax.legend(fontsize=7)
+    save(fig, "fig_compression.png")
+
+conv = r.get("convergence", {}).get("situations", [])
+if any(q["residuals"] for q in conv):
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for q in conv:
+        if q["residuals"]:
+            ax.semilogy(range(1, len(q["residuals"]) + 1), q["residuals"], label="situation %d" % q["situation"])
+    ax.set_xlabel("sweep"); ax.set_ylabel("sup-norm change"); ax.set_title("solver convergence")
+    ax.legend(fontsize=7)
+    save(fig, "fig_convergence.png")
+)PY";
+
+}  // namespace hjtab::cli
