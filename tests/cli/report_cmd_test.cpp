@@ -141,11 +141,19 @@ TEST_CASE("hjtab report: report.html renders in headless Chromium", "[cli][repor
   std::filesystem::create_directories(profile);
   const auto r = run_command("timeout 120 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run"
                              " --disable-background-networking --disable-component-update --disable-sync"
-                             " --user-data-dir=" + profile + " --window-size=1000,2400 --screenshot=" + shot +
+                             " --enable-logging=stderr --v=0 --user-data-dir=" + profile + " --window-size=1000,2400 --screenshot=" + shot +
                              " file://" + out + "/report.html");
   INFO(r.out);
   REQUIRE(r.exit_code == 0);
   REQUIRE(std::filesystem::exists(shot));
+  CHECK(r.out.find(":CONSOLE") == std::string::npos);  // no script error or console message
+  // The embedded images are the figure files, byte for byte (base64 decoded by Python).
+  const auto embedded = run_command("/usr/bin/python3 -c \"import re, sys, base64, glob; d = sys.argv[1];"
+                                    " h = open(d + '/report.html').read();"
+                                    " e = [base64.b64decode(x) for x in re.findall('base64,([A-Za-z0-9+/=]+)', h)];"
+                                    " f = [open(p, 'rb').read() for p in sorted(glob.glob(d + '/fig_*.png'))];"
+                                    " print(len(e), len(f), sorted(e) == sorted(f))\" " + out, false);
+  CHECK(embedded.out == "5 5 True\n");
   // Non-trivial: many colours (plots, text), not a blank page.
   const auto colours = run_command("/usr/bin/python3 -c \"import sys; import matplotlib.image as m; import numpy as n;"
                                    " a = m.imread(sys.argv[1]); print(a.shape[0], a.shape[1],"
