@@ -33,3 +33,8 @@ if(TARGET hjtab_hjb)
   add_executable(sl_benchmark sl_benchmark.cpp)
   target_link_libraries(sl_benchmark PRIVATE hjtab::hjb benchmark::benchmark)
 endif()
+# hjtab report: Hausdorff distances (k-d tree vs all pairs) and an attainable-set study row.
+if(TARGET hjtab::hjb)
+  add_executable(report_benchmark report_benchmark.cpp)
+  target_link_libraries(report_benchmark PRIVATE hjtab::hjb benchmark::benchmark)
+endif()
