@@ -2,6 +2,7 @@
 // Hausdorff distances vs Prop. 2, interpolation vs Prop. 3, compression errors, solver convergence.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -69,7 +70,7 @@ std::string model_name(const TableSet& set) {
   return "";
 }
 
-json attainable_section(const ReportArgs& a, const std::string& model, const Progress& progress) {
+json attainable_section(const TableSet& set, const ReportArgs& a, const std::string& model, const Progress& progress) {
   rep::AttainableOptions o;
   o.horizons = a.horizons;
   o.levels = a.levels;
@@ -85,10 +86,21 @@ json attainable_section(const ReportArgs& a, const std::string& model, const Pro
     rows.push_back({{"horizon", r.horizon}, {"levels", r.levels}, {"alphabet_size", r.alphabet_size}, {"eps", r.eps},
                     {"bound", r.bound}, {"hausdorff", r.hausdorff}, {"points", r.points},
                     {"reference_points", r.reference_points}});
-  return {{"model", s.model}, {"parameters", "model defaults"}, {"lipschitz_bound", s.lipschitz_bound},
+  json out = {{"model", s.model}, {"parameters", "model defaults"}, {"lipschitz_bound", s.lipschitz_bound},
           {"speed_bound", s.speed_bound}, {"state", "0"}, {"reference_levels", a.reference_levels},
           {"reference_sequences", a.reference_sequences}, {"reference_switches", a.reference_switches},
           {"seed", a.seed}, {"rows", rows}};
+  // The study runs the model with its default parameters; say so when the table's differ.
+  if (set.size() > 0) {
+    const json m = json::parse(set.table(0).metadata_json, nullptr, false);
+    const double kf = m.is_object() ? m.value("lipschitz_bound", s.lipschitz_bound) : s.lipschitz_bound;
+    const double k = m.is_object() ? m.value("speed_bound", s.speed_bound) : s.speed_bound;
+    if (std::abs(kf - s.lipschitz_bound) > 1e-12 * (1 + kf) || std::abs(k - s.speed_bound) > 1e-12 * (1 + k))
+      out["note"] = "the table's model has K_f = " + std::to_string(kf) + ", K = " + std::to_string(k) +
+                    "; this study used the model's default parameters (K_f = " + std::to_string(s.lipschitz_bound) +
+                    ", K = " + std::to_string(s.speed_bound) + ")";
+  }
+  return out;
 }
 
 // Value isolines on the first two axes at the state, with the clouds from that state (Fig. 1).
@@ -224,7 +236,7 @@ void run_report(const ReportArgs& a) {
   const std::string model = model_name(set);
   r["model"] = model;
   if (hjb::is_model_name(model)) {
-    r["attainable"] = attainable_section(a, model, progress);
+    r["attainable"] = attainable_section(set, a, model, progress);
     r["value_slice"] = value_slice(set, a, model);
   } else {
     r["attainable"] = {{"note", "no known model in the metadata: attainable-set study skipped"}, {"rows", json::array()}};

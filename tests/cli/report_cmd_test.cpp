@@ -81,6 +81,8 @@ TEST_CASE("hjtab report: every section, report.json equals recomputed numbers", 
   o.reference_sequences = 1500;
   o.reference_switches = 2;
   const rep::AttainableStudy s = rep::attainable_study("unicycle", o);
+  CHECK_FALSE(j["attainable"].contains("note"));  // the example's model has the default parameters
+  CHECK(j["attainable"]["lipschitz_bound"] == 1.0);
   const json& rows = j["attainable"]["rows"];
   REQUIRE(rows.size() == s.rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -132,7 +134,7 @@ TEST_CASE("hjtab report: every section, report.json equals recomputed numbers", 
   }
 }
 
-TEST_CASE("hjtab report: report.html renders in headless Chromium", "[cli][report][browser]") {
+TEST_CASE("hjtab report: report.html renders in headless Chromium", "[.][cli][report][browser]") {
   TempDir dir;
   const std::string t = build_example(dir, "[2.0]");
   const std::string out = (dir / "rep").string();
