@@ -7,7 +7,7 @@ foreach(module hjb compress)  # the report test recomputes the numbers of report
     target_link_libraries(test_cli PRIVATE hjtab::${module})
   endif()
 endforeach()
-# The headless-Chromium check of report.html is hidden from discovery ([.]) and registered here,
-# labelled no-sanitize: the browser is not instrumented and only slows the ASan run.
+# The headless-Chromium check of report.html is kept out of discovery (tagged [.][slow]) and
+# registered here, labelled no-sanitize: the browser is not instrumented and only slows ASan runs.
 add_test(NAME report_html_in_chromium COMMAND test_cli "[browser]")
 set_tests_properties(report_html_in_chromium PROPERTIES LABELS no-sanitize TIMEOUT 600)

@@ -134,7 +134,7 @@ TEST_CASE("hjtab report: every section, report.json equals recomputed numbers", 
   }
 }
 
-TEST_CASE("hjtab report: report.html renders in headless Chromium", "[.][cli][report][browser]") {
+TEST_CASE("hjtab report: report.html renders in headless Chromium", "[.][slow][cli][report][browser]") {
   TempDir dir;
   const std::string t = build_example(dir, "[2.0]");
   const std::string out = (dir / "rep").string();
