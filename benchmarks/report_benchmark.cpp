@@ -39,7 +39,8 @@ void BM_AttainableRow(benchmark::State& state) {
   rep::AttainableOptions o;
   o.horizons = {1.0};
   o.levels = {9};
-  for (auto _ : state) benchmark::DoNotOptimize(rep::attainable_study(hjtab::hjb::Unicycle{}, o).rows[0].hausdorff);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(rep::attainable_study(hjtab::hjb::Unicycle{}, o).rows[0].hausdorff);
 }
 BENCHMARK(BM_AttainableRow)->Unit(benchmark::kMillisecond);
 

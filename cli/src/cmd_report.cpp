@@ -26,7 +26,8 @@ namespace rep = hjb::report;
 
 struct ReportArgs {
   std::string in, out;
-  std::size_t points = 2000, refine = 2, refine_situations = 1, bins = 30, max_refined_nodes = 300000;
+  std::size_t points = 2000, refine = 2, refine_situations = 1, bins = 30,
+              max_refined_nodes = 300000;
   std::string codec = "tiled";
   double tol = 1e-3;  // relative to each situation's value range
   std::vector<double> horizons{0.25, 0.5, 1.0, 2.0}, state;
@@ -41,7 +42,8 @@ class Progress {
   explicit Progress(bool quiet) : quiet_(quiet), start_(std::chrono::steady_clock::now()) {}
   void operator()(const std::string& line) const {
     if (quiet_) return;
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     std::fprintf(stderr, "report [%7.1f s] %s\n", s, line.c_str());
   }
 
@@ -50,14 +52,19 @@ class Progress {
   std::chrono::steady_clock::time_point start_;
 };
 
-json stats_json(const rep::ErrorStats& s) { return {{"max", s.max}, {"mean", s.mean}, {"rms", s.rms}, {"count", s.count}}; }
+json stats_json(const rep::ErrorStats& s) {
+  return {{"max", s.max}, {"mean", s.mean}, {"rms", s.rms}, {"count", s.count}};
+}
 
-json histogram_json(const std::vector<std::vector<double>>& series, const std::vector<std::string>& names, std::size_t bins) {
+json histogram_json(const std::vector<std::vector<double>>& series,
+                    const std::vector<std::string>& names, std::size_t bins) {
   double top = 0;
-  for (const auto& s : series) for (double v : s) top = std::max(top, v);
+  for (const auto& s : series)
+    for (double v : s) top = std::max(top, v);
   json h = {{"bins", bins}, {"max", top}, {"edges", json::array()}};
   for (std::size_t i = 0; i <= bins; ++i) h["edges"].push_back(top * double(i) / double(bins));
-  for (std::size_t k = 0; k < series.size(); ++k) h[names[k]] = rep::histogram(series[k], bins, top);
+  for (std::size_t k = 0; k < series.size(); ++k)
+    h[names[k]] = rep::histogram(series[k], bins, top);
   return h;
 }
 
@@ -66,11 +73,13 @@ std::string model_name(const TableSet& set) {
   const json t = json::parse(set.table(0).metadata_json, nullptr, false);
   if (t.is_object() && t.contains("model") && t["model"].is_string()) return t["model"];
   const json s = json::parse(set.metadata_json, nullptr, false);
-  if (s.is_object() && s.contains("model") && s["model"].is_object()) return s["model"].value("name", "");
+  if (s.is_object() && s.contains("model") && s["model"].is_object())
+    return s["model"].value("name", "");
   return "";
 }
 
-json attainable_section(const TableSet& set, const ReportArgs& a, const std::string& model, const Progress& progress) {
+json attainable_section(const TableSet& set, const ReportArgs& a, const std::string& model,
+                        const Progress& progress) {
   rep::AttainableOptions o;
   o.horizons = a.horizons;
   o.levels = a.levels;
@@ -83,22 +92,36 @@ json attainable_section(const TableSet& set, const ReportArgs& a, const std::str
   const rep::AttainableStudy s = rep::attainable_study(model, o);
   json rows = json::array();
   for (const auto& r : s.rows)
-    rows.push_back({{"horizon", r.horizon}, {"levels", r.levels}, {"alphabet_size", r.alphabet_size}, {"eps", r.eps},
-                    {"bound", r.bound}, {"hausdorff", r.hausdorff}, {"points", r.points},
+    rows.push_back({{"horizon", r.horizon},
+                    {"levels", r.levels},
+                    {"alphabet_size", r.alphabet_size},
+                    {"eps", r.eps},
+                    {"bound", r.bound},
+                    {"hausdorff", r.hausdorff},
+                    {"points", r.points},
                     {"reference_points", r.reference_points}});
-  json out = {{"model", s.model}, {"parameters", "model defaults"}, {"lipschitz_bound", s.lipschitz_bound},
-          {"speed_bound", s.speed_bound}, {"state", "0"}, {"reference_levels", a.reference_levels},
-          {"reference_sequences", a.reference_sequences}, {"reference_switches", a.reference_switches},
-          {"seed", a.seed}, {"rows", rows}};
+  json out = {{"model", s.model},
+              {"parameters", "model defaults"},
+              {"lipschitz_bound", s.lipschitz_bound},
+              {"speed_bound", s.speed_bound},
+              {"state", "0"},
+              {"reference_levels", a.reference_levels},
+              {"reference_sequences", a.reference_sequences},
+              {"reference_switches", a.reference_switches},
+              {"seed", a.seed},
+              {"rows", rows}};
   // The study runs the model with its default parameters; say so when the table's differ.
   if (set.size() > 0) {
     const json m = json::parse(set.table(0).metadata_json, nullptr, false);
-    const double kf = m.is_object() ? m.value("lipschitz_bound", s.lipschitz_bound) : s.lipschitz_bound;
+    const double kf =
+        m.is_object() ? m.value("lipschitz_bound", s.lipschitz_bound) : s.lipschitz_bound;
     const double k = m.is_object() ? m.value("speed_bound", s.speed_bound) : s.speed_bound;
-    if (std::abs(kf - s.lipschitz_bound) > 1e-12 * (1 + kf) || std::abs(k - s.speed_bound) > 1e-12 * (1 + k))
-      out["note"] = "the table's model has K_f = " + std::to_string(kf) + ", K = " + std::to_string(k) +
-                    "; this study used the model's default parameters (K_f = " + std::to_string(s.lipschitz_bound) +
-                    ", K = " + std::to_string(s.speed_bound) + ")";
+    if (std::abs(kf - s.lipschitz_bound) > 1e-12 * (1 + kf) ||
+        std::abs(k - s.speed_bound) > 1e-12 * (1 + k))
+      out["note"] =
+          "the table's model has K_f = " + std::to_string(kf) + ", K = " + std::to_string(k) +
+          "; this study used the model's default parameters (K_f = " +
+          std::to_string(s.lipschitz_bound) + ", K = " + std::to_string(s.speed_bound) + ")";
   }
   return out;
 }
@@ -108,12 +131,15 @@ json value_slice(const TableSet& set, const ReportArgs& a, const std::string& mo
   const Grid& g = set.grid();
   std::vector<double> x(g.ndim());
   for (std::size_t k = 0; k < g.ndim(); ++k)
-    x[k] = a.state.size() > k ? a.state[k] : (g.axis(k).periodic ? 0.0 : 0.5 * (g.axis(k).lo + g.axis(k).hi));
+    x[k] = a.state.size() > k ? a.state[k]
+                              : (g.axis(k).periodic ? 0.0 : 0.5 * (g.axis(k).lo + g.axis(k).hi));
   const std::size_t nx = 80, ny = 80;
   json xs = json::array(), ys = json::array(), vs = json::array();
   const Axis &ax = g.axis(0), &ay = g.ndim() > 1 ? g.axis(1) : g.axis(0);
-  for (std::size_t i = 0; i < nx; ++i) xs.push_back(ax.lo + (ax.hi - ax.lo) * double(i) / double(nx - 1));
-  for (std::size_t j = 0; j < ny; ++j) ys.push_back(ay.lo + (ay.hi - ay.lo) * double(j) / double(ny - 1));
+  for (std::size_t i = 0; i < nx; ++i)
+    xs.push_back(ax.lo + (ax.hi - ax.lo) * double(i) / double(nx - 1));
+  for (std::size_t j = 0; j < ny; ++j)
+    ys.push_back(ay.lo + (ay.hi - ay.lo) * double(j) / double(ny - 1));
   std::vector<double> p = x;
   for (std::size_t j = 0; j < ny && g.ndim() > 1; ++j) {
     json row = json::array();
@@ -131,7 +157,8 @@ json value_slice(const TableSet& set, const ReportArgs& a, const std::string& mo
     if (M::kStateDim != g.ndim() || M::kStateDim < 2) return;
     const auto add = [&](json& out, const std::vector<double>& controls, std::size_t segments) {
       const rep::PointCloud c = rep::endpoints(m, x, controls, segments, horizon);
-      for (std::size_t i = 0; i < c.size(); ++i) out.push_back({c.coords[i * c.dim], c.coords[i * c.dim + 1]});
+      for (std::size_t i = 0; i < c.size(); ++i)
+        out.push_back({c.coords[i * c.dim], c.coords[i * c.dim + 1]});
     };
     add(eps_xy, rep::uniform_controls(m, a.levels.back()), 1);
     std::vector<double> seq;  // bang-bang switching from the reference alphabet, a sample
@@ -145,12 +172,22 @@ json value_slice(const TableSet& set, const ReportArgs& a, const std::string& mo
         }
     add(ref_xy, seq, 2);
   });
-  return {{"situation", 0}, {"axes", {ax.name, ay.name}}, {"state", x}, {"horizon", horizon}, {"x", xs},
-          {"y", ys}, {"values", vs}, {"cloud_eps", eps_xy}, {"cloud_switching", ref_xy}};
+  return {{"situation", 0},
+          {"axes", {ax.name, ay.name}},
+          {"state", x},
+          {"horizon", horizon},
+          {"x", xs},
+          {"y", ys},
+          {"values", vs},
+          {"cloud_eps", eps_xy},
+          {"cloud_switching", ref_xy}};
 }
 
-json interpolation_section(const TableSet& set, const ReportArgs& a, const Progress& progress, json& refinement) {
-  json out = {{"reference", "refined solve x" + std::to_string(a.refine)}, {"points", a.points}, {"seed", a.seed},
+json interpolation_section(const TableSet& set, const ReportArgs& a, const Progress& progress,
+                           json& refinement) {
+  json out = {{"reference", "refined solve x" + std::to_string(a.refine)},
+              {"points", a.points},
+              {"seed", a.seed},
               {"situations", json::array()}};
   if (a.refine < 2) {
     out["note"] = "--refine < 2: no reference solve, interpolation study skipped";
@@ -158,24 +195,35 @@ json interpolation_section(const TableSet& set, const ReportArgs& a, const Progr
   }
   const std::size_t fine_nodes = rep::refined_grid(set.grid(), a.refine).size();
   if (fine_nodes > a.max_refined_nodes) {
-    out["note"] = "the refined grid has " + std::to_string(fine_nodes) + " nodes, over --max-refined-nodes " +
-                  std::to_string(a.max_refined_nodes) + ": interpolation study skipped";
+    out["note"] = "the refined grid has " + std::to_string(fine_nodes) +
+                  " nodes, over --max-refined-nodes " + std::to_string(a.max_refined_nodes) +
+                  ": interpolation study skipped";
     return out;
   }
   const std::vector<double> pts = rep::random_points(set.grid(), a.points, a.seed);
   for (std::size_t k = 0; k < std::min(a.refine_situations, set.size()); ++k) {
-    progress("interpolation: refined solve x" + std::to_string(a.refine) + " of situation " + std::to_string(k) +
-             " (" + std::to_string(rep::refined_grid(set.grid(), a.refine).size()) + " nodes)");
+    progress("interpolation: refined solve x" + std::to_string(a.refine) + " of situation " +
+             std::to_string(k) + " (" +
+             std::to_string(rep::refined_grid(set.grid(), a.refine).size()) + " nodes)");
     const Table fine = rep::solve_refined(set, k, a.refine);
-    const auto ref = [&](std::span<const double> x) { return fine.grid.interpolate(fine.values, x); };
-    const rep::InterpolationStudy s = rep::interpolation_study(set.grid(), set.table(k).values, ref, pts);
+    const auto ref = [&](std::span<const double> x) {
+      return fine.grid.interpolate(fine.values, x);
+    };
+    const rep::InterpolationStudy s =
+        rep::interpolation_study(set.grid(), set.table(k).values, ref, pts);
     double bmin = INFINITY, bmax = 0;
     for (double b : s.bounds) bmin = std::min(bmin, b), bmax = std::max(bmax, b);
-    out["situations"].push_back({{"situation", k}, {"parameters", set.parameters(k)}, {"c", s.c}, {"delta", s.delta},
-                                 {"multilinear", stats_json(s.multilinear)}, {"simplex", stats_json(s.simplex)},
-                                 {"bound", {{"min", bmin}, {"max", bmax}}}, {"bound_violations", s.bound_violations},
-                                 {"histogram", histogram_json({s.multilinear_errors, s.simplex_errors},
-                                                              {"multilinear", "simplex"}, a.bins)}});
+    out["situations"].push_back(
+        {{"situation", k},
+         {"parameters", set.parameters(k)},
+         {"c", s.c},
+         {"delta", s.delta},
+         {"multilinear", stats_json(s.multilinear)},
+         {"simplex", stats_json(s.simplex)},
+         {"bound", {{"min", bmin}, {"max", bmax}}},
+         {"bound_violations", s.bound_violations},
+         {"histogram", histogram_json({s.multilinear_errors, s.simplex_errors},
+                                      {"multilinear", "simplex"}, a.bins)}});
     // Grid refinement: the coarse nodes are fine nodes, so compare there.
     double node_max = 0;
     std::vector<double> xn(set.grid().ndim());
@@ -183,15 +231,21 @@ json interpolation_section(const TableSet& set, const ReportArgs& a, const Progr
       set.grid().node_coordinates(i, xn);
       node_max = std::max(node_max, std::abs(set.table(k).values[i] - ref(xn)));
     }
-    refinement.push_back({{"situation", k}, {"factor", a.refine}, {"coarse_nodes", set.grid().size()},
-                          {"fine_nodes", fine.grid.size()}, {"node_max_difference", node_max}});
+    refinement.push_back({{"situation", k},
+                          {"factor", a.refine},
+                          {"coarse_nodes", set.grid().size()},
+                          {"fine_nodes", fine.grid.size()},
+                          {"node_max_difference", node_max}});
   }
   return out;
 }
 
 json compression_section(const TableSet& set, const ReportArgs& a, const Progress& progress) {
   const std::vector<double> pts = rep::random_points(set.grid(), a.points, a.seed + 1);
-  json out = {{"codec", a.codec}, {"tolerance_relative", a.tol}, {"points", a.points}, {"situations", json::array()}};
+  json out = {{"codec", a.codec},
+              {"tolerance_relative", a.tol},
+              {"points", a.points},
+              {"situations", json::array()}};
   for (std::size_t k = 0; k < set.size(); ++k) {
     progress("compression: situation " + std::to_string(k + 1) + "/" + std::to_string(set.size()));
     const std::vector<double>& v = set.table(k).values;
@@ -202,14 +256,20 @@ json compression_section(const TableSet& set, const ReportArgs& a, const Progres
     const compress::Encoded e = compress::encode(set.grid(), v, o);
     const std::vector<double> d = compress::decode(set.grid(), e.codec_id, e.payload);
     const rep::CompressionStudy s = rep::compression_study(set.grid(), v, d, pts);
-    out["situations"].push_back({{"situation", k}, {"codec", compress::codec_name(e.codec)}, {"tolerance", e.tolerance},
-                                 {"bytes", e.payload.size()}, {"raw_bytes", v.size() * sizeof(double)},
-                                 {"node_max", s.node_max}, {"encoder_max_error", e.max_error},
-                                 {"random_points", stats_json(s.points)},
-                                 {"histogram", histogram_json({s.point_errors}, {"points"}, a.bins)}});
+    out["situations"].push_back(
+        {{"situation", k},
+         {"codec", compress::codec_name(e.codec)},
+         {"tolerance", e.tolerance},
+         {"bytes", e.payload.size()},
+         {"raw_bytes", v.size() * sizeof(double)},
+         {"node_max", s.node_max},
+         {"encoder_max_error", e.max_error},
+         {"random_points", stats_json(s.points)},
+         {"histogram", histogram_json({s.point_errors}, {"points"}, a.bins)}});
   }
   const json meta = json::parse(set.metadata_json, nullptr, false);
-  if (meta.is_object() && meta.contains("compression")) out["file_compression"] = meta["compression"];
+  if (meta.is_object() && meta.contains("compression"))
+    out["file_compression"] = meta["compression"];
   return out;
 }
 
@@ -218,9 +278,13 @@ json convergence_section(const TableSet& set) {
   for (std::size_t k = 0; k < set.size(); ++k) {
     const json m = json::parse(set.table(k).metadata_json, nullptr, false);
     if (!m.is_object() || !m.contains("residuals")) continue;
-    out.push_back({{"situation", k}, {"parameters", set.parameters(k)}, {"scheme", m.value("scheme", "")},
-                   {"termination", m.value("termination", "")}, {"iterations", m.value("iterations", 0)},
-                   {"linear_solves", m.value("linear_solves", 0)}, {"wall_seconds", m.value("wall_seconds", 0.0)},
+    out.push_back({{"situation", k},
+                   {"parameters", set.parameters(k)},
+                   {"scheme", m.value("scheme", "")},
+                   {"termination", m.value("termination", "")},
+                   {"iterations", m.value("iterations", 0)},
+                   {"linear_solves", m.value("linear_solves", 0)},
+                   {"wall_seconds", m.value("wall_seconds", 0.0)},
                    {"residuals", m["residuals"]}});
   }
   return out;
@@ -231,7 +295,9 @@ void run_report(const ReportArgs& a) {
   progress("reading " + a.in);
   const TableSet set = formats::read_hjt(a.in);
   if (set.size() == 0) throw Error(ErrorCode::kFormat, a.in + ": no situations to report on");
-  json r = {{"table", a.in}, {"grid_nodes", set.grid().size()}, {"situations", set.size()},
+  json r = {{"table", a.in},
+            {"grid_nodes", set.grid().size()},
+            {"situations", set.size()},
             {"parameter_names", set.parameter_names()}};
   const std::string model = model_name(set);
   r["model"] = model;
@@ -239,7 +305,8 @@ void run_report(const ReportArgs& a) {
     r["attainable"] = attainable_section(set, a, model, progress);
     r["value_slice"] = value_slice(set, a, model);
   } else {
-    r["attainable"] = {{"note", "no known model in the metadata: attainable-set study skipped"}, {"rows", json::array()}};
+    r["attainable"] = {{"note", "no known model in the metadata: attainable-set study skipped"},
+                       {"rows", json::array()}};
   }
   json refinement = json::array();
   r["interpolation"] = interpolation_section(set, a, progress, refinement);
@@ -251,22 +318,35 @@ void run_report(const ReportArgs& a) {
 }
 
 void register_report(CLI::App& app, Action& action) {
-  auto* cmd = app.add_subcommand("report", "Error-bound report of a .hjt: attainable sets, interpolation, compression, convergence");
+  auto* cmd = app.add_subcommand(
+      "report",
+      "Error-bound report of a .hjt: attainable sets, interpolation, compression, convergence");
   auto a = std::make_shared<ReportArgs>();
   cmd->add_option("input", a->in, "input .hjt file")->required();
   cmd->add_option("-o,--output", a->out, "output folder (created)")->required();
   cmd->add_option("--points", a->points, "random off-grid points per study (default 2000)");
-  cmd->add_option("--refine", a->refine, "refinement factor of the reference solve (default 2; < 2: none)");
-  cmd->add_option("--refine-situations", a->refine_situations, "situations solved again finer (default 1)");
-  cmd->add_option("--max-refined-nodes", a->max_refined_nodes, "skip the finer solve above this size (300000)");
+  cmd->add_option("--refine", a->refine,
+                  "refinement factor of the reference solve (default 2; < 2: none)");
+  cmd->add_option("--refine-situations", a->refine_situations,
+                  "situations solved again finer (default 1)");
+  cmd->add_option("--max-refined-nodes", a->max_refined_nodes,
+                  "skip the finer solve above this size (300000)");
   cmd->add_option("--codec", a->codec, "codec of the compression study (default tiled)");
-  cmd->add_option("--tol", a->tol, "compression tolerance, relative to the value range (default 1e-3)");
-  cmd->add_option("--horizons", a->horizons, "Delta values of the attainable-set study [s]")->delimiter(',');
-  cmd->add_option("--levels", a->levels, "Omega_eps levels per control axis (default 2,3,5,9)")->delimiter(',');
-  cmd->add_option("--reference-levels", a->reference_levels, "reference constant controls per axis (default 17)");
-  cmd->add_option("--reference-sequences", a->reference_sequences, "reference random switching sequences (20000)");
-  cmd->add_option("--reference-switches", a->reference_switches, "switches of those sequences (default 3)");
-  cmd->add_option("--state", a->state, "state of the value/attainable-set figure (default: grid centre)")->delimiter(',');
+  cmd->add_option("--tol", a->tol,
+                  "compression tolerance, relative to the value range (default 1e-3)");
+  cmd->add_option("--horizons", a->horizons, "Delta values of the attainable-set study [s]")
+      ->delimiter(',');
+  cmd->add_option("--levels", a->levels, "Omega_eps levels per control axis (default 2,3,5,9)")
+      ->delimiter(',');
+  cmd->add_option("--reference-levels", a->reference_levels,
+                  "reference constant controls per axis (default 17)");
+  cmd->add_option("--reference-sequences", a->reference_sequences,
+                  "reference random switching sequences (20000)");
+  cmd->add_option("--reference-switches", a->reference_switches,
+                  "switches of those sequences (default 3)");
+  cmd->add_option("--state", a->state,
+                  "state of the value/attainable-set figure (default: grid centre)")
+      ->delimiter(',');
   cmd->add_option("--seed", a->seed, "random seed (default 1)");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress lines");
   cmd->callback([&action, a] { action = [a] { run_report(*a); }; });

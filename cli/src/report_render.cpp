@@ -34,7 +34,8 @@ std::string read_file(const fs::path& path) {
 
 std::string html_escape(const std::string& t) {
   std::string o;
-  for (char c : t) o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
+  for (char c : t)
+    o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
   return o;
 }
 
@@ -52,7 +53,9 @@ std::string md_cell(const std::string& t) {
   for (char c : t) o += c == '|' ? std::string("\\|") : std::string(1, c);
   return o;
 }
-std::string num(const json& v) { return v.is_number() ? num(v.get<double>()) : v.is_string() ? v.get<std::string>() : v.dump(); }
+std::string num(const json& v) {
+  return v.is_number() ? num(v.get<double>()) : v.is_string() ? v.get<std::string>() : v.dump();
+}
 
 // Markdown and HTML built together.
 class Doc {
@@ -66,16 +69,19 @@ class Doc {
     md_ << t << "\n\n";
     html_ << "<p>" << html_escape(t) << "</p>\n";
   }
-  void table(const std::vector<std::string>& head, const std::vector<std::vector<std::string>>& rows) {
+  void table(const std::vector<std::string>& head,
+             const std::vector<std::vector<std::string>>& rows) {
     html_ << "<table><tr>";
-    for (const auto& h : head) md_ << "| " << md_cell(h) << ' ', html_ << "<th>" << html_escape(h) << "</th>";
+    for (const auto& h : head)
+      md_ << "| " << md_cell(h) << ' ', html_ << "<th>" << html_escape(h) << "</th>";
     md_ << "|\n";
     for (std::size_t i = 0; i < head.size(); ++i) md_ << "|---";
     md_ << "|\n";
     html_ << "</tr>\n";
     for (const auto& r : rows) {
       html_ << "<tr>";
-      for (const auto& c : r) md_ << "| " << md_cell(c) << ' ', html_ << "<td>" << html_escape(c) << "</td>";
+      for (const auto& c : r)
+        md_ << "| " << md_cell(c) << ' ', html_ << "<td>" << html_escape(c) << "</td>";
       md_ << "|\n";
       html_ << "</tr>\n";
     }
@@ -86,13 +92,16 @@ class Doc {
     if (!fs::exists(dir_ / file)) return para("(figure " + file + " not drawn: no data)");
     md_ << "![" << caption << "](" << file << ")\n\n";
     html_ << "<figure><img alt=\"" << html_escape(caption) << "\" src=\"data:image/png;base64,"
-          << base64(read_file(dir_ / file)) << "\"><figcaption>" << html_escape(caption) << "</figcaption></figure>\n";
+          << base64(read_file(dir_ / file)) << "\"><figcaption>" << html_escape(caption)
+          << "</figcaption></figure>\n";
   }
   std::string md() const { return md_.str(); }
   std::string html(const std::string& title) const {
     return "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" + html_escape(title) +
-           "</title><style>body{font-family:sans-serif;max-width:60em;margin:2em auto}table{border-collapse:collapse}"
-           "td,th{border:1px solid #999;padding:2px 6px;text-align:right}img{max-width:100%}</style></head><body>\n" +
+           "</title><style>body{font-family:sans-serif;max-width:60em;margin:2em "
+           "auto}table{border-collapse:collapse}"
+           "td,th{border:1px solid #999;padding:2px "
+           "6px;text-align:right}img{max-width:100%}</style></head><body>\n" +
            html_.str() + "</body></html>\n";
   }
 
@@ -104,22 +113,26 @@ class Doc {
 void run_plots(const fs::path& dir) {
   const fs::path script = dir / "plots.py";
   write_file(script, kReportPlotScript);
-  const std::string cmd = "MPLBACKEND=Agg /usr/bin/python3 '" + script.string() + "' '" + (dir / "report.json").string() +
-                          "' '" + dir.string() + "' 2>&1";
+  const std::string cmd = "MPLBACKEND=Agg /usr/bin/python3 '" + script.string() + "' '" +
+                          (dir / "report.json").string() + "' '" + dir.string() + "' 2>&1";
   std::FILE* p = popen(cmd.c_str(), "r");
   if (!p) throw Error(ErrorCode::kIo, "report: cannot run /usr/bin/python3");
   std::string output;
   char buf[512];
   while (std::fgets(buf, sizeof buf, p)) output += buf;
   const int status = pclose(p);
-  if (status != 0) throw Error(ErrorCode::kIo, "report: the plot script " + script.string() + " failed: " + output);
+  if (status != 0)
+    throw Error(ErrorCode::kIo,
+                "report: the plot script " + script.string() + " failed: " + output);
 }
 
 }  // namespace
 
 std::string base64(const std::string& in) {
   static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  const auto byte = [&](std::size_t i) { return i < in.size() ? static_cast<unsigned>(static_cast<unsigned char>(in[i])) : 0u; };
+  const auto byte = [&](std::size_t i) {
+    return i < in.size() ? static_cast<unsigned>(static_cast<unsigned char>(in[i])) : 0u;
+  };
   std::string o;
   for (std::size_t i = 0; i < in.size(); i += 3) {
     const unsigned v = byte(i) << 16 | byte(i + 1) << 8 | byte(i + 2);
@@ -135,68 +148,84 @@ void write_report(const std::string& out, const json& r) {
   const fs::path dir(out);
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (!fs::is_directory(dir)) throw Error(ErrorCode::kIo, out + ": cannot create the report folder");
+  if (!fs::is_directory(dir))
+    throw Error(ErrorCode::kIo, out + ": cannot create the report folder");
   write_file(dir / "report.json", r.dump(1));
   run_plots(dir);
   Doc d(dir);
   d.heading(1, "hjtab error-bound report: " + r.value("table", std::string()));
-  d.para("Model " + r.value("model", std::string("?")) + ", " + num(r["grid_nodes"]) + " grid nodes, " +
-         num(r["situations"]) + " situations. Every number and figure below is in report.json.");
+  d.para("Model " + r.value("model", std::string("?")) + ", " + num(r["grid_nodes"]) +
+         " grid nodes, " + num(r["situations"]) +
+         " situations. Every number and figure below is in report.json.");
 
   d.heading(2, "1. Attainable sets (Proposition 2)");
   const json& at = r["attainable"];
   if (at.contains("note")) d.para(at["note"]);
   if (!at["rows"].empty()) {
-    d.para("A_eps: constant controls from Omega_eps (uniform levels per control axis) over Delta, against a dense "
-           "reference (" + num(at["reference_levels"]) + " levels per axis, constant, plus " +
-           num(at["reference_sequences"]) + " random piecewise-constant sequences with " +
-           num(at["reference_switches"]) + " switches), from the state " + num(at["state"]) + ", model " +
-           num(at["model"]) + " with " + num(at["parameters"]) + ": K_f = " + num(at["lipschitz_bound"]) +
-           ", K = " + num(at["speed_bound"]) + ". Bound: Delta (eps + Delta K_f K).");
+    d.para(
+        "A_eps: constant controls from Omega_eps (uniform levels per control axis) over Delta, "
+        "against a dense "
+        "reference (" +
+        num(at["reference_levels"]) + " levels per axis, constant, plus " +
+        num(at["reference_sequences"]) + " random piecewise-constant sequences with " +
+        num(at["reference_switches"]) + " switches), from the state " + num(at["state"]) +
+        ", model " + num(at["model"]) + " with " + num(at["parameters"]) +
+        ": K_f = " + num(at["lipschitz_bound"]) + ", K = " + num(at["speed_bound"]) +
+        ". Bound: Delta (eps + Delta K_f K).");
     std::vector<std::vector<std::string>> rows;
     for (const auto& q : at["rows"])
-      rows.push_back({num(q["horizon"]), num(q["alphabet_size"]), num(q["eps"]), num(q["hausdorff"]), num(q["bound"]),
+      rows.push_back({num(q["horizon"]), num(q["alphabet_size"]), num(q["eps"]),
+                      num(q["hausdorff"]), num(q["bound"]),
                       q["hausdorff"].get<double>() <= q["bound"].get<double>() ? "yes" : "NO"});
     d.table({"Delta [s]", "|Omega_eps|", "eps", "d_H measured", "Prop. 2 bound", "within"}, rows);
   }
-  d.figure("fig_value_attainable.png", "Value isolines with the attainable set at a state (seed Fig. 1)");
-  d.figure("fig_hausdorff.png", "Hausdorff distance vs Delta and alphabet size, with the Proposition 2 bound");
+  d.figure("fig_value_attainable.png",
+           "Value isolines with the attainable set at a state (seed Fig. 1)");
+  d.figure("fig_hausdorff.png",
+           "Hausdorff distance vs Delta and alphabet size, with the Proposition 2 bound");
 
   d.heading(2, "2. Interpolation (Proposition 3)");
   const json& in = r["interpolation"];
   if (in.contains("note")) d.para(in["note"]);
-  d.para("Reference: " + num(in["reference"]) + ", at " + num(in["points"]) + " random points; bound max|V_i - V_j| + "
+  d.para("Reference: " + num(in["reference"]) + ", at " + num(in["points"]) +
+         " random points; bound max|V_i - V_j| + "
          "c delta with c the largest finite-difference gradient and delta the cell diagonal.");
   std::vector<std::vector<std::string>> irows;
   for (const auto& q : in["situations"])
-    irows.push_back({num(q["situation"]), num(q["multilinear"]["max"]), num(q["multilinear"]["rms"]),
-                     num(q["simplex"]["max"]), num(q["simplex"]["rms"]), num(q["bound"]["min"]), num(q["c"]),
-                     num(q["delta"]), num(q["bound_violations"])});
-  d.table({"situation", "multilinear max", "multilinear rms", "simplex max", "simplex rms", "min bound", "c", "delta",
-           "points over bound"}, irows);
+    irows.push_back({num(q["situation"]), num(q["multilinear"]["max"]),
+                     num(q["multilinear"]["rms"]), num(q["simplex"]["max"]),
+                     num(q["simplex"]["rms"]), num(q["bound"]["min"]), num(q["c"]), num(q["delta"]),
+                     num(q["bound_violations"])});
+  d.table({"situation", "multilinear max", "multilinear rms", "simplex max", "simplex rms",
+           "min bound", "c", "delta", "points over bound"},
+          irows);
   d.figure("fig_interpolation.png", "Interpolation error histograms");
 
   d.heading(2, "3. Compression");
   const json& co = r["compression"];
-  d.para("Codec " + num(co["codec"]) + ", tolerance " + num(co["tolerance_relative"]) + " x value range; errors over "
-         "every node and at " + num(co["points"]) + " random points (interpolated decoded vs raw).");
+  d.para("Codec " + num(co["codec"]) + ", tolerance " + num(co["tolerance_relative"]) +
+         " x value range; errors over "
+         "every node and at " +
+         num(co["points"]) + " random points (interpolated decoded vs raw).");
   std::vector<std::vector<std::string>> crows;
   for (const auto& q : co["situations"])
     crows.push_back({num(q["situation"]), num(q["codec"]), num(q["tolerance"]), num(q["node_max"]),
-                     num(q["random_points"]["max"]), num(q["raw_bytes"].get<double>() / q["bytes"].get<double>())});
+                     num(q["random_points"]["max"]),
+                     num(q["raw_bytes"].get<double>() / q["bytes"].get<double>())});
   d.table({"situation", "codec", "tolerance", "node max", "random-point max", "ratio"}, crows);
   d.figure("fig_compression.png", "Compression error histogram at random points");
 
   d.heading(2, "4. Solver convergence");
   std::vector<std::vector<std::string>> vrows;
   for (const auto& q : r["convergence"]["situations"])
-    vrows.push_back({num(q["situation"]), num(q["scheme"]), num(q["termination"]), num(q["iterations"]),
-                     q["residuals"].empty() ? "-" : num(q["residuals"].back()), num(q["wall_seconds"])});
+    vrows.push_back(
+        {num(q["situation"]), num(q["scheme"]), num(q["termination"]), num(q["iterations"]),
+         q["residuals"].empty() ? "-" : num(q["residuals"].back()), num(q["wall_seconds"])});
   d.table({"situation", "scheme", "termination", "iterations", "last residual", "seconds"}, vrows);
   std::vector<std::vector<std::string>> frows;
   for (const auto& q : r["convergence"]["refinement"])
-    frows.push_back({num(q["situation"]), num(q["factor"]), num(q["coarse_nodes"]), num(q["fine_nodes"]),
-                     num(q["node_max_difference"])});
+    frows.push_back({num(q["situation"]), num(q["factor"]), num(q["coarse_nodes"]),
+                     num(q["fine_nodes"]), num(q["node_max_difference"])});
   if (!frows.empty())
     d.table({"situation", "refinement", "nodes", "fine nodes", "max |V - V_fine| at nodes"}, frows);
   d.figure("fig_convergence.png", "Residual history (sup-norm change per sweep)");

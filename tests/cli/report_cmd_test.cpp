@@ -1,12 +1,11 @@
 // `hjtab report` on the shipped unicycle example (coarsened): every section is written, report.json
 // holds the numbers the library recomputes, and report.html renders in headless Chromium.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <span>
 #include <sstream>
-#include <nlohmann/json.hpp>
 
 #include "hjtab/compress/codec.hpp"
 #include "hjtab/formats/hjt.hpp"
@@ -25,16 +24,19 @@ namespace {
 // examples/unicycle_target.toml on a 5 x 11 x 8 grid (its target centre stays a node).
 std::string build_example(const TempDir& dir, const std::string& sweep) {
   const std::string t = (dir / "u.hjt").string();
-  const auto r = run_command(cli() + " build " + std::string(HJTAB_SOURCE_DIR) + "/examples/unicycle_target.toml -o " + t +
+  const auto r = run_command(cli() + " build " + std::string(HJTAB_SOURCE_DIR) +
+                             "/examples/unicycle_target.toml -o " + t +
                              " -q --threads 2 --set 'grid.axes[0].n=5' --set 'grid.axes[1].n=11'"
-                             " --set 'grid.axes[2].n=8' --set 'sweep[0].values=" + sweep + "'");
+                             " --set 'grid.axes[2].n=8' --set 'sweep[0].values=" +
+                             sweep + "'");
   INFO(r.out);
   REQUIRE(r.exit_code == 0);
   return t;
 }
 
-const std::string kStudy = " --horizons 0.5,1 --levels 2,3,5 --reference-levels 9 --reference-sequences 1500"
-                           " --reference-switches 2 --points 400";
+const std::string kStudy =
+    " --horizons 0.5,1 --levels 2,3,5 --reference-levels 9 --reference-sequences 1500"
+    " --reference-switches 2 --points 400";
 
 std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -57,10 +59,11 @@ TEST_CASE("hjtab report: every section, report.json equals recomputed numbers", 
   REQUIRE(r.exit_code == 0);
   CHECK(r.out.find("report [") != std::string::npos);  // progress lines
   const std::string md = slurp(dir / "rep/report.md");
-  for (const char* h : {"## 1. Attainable sets", "## 2. Interpolation", "## 3. Compression", "## 4. Solver convergence"})
+  for (const char* h : {"## 1. Attainable sets", "## 2. Interpolation", "## 3. Compression",
+                        "## 4. Solver convergence"})
     CHECK(md.find(h) != std::string::npos);
-  for (const char* f : {"fig_value_attainable.png", "fig_hausdorff.png", "fig_interpolation.png", "fig_compression.png",
-                        "fig_convergence.png"}) {
+  for (const char* f : {"fig_value_attainable.png", "fig_hausdorff.png", "fig_interpolation.png",
+                        "fig_compression.png", "fig_convergence.png"}) {
     CHECK(std::filesystem::file_size(dir / "rep" / f) > 5000);
     CHECK(md.find(std::string("](") + f + ")") != std::string::npos);
   }
@@ -97,8 +100,9 @@ TEST_CASE("hjtab report: every section, report.json equals recomputed numbers", 
   const json& in = j["interpolation"]["situations"][0];
   const hjtab::Table fine = rep::solve_refined(set, 0, 2);
   const auto pts = rep::random_points(set.grid(), 400, 1);
-  const auto is = rep::interpolation_study(set.grid(), set.table(0).values,
-                                           [&](std::span<const double> x) { return fine.grid.interpolate(fine.values, x); }, pts);
+  const auto is = rep::interpolation_study(
+      set.grid(), set.table(0).values,
+      [&](std::span<const double> x) { return fine.grid.interpolate(fine.values, x); }, pts);
   CHECK(in["multilinear"]["max"].get<double>() == is.multilinear.max);
   CHECK(in["simplex"]["rms"].get<double>() == is.simplex.rms);
   CHECK(in["c"].get<double>() == is.c);
@@ -117,7 +121,8 @@ TEST_CASE("hjtab report: every section, report.json equals recomputed numbers", 
     eo.tolerance = 1e-3 * (*hi - *lo);
     const auto e = hjtab::compress::encode(set.grid(), v, eo);
     const auto d = hjtab::compress::decode(set.grid(), e.codec_id, e.payload);
-    const auto cs = rep::compression_study(set.grid(), v, d, rep::random_points(set.grid(), 400, 2));
+    const auto cs =
+        rep::compression_study(set.grid(), v, d, rep::random_points(set.grid(), 400, 2));
     CHECK(c["node_max"].get<double>() == cs.node_max);
     CHECK(c["random_points"]["max"].get<double>() == cs.points.max);
     CHECK(cs.node_max <= eo.tolerance);
@@ -134,32 +139,41 @@ TEST_CASE("hjtab report: every section, report.json equals recomputed numbers", 
   }
 }
 
-TEST_CASE("hjtab report: report.html renders in headless Chromium", "[.][slow][cli][report][browser]") {
+TEST_CASE("hjtab report: report.html renders in headless Chromium",
+          "[.][slow][cli][report][browser]") {
   TempDir dir;
   const std::string t = build_example(dir, "[2.0]");
   const std::string out = (dir / "rep").string();
   REQUIRE(run_command(cli() + " report " + t + " -o " + out + " -q" + kStudy).exit_code == 0);
   const std::string shot = (dir / "shot.png").string(), profile = (dir / "profile").string();
   std::filesystem::create_directories(profile);
-  const auto r = run_command("timeout 120 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run"
-                             " --disable-background-networking --disable-component-update --disable-sync"
-                             " --enable-logging=stderr --v=0 --user-data-dir=" + profile + " --window-size=1000,2400 --screenshot=" + shot +
-                             " file://" + out + "/report.html");
+  const auto r = run_command(
+      "timeout 120 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run"
+      " --disable-background-networking --disable-component-update --disable-sync"
+      " --enable-logging=stderr --v=0 --user-data-dir=" +
+      profile + " --window-size=1000,2400 --screenshot=" + shot + " file://" + out +
+      "/report.html");
   INFO(r.out);
   REQUIRE(r.exit_code == 0);
   REQUIRE(std::filesystem::exists(shot));
   CHECK(r.out.find(":CONSOLE") == std::string::npos);  // no script error or console message
   // The embedded images are the figure files, byte for byte (base64 decoded by Python).
-  const auto embedded = run_command("/usr/bin/python3 -c \"import re, sys, base64, glob; d = sys.argv[1];"
-                                    " h = open(d + '/report.html').read();"
-                                    " e = [base64.b64decode(x) for x in re.findall('base64,([A-Za-z0-9+/=]+)', h)];"
-                                    " f = [open(p, 'rb').read() for p in sorted(glob.glob(d + '/fig_*.png'))];"
-                                    " print(len(e), len(f), sorted(e) == sorted(f))\" " + out, false);
+  const auto embedded = run_command(
+      "/usr/bin/python3 -c \"import re, sys, base64, glob; d = sys.argv[1];"
+      " h = open(d + '/report.html').read();"
+      " e = [base64.b64decode(x) for x in re.findall('base64,([A-Za-z0-9+/=]+)', h)];"
+      " f = [open(p, 'rb').read() for p in sorted(glob.glob(d + '/fig_*.png'))];"
+      " print(len(e), len(f), sorted(e) == sorted(f))\" " +
+          out,
+      false);
   CHECK(embedded.out == "5 5 True\n");
   // Non-trivial: many colours (plots, text), not a blank page.
-  const auto colours = run_command("/usr/bin/python3 -c \"import sys; import matplotlib.image as m; import numpy as n;"
-                                   " a = m.imread(sys.argv[1]); print(a.shape[0], a.shape[1],"
-                                   " len(n.unique((a[..., :3] * 255).astype(int).reshape(-1, 3), axis=0)))\" " + shot, false);
+  const auto colours = run_command(
+      "/usr/bin/python3 -c \"import sys; import matplotlib.image as m; import numpy as n;"
+      " a = m.imread(sys.argv[1]); print(a.shape[0], a.shape[1],"
+      " len(n.unique((a[..., :3] * 255).astype(int).reshape(-1, 3), axis=0)))\" " +
+          shot,
+      false);
   INFO(colours.out);
   REQUIRE(colours.exit_code == 0);
   std::istringstream in(colours.out);

@@ -1,7 +1,6 @@
 // Report computations: Hausdorff distance vs brute force, the attainable-set distance against the
 // Proposition 2 bound, the Proposition 3 estimate and bound, refined grids.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <random>
 
@@ -47,7 +46,8 @@ TEST_CASE("Hausdorff distance: k-d tree equals brute force", "[hjb][report]") {
   CHECK_THROWS_AS(rep::hausdorff(a, rep::PointCloud{2, {}}), Error);
 }
 
-TEST_CASE("attainable sets: measured distance below Prop. 2 and shrinking with the alphabet", "[hjb][report]") {
+TEST_CASE("attainable sets: measured distance below Prop. 2 and shrinking with the alphabet",
+          "[hjb][report]") {
   rep::AttainableOptions o;
   o.horizons = {0.25, 0.5, 1.0};
   o.levels = {2, 3, 5, 9};
@@ -57,13 +57,15 @@ TEST_CASE("attainable sets: measured distance below Prop. 2 and shrinking with t
   auto check_study = [&](const rep::AttainableStudy& s) {
     REQUIRE(s.rows.size() == 12);
     for (const auto& r : s.rows) {
-      INFO(s.model << " Delta " << r.horizon << " levels " << r.levels << " d_H " << r.hausdorff << " bound " << r.bound);
+      INFO(s.model << " Delta " << r.horizon << " levels " << r.levels << " d_H " << r.hausdorff
+                   << " bound " << r.bound);
       CHECK(r.hausdorff <= r.bound * (1 + 1e-12));  // integrator2d, 2 levels: equality
       CHECK(r.hausdorff > 0.0);
       CHECK(r.reference_points == 17 * 17 + 3000);
     }
     for (std::size_t h = 0; h < 3; ++h) {
-      for (std::size_t l = 1; l < 4; ++l) CHECK(s.rows[h * 4 + l].hausdorff <= s.rows[h * 4 + l - 1].hausdorff + 1e-12);
+      for (std::size_t l = 1; l < 4; ++l)
+        CHECK(s.rows[h * 4 + l].hausdorff <= s.rows[h * 4 + l - 1].hausdorff + 1e-12);
       CHECK(s.rows[h * 4 + 3].hausdorff < 0.5 * s.rows[h * 4].hausdorff);
     }
   };
@@ -78,11 +80,16 @@ TEST_CASE("attainable sets: measured distance below Prop. 2 and shrinking with t
   CHECK_THROWS_AS(rep::attainable_study("nope", o), Error);
 }
 
-TEST_CASE("Proposition 3: simplex estimate exact on affine V, error within its bound", "[hjb][report]") {
-  const Grid g({{"x", -1.0, 1.0, 11, false, "m"}, {"y", 0.0, 2.0, 9, false, "m"}, {"psi", -M_PI, M_PI, 12, true, "rad"}});
+TEST_CASE("Proposition 3: simplex estimate exact on affine V, error within its bound",
+          "[hjb][report]") {
+  const Grid g({{"x", -1.0, 1.0, 11, false, "m"},
+                {"y", 0.0, 2.0, 9, false, "m"},
+                {"psi", -M_PI, M_PI, 12, true, "rad"}});
   std::vector<double> affine(g.size()), smooth(g.size());
   std::vector<double> x(3);
-  const auto f = [](std::span<const double> p) { return std::sin(2 * p[0]) * std::cos(p[1]) + std::cos(p[2]); };
+  const auto f = [](std::span<const double> p) {
+    return std::sin(2 * p[0]) * std::cos(p[1]) + std::cos(p[2]);
+  };
   for (std::size_t i = 0; i < g.size(); ++i) {
     g.node_coordinates(i, x);
     affine[i] = 1 + 2 * x[0] - 3 * x[1];
@@ -94,7 +101,8 @@ TEST_CASE("Proposition 3: simplex estimate exact on affine V, error within its b
     CHECK(rep::simplex_estimate(g, affine, p) == Approx(1 + 2 * p[0] - 3 * p[1]).margin(1e-12));
   }
   const rep::InterpolationStudy s = rep::interpolation_study(g, smooth, f, pts);
-  INFO("multilinear max " << s.multilinear.max << ", simplex max " << s.simplex.max << ", c " << s.c);
+  INFO("multilinear max " << s.multilinear.max << ", simplex max " << s.simplex.max << ", c "
+                          << s.c);
   CHECK(s.bound_violations == 0);
   CHECK(s.c <= std::sqrt(4.0 + 1.0 + 1.0));  // |grad f| components bounded by 2, 1, 1
   CHECK(s.c >= 1.5);

@@ -8,7 +8,8 @@ namespace hjtab::hjb::report {
 AttainableStudy attainable_study(std::string_view model_name, const AttainableOptions& options) {
   AttainableStudy out;
   if (!visit_model_type(model_name, [&](auto model) { out = attainable_study(model, options); }))
-    throw Error(ErrorCode::kInvalidArgument, "report: unknown model '" + std::string(model_name) + "'");
+    throw Error(ErrorCode::kInvalidArgument,
+                "report: unknown model '" + std::string(model_name) + "'");
   return out;
 }
 

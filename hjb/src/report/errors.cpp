@@ -27,7 +27,8 @@ double simplex_estimate(const Grid& grid, std::span<const double> values, std::s
   const Location loc = grid.locate(x);
   std::array<std::size_t, kMaxDims> order{}, idx{};
   std::array<double, kMaxDims> h{}, g{}, off{};
-  for (std::size_t k = 0; k < d; ++k) order[k] = k, idx[k] = loc.lower[k], h[k] = grid.axis(k).spacing();
+  for (std::size_t k = 0; k < d; ++k)
+    order[k] = k, idx[k] = loc.lower[k], h[k] = grid.axis(k).spacing();
   std::stable_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(d),
                    [&](std::size_t a, std::size_t b) { return loc.weight[a] > loc.weight[b]; });
   std::array<double, kMaxDims + 1> vert{};
@@ -62,8 +63,8 @@ double gradient_bound(const Grid& grid, std::span<const double> values) {
     for (std::size_t k = 0; k < d; ++k) {
       const Axis& a = grid.axis(k);
       if (!a.periodic && idx[k] + 1 >= a.n) continue;
-      const std::size_t next = a.periodic && idx[k] + 1 == a.n ? flat - idx[k] * grid.stride(k)
-                                                               : flat + grid.stride(k);
+      const std::size_t next =
+          a.periodic && idx[k] + 1 == a.n ? flat - idx[k] * grid.stride(k) : flat + grid.stride(k);
       worst[k] = std::max(worst[k], std::abs(values[next] - values[flat]) / a.spacing());
     }
   }
@@ -86,9 +87,10 @@ ErrorStats error_stats(const std::vector<double>& e) {
   return s;
 }
 
-InterpolationStudy interpolation_study(const Grid& grid, std::span<const double> values,
-                                       const std::function<double(std::span<const double>)>& reference,
-                                       const std::vector<double>& points) {
+InterpolationStudy interpolation_study(
+    const Grid& grid, std::span<const double> values,
+    const std::function<double(std::span<const double>)>& reference,
+    const std::vector<double>& points) {
   InterpolationStudy s;
   const std::size_t d = grid.ndim();
   s.c = gradient_bound(grid, values);
@@ -109,9 +111,11 @@ InterpolationStudy interpolation_study(const Grid& grid, std::span<const double>
 }
 
 CompressionStudy compression_study(const Grid& grid, std::span<const double> raw,
-                                   std::span<const double> decoded, const std::vector<double>& points) {
+                                   std::span<const double> decoded,
+                                   const std::vector<double>& points) {
   CompressionStudy s;
-  for (std::size_t i = 0; i < raw.size(); ++i) s.node_max = std::max(s.node_max, std::abs(decoded[i] - raw[i]));
+  for (std::size_t i = 0; i < raw.size(); ++i)
+    s.node_max = std::max(s.node_max, std::abs(decoded[i] - raw[i]));
   const std::size_t d = grid.ndim();
   for (std::size_t i = 0; i < points.size() / d; ++i) {
     const std::span<const double> x(&points[i * d], d);
@@ -121,7 +125,8 @@ CompressionStudy compression_study(const Grid& grid, std::span<const double> raw
   return s;
 }
 
-std::vector<std::size_t> histogram(const std::vector<double>& values, std::size_t bins, double max) {
+std::vector<std::size_t> histogram(const std::vector<double>& values, std::size_t bins,
+                                   double max) {
   std::vector<std::size_t> h(bins, 0);
   if (bins == 0) return h;
   for (double v : values) {

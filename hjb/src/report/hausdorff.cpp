@@ -1,12 +1,11 @@
 // Hausdorff distance: a nanoflann k-d tree over B, one nearest-neighbour query per point of A.
 #include "hjtab/hjb/report/hausdorff.hpp"
 
-#include <nanoflann.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <nanoflann.hpp>
 #include <string>
 
 #include "hjtab/error.hpp"
@@ -17,9 +16,13 @@ namespace {
 struct Adaptor {
   const PointCloud& cloud;
   std::size_t kdtree_get_point_count() const { return cloud.size(); }
-  double kdtree_get_pt(std::size_t i, std::size_t d) const { return cloud.coords[i * cloud.dim + d]; }
+  double kdtree_get_pt(std::size_t i, std::size_t d) const {
+    return cloud.coords[i * cloud.dim + d];
+  }
   template <class Box>
-  bool kdtree_get_bbox(Box&) const { return false; }
+  bool kdtree_get_bbox(Box&) const {
+    return false;
+  }
 };
 
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Adaptor>,
@@ -27,11 +30,13 @@ using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<do
 
 void check(const PointCloud& a, const PointCloud& b) {
   if (a.size() == 0 || b.size() == 0)
-    throw Error(ErrorCode::kInvalidArgument, "hausdorff: a cloud is empty (" + std::to_string(a.size()) +
-                                                 " and " + std::to_string(b.size()) + " points)");
+    throw Error(ErrorCode::kInvalidArgument, "hausdorff: a cloud is empty (" +
+                                                 std::to_string(a.size()) + " and " +
+                                                 std::to_string(b.size()) + " points)");
   if (a.dim != b.dim)
-    throw Error(ErrorCode::kInvalidArgument, "hausdorff: clouds of dimension " + std::to_string(a.dim) +
-                                                 " and " + std::to_string(b.dim) + ", expected equal");
+    throw Error(ErrorCode::kInvalidArgument, "hausdorff: clouds of dimension " +
+                                                 std::to_string(a.dim) + " and " +
+                                                 std::to_string(b.dim) + ", expected equal");
   if (b.size() > std::numeric_limits<std::uint32_t>::max())
     throw Error(ErrorCode::kInvalidArgument, "hausdorff: more than 2^32 points");
 }

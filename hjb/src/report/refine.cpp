@@ -1,9 +1,8 @@
 // Rebuilds a situation's spec from the TableSet metadata (JSON back to TOML), with a finer grid.
 #include "hjtab/hjb/report/refine.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -50,7 +49,8 @@ Grid refined_grid(const Grid& grid, std::size_t factor) {
   return Grid(axes);
 }
 
-Table solve_refined(const TableSet& set, std::size_t k, std::size_t factor, const SolveObserver& observer) {
+Table solve_refined(const TableSet& set, std::size_t k, std::size_t factor,
+                    const SolveObserver& observer) {
   nlohmann::json meta;
   try {
     meta = nlohmann::json::parse(set.metadata_json);
@@ -58,13 +58,21 @@ Table solve_refined(const TableSet& set, std::size_t k, std::size_t factor, cons
     throw Error(ErrorCode::kFormat, "report: the table set metadata is not JSON");
   }
   if (!meta.is_object() || !meta.contains("model"))
-    throw Error(ErrorCode::kUnsupported, "report: the metadata holds no [model] spec (not written by hjtab build)");
+    throw Error(ErrorCode::kUnsupported,
+                "report: the metadata holds no [model] spec (not written by hjtab build)");
   nlohmann::json sweeps = meta.value("sweep", nlohmann::json::array());
-  for (const char* key : {"sweep", "source", "situations", "threads", "grid", "hjtab", "provenance"}) meta.erase(key);
+  for (const char* key :
+       {"sweep", "source", "situations", "threads", "grid", "hjtab", "provenance"})
+    meta.erase(key);
   const Grid fine = refined_grid(set.grid(), factor);
   nlohmann::json axes = nlohmann::json::array();
   for (const Axis& a : fine.axes())
-    axes.push_back({{"name", a.name}, {"lo", a.lo}, {"hi", a.hi}, {"n", a.n}, {"periodic", a.periodic}, {"unit", a.unit}});
+    axes.push_back({{"name", a.name},
+                    {"lo", a.lo},
+                    {"hi", a.hi},
+                    {"n", a.n},
+                    {"periodic", a.periodic},
+                    {"unit", a.unit}});
   meta["grid"] = {{"axes", axes}};
   std::ostringstream text;
   for (const auto& [key, item] : meta.items()) {
@@ -75,8 +83,9 @@ Table solve_refined(const TableSet& set, std::size_t k, std::size_t factor, cons
   std::vector<std::string> overrides;
   const std::vector<double>& p = set.parameters(k);
   if (sweeps.size() != p.size())
-    throw Error(ErrorCode::kFormat, "report: metadata lists " + std::to_string(sweeps.size()) + " sweeps, situation " +
-                                        std::to_string(k) + " has " + std::to_string(p.size()) + " parameters");
+    throw Error(ErrorCode::kFormat, "report: metadata lists " + std::to_string(sweeps.size()) +
+                                        " sweeps, situation " + std::to_string(k) + " has " +
+                                        std::to_string(p.size()) + " parameters");
   for (std::size_t j = 0; j < p.size(); ++j) {
     char buf[40];
     std::snprintf(buf, sizeof buf, "%.17g", p[j]);

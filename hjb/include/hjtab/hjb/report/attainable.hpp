@@ -1,5 +1,6 @@
 // Attainable-set error study (seed Proposition 2): Hausdorff distance between the cloud A_eps of
-// constant controls from Omega_eps and a dense reference, next to the bound Delta (eps + Delta K_f K).
+// constant controls from Omega_eps and a dense reference, next to the bound Delta (eps + Delta K_f
+// K).
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -21,11 +22,11 @@ struct AttainableOptions {
   // Omega_eps: this many uniform levels on every control axis. Levels l with (l - 1) dividing
   // reference_levels - 1 make A_eps a subset of the reference, so the distance is one-sided.
   std::vector<std::size_t> levels{2, 3, 5, 9};
-  std::size_t reference_levels = 17;       // constant controls of the reference, per axis
-  std::size_t reference_sequences = 20000; // random piecewise-constant sequences added to it
-  std::size_t reference_switches = 3;      // switches of those sequences within Delta
-  std::size_t eps_samples = 65;            // control samples per axis when measuring eps
-  std::vector<double> state;               // x0 (empty: zeros)
+  std::size_t reference_levels = 17;        // constant controls of the reference, per axis
+  std::size_t reference_sequences = 20000;  // random piecewise-constant sequences added to it
+  std::size_t reference_switches = 3;       // switches of those sequences within Delta
+  std::size_t eps_samples = 65;             // control samples per axis when measuring eps
+  std::vector<double> state;                // x0 (empty: zeros)
   std::uint64_t seed = 1;
 };
 
@@ -47,8 +48,8 @@ struct AttainableStudy {
 // Endpoints of RK4 trajectories from x0 (the integrator of the CLOUD sections), one per row of
 // `controls` (segments x control_dim values each).
 template <Model M>
-PointCloud endpoints(const M& model, const std::vector<double>& x0, const std::vector<double>& controls,
-                     std::size_t segments, double horizon) {
+PointCloud endpoints(const M& model, const std::vector<double>& x0,
+                     const std::vector<double>& controls, std::size_t segments, double horizon) {
   constexpr std::size_t n = M::kStateDim, m = M::kControlDim;
   const std::size_t count = controls.size() / (segments * m);
   const double kf = model.lipschitz_bound();
@@ -60,8 +61,9 @@ PointCloud endpoints(const M& model, const std::vector<double>& x0, const std::v
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t j = 0; j < total; ++j) {
     double cost = 0;
-    detail::integrate<M>(&model, x0.data(), &controls[static_cast<std::size_t>(j) * segments * m], segments,
-                         horizon / double(segments), step, o, &out.coords[static_cast<std::size_t>(j) * n], &cost);
+    detail::integrate<M>(&model, x0.data(), &controls[static_cast<std::size_t>(j) * segments * m],
+                         segments, horizon / double(segments), step, o,
+                         &out.coords[static_cast<std::size_t>(j) * n], &cost);
   }
   return out;
 }
@@ -80,12 +82,13 @@ std::vector<double> uniform_controls(const M& model, std::size_t levels) {
 
 // eps of Prop. 2 for an alphabet, measured at x0 over `samples` uniform levels per axis.
 template <Model M>
-double alphabet_eps(const M& model, const std::vector<double>& x0, const std::vector<double>& alphabet,
-                    std::size_t samples) {
+double alphabet_eps(const M& model, const std::vector<double>& x0,
+                    const std::vector<double>& alphabet, std::size_t samples) {
   constexpr std::size_t n = M::kStateDim, m = M::kControlDim;
   const std::vector<double> probe = uniform_controls(model, samples);
   std::vector<double> fa(alphabet.size() / m * n);
-  for (std::size_t i = 0; i < alphabet.size() / m; ++i) model.dynamics(x0.data(), &alphabet[i * m], &fa[i * n]);
+  for (std::size_t i = 0; i < alphabet.size() / m; ++i)
+    model.dynamics(x0.data(), &alphabet[i * m], &fa[i * n]);
   double worst = 0;
   for (std::size_t p = 0; p < probe.size() / m; ++p) {
     double f[n];
@@ -129,7 +132,8 @@ AttainableStudy attainable_study(const M& model, const AttainableOptions& option
       }
   for (double horizon : options.horizons) {
     if (!(horizon > 0))
-      throw Error(ErrorCode::kInvalidArgument, "report: horizon " + std::to_string(horizon) + ", expected > 0");
+      throw Error(ErrorCode::kInvalidArgument,
+                  "report: horizon " + std::to_string(horizon) + ", expected > 0");
     const PointCloud reference = endpoints(model, x0, seq, S, horizon);
     for (std::size_t levels : options.levels) {
       const std::vector<double> alphabet = uniform_controls(model, levels);

@@ -40,17 +40,19 @@ struct InterpolationStudy {
 };
 
 // |estimate - reference(x)| at `points` (row-major, grid.ndim() each).
-InterpolationStudy interpolation_study(const Grid& grid, std::span<const double> values,
-                                       const std::function<double(std::span<const double>)>& reference,
-                                       const std::vector<double>& points);
+InterpolationStudy interpolation_study(
+    const Grid& grid, std::span<const double> values,
+    const std::function<double(std::span<const double>)>& reference,
+    const std::vector<double>& points);
 
 struct CompressionStudy {
-  double node_max = 0;                // max over every node of |decoded - raw|
-  std::vector<double> point_errors;   // |interp(decoded) - interp(raw)| at the points
+  double node_max = 0;               // max over every node of |decoded - raw|
+  std::vector<double> point_errors;  // |interp(decoded) - interp(raw)| at the points
   ErrorStats points;
 };
 CompressionStudy compression_study(const Grid& grid, std::span<const double> raw,
-                                   std::span<const double> decoded, const std::vector<double>& points);
+                                   std::span<const double> decoded,
+                                   const std::vector<double>& points);
 
 // Counts of `values` in `bins` equal bins over [0, max]: the histograms of the report.
 std::vector<std::size_t> histogram(const std::vector<double>& values, std::size_t bins, double max);
