@@ -34,3 +34,6 @@ if(TARGET controller_benchmark)
     target_compile_definitions(controller_benchmark PRIVATE HJTAB_HAVE_IPOPT)
   endif()
 endif()
+
+# hjtab report: Hausdorff distances (k-d tree vs all pairs) and an attainable-set study row.
+hjtab_benchmark(report_benchmark LIBS hjtab::hjb benchmark::benchmark)
