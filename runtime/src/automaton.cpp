@@ -35,6 +35,7 @@ struct hjt_automaton {
   // Bridging circles closing unsafe passages: pairs of obstacle indices.
   int32_t* bridges;
   uint32_t bridge_count;
+  int32_t pass1, pass2;  // the safe passage being taken (-1 none)
   hjt_obstacle* pushed;  // buffer handed to the controller
 };
 
@@ -185,6 +186,7 @@ void decide(hjt_automaton* a, double t, const double* pose) {
   if (!p.crosses) {
     emit(a, t, HJT_MODE_AVOIDING, HJT_CAUSE_NOT_BETWEEN, c1, c2, p.margin, p.gap);
   } else if (p.safe) {
+    a->pass1 = c1, a->pass2 = c2;
     emit(a, t, HJT_MODE_PASSING, HJT_CAUSE_PASSAGE_SAFE, c1, c2, p.margin, p.gap);
   } else {
     if (a->bridge_count < a->o.max_obstacles) {
@@ -264,6 +266,7 @@ hjt_automaton* hjt_automaton_create(const hjt_automaton_options* options, hjt_co
   a->pushed = static_cast<hjt_obstacle*>(take(2 * no * sizeof(hjt_obstacle)));
   a->mode = HJT_MODE_TRACKING;
   a->current = a->closest = -1;
+  a->pass1 = a->pass2 = -1;
   *status = HJT_OK;
   return a;
 }
@@ -365,6 +368,57 @@ uint32_t hjt_automaton_obstacles(const hjt_automaton* a, hjt_circle* circles, in
 
 uint32_t hjt_automaton_penalties(const hjt_automaton* a, hjt_circle* circles, uint32_t capacity) {
   return a ? penalty_circles(a, circles, circles ? capacity : 0) : 0;
+}
+
+int hjt_automaton_waypoint(const hjt_automaton* a, const double pose[3], double clearance,
+                           double out[2]) {
+  if (!a || !pose || !out || !a->has_goal) return 0;  // no penalised circle: no detour below
+  const double px = pose[0], py = pose[1];
+  double gx = a->goal[0] - px, gy = a->goal[1] - py;
+  const double len = hypot(gx, gy);
+  if (!(len > 1e-9)) return 0;
+  gx /= len, gy /= len;
+  if (a->mode == HJT_MODE_PASSING && a->pass1 >= 0) {
+    const hjt_circle c1 = a->obstacles[a->pass1].circle, c2 = a->obstacles[a->pass2].circle;
+    const double dx = c2.x - c1.x, dy = c2.y - c1.y, d = hypot(dx, dy);
+    if (d > 0) {
+      const double ux = dx / d, uy = dy / d;
+      const double m1 = c1.r + 0.5 * (d - c1.r - c2.r);  // the gap's middle, from C1
+      const double wx = c1.x + m1 * ux, wy = c1.y + m1 * uy;
+      if ((wx - px) * gx + (wy - py) * gy > 0.5 * clearance) {  // until it is nearly through
+        out[0] = wx, out[1] = wy;
+        return 1;
+      }
+    }
+  }
+  // The nearest circle ahead that blocks the corridor; an unsafe pair counts as one circle.
+  double best_t = INFINITY;
+  hjt_circle block{0, 0, 0};
+  auto consider = [&](const hjt_circle& c) {
+    const double t = (c.x - px) * gx + (c.y - py) * gy;
+    const double lateral = fabs((c.x - px) * gy - (c.y - py) * gx);
+    if (t > 0 && t < len && lateral < c.r + clearance && t < best_t) best_t = t, block = c;
+  };
+  for (uint32_t i = 0; i < a->obstacle_count; ++i)
+    if (a->obstacles[i].penalised) consider(a->obstacles[i].circle);
+  for (uint32_t b = 0; b < a->bridge_count; ++b) {
+    const hjt_circle c1 = a->obstacles[a->bridges[2 * b]].circle;
+    const hjt_circle c2 = a->obstacles[a->bridges[2 * b + 1]].circle;
+    const double dx = c2.x - c1.x, dy = c2.y - c1.y, d = hypot(dx, dy);
+    hjt_circle u = c1.r >= c2.r ? c1 : c2;
+    if (d + fmin(c1.r, c2.r) > u.r && d > 0) {  // the circle enclosing both
+      const double r = 0.5 * (d + c1.r + c2.r);
+      const double k = (r - c1.r) / d;
+      u = {c1.x + k * dx, c1.y + k * dy, r};
+    }
+    consider(u);
+  }
+  if (!isfinite(best_t)) return 0;
+  // Leave the centre on the other side: left normal (-gy, gx) when the centre is to the right.
+  const double side = (block.x - px) * gy - (block.y - py) * gx > 0 ? 1.0 : -1.0;
+  out[0] = block.x - side * gy * (block.r + clearance);
+  out[1] = block.y + side * gx * (block.r + clearance);
+  return 1;
 }
 
 const char* hjt_mode_name(uint32_t m) {

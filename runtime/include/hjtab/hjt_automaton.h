@@ -92,6 +92,14 @@ uint32_t hjt_automaton_obstacles(const hjt_automaton* automaton, hjt_circle* cir
 uint32_t hjt_automaton_penalties(const hjt_automaton* automaton, hjt_circle* circles,
                                  uint32_t capacity);
 
+/* Where to head now instead of the goal, so a vehicle on a value function that does not know
+ * the obstacles leaves the penalties' local minima: in passing, the middle of the safe gap while
+ * it lies ahead; else (in any mode), when a penalised circle (or an unsafe pair, as one enclosing circle) lies
+ * in the corridor of half-width `clearance` to the goal, the point beside it at radius + clearance
+ * on the side away from its centre. Returns 1 and writes `out`, or 0 (head for the goal). */
+int hjt_automaton_waypoint(const hjt_automaton* automaton, const double pose[3], double clearance,
+                           double out[2]);
+
 const char* hjt_mode_name(uint32_t mode);
 const char* hjt_cause_name(uint32_t cause);
 

@@ -1,0 +1,69 @@
+// Closed-loop scenario files (docs/simulation.md): the table to solve, controller, automaton,
+// range finder, disturbances, unmapped obstacles and the vehicles (single, leader, followers).
+#pragma once
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace hjtab::sim {
+
+struct TrueObstacle {
+  std::string name;
+  double x = 0, y = 0, r = 0;
+};
+
+// The leader's reference: a point moving along a sinusoid about a straight line.
+struct SinusoidPath {
+  std::array<double, 2> origin{0, 0};
+  double direction = 90.0;   // degrees from +x of the line
+  double speed = 0.5;        // m/s along the line
+  double amplitude = 0.0;    // m, across the line
+  double wavelength = 10.0;  // m
+  double length = 10.0;      // m, where the path ends
+  bool enabled = false;
+};
+
+struct VehicleSpec {
+  std::string name;
+  std::string role = "single";       // "single" (goal), "leader" (path), "follower"
+  std::array<double, 3> start{0, 0, 0};
+  std::array<double, 2> goal{0, 0};  // single vehicles
+  std::array<double, 2> offset{0, 0};  // followers: reference in the leader's frame (ahead, left)
+};
+
+struct Scenario {
+  std::string title;
+  std::filesystem::path source;
+  std::string table_toml;          // [table]: a complete build spec (docs/spec.md), as TOML text
+  std::string model = "unicycle";  // from [table.model]
+  double umin = 0, umax = 1, rmax = 1;
+  std::string frame = "absolute";  // "relative": the table's target is the vehicle's reference
+  // Controller: AS-MPC every `horizon` seconds over a cloud of `levels` per control.
+  double horizon = 0.5;
+  std::vector<std::size_t> levels{3, 7};
+  double penalty_weight = 50, penalty_distance = 0.5;
+  // Automaton.
+  double delta_max_deg = 60, safety_distance = 0.3, association_gap = 0.5, clear_distance = 2.5;
+  // Range finder: beam sweeping +-delta_max at `rate_deg` deg/s, one sample each dt.
+  double max_range = 2.0, rate_deg = 240, range_noise = 0.0;
+  // Disturbances: current (world frame) in the plant only, Gaussian noise on the sensed pose.
+  std::array<double, 2> current{0, 0};
+  double position_noise = 0, heading_noise = 0;
+  std::uint64_t seed = 1;
+  double duration = 60, dt = 0.02, goal_radius = 0.4;
+  double vehicle_radius = 0.15;    // vehicles closer than twice this collide
+  double formation_bound = 1.5;    // stated bound on follower reference error [m]
+  double lookahead = 3.0;          // relative frame: references at most this far ahead [m]
+  double detour_clearance = 0.9;   // half-width of the corridor the automaton keeps free [m]
+  SinusoidPath path;
+  std::vector<TrueObstacle> obstacles;
+  std::vector<VehicleSpec> vehicles;
+};
+
+// Reads and validates a scenario; throws hjtab::Error naming the file and the field.
+Scenario load_scenario(const std::filesystem::path& path);
+Scenario parse_scenario(const std::string& text, const std::filesystem::path& source);
+
+}  // namespace hjtab::sim

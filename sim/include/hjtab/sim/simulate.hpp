@@ -1,0 +1,80 @@
+// The closed loop of docs/simulation.md: each vehicle runs its own AS-MPC controller on a solved
+// table; single vehicles and the leader run the obstacle automaton on their range finder.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "hjtab/hjt_geometry.h"
+#include "hjtab/sim/plant.hpp"
+#include "hjtab/sim/scenario.hpp"
+
+namespace hjtab::sim {
+
+struct Sample {
+  double t;
+  std::uint32_t vehicle;
+  Pose pose;
+  double u, r;
+  std::uint32_t mode;  // hjt_mode (followers: the leader's)
+  double ref_x, ref_y;
+};
+
+struct EventRecord {
+  double t;
+  std::uint32_t vehicle;
+  std::uint32_t from, to, cause;
+  int obstacle, other;
+  double margin, gap;
+};
+
+struct VehicleResult {
+  std::string name, role;
+  bool reached = false;
+  double reach_time = -1;
+  double min_clearance = 1e300;    // to the true obstacles' boundaries [m]
+  double max_formation_error = 0;  // followers: |position - reference|
+  double rms_formation_error = 0;
+  std::size_t controller_errors = 0;
+  std::vector<hjt_circle> estimated;  // automaton's circles at the end
+  std::vector<hjt_circle> penalties;  // circles penalised at the end (bridges included)
+  std::vector<std::array<double, 2>> detections;
+};
+
+struct Result {
+  std::vector<Sample> samples;
+  std::vector<EventRecord> events;
+  std::vector<VehicleResult> vehicles;
+  double min_vehicle_distance = 1e300;
+  double step_median_us = 0, step_p99_us = 0, step_max_us = 0;
+  std::size_t steps = 0;
+  std::filesystem::path table_path;
+  double table_seconds = 0;  // solve + cloud, 0 when reused
+  bool all_reached() const;
+  bool any_collision(double vehicle_radius) const;
+  // "mode -cause-> mode ..." of vehicle k's automaton.
+  std::string transitions(std::uint32_t vehicle) const;
+};
+
+struct SimOptions {
+  std::filesystem::path table_dir;  // where the solved table (with its cloud) is written / reused
+  std::filesystem::path table;      // use this .hjt (it must hold a CLOUD section) instead
+  bool quiet = true;
+};
+
+// Solves the scenario's [table] spec and adds a cloud for its controller (reused when the same
+// spec and cloud options were solved into table_dir before). Returns the .hjt path.
+std::filesystem::path prepare_table(const Scenario& sc, const std::filesystem::path& table_dir,
+                                    bool quiet, double* seconds);
+
+Result simulate(const Scenario& sc, const SimOptions& options);
+
+// trajectory.csv, events.csv, obstacles.csv, detections.csv, summary.json in `dir`.
+void write_outputs(const Scenario& sc, const Result& r, const std::filesystem::path& dir);
+// Runs sim/plot.py with /usr/bin/python3 on `dir`: writes dir/plot.png. Returns false (and the
+// reason in *why) when python or matplotlib is missing or the script failed.
+bool plot_outputs(const std::filesystem::path& dir, std::string* why);
+
+}  // namespace hjtab::sim

@@ -1,0 +1,269 @@
+// The closed loop: per vehicle a controller (and, for single vehicles and the leader, an automaton
+// fed by its range finder), the leader's reference on its path, followers' references from the
+// leader's pose; RK4 plant steps with the current, noisy sensing, clearances and latencies.
+#include "hjtab/sim/simulate.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "hjtab/error.hpp"
+#include "hjtab/hjt_automaton.h"
+#include "hjtab/hjt_controller.h"
+
+namespace hjtab::sim {
+namespace {
+
+struct Vehicle {
+  VehicleSpec spec;
+  Pose pose;
+  hjt_controller* ctrl = nullptr;
+  hjt_automaton* automaton = nullptr;
+  std::unique_ptr<RangeFinder> finder;
+  double u = 0, r = 0;
+  std::array<double, 2> ref{0, 0};   // what the controller steers to now
+  std::array<double, 2> slot{0, 0};  // followers: the formation reference from the leader's pose
+  bool done = false;
+  double err_sum2 = 0;
+  std::size_t err_n = 0;
+  ~Vehicle() {
+    hjt_automaton_destroy(automaton);
+    hjt_controller_destroy(ctrl);
+  }
+};
+
+[[noreturn]] void runtime_fail(const std::string& what, hjt_status st) {
+  throw Error(ErrorCode::kInvalidArgument, what + ": " + hjt_status_message(st));
+}
+
+}  // namespace
+
+bool Result::all_reached() const {
+  return std::all_of(vehicles.begin(), vehicles.end(), [](const VehicleResult& v) { return v.reached; });
+}
+
+bool Result::any_collision(double vehicle_radius) const {
+  for (const auto& v : vehicles)
+    if (v.min_clearance <= 0) return true;
+  return vehicles.size() > 1 && min_vehicle_distance < 2 * vehicle_radius;
+}
+
+std::string Result::transitions(std::uint32_t k) const {
+  std::string s = hjt_mode_name(HJT_MODE_TRACKING);
+  for (const auto& e : events)
+    if (e.vehicle == k) s += std::string(" -") + hjt_cause_name(e.cause) + "-> " + hjt_mode_name(e.to);
+  return s;
+}
+
+Result simulate(const Scenario& sc, const SimOptions& opt) {
+  Result res;
+  res.table_path = opt.table.empty() ? prepare_table(sc, opt.table_dir, opt.quiet, &res.table_seconds)
+                                     : opt.table;
+  hjt_status st;
+  std::unique_ptr<hjt_table, void (*)(hjt_table*)> table(hjt_open(res.table_path.c_str(), &st), hjt_close);
+  if (!table) runtime_fail(res.table_path.string(), st);
+
+  const bool relative = sc.frame == "relative";
+  const double delta_max = sc.delta_max_deg * M_PI / 180;
+  std::mt19937_64 rng(sc.seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::vector<std::unique_ptr<Vehicle>> vs;
+  int leader = -1;
+  for (std::size_t k = 0; k < sc.vehicles.size(); ++k) {
+    auto v = std::make_unique<Vehicle>();
+    v->spec = sc.vehicles[k];
+    v->pose = {v->spec.start[0], v->spec.start[1], v->spec.start[2]};
+    hjt_controller_options co;
+    hjt_controller_default_options(&co);
+    co.max_obstacles = 64;
+    co.obstacle_weight = sc.penalty_weight;
+    co.safety_distance = sc.penalty_distance;
+    v->ctrl = hjt_controller_create(table.get(), &co, &st);
+    if (!v->ctrl) runtime_fail(res.table_path.string() + ": controller", st);
+    {  // every vehicle senses; a follower's automaton only feeds its own penalties (merged below)
+      hjt_automaton_options ao;
+      hjt_automaton_default_options(&ao);
+      ao.delta_max = delta_max;
+      ao.safety_distance = sc.safety_distance;
+      ao.association_gap = sc.association_gap;
+      ao.clear_distance = sc.clear_distance;
+      ao.max_obstacles = 32;
+      ao.event_capacity = 256;
+      v->automaton = hjt_automaton_create(&ao, v->spec.role == "follower" ? nullptr : v->ctrl, &st);
+      if (!v->automaton) runtime_fail("automaton", st);
+      v->finder = std::make_unique<RangeFinder>(delta_max, sc.rate_deg * M_PI / 180, sc.max_range,
+                                                sc.range_noise, sc.seed * 7919 + k);
+    }
+    if (v->spec.role == "leader") leader = static_cast<int>(k);
+    VehicleResult vr;
+    vr.name = v->spec.name;
+    vr.role = v->spec.role;
+    res.vehicles.push_back(vr);
+    vs.push_back(std::move(v));
+  }
+  // The leader's course over ground, from its pose history (what followers receive).
+  std::vector<std::array<double, 2>> leader_track;
+  double leader_course = leader >= 0 ? vs[leader]->pose[2] : 0;
+  const std::size_t course_window = std::max<std::size_t>(1, static_cast<std::size_t>(1.0 / sc.dt));
+
+  const std::size_t per_control = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(sc.horizon / sc.dt)));
+  const std::size_t total = static_cast<std::size_t>(std::ceil(sc.duration / sc.dt));
+  std::vector<double> latencies;
+  std::vector<hjt_circle> circles(128);
+  std::vector<hjt_obstacle> shifted(128);
+  const double end_x = leader >= 0 ? path_reference(sc.path, 1e300)[0] : 0;
+  const double end_y = leader >= 0 ? path_reference(sc.path, 1e300)[1] : 0;
+  bool leader_at_end = false;
+
+  for (std::size_t step = 0; step <= total; ++step) {
+    const double t = static_cast<double>(step) * sc.dt;
+    // References.
+    if (leader >= 0) {
+      Vehicle& l = *vs[leader];
+      const auto pr = path_reference(sc.path, t);
+      l.ref = {pr[0], pr[1]};
+      leader_track.push_back({l.pose[0], l.pose[1]});
+      if (leader_track.size() > course_window) {
+        const auto& a = leader_track[leader_track.size() - 1 - course_window];
+        const double dx = l.pose[0] - a[0], dy = l.pose[1] - a[1];
+        if (std::hypot(dx, dy) > 0.05) leader_course = std::atan2(dy, dx);
+      }
+    }
+    for (auto& v : vs)
+      if (v->spec.role == "follower")
+        v->ref = v->slot = follower_reference({vs[leader]->pose[0], vs[leader]->pose[1]}, leader_course,
+                                              v->spec.offset);
+    // Sensing and the automata (every dt).
+    for (std::size_t k = 0; k < vs.size(); ++k) {
+      Vehicle& v = *vs[k];
+      if (!v.automaton || v.done) continue;
+      Pose sensed = v.pose;
+      sensed[0] += sc.position_noise * gauss(rng);
+      sensed[1] += sc.position_noise * gauss(rng);
+      sensed[2] += sc.heading_noise * gauss(rng);
+      // The leader heads for its path `lookahead` ahead of its reference.
+      const auto ahead = path_reference(sc.path, t + sc.lookahead / sc.path.speed);
+      double goal[2] = {v.spec.role == "leader" ? ahead[0] : v.spec.goal[0],
+                        v.spec.role == "leader" ? ahead[1] : v.spec.goal[1]};
+      if (v.spec.role == "follower") goal[0] = v.slot[0], goal[1] = v.slot[1];
+      hjt_automaton_set_goal(v.automaton, goal);
+      const double range = v.finder->measure(v.pose, sc.obstacles);
+      const int hit = std::isfinite(range);
+      if (hit) {
+        const double th = sensed[2] + v.finder->angle();
+        res.vehicles[k].detections.push_back({sensed[0] + range * std::cos(th), sensed[1] + range * std::sin(th)});
+      }
+      hjt_automaton_measure(v.automaton, t, sensed.data(), v.finder->angle(), hit ? range : 0.0, hit);
+      v.finder->advance(sc.dt);
+      hjt_event e;
+      while (hjt_automaton_poll(v.automaton, &e))
+        res.events.push_back({e.time, static_cast<std::uint32_t>(k), e.from, e.to, e.cause, e.obstacle,
+                              e.other, e.margin, e.gap});
+    }
+    // Control (every horizon).
+    if (step % per_control == 0) {
+      for (std::size_t k = 0; k < vs.size(); ++k) {
+        Vehicle& v = *vs[k];
+        if (v.done) {
+          v.u = v.r = 0;
+          continue;
+        }
+        {
+          // Goal, path point or formation slot, or the automaton's detour point; then at most
+          // `lookahead` away.
+          std::array<double, 2> target = v.spec.role == "single" ? v.spec.goal
+                                         : v.spec.role == "follower" ? v.slot : v.ref;
+          double w[2];
+          // A detour point about to be reached gives way to the goal (the table's target disk
+          // around the reference would otherwise hold the vehicle there).
+          if (relative && hjt_automaton_waypoint(v.automaton, v.pose.data(), sc.detour_clearance, w) &&
+              std::hypot(w[0] - v.pose[0], w[1] - v.pose[1]) > 0.5 * sc.detour_clearance)
+            target = {w[0], w[1]};
+          const double dx = target[0] - v.pose[0], dy = target[1] - v.pose[1], d = std::hypot(dx, dy);
+          const double k = relative && d > sc.lookahead ? sc.lookahead / d : 1.0;
+          v.ref = {v.pose[0] + k * dx, v.pose[1] + k * dy};
+        }
+        const double origin[2] = {relative ? v.ref[0] : 0.0, relative ? v.ref[1] : 0.0};
+        if (v.automaton) hjt_automaton_set_origin(v.automaton, origin);
+        if (v.spec.role == "follower") {  // the leader tells each follower what it has found
+          uint32_t n = std::min<uint32_t>(
+              hjt_automaton_penalties(vs[leader]->automaton, circles.data(), 64), 64);
+          n += std::min<uint32_t>(hjt_automaton_penalties(v.automaton, circles.data() + n, 64 - n), 64 - n);
+          for (uint32_t i = 0; i < n; ++i)
+            shifted[i] = {circles[i].x - origin[0], circles[i].y - origin[1], circles[i].r};
+          hjt_controller_set_obstacles(v.ctrl, shifted.data(), n);
+        }
+        double state[3] = {v.pose[0] + sc.position_noise * gauss(rng) - origin[0],
+                           v.pose[1] + sc.position_noise * gauss(rng) - origin[1],
+                           v.pose[2] + sc.heading_noise * gauss(rng)};
+        hjt_asmpc_out out;
+        const auto t0 = std::chrono::steady_clock::now();
+        const hjt_status s = hjt_asmpc_step(v.ctrl, state, &out);
+        latencies.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+        if (s < 0) {
+          ++res.vehicles[k].controller_errors;
+          v.u = v.r = 0;
+        } else {
+          v.u = out.control[0], v.r = out.control[1];
+        }
+      }
+    }
+    // Record, check, integrate.
+    for (std::size_t k = 0; k < vs.size(); ++k) {
+      Vehicle& v = *vs[k];
+      VehicleResult& vr = res.vehicles[k];
+      const uint32_t mode = hjt_automaton_mode(v.automaton);
+      const auto& shown = v.spec.role == "follower" ? v.slot : v.ref;
+      res.samples.push_back({t, static_cast<std::uint32_t>(k), v.pose, v.u, v.r, mode, shown[0], shown[1]});
+      for (const auto& o : sc.obstacles)
+        vr.min_clearance = std::min(vr.min_clearance, std::hypot(v.pose[0] - o.x, v.pose[1] - o.y) - o.r);
+      for (std::size_t j = k + 1; j < vs.size(); ++j)
+        res.min_vehicle_distance = std::min(res.min_vehicle_distance,
+                                            std::hypot(v.pose[0] - vs[j]->pose[0], v.pose[1] - vs[j]->pose[1]));
+      const double to_ref = std::hypot(v.pose[0] - v.slot[0], v.pose[1] - v.slot[1]);
+      if (v.spec.role == "follower") {
+        vr.max_formation_error = std::max(vr.max_formation_error, to_ref);
+        v.err_sum2 += to_ref * to_ref;
+        ++v.err_n;
+      }
+      if (!vr.reached) {
+        bool at_goal = false;
+        if (v.spec.role == "single")
+          at_goal = std::hypot(v.pose[0] - v.spec.goal[0], v.pose[1] - v.spec.goal[1]) <= sc.goal_radius;
+        if (v.spec.role == "leader")
+          at_goal = sc.path.speed * t >= sc.path.length && std::hypot(v.pose[0] - end_x, v.pose[1] - end_y) <= sc.goal_radius;
+        if (v.spec.role == "follower") at_goal = leader_at_end && to_ref <= sc.goal_radius;
+        if (at_goal) {
+          vr.reached = true;
+          vr.reach_time = t;
+          if (v.spec.role == "single") v.done = true;  // stops at its goal
+          if (v.spec.role == "leader") leader_at_end = true;
+        }
+      }
+      if (!v.done) v.pose = rk4_step(v.pose, v.u, v.r, sc.current, sc.dt);
+    }
+    if (res.all_reached()) break;
+  }
+  for (std::size_t k = 0; k < vs.size(); ++k) {
+    Vehicle& v = *vs[k];
+    VehicleResult& vr = res.vehicles[k];
+    if (v.err_n) vr.rms_formation_error = std::sqrt(v.err_sum2 / static_cast<double>(v.err_n));
+    if (!v.automaton) continue;
+    vr.estimated.resize(hjt_automaton_obstacles(v.automaton, nullptr, nullptr, 0));
+    hjt_automaton_obstacles(v.automaton, vr.estimated.data(), nullptr, static_cast<uint32_t>(vr.estimated.size()));
+    vr.penalties.resize(hjt_automaton_penalties(v.automaton, nullptr, 0));
+    hjt_automaton_penalties(v.automaton, vr.penalties.data(), static_cast<uint32_t>(vr.penalties.size()));
+  }
+  res.steps = latencies.size();
+  if (!latencies.empty()) {
+    std::sort(latencies.begin(), latencies.end());
+    res.step_median_us = latencies[latencies.size() / 2];
+    res.step_p99_us = latencies[std::min(latencies.size() - 1, latencies.size() * 99 / 100)];
+    res.step_max_us = latencies.back();
+  }
+  return res;
+}
+
+}  // namespace hjtab::sim

@@ -1,0 +1,111 @@
+// The shipped scenarios flown end to end on their solved tables (Figs. 5 and 6 of the seed): goal,
+// clearance to the true obstacles, the automaton's exact transitions, the formation error.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <string>
+
+#include "hjtab/hjt_automaton.h"
+#include "hjtab/sim/simulate.hpp"
+#include "support/temp_dir.hpp"
+
+using namespace hjtab::sim;
+
+namespace {
+
+// Tables are solved once per process: both Fig. 5 cases share one spec.
+const hjtab::test::TempDir& tables() {
+  static const hjtab::test::TempDir dir;
+  return dir;
+}
+
+Result fly(const std::string& name, Scenario* out = nullptr) {
+  const Scenario sc = load_scenario(std::string(HJTAB_SOURCE_DIR) + "/examples/" + name);
+  SimOptions o;
+  o.table_dir = tables().path();
+  Result r = simulate(sc, o);
+  if (out) *out = sc;
+  return r;
+}
+
+// Does segment p0-p1 cross segment a-b?
+bool crosses(const double* p0, const double* p1, const TrueObstacle& a, const TrueObstacle& b) {
+  auto side = [](double ax, double ay, double bx, double by, double cx, double cy) {
+    return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+  };
+  const double d1 = side(a.x, a.y, b.x, b.y, p0[0], p0[1]), d2 = side(a.x, a.y, b.x, b.y, p1[0], p1[1]);
+  const double d3 = side(p0[0], p0[1], p1[0], p1[1], a.x, a.y), d4 = side(p0[0], p0[1], p1[0], p1[1], b.x, b.y);
+  return d1 * d2 < 0 && d3 * d4 < 0;
+}
+
+// How many times vehicle 0's path goes between true obstacles i and j.
+int passages(const Result& r, const Scenario& sc, int i, int j) {
+  int n = 0;
+  for (std::size_t k = 1; k < r.samples.size(); ++k)
+    n += crosses(r.samples[k - 1].pose.data(), r.samples[k].pose.data(), sc.obstacles[i], sc.obstacles[j]);
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("sim: Fig. 5, both passages safe and taken, B reached", "[sim][closed_loop]") {
+  Scenario sc;
+  const Result r = fly("fig5_obstacles.toml", &sc);
+  const auto& v = r.vehicles[0];
+  INFO(r.transitions(0) << "\nreach " << v.reach_time << " s, min clearance " << v.min_clearance);
+  CHECK(v.reached);
+  CHECK(v.controller_errors == 0);
+  CHECK(v.min_clearance >= sc.safety_distance);
+  CHECK(r.transitions(0) ==
+        "tracking -new_obstacle-> obstacle_detected -sweep_started-> characterising -sweep_done-> avoiding "
+        "-new_obstacle-> second_obstacle_detected -sweep_started-> characterising_second -sweep_done-> "
+        "deciding_passage -passage_safe-> passing -new_obstacle-> second_obstacle_detected -sweep_started-> "
+        "characterising_second -sweep_done-> deciding_passage -passage_safe-> passing -clear-> tracking");
+  // The passages decided are O1-O2 then O2-O3 (obstacle indices in detection order).
+  int decided = 0;
+  for (const auto& e : r.events)
+    if (e.cause == HJT_CAUSE_PASSAGE_SAFE) {
+      CHECK(e.gap > 0);
+      CHECK(e.other == e.obstacle + 1);
+      ++decided;
+    }
+  CHECK(decided == 2);
+  CHECK(passages(r, sc, 0, 1) == 1);  // the path goes between O1 and O2 ...
+  CHECK(passages(r, sc, 1, 2) == 1);  // ... and between O2 and O3
+  CHECK(r.step_median_us > 0);
+}
+
+TEST_CASE("sim: Fig. 5 variant, the O2-O3 passage is unsafe and the vehicle goes around", "[sim][closed_loop]") {
+  Scenario sc;
+  const Result r = fly("fig5_unsafe.toml", &sc);
+  const auto& v = r.vehicles[0];
+  INFO(r.transitions(0) << "\nreach " << v.reach_time << " s, min clearance " << v.min_clearance);
+  CHECK(v.reached);
+  CHECK(v.min_clearance >= sc.safety_distance);
+  int unsafe = 0;
+  for (const auto& e : r.events)
+    if (e.cause == HJT_CAUSE_PASSAGE_UNSAFE) {
+      CHECK(e.gap < 0);
+      ++unsafe;
+    }
+  CHECK(unsafe == 1);
+  CHECK(r.transitions(0).find("-passage_unsafe-> going_around") != std::string::npos);
+  CHECK(passages(r, sc, 1, 2) == 0);  // never between O2 and O3
+}
+
+TEST_CASE("sim: Fig. 6, the triangle formation avoids the obstacle and reaches the end", "[sim][closed_loop]") {
+  Scenario sc;
+  const Result r = fly("fig6_formation.toml", &sc);
+  INFO(r.transitions(0) << "\nmin vehicle distance " << r.min_vehicle_distance);
+  for (const auto& v : r.vehicles) {
+    INFO(v.name << ": reached " << v.reached << " at " << v.reach_time << " s, clearance "
+                << v.min_clearance << ", formation error max " << v.max_formation_error << " rms "
+                << v.rms_formation_error);
+    CHECK(v.reached);
+    CHECK(v.min_clearance > 0);
+    CHECK(v.controller_errors == 0);
+    if (v.role == "follower") CHECK(v.max_formation_error <= sc.formation_bound);
+  }
+  CHECK(!r.any_collision(sc.vehicle_radius));
+  CHECK(r.vehicles[0].min_clearance >= sc.safety_distance);
+  CHECK(r.transitions(0).find("-sweep_done-> avoiding") != std::string::npos);
+}
