@@ -164,3 +164,35 @@ TEST_CASE("automaton: the event ring keeps the newest and counts the dropped", "
   CHECK(hjt_automaton_create(&o, nullptr, &st) == nullptr);
   CHECK(st == HJT_ERR_ARGUMENT);
 }
+
+TEST_CASE("automaton: detour point beside a circle in the corridor, none once past", "[runtime][automaton]") {
+  hjt_automaton_options o;
+  hjt_automaton_default_options(&o);
+  hjt_status st;
+  hjt_automaton* a = hjt_automaton_create(&o, nullptr, &st);
+  REQUIRE(a);
+  const double goal[2] = {0, 8};
+  REQUIRE(hjt_automaton_set_goal(a, goal) == HJT_OK);
+  double w[2];
+  const double pose[3] = {0, 0, M_PI / 2};
+  CHECK(hjt_automaton_waypoint(a, pose, 0.9, w) == 0);  // nothing known
+  // Sweep a circle at (0.2, 2.5), r 0.5, seen from the origin.
+  const hjt_circle truth{0.2, 2.5, 0.5};
+  // Out to +delta_max and back to -delta_max: a full sweep after the first hit.
+  for (int k = 0; k <= 240; ++k) {
+    const double ang = o.delta_max * (k <= 120 ? -1 + k / 60.0 : 3 - k / 60.0);
+    const double r = ray_circle(0, 0, M_PI / 2 + ang, truth);
+    REQUIRE(hjt_automaton_measure(a, 0.01 * k, pose, ang, std::isfinite(r) ? r : 0, std::isfinite(r)) == HJT_OK);
+  }
+  REQUIRE(hjt_automaton_mode(a) == HJT_MODE_AVOIDING);
+  hjt_circle c;
+  REQUIRE(hjt_automaton_obstacles(a, &c, nullptr, 1) == 1);
+  check_estimate(c, truth);
+  REQUIRE(hjt_automaton_waypoint(a, pose, 0.9, w) == 1);
+  // The centre lies right of the way to the goal: pass it on the left at radius + clearance.
+  CHECK(w[0] == Approx(c.x - (c.r + 0.9)));
+  CHECK(w[1] == Approx(c.y));
+  const double past[3] = {-1.5, 3.5, M_PI / 2};
+  CHECK(hjt_automaton_waypoint(a, past, 0.9, w) == 0);
+  hjt_automaton_destroy(a);
+}
