@@ -21,7 +21,8 @@ void print_result(const sim::Scenario& sc, const sim::Result& r) {
     const auto& v = r.vehicles[k];
     std::printf("  %-10s %-8s reached %-3s", v.name.c_str(), v.role.c_str(), v.reached ? "yes" : "no");
     if (v.reached) std::printf(" at %6.2f s", v.reach_time);
-    std::printf("  min clearance %.3f m (d_s %.2f)", v.min_clearance, sc.safety_distance);
+    if (sc.obstacles.empty()) std::printf("  no obstacles");
+    else std::printf("  min clearance %.3f m (d_s %.2f)", v.min_clearance, sc.safety_distance);
     if (v.role == "follower")
       std::printf("  formation error max %.3f m rms %.3f m (bound %.2f)", v.max_formation_error,
                   v.rms_formation_error, sc.formation_bound);
