@@ -399,8 +399,13 @@ int hjt_automaton_waypoint(const hjt_automaton* a, const double pose[3], double 
     const double lateral = fabs((c.x - px) * gy - (c.y - py) * gx);
     if (t > 0 && t < len && lateral < c.r + clearance && t < best_t) best_t = t, block = c;
   };
-  for (uint32_t i = 0; i < a->obstacle_count; ++i)
-    if (a->obstacles[i].penalised) consider(a->obstacles[i].circle);
+  for (uint32_t i = 0; i < a->obstacle_count; ++i) {
+    bool bridged = false;  // a member of an unsafe pair counts only through the pair's circle
+    for (uint32_t b = 0; b < a->bridge_count; ++b)
+      bridged = bridged || a->bridges[2 * b] == static_cast<int32_t>(i) ||
+                a->bridges[2 * b + 1] == static_cast<int32_t>(i);
+    if (a->obstacles[i].penalised && !bridged) consider(a->obstacles[i].circle);
+  }
   for (uint32_t b = 0; b < a->bridge_count; ++b) {
     const hjt_circle c1 = a->obstacles[a->bridges[2 * b]].circle;
     const hjt_circle c2 = a->obstacles[a->bridges[2 * b + 1]].circle;
