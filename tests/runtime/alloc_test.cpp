@@ -1,9 +1,10 @@
-// No heap allocation after hjt_controller_create: malloc is counted around steps and settings.
+// No heap allocation after hjt_controller_create or hjt_automaton_create (malloc counted).
 #include <catch2/catch.hpp>
 #include <atomic>
 #include <cstdlib>
 
 #include "controller_support.hpp"
+#include "hjtab/hjt_automaton.h"
 #include "hjtab/hjb/models.hpp"
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -100,4 +101,34 @@ TEST_CASE("steps, sub-steps and settings never allocate", "[runtime][alloc]") {
     hjt_controller_destroy(c);
   }
   hjt_close(t);
+}
+
+TEST_CASE("the automaton never allocates after create", "[runtime][alloc][automaton]") {
+  hjt_automaton_options o;
+  hjt_automaton_default_options(&o);
+  o.event_capacity = 4;  // wraps: overwriting the ring must not allocate either
+  hjt_status st;
+  hjt_automaton* a = hjt_automaton_create(&o, nullptr, &st);
+  REQUIRE(a);
+  const double goal[2] = {0, 8}, origin[2] = {0.5, 0.5};
+  g_allocations = 0;
+  g_counting = true;
+  hjt_automaton_set_goal(a, goal);
+  hjt_automaton_set_origin(a, origin);
+  double w[2], checksum = 0;
+  hjt_circle circles[8];
+  for (int k = 0; k < 2000; ++k) {
+    const double y = 0.002 * k, angle = o.delta_max * std::sin(0.05 * k);
+    const double pose[3] = {0, y, M_PI / 2};
+    // A wall of hits 2 m ahead of a moving vehicle: obstacles are created, refitted, cleared.
+    hjt_automaton_measure(a, 0.02 * k, pose, angle, 2.0, (k / 300) % 2 == 0);
+    hjt_event e;
+    while (hjt_automaton_poll(a, &e)) checksum += e.time;
+    checksum += hjt_automaton_waypoint(a, pose, 0.9, w);
+    checksum += hjt_automaton_penalties(a, circles, 8);
+  }
+  g_counting = false;
+  CHECK(checksum > 0);
+  CHECK(g_allocations.load() == 0);
+  hjt_automaton_destroy(a);
 }
