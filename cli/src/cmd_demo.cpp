@@ -52,7 +52,9 @@ fs::path find_examples(const std::string& given) {
   if (!given.empty()) return given;
   for (fs::path p : {fs::path("examples"), fs::path(HJTAB_DEMO_SOURCE_DIR) / "examples"})
     if (fs::exists(p / "auv_currents.toml")) return p;
-  throw Error(ErrorCode::kIo, "demo: examples/auv_currents.toml not found (run from the source tree or pass --examples)");
+  throw Error(
+      ErrorCode::kIo,
+      "demo: examples/auv_currents.toml not found (run from the source tree or pass --examples)");
 }
 
 struct Latency {
@@ -66,18 +68,22 @@ Latency time_steps(const fs::path& file) {
   std::unique_ptr<hjt_table, void (*)(hjt_table*)> t(hjt_open(file.c_str(), &st), hjt_close);
   if (!t) throw Error(ErrorCode::kFormat, file.string() + ": " + hjt_status_message(st));
   hjt_controller* c = hjt_controller_create(t.get(), nullptr, &st);
-  if (!c) throw Error(ErrorCode::kFormat, file.string() + ": controller: " + hjt_status_message(st));
+  if (!c)
+    throw Error(ErrorCode::kFormat, file.string() + ": controller: " + hjt_status_message(st));
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> ux(0.5, 3.5), uy(0.5, 9.5), up(-3.1, 3.1);
   std::vector<double> us;
   for (int k = 0; k < 3000; ++k) {
     // A new situation every 250 steps (the sensed current changed): its first steps decode tiles.
-    if (k % 250 == 0) hjt_controller_set_situation(c, static_cast<uint32_t>(k / 250) % hjt_situation_count(t.get()));
+    if (k % 250 == 0)
+      hjt_controller_set_situation(c,
+                                   static_cast<uint32_t>(k / 250) % hjt_situation_count(t.get()));
     const double s[3] = {ux(rng), uy(rng), up(rng)};
     hjt_asmpc_out out;
     const auto t0 = std::chrono::steady_clock::now();
     hjt_asmpc_step(c, s, &out);
-    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    us.push_back(
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
   }
   hjt_controller_destroy(c);
   std::sort(us.begin(), us.end());
@@ -88,20 +94,25 @@ void run_demo(const DemoArgs& a) {
   const fs::path out = a.out, ex = find_examples(a.examples);
   fs::create_directories(out);
   const auto t0 = std::chrono::steady_clock::now();
-  auto since = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  auto since = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
   const std::string th = std::to_string(a.threads);
 
-  std::printf("[1/5] hjtab build %s (12 currents, value iteration)\n", (ex / "auv_currents.toml").c_str());
+  std::printf("[1/5] hjtab build %s (12 currents, value iteration)\n",
+              (ex / "auv_currents.toml").c_str());
   std::fflush(stdout);
-  self_run("build " + quote((ex / "auv_currents.toml").string()) + " -o " + quote((out / "auv.hjt").string()) +
-               " --threads " + th + " -q --set solver_options.scheme=value_iteration" +
+  self_run("build " + quote((ex / "auv_currents.toml").string()) + " -o " +
+               quote((out / "auv.hjt").string()) + " --threads " + th +
+               " -q --set solver_options.scheme=value_iteration" +
                " --set solver_options.tolerance=1e-4",
            out / "build.log");
   std::printf("      %.1f s\n[2/5] hjtab compress --tol 0.01 --relative\n", since());
   std::fflush(stdout);
-  const std::string clog = self_run("compress " + quote((out / "auv.hjt").string()) + " -o " +
-                                        quote((out / "auv_z.hjt").string()) + " --tol 0.01 --relative",
-                                    out / "compress.log");
+  const std::string clog =
+      self_run("compress " + quote((out / "auv.hjt").string()) + " -o " +
+                   quote((out / "auv_z.hjt").string()) + " --tol 0.01 --relative",
+               out / "compress.log");
   // The compressor's per-situation lines: measured max error and its tolerance.
   double worst_err = 0, worst_tol = 0, ratio = 0;
   std::istringstream lines(clog);
@@ -110,7 +121,8 @@ void run_demo(const DemoArgs& a) {
     char codec[32];
     unsigned long long raw, bytes;
     double r, err, tol;
-    if (std::sscanf(line.c_str(), "%u %31s %llu %llu %lf %lf %lf", &sit, codec, &raw, &bytes, &r, &err, &tol) == 7)
+    if (std::sscanf(line.c_str(), "%u %31s %llu %llu %lf %lf %lf", &sit, codec, &raw, &bytes, &r,
+                    &err, &tol) == 7)
       worst_err = std::max(worst_err, err), worst_tol = std::max(worst_tol, tol);
     if (line.rfind("total:", 0) == 0) {
       const auto p = line.find("ratio ");
@@ -119,9 +131,11 @@ void run_demo(const DemoArgs& a) {
   }
   // ---- hjtab report (issue 8) goes here: write the error report of auv.hjt vs auv_z.hjt into
   // ---- out/report once that subcommand exists, e.g. self_run("report ...", out / "report.log").
-  std::printf("      %.1f s\n[3/5] hjtab cloud (AS-MPC cloud, Delta 0.5 s) and step timing\n", since());
+  std::printf("      %.1f s\n[3/5] hjtab cloud (AS-MPC cloud, Delta 0.5 s) and step timing\n",
+              since());
   std::fflush(stdout);
-  self_run("cloud " + quote((out / "auv_z.hjt").string()) + " -o " + quote((out / "auv_z.hjt").string()) +
+  self_run("cloud " + quote((out / "auv_z.hjt").string()) + " -o " +
+               quote((out / "auv_z.hjt").string()) +
                " --model auv_kinematic --horizon 0.5 --levels 3,9",
            out / "cloud.log");
   const Latency lat = time_steps(out / "auv_z.hjt");
@@ -130,7 +144,8 @@ void run_demo(const DemoArgs& a) {
     const char* name;
     const char* file;
   };
-  const Run runs[] = {{"fig5", "fig5_obstacles.toml"}, {"fig5_unsafe", "fig5_unsafe.toml"},
+  const Run runs[] = {{"fig5", "fig5_obstacles.toml"},
+                      {"fig5_unsafe", "fig5_unsafe.toml"},
                       {"fig6", "fig6_formation.toml"}};
   std::printf("      %.1f s\n[4/5] hjtab simulate: fig5, fig5_unsafe, fig6\n", since());
   std::fflush(stdout);
@@ -144,22 +159,27 @@ void run_demo(const DemoArgs& a) {
   }
   std::printf("      %.1f s\n[5/5] summary\n", since());
   std::printf("table   %s: %ju bytes; compressed %s: %ju bytes (values ratio %.2f)\n",
-              (out / "auv.hjt").c_str(), static_cast<std::uintmax_t>(fs::file_size(out / "auv.hjt")),
-              (out / "auv_z.hjt").c_str(), static_cast<std::uintmax_t>(fs::file_size(out / "auv_z.hjt")), ratio);
-  std::printf("error   max |V - V'| over all nodes %.4g s (bound %.4g s, verified after decoding)\n", worst_err, worst_tol);
+              (out / "auv.hjt").c_str(),
+              static_cast<std::uintmax_t>(fs::file_size(out / "auv.hjt")),
+              (out / "auv_z.hjt").c_str(),
+              static_cast<std::uintmax_t>(fs::file_size(out / "auv_z.hjt")), ratio);
+  std::printf(
+      "error   max |V - V'| over all nodes %.4g s (bound %.4g s, verified after decoding)\n",
+      worst_err, worst_tol);
   std::printf("step    AS-MPC on the compressed table: median %.1f us, p99 %.1f us (%zu steps)\n",
               lat.median, lat.p99, lat.steps);
   bool ok = true;
   for (std::size_t k = 0; k < sums.size(); ++k) {
     const auto& s = sums[k];
-    std::printf("%-12s step median %.1f us; plot %s\n", runs[k].name, s["step_us"]["median"].get<double>(),
-                (out / runs[k].name / "plot.png").c_str());
+    std::printf("%-12s step median %.1f us; plot %s\n", runs[k].name,
+                s["step_us"]["median"].get<double>(), (out / runs[k].name / "plot.png").c_str());
     for (const auto& v : s["vehicles"]) {
       const bool reached = v["reached"].get<bool>();
       const bool clear = v["min_clearance"].get<double>() > 0;
       ok = ok && reached && clear;
-      std::printf("  %-11s goal reached: %-3s  collision: %-3s  min clearance %.2f m", v["name"].get<std::string>().c_str(),
-                  reached ? "yes" : "NO", clear ? "no" : "YES", v["min_clearance"].get<double>());
+      std::printf("  %-11s goal reached: %-3s  collision: %-3s  min clearance %.2f m",
+                  v["name"].get<std::string>().c_str(), reached ? "yes" : "NO",
+                  clear ? "no" : "YES", v["min_clearance"].get<double>());
       if (v.contains("max_formation_error"))
         std::printf("  formation error max %.2f m", v["max_formation_error"].get<double>());
       std::printf("\n");
@@ -167,14 +187,17 @@ void run_demo(const DemoArgs& a) {
     if (s["collision"].get<bool>()) ok = false;
   }
   std::printf("demo %s in %.1f s; outputs in %s\n", ok ? "passed" : "FAILED", since(), out.c_str());
-  if (!ok) throw Error(ErrorCode::kNumerical, "demo: a vehicle missed its goal or collided (see above)");
+  if (!ok)
+    throw Error(ErrorCode::kNumerical, "demo: a vehicle missed its goal or collided (see above)");
 }
 
 void register_demo(CLI::App& app, Action& action) {
-  auto* cmd = app.add_subcommand("demo", "The main job: build, compress, time, simulate Figs. 5-6, summarise");
+  auto* cmd = app.add_subcommand(
+      "demo", "The main job: build, compress, time, simulate Figs. 5-6, summarise");
   auto a = std::make_shared<DemoArgs>();
   cmd->add_option("-o,--out", a->out, "output folder (default demo-out)");
-  cmd->add_option("--examples", a->examples, "folder with auv_currents.toml and the fig*.toml scenarios");
+  cmd->add_option("--examples", a->examples,
+                  "folder with auv_currents.toml and the fig*.toml scenarios");
   cmd->add_option("--threads", a->threads, "solver threads (default 2)");
   cmd->callback([&action, a] { action = [a] { run_demo(*a); }; });
 }

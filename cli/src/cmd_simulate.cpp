@@ -1,5 +1,6 @@
 // `hjtab simulate SCENARIO.toml -o DIR`: solves the scenario's table (cached in DIR or --tables),
-// flies the closed loop and writes trajectory.csv, events.csv, obstacles.csv, summary.json, plot.png.
+// flies the closed loop and writes trajectory.csv, events.csv, obstacles.csv, summary.json,
+// plot.png.
 #include <cstdio>
 #include <memory>
 
@@ -19,19 +20,24 @@ void print_result(const sim::Scenario& sc, const sim::Result& r) {
   std::printf("%s\n", sc.title.c_str());
   for (std::size_t k = 0; k < r.vehicles.size(); ++k) {
     const auto& v = r.vehicles[k];
-    std::printf("  %-10s %-8s reached %-3s", v.name.c_str(), v.role.c_str(), v.reached ? "yes" : "no");
+    std::printf("  %-10s %-8s reached %-3s", v.name.c_str(), v.role.c_str(),
+                v.reached ? "yes" : "no");
     if (v.reached) std::printf(" at %6.2f s", v.reach_time);
-    if (sc.obstacles.empty()) std::printf("  no obstacles");
-    else std::printf("  min clearance %.3f m (d_s %.2f)", v.min_clearance, sc.safety_distance);
+    if (sc.obstacles.empty())
+      std::printf("  no obstacles");
+    else
+      std::printf("  min clearance %.3f m (d_s %.2f)", v.min_clearance, sc.safety_distance);
     if (v.role == "follower")
       std::printf("  formation error max %.3f m rms %.3f m (bound %.2f)", v.max_formation_error,
                   v.rms_formation_error, sc.formation_bound);
     std::printf("\n");
-    if (v.role != "follower") std::printf("    %s\n", r.transitions(static_cast<std::uint32_t>(k)).c_str());
+    if (v.role != "follower")
+      std::printf("    %s\n", r.transitions(static_cast<std::uint32_t>(k)).c_str());
   }
-  std::printf("  collision: %s   AS-MPC step: median %.1f us, p99 %.1f us, max %.1f us over %zu steps\n",
-              r.any_collision(sc.vehicle_radius) ? "YES" : "no", r.step_median_us, r.step_p99_us,
-              r.step_max_us, r.steps);
+  std::printf(
+      "  collision: %s   AS-MPC step: median %.1f us, p99 %.1f us, max %.1f us over %zu steps\n",
+      r.any_collision(sc.vehicle_radius) ? "YES" : "no", r.step_median_us, r.step_p99_us,
+      r.step_max_us, r.steps);
 }
 
 void run_simulate(const SimulateArgs& a) {
@@ -53,10 +59,13 @@ void run_simulate(const SimulateArgs& a) {
 void register_simulate(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand("simulate", "Fly a closed-loop scenario (docs/simulation.md)");
   auto a = std::make_shared<SimulateArgs>();
-  cmd->add_option("SCENARIO", a->scenario, "a scenario .toml (examples/fig5_obstacles.toml)")->required();
+  cmd->add_option("SCENARIO", a->scenario, "a scenario .toml (examples/fig5_obstacles.toml)")
+      ->required();
   cmd->add_option("-o,--out", a->out, "output folder (default sim-out)");
-  cmd->add_option("--tables", a->tables, "folder where solved tables are cached (default: the output folder)");
-  cmd->add_option("--table", a->table, "fly this .hjt (with a CLOUD section) instead of solving [table]");
+  cmd->add_option("--tables", a->tables,
+                  "folder where solved tables are cached (default: the output folder)");
+  cmd->add_option("--table", a->table,
+                  "fly this .hjt (with a CLOUD section) instead of solving [table]");
   cmd->add_flag("--no-plot", a->no_plot, "skip plot.png");
   cmd->add_flag("-q,--quiet", a->quiet, "no summary");
   cmd->callback([&action, a] { action = [a] { run_simulate(*a); }; });

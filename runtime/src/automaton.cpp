@@ -12,7 +12,7 @@ struct Obstacle {
   hjt_circle circle;
   uint32_t count;  // hits stored
   int penalised;
-  double* xy;      // max_points * 2
+  double* xy;  // max_points * 2
 };
 
 }  // namespace
@@ -225,8 +225,8 @@ void hjt_automaton_default_options(hjt_automaton_options* o) {
   o->event_capacity = 64;
 }
 
-hjt_automaton* hjt_automaton_create(const hjt_automaton_options* options, hjt_controller* controller,
-                                    hjt_status* status) {
+hjt_automaton* hjt_automaton_create(const hjt_automaton_options* options,
+                                    hjt_controller* controller, hjt_status* status) {
   hjt_automaton_options o;
   hjt_automaton_default_options(&o);
   if (options) o = *options;
@@ -239,9 +239,10 @@ hjt_automaton* hjt_automaton_create(const hjt_automaton_options* options, hjt_co
     return nullptr;
   }
   const size_t no = o.max_obstacles, np = o.max_points;
-  const size_t bytes = sizeof(hjt_automaton) + no * sizeof(Obstacle) + no * np * 2 * sizeof(double) +
-                       np * 2 * sizeof(double) + o.event_capacity * sizeof(hjt_event) +
-                       no * 2 * sizeof(int32_t) + 2 * no * sizeof(hjt_obstacle) + 64;
+  const size_t bytes = sizeof(hjt_automaton) + no * sizeof(Obstacle) +
+                       no * np * 2 * sizeof(double) + np * 2 * sizeof(double) +
+                       o.event_capacity * sizeof(hjt_event) + no * 2 * sizeof(int32_t) +
+                       2 * no * sizeof(hjt_obstacle) + 64;
   unsigned char* block = static_cast<unsigned char*>(calloc(1, bytes));
   if (!block) {
     *status = HJT_ERR_NO_MEMORY;
@@ -337,7 +338,8 @@ hjt_status hjt_automaton_measure(hjt_automaton* a, double t, const double pose[3
     // The second circle is not penalised yet: the current value function is kept while deciding.
     emit(a, t, HJT_MODE_DECIDING, HJT_CAUSE_SWEEP_DONE, a->current, a->closest);
   } else if ((a->mode == HJT_MODE_AVOIDING || a->mode == HJT_MODE_PASSING ||
-              a->mode == HJT_MODE_GOING_AROUND) && a->mode == before_mode && all_clear(a, pose)) {
+              a->mode == HJT_MODE_GOING_AROUND) &&
+             a->mode == before_mode && all_clear(a, pose)) {
     emit(a, t, HJT_MODE_TRACKING, HJT_CAUSE_CLEAR, -1, -1);
   }
   if (refined) push(a);
@@ -354,7 +356,9 @@ int hjt_automaton_poll(hjt_automaton* a, hjt_event* e) {
 
 uint64_t hjt_automaton_dropped_events(const hjt_automaton* a) { return a ? a->dropped : 0; }
 
-uint32_t hjt_automaton_mode(const hjt_automaton* a) { return a ? a->mode : static_cast<uint32_t>(HJT_MODE_TRACKING); }
+uint32_t hjt_automaton_mode(const hjt_automaton* a) {
+  return a ? a->mode : static_cast<uint32_t>(HJT_MODE_TRACKING);
+}
 
 uint32_t hjt_automaton_obstacles(const hjt_automaton* a, hjt_circle* circles, int* penalised,
                                  uint32_t capacity) {
@@ -427,16 +431,22 @@ int hjt_automaton_waypoint(const hjt_automaton* a, const double pose[3], double 
 }
 
 const char* hjt_mode_name(uint32_t m) {
-  static const char* const kNames[HJT_MODE_COUNT] = {
-      "tracking", "obstacle_detected", "characterising", "avoiding", "second_obstacle_detected",
-      "characterising_second", "deciding_passage", "passing", "going_around"};
+  static const char* const kNames[HJT_MODE_COUNT] = {"tracking",
+                                                     "obstacle_detected",
+                                                     "characterising",
+                                                     "avoiding",
+                                                     "second_obstacle_detected",
+                                                     "characterising_second",
+                                                     "deciding_passage",
+                                                     "passing",
+                                                     "going_around"};
   return m < HJT_MODE_COUNT ? kNames[m] : "unknown";
 }
 
 const char* hjt_cause_name(uint32_t c) {
   static const char* const kNames[HJT_CAUSE_COUNT] = {
-      "new_obstacle", "sweep_started", "sweep_done", "passage_safe", "passage_unsafe",
-      "not_between", "clear"};
+      "new_obstacle",   "sweep_started", "sweep_done", "passage_safe",
+      "passage_unsafe", "not_between",   "clear"};
   return c < HJT_CAUSE_COUNT ? kNames[c] : "unknown";
 }
 

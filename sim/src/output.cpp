@@ -32,34 +32,36 @@ void write_outputs(const Scenario& sc, const Result& r, const std::filesystem::p
   std::ostringstream tr;
   tr << "time,vehicle,x,y,psi,u,r,mode,ref_x,ref_y\n";
   for (const auto& s : r.samples)
-    tr << fmt("%.4f", s.t) << ',' << r.vehicles[s.vehicle].name << ',' << fmt("%.5f", s.pose[0]) << ','
-       << fmt("%.5f", s.pose[1]) << ',' << fmt("%.5f", s.pose[2]) << ',' << fmt("%.4f", s.u) << ','
-       << fmt("%.4f", s.r) << ',' << hjt_mode_name(s.mode) << ',' << fmt("%.5f", s.ref_x) << ','
-       << fmt("%.5f", s.ref_y) << '\n';
+    tr << fmt("%.4f", s.t) << ',' << r.vehicles[s.vehicle].name << ',' << fmt("%.5f", s.pose[0])
+       << ',' << fmt("%.5f", s.pose[1]) << ',' << fmt("%.5f", s.pose[2]) << ',' << fmt("%.4f", s.u)
+       << ',' << fmt("%.4f", s.r) << ',' << hjt_mode_name(s.mode) << ',' << fmt("%.5f", s.ref_x)
+       << ',' << fmt("%.5f", s.ref_y) << '\n';
   write_text(dir / "trajectory.csv", tr.str());
   std::ostringstream ev;
   ev << "time,vehicle,from,to,cause,obstacle,other,margin,gap\n";
   for (const auto& e : r.events)
-    ev << fmt("%.3f", e.t) << ',' << r.vehicles[e.vehicle].name << ',' << hjt_mode_name(e.from) << ','
-       << hjt_mode_name(e.to) << ',' << hjt_cause_name(e.cause) << ',' << e.obstacle << ',' << e.other
-       << ',' << fmt("%.4f", e.margin) << ',' << fmt("%.4f", e.gap) << '\n';
+    ev << fmt("%.3f", e.t) << ',' << r.vehicles[e.vehicle].name << ',' << hjt_mode_name(e.from)
+       << ',' << hjt_mode_name(e.to) << ',' << hjt_cause_name(e.cause) << ',' << e.obstacle << ','
+       << e.other << ',' << fmt("%.4f", e.margin) << ',' << fmt("%.4f", e.gap) << '\n';
   write_text(dir / "events.csv", ev.str());
   std::ostringstream ob;
   ob << "kind,vehicle,name,x,y,r\n";
-  for (const auto& o : sc.obstacles) ob << "true,," << o.name << ',' << o.x << ',' << o.y << ',' << o.r << '\n';
+  for (const auto& o : sc.obstacles)
+    ob << "true,," << o.name << ',' << o.x << ',' << o.y << ',' << o.r << '\n';
   for (const auto& v : r.vehicles) {
     for (std::size_t i = 0; i < v.estimated.size(); ++i)
-      ob << "estimated," << v.name << ",E" << i << ',' << v.estimated[i].x << ',' << v.estimated[i].y << ','
-         << v.estimated[i].r << '\n';
+      ob << "estimated," << v.name << ",E" << i << ',' << v.estimated[i].x << ','
+         << v.estimated[i].y << ',' << v.estimated[i].r << '\n';
     for (std::size_t i = 0; i < v.penalties.size(); ++i)
-      ob << "penalty," << v.name << ",P" << i << ',' << v.penalties[i].x << ',' << v.penalties[i].y << ','
-         << v.penalties[i].r + sc.safety_distance << '\n';  // the safety circle: d_s outside
+      ob << "penalty," << v.name << ",P" << i << ',' << v.penalties[i].x << ',' << v.penalties[i].y
+         << ',' << v.penalties[i].r + sc.safety_distance << '\n';  // the safety circle: d_s outside
   }
   write_text(dir / "obstacles.csv", ob.str());
   std::ostringstream de;
   de << "vehicle,x,y\n";
   for (const auto& v : r.vehicles)
-    for (const auto& p : v.detections) de << v.name << ',' << fmt("%.4f", p[0]) << ',' << fmt("%.4f", p[1]) << '\n';
+    for (const auto& p : v.detections)
+      de << v.name << ',' << fmt("%.4f", p[0]) << ',' << fmt("%.4f", p[1]) << '\n';
   write_text(dir / "detections.csv", de.str());
 
   nlohmann::json j;
@@ -70,12 +72,19 @@ void write_outputs(const Scenario& sc, const Result& r, const std::filesystem::p
   j["safety_distance"] = sc.safety_distance;
   j["all_reached"] = r.all_reached();
   j["collision"] = r.any_collision(sc.vehicle_radius);
-  j["step_us"] = {{"median", r.step_median_us}, {"p99", r.step_p99_us}, {"max", r.step_max_us}, {"steps", r.steps}};
+  j["step_us"] = {{"median", r.step_median_us},
+                  {"p99", r.step_p99_us},
+                  {"max", r.step_max_us},
+                  {"steps", r.steps}};
   if (r.vehicles.size() > 1) j["min_vehicle_distance"] = r.min_vehicle_distance;
   for (std::size_t k = 0; k < r.vehicles.size(); ++k) {
     const auto& v = r.vehicles[k];
-    nlohmann::json x{{"name", v.name}, {"role", v.role}, {"reached", v.reached}, {"reach_time", v.reach_time},
-                     {"min_clearance", v.min_clearance}, {"controller_errors", v.controller_errors},
+    nlohmann::json x{{"name", v.name},
+                     {"role", v.role},
+                     {"reached", v.reached},
+                     {"reach_time", v.reach_time},
+                     {"min_clearance", v.min_clearance},
+                     {"controller_errors", v.controller_errors},
                      {"transitions", r.transitions(static_cast<std::uint32_t>(k))}};
     if (v.role == "follower") {
       x["max_formation_error"] = v.max_formation_error;

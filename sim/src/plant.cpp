@@ -12,7 +12,8 @@ Pose rk4_step(const Pose& s, double u, double r, const std::array<double, 2>& c,
   auto add = [](const Pose& a, const Pose& b, double h) {
     return Pose{a[0] + h * b[0], a[1] + h * b[1], a[2] + h * b[2]};
   };
-  const Pose k1 = f(s), k2 = f(add(s, k1, dt / 2)), k3 = f(add(s, k2, dt / 2)), k4 = f(add(s, k3, dt));
+  const Pose k1 = f(s), k2 = f(add(s, k1, dt / 2)), k3 = f(add(s, k2, dt / 2)),
+             k4 = f(add(s, k3, dt));
   Pose out;
   for (int i = 0; i < 3; ++i) out[i] = s[i] + dt / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
   out[2] = std::remainder(out[2], 2 * M_PI);
@@ -21,8 +22,12 @@ Pose rk4_step(const Pose& s, double u, double r, const std::array<double, 2>& c,
 
 RangeFinder::RangeFinder(double delta_max, double rate, double max_range, double noise,
                          std::uint64_t seed)
-    : delta_max_(delta_max), rate_(rate), max_range_(max_range), noise_(noise),
-      angle_(-delta_max), rng_(seed) {}
+    : delta_max_(delta_max),
+      rate_(rate),
+      max_range_(max_range),
+      noise_(noise),
+      angle_(-delta_max),
+      rng_(seed) {}
 
 double ray_circle(double x, double y, double th, const TrueObstacle& o) {
   const double dx = std::cos(th), dy = std::sin(th);
@@ -36,7 +41,8 @@ double ray_circle(double x, double y, double th, const TrueObstacle& o) {
 
 double RangeFinder::measure(const Pose& pose, const std::vector<TrueObstacle>& obstacles) {
   double r = INFINITY;
-  for (const auto& o : obstacles) r = std::min(r, ray_circle(pose[0], pose[1], pose[2] + angle_, o));
+  for (const auto& o : obstacles)
+    r = std::min(r, ray_circle(pose[0], pose[1], pose[2] + angle_, o));
   if (r > max_range_) return INFINITY;
   if (noise_ > 0) r = std::max(0.0, r + std::normal_distribution<double>(0.0, noise_)(rng_));
   return r;

@@ -2,16 +2,18 @@
 // bad sizes and out-of-range numbers are errors naming the file and field.
 #include "hjtab/sim/scenario.hpp"
 
+#include <toml++/toml.h>
+
 #include <fstream>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "hjtab/error.hpp"
 
 namespace hjtab::sim {
 namespace {
 
-[[noreturn]] void fail(const std::filesystem::path& src, const std::string& field, const std::string& what) {
+[[noreturn]] void fail(const std::filesystem::path& src, const std::string& field,
+                       const std::string& what) {
   throw Error(ErrorCode::kInvalidSpec, src.string() + ": " + field + ": " + what);
 }
 
@@ -30,7 +32,8 @@ void get_array(const toml::table& t, const char* key, std::array<double, N>& out
   auto n = t[key];
   if (!n) return;
   const toml::array* a = n.as_array();
-  if (!a || a->size() != N) fail(src, where + key, "expected an array of " + std::to_string(N) + " numbers");
+  if (!a || a->size() != N)
+    fail(src, where + key, "expected an array of " + std::to_string(N) + " numbers");
   for (std::size_t i = 0; i < N; ++i) {
     auto v = (*a)[i].value<double>();
     if (!v) fail(src, where + key, "expected numbers");
@@ -59,7 +62,8 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& so
   sc.source = source;
   sc.title = root["title"].value_or(std::string(source.stem().string()));
   const toml::table* table = root["table"].as_table();
-  if (!table) fail(source, "[table]", "missing: a build spec (docs/spec.md) for the vehicles' table");
+  if (!table)
+    fail(source, "[table]", "missing: a build spec (docs/spec.md) for the vehicles' table");
   std::ostringstream spec;
   spec << *table;
   sc.table_toml = spec.str();
@@ -72,7 +76,8 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& so
     sc.umin = model["umin"].value_or(0.0), sc.umax = model["umax"].value_or(1.5);
     sc.rmax = model["rmax"].value_or(0.5);
   } else {
-    fail(source, "table.model.name", "'" + sc.model + "' is not simulated (unicycle, auv_kinematic)");
+    fail(source, "table.model.name",
+         "'" + sc.model + "' is not simulated (unicycle, auv_kinematic)");
   }
   const toml::table& sim = sub(root, "simulation");
   sc.frame = sim["frame"].value_or(std::string("absolute"));
@@ -156,15 +161,18 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& so
     get_array(*t, "start", v.start, source, where);
     get_array(*t, "goal", v.goal, source, where);
     get_array(*t, "offset", v.offset, source, where);
-    if (v.role == "leader") ++leaders;
+    if (v.role == "leader")
+      ++leaders;
     else if (v.role != "single" && v.role != "follower")
       fail(source, where + "role", "'" + v.role + "' (expected single, leader or follower)");
-    if (v.role == "leader" && !sc.path.enabled) fail(source, where + "role", "a leader needs [path]");
+    if (v.role == "leader" && !sc.path.enabled)
+      fail(source, where + "role", "a leader needs [path]");
     sc.vehicles.push_back(v);
   }
   for (const auto& v : sc.vehicles)
     if (v.role == "follower" && leaders != 1)
-      fail(source, "[[vehicles]]", "followers need exactly one leader, found " + std::to_string(leaders));
+      fail(source, "[[vehicles]]",
+           "followers need exactly one leader, found " + std::to_string(leaders));
   if (leaders > 0 && sc.frame != "relative")
     fail(source, "simulation.frame", "a leader tracks a moving reference: expected relative");
   return sc;

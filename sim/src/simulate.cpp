@@ -41,7 +41,8 @@ struct Vehicle {
 }  // namespace
 
 bool Result::all_reached() const {
-  return std::all_of(vehicles.begin(), vehicles.end(), [](const VehicleResult& v) { return v.reached; });
+  return std::all_of(vehicles.begin(), vehicles.end(),
+                     [](const VehicleResult& v) { return v.reached; });
 }
 
 bool Result::any_collision(double vehicle_radius) const {
@@ -53,16 +54,19 @@ bool Result::any_collision(double vehicle_radius) const {
 std::string Result::transitions(std::uint32_t k) const {
   std::string s = hjt_mode_name(HJT_MODE_TRACKING);
   for (const auto& e : events)
-    if (e.vehicle == k) s += std::string(" -") + hjt_cause_name(e.cause) + "-> " + hjt_mode_name(e.to);
+    if (e.vehicle == k)
+      s += std::string(" -") + hjt_cause_name(e.cause) + "-> " + hjt_mode_name(e.to);
   return s;
 }
 
 Result simulate(const Scenario& sc, const SimOptions& opt) {
   Result res;
-  res.table_path = opt.table.empty() ? prepare_table(sc, opt.table_dir, opt.quiet, &res.table_seconds)
-                                     : opt.table;
+  res.table_path = opt.table.empty()
+                       ? prepare_table(sc, opt.table_dir, opt.quiet, &res.table_seconds)
+                       : opt.table;
   hjt_status st;
-  std::unique_ptr<hjt_table, void (*)(hjt_table*)> table(hjt_open(res.table_path.c_str(), &st), hjt_close);
+  std::unique_ptr<hjt_table, void (*)(hjt_table*)> table(hjt_open(res.table_path.c_str(), &st),
+                                                         hjt_close);
   if (!table) runtime_fail(res.table_path.string(), st);
 
   const bool relative = sc.frame == "relative";
@@ -108,7 +112,8 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
   double leader_course = leader >= 0 ? vs[leader]->pose[2] : 0;
   const std::size_t course_window = std::max<std::size_t>(1, static_cast<std::size_t>(1.0 / sc.dt));
 
-  const std::size_t per_control = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(sc.horizon / sc.dt)));
+  const std::size_t per_control =
+      std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(sc.horizon / sc.dt)));
   const std::size_t total = static_cast<std::size_t>(std::ceil(sc.duration / sc.dt));
   std::vector<double> latencies;
   std::vector<hjt_circle> circles(128);
@@ -133,8 +138,8 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
     }
     for (auto& v : vs)
       if (v->spec.role == "follower")
-        v->ref = v->slot = follower_reference({vs[leader]->pose[0], vs[leader]->pose[1]}, leader_course,
-                                              v->spec.offset);
+        v->ref = v->slot = follower_reference({vs[leader]->pose[0], vs[leader]->pose[1]},
+                                              leader_course, v->spec.offset);
     // Sensing and the automata (every dt).
     for (std::size_t k = 0; k < vs.size(); ++k) {
       Vehicle& v = *vs[k];
@@ -153,14 +158,16 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
       const int hit = std::isfinite(range);
       if (hit) {
         const double th = sensed[2] + v.finder->angle();
-        res.vehicles[k].detections.push_back({sensed[0] + range * std::cos(th), sensed[1] + range * std::sin(th)});
+        res.vehicles[k].detections.push_back(
+            {sensed[0] + range * std::cos(th), sensed[1] + range * std::sin(th)});
       }
-      hjt_automaton_measure(v.automaton, t, sensed.data(), v.finder->angle(), hit ? range : 0.0, hit);
+      hjt_automaton_measure(v.automaton, t, sensed.data(), v.finder->angle(), hit ? range : 0.0,
+                            hit);
       v.finder->advance(sc.dt);
       hjt_event e;
       while (hjt_automaton_poll(v.automaton, &e))
-        res.events.push_back({e.time, static_cast<std::uint32_t>(k), e.from, e.to, e.cause, e.obstacle,
-                              e.other, e.margin, e.gap});
+        res.events.push_back({e.time, static_cast<std::uint32_t>(k), e.from, e.to, e.cause,
+                              e.obstacle, e.other, e.margin, e.gap});
     }
     // Control (every horizon).
     if (step % per_control == 0) {
@@ -173,15 +180,18 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
         {
           // Goal, path point or formation slot, or the automaton's detour point; then at most
           // `lookahead` away.
-          std::array<double, 2> target = v.spec.role == "single" ? v.spec.goal
-                                         : v.spec.role == "follower" ? v.slot : v.ref;
+          std::array<double, 2> target = v.spec.role == "single"     ? v.spec.goal
+                                         : v.spec.role == "follower" ? v.slot
+                                                                     : v.ref;
           double w[2];
           // A detour point about to be reached gives way to the goal (the table's target disk
           // around the reference would otherwise hold the vehicle there).
-          if (relative && hjt_automaton_waypoint(v.automaton, v.pose.data(), sc.detour_clearance, w) &&
+          if (relative &&
+              hjt_automaton_waypoint(v.automaton, v.pose.data(), sc.detour_clearance, w) &&
               std::hypot(w[0] - v.pose[0], w[1] - v.pose[1]) > 0.5 * sc.detour_clearance)
             target = {w[0], w[1]};
-          const double dx = target[0] - v.pose[0], dy = target[1] - v.pose[1], d = std::hypot(dx, dy);
+          const double dx = target[0] - v.pose[0], dy = target[1] - v.pose[1],
+                       d = std::hypot(dx, dy);
           const double k = relative && d > sc.lookahead ? sc.lookahead / d : 1.0;
           v.ref = {v.pose[0] + k * dx, v.pose[1] + k * dy};
         }
@@ -190,7 +200,8 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
         if (v.spec.role == "follower") {  // the leader tells each follower what it has found
           uint32_t n = std::min<uint32_t>(
               hjt_automaton_penalties(vs[leader]->automaton, circles.data(), 64), 64);
-          n += std::min<uint32_t>(hjt_automaton_penalties(v.automaton, circles.data() + n, 64 - n), 64 - n);
+          n += std::min<uint32_t>(hjt_automaton_penalties(v.automaton, circles.data() + n, 64 - n),
+                                  64 - n);
           for (uint32_t i = 0; i < n; ++i)
             shifted[i] = {circles[i].x - origin[0], circles[i].y - origin[1], circles[i].r};
           hjt_controller_set_obstacles(v.ctrl, shifted.data(), n);
@@ -201,7 +212,9 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
         hjt_asmpc_out out;
         const auto t0 = std::chrono::steady_clock::now();
         const hjt_status s = hjt_asmpc_step(v.ctrl, state, &out);
-        latencies.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+        latencies.push_back(
+            std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0)
+                .count());
         if (s < 0) {
           ++res.vehicles[k].controller_errors;
           v.u = v.r = 0;
@@ -216,12 +229,15 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
       VehicleResult& vr = res.vehicles[k];
       const uint32_t mode = hjt_automaton_mode(v.automaton);
       const auto& shown = v.spec.role == "follower" ? v.slot : v.ref;
-      res.samples.push_back({t, static_cast<std::uint32_t>(k), v.pose, v.u, v.r, mode, shown[0], shown[1]});
+      res.samples.push_back(
+          {t, static_cast<std::uint32_t>(k), v.pose, v.u, v.r, mode, shown[0], shown[1]});
       for (const auto& o : sc.obstacles)
-        vr.min_clearance = std::min(vr.min_clearance, std::hypot(v.pose[0] - o.x, v.pose[1] - o.y) - o.r);
+        vr.min_clearance =
+            std::min(vr.min_clearance, std::hypot(v.pose[0] - o.x, v.pose[1] - o.y) - o.r);
       for (std::size_t j = k + 1; j < vs.size(); ++j)
-        res.min_vehicle_distance = std::min(res.min_vehicle_distance,
-                                            std::hypot(v.pose[0] - vs[j]->pose[0], v.pose[1] - vs[j]->pose[1]));
+        res.min_vehicle_distance =
+            std::min(res.min_vehicle_distance,
+                     std::hypot(v.pose[0] - vs[j]->pose[0], v.pose[1] - vs[j]->pose[1]));
       const double to_ref = std::hypot(v.pose[0] - v.slot[0], v.pose[1] - v.slot[1]);
       if (v.spec.role == "follower") {
         vr.max_formation_error = std::max(vr.max_formation_error, to_ref);
@@ -231,9 +247,11 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
       if (!vr.reached) {
         bool at_goal = false;
         if (v.spec.role == "single")
-          at_goal = std::hypot(v.pose[0] - v.spec.goal[0], v.pose[1] - v.spec.goal[1]) <= sc.goal_radius;
+          at_goal =
+              std::hypot(v.pose[0] - v.spec.goal[0], v.pose[1] - v.spec.goal[1]) <= sc.goal_radius;
         if (v.spec.role == "leader")
-          at_goal = sc.path.speed * t >= sc.path.length && std::hypot(v.pose[0] - end_x, v.pose[1] - end_y) <= sc.goal_radius;
+          at_goal = sc.path.speed * t >= sc.path.length &&
+                    std::hypot(v.pose[0] - end_x, v.pose[1] - end_y) <= sc.goal_radius;
         if (v.spec.role == "follower") at_goal = leader_at_end && to_ref <= sc.goal_radius;
         if (at_goal) {
           vr.reached = true;
@@ -252,9 +270,11 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
     if (v.err_n) vr.rms_formation_error = std::sqrt(v.err_sum2 / static_cast<double>(v.err_n));
     if (!v.automaton) continue;
     vr.estimated.resize(hjt_automaton_obstacles(v.automaton, nullptr, nullptr, 0));
-    hjt_automaton_obstacles(v.automaton, vr.estimated.data(), nullptr, static_cast<uint32_t>(vr.estimated.size()));
+    hjt_automaton_obstacles(v.automaton, vr.estimated.data(), nullptr,
+                            static_cast<uint32_t>(vr.estimated.size()));
     vr.penalties.resize(hjt_automaton_penalties(v.automaton, nullptr, 0));
-    hjt_automaton_penalties(v.automaton, vr.penalties.data(), static_cast<uint32_t>(vr.penalties.size()));
+    hjt_automaton_penalties(v.automaton, vr.penalties.data(),
+                            static_cast<uint32_t>(vr.penalties.size()));
   }
   res.steps = latencies.size();
   if (!latencies.empty()) {

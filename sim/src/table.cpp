@@ -12,8 +12,8 @@
 
 namespace hjtab::sim {
 
-std::filesystem::path prepare_table(const Scenario& sc, const std::filesystem::path& dir, bool quiet,
-                                    double* seconds) {
+std::filesystem::path prepare_table(const Scenario& sc, const std::filesystem::path& dir,
+                                    bool quiet, double* seconds) {
   namespace fs = std::filesystem;
   if (seconds) *seconds = 0;
   const hjb::BuildPlan plan = hjb::plan_build(sc.table_toml, sc.source.string() + " [table]");
@@ -28,7 +28,9 @@ std::filesystem::path prepare_table(const Scenario& sc, const std::filesystem::p
   const auto t0 = std::chrono::steady_clock::now();
   TableSet set(plan.grid, plan.parameter_names);
   for (std::size_t k = 0; k < plan.situations.size(); ++k) {
-    if (!quiet) std::fprintf(stderr, "solving situation %zu/%zu of %s\n", k + 1, plan.situations.size(), sc.source.c_str());
+    if (!quiet)
+      std::fprintf(stderr, "solving situation %zu/%zu of %s\n", k + 1, plan.situations.size(),
+                   sc.source.c_str());
     set.add(plan.situations[k].parameters, hjb::solve_situation(plan, k));
   }
   set.metadata_json = plan.metadata_json;
@@ -46,14 +48,16 @@ std::filesystem::path prepare_table(const Scenario& sc, const std::filesystem::p
     m.umin = sc.umin, m.umax = sc.umax, m.rmax = sc.rmax;
     cloud = hjb::make_cloud_section(m, co);
   }
-  auto sections = formats::table_set_sections(set, {formats::ValueType::kFloat64, "hjtab simulate"});
+  auto sections =
+      formats::table_set_sections(set, {formats::ValueType::kFloat64, "hjtab simulate"});
   formats::HjtSection s;
   s.type = HJT_SECTION_CLOUD;
   s.codec = HJT_CODEC_NONE;
   s.payload = std::move(cloud);
   sections.push_back(std::move(s));
   formats::write_container(path, sections);
-  if (seconds) *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (seconds)
+    *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return path;
 }
 

@@ -17,7 +17,8 @@ TEST_CASE("cli: hjtab simulate fig5 writes its outputs and reaches B", "[cli][si
                              "/examples/fig5_obstacles.toml -o " + out.string());
   INFO(r.out);
   REQUIRE(r.exit_code == 0);
-  for (const char* f : {"trajectory.csv", "events.csv", "obstacles.csv", "detections.csv", "summary.json"})
+  for (const char* f :
+       {"trajectory.csv", "events.csv", "obstacles.csv", "detections.csv", "summary.json"})
     CHECK(std::filesystem::exists(out / f));
   std::ifstream in(out / "summary.json");
   const auto j = nlohmann::json::parse(in);
@@ -37,8 +38,10 @@ TEST_CASE("cli: hjtab simulate fig5 writes its outputs and reaches B", "[cli][si
 
 TEST_CASE("cli: hjtab simulate names a bad scenario field", "[cli][simulate]") {
   hjtab::test::TempDir dir;
-  std::ofstream(dir / "bad.toml") << "[table.model]\nname = 'unicycle'\n[[vehicles]]\nrole = 'captain'\n";
-  const auto r = run_command(cli() + " simulate " + (dir / "bad.toml").string() + " -o " + (dir / "o").string());
+  std::ofstream(dir / "bad.toml")
+      << "[table.model]\nname = 'unicycle'\n[[vehicles]]\nrole = 'captain'\n";
+  const auto r = run_command(cli() + " simulate " + (dir / "bad.toml").string() + " -o " +
+                             (dir / "o").string());
   CHECK(r.exit_code == 1);
   CHECK(r.out.find("vehicles[0].role") != std::string::npos);
 }

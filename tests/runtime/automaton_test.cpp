@@ -56,9 +56,11 @@ Run drive(const std::vector<hjt_circle>& truth, double y_end, double ds = 0.3) {
     if (angle < -o.delta_max) angle = -2 * o.delta_max - angle, dir = 1;
   }
   run.circles.resize(hjt_automaton_obstacles(a, nullptr, nullptr, 0));
-  hjt_automaton_obstacles(a, run.circles.data(), nullptr, static_cast<uint32_t>(run.circles.size()));
+  hjt_automaton_obstacles(a, run.circles.data(), nullptr,
+                          static_cast<uint32_t>(run.circles.size()));
   run.penalties_at_end.resize(hjt_automaton_penalties(a, nullptr, 0));
-  hjt_automaton_penalties(a, run.penalties_at_end.data(), static_cast<uint32_t>(run.penalties_at_end.size()));
+  hjt_automaton_penalties(a, run.penalties_at_end.data(),
+                          static_cast<uint32_t>(run.penalties_at_end.size()));
   CHECK(hjt_automaton_dropped_events(a) == 0);
   hjt_automaton_destroy(a);
   return run;
@@ -66,7 +68,8 @@ Run drive(const std::vector<hjt_circle>& truth, double y_end, double ds = 0.3) {
 
 std::string sequence(const Run& r) {
   std::string s = hjt_mode_name(HJT_MODE_TRACKING);
-  for (const auto& e : r.events) s += std::string(" -") + hjt_cause_name(e.cause) + "-> " + hjt_mode_name(e.to);
+  for (const auto& e : r.events)
+    s += std::string(" -") + hjt_cause_name(e.cause) + "-> " + hjt_mode_name(e.to);
   return s;
 }
 
@@ -80,13 +83,15 @@ void check_estimate(const hjt_circle& est, const hjt_circle& truth) {
 
 }  // namespace
 
-TEST_CASE("automaton: one obstacle, tracking -> characterise -> avoid -> tracking", "[runtime][automaton]") {
+TEST_CASE("automaton: one obstacle, tracking -> characterise -> avoid -> tracking",
+          "[runtime][automaton]") {
   const hjt_circle o1{0.6, 3.0, 0.4};
   const Run r = drive({o1}, 5.0);
   INFO(sequence(r));
   REQUIRE(r.events.size() == 4);
-  CHECK(sequence(r) == "tracking -new_obstacle-> obstacle_detected -sweep_started-> characterising "
-                       "-sweep_done-> avoiding -clear-> tracking");
+  CHECK(sequence(r) ==
+        "tracking -new_obstacle-> obstacle_detected -sweep_started-> characterising "
+        "-sweep_done-> avoiding -clear-> tracking");
   // The obstacle is first hit at about 2.5 m; characterising takes at most one full sweep.
   CHECK(r.events[0].time < 3.0);
   CHECK(r.events[2].time - r.events[0].time <= 2 * (2 * M_PI / 3) / 2.0 + 0.05);
@@ -101,10 +106,11 @@ TEST_CASE("automaton: a safe passage between two obstacles is taken", "[runtime]
   const hjt_circle o1{0.6, 3.0, 0.4}, o2{-0.9, 4.2, 0.4};
   const Run r = drive({o1, o2}, 6.0);
   INFO(sequence(r));
-  CHECK(sequence(r) == "tracking -new_obstacle-> obstacle_detected -sweep_started-> characterising "
-                       "-sweep_done-> avoiding -new_obstacle-> second_obstacle_detected "
-                       "-sweep_started-> characterising_second -sweep_done-> deciding_passage "
-                       "-passage_safe-> passing -clear-> tracking");
+  CHECK(sequence(r) ==
+        "tracking -new_obstacle-> obstacle_detected -sweep_started-> characterising "
+        "-sweep_done-> avoiding -new_obstacle-> second_obstacle_detected "
+        "-sweep_started-> characterising_second -sweep_done-> deciding_passage "
+        "-passage_safe-> passing -clear-> tracking");
   REQUIRE(r.events.size() == 8);
   const hjt_event& d = r.events[6];
   CHECK(d.obstacle == 0);
@@ -117,7 +123,8 @@ TEST_CASE("automaton: a safe passage between two obstacles is taken", "[runtime]
   CHECK(r.max_penalties == 2);  // no bridge
 }
 
-TEST_CASE("automaton: an unsafe passage is closed and the vehicle goes around", "[runtime][automaton]") {
+TEST_CASE("automaton: an unsafe passage is closed and the vehicle goes around",
+          "[runtime][automaton]") {
   // Boundaries 0.7 m apart (more than the association gap), less than 2 ds = 1.0.
   const hjt_circle o1{0.6, 3.0, 0.4}, o2{-0.6, 3.9, 0.4};
   const Run r = drive({o1, o2}, 5.0, 0.5);
@@ -128,14 +135,16 @@ TEST_CASE("automaton: an unsafe passage is closed and the vehicle goes around", 
   CHECK(r.events[6].gap < 0);
   // True gap 1.5 - 0.8 - 1.0 = -0.3.
   CHECK(r.events[6].gap == Approx(-0.3).margin(0.25));
-  CHECK(sequence(r) == "tracking -new_obstacle-> obstacle_detected -sweep_started-> characterising "
-                       "-sweep_done-> avoiding -new_obstacle-> second_obstacle_detected "
-                       "-sweep_started-> characterising_second -sweep_done-> deciding_passage "
-                       "-passage_unsafe-> going_around -clear-> tracking");
+  CHECK(sequence(r) ==
+        "tracking -new_obstacle-> obstacle_detected -sweep_started-> characterising "
+        "-sweep_done-> avoiding -new_obstacle-> second_obstacle_detected "
+        "-sweep_started-> characterising_second -sweep_done-> deciding_passage "
+        "-passage_unsafe-> going_around -clear-> tracking");
   CHECK(r.max_penalties == 3);  // two circles and the bridge across the gap
 }
 
-TEST_CASE("automaton: the event ring keeps the newest and counts the dropped", "[runtime][automaton]") {
+TEST_CASE("automaton: the event ring keeps the newest and counts the dropped",
+          "[runtime][automaton]") {
   hjt_automaton_options o;
   hjt_automaton_default_options(&o);
   o.event_capacity = 2;
@@ -145,8 +154,8 @@ TEST_CASE("automaton: the event ring keeps the newest and counts the dropped", "
   REQUIRE(a);
   const double pose[3] = {0, 0, 0};
   // A hit starts a detection; the beam then reaches both limits (the far hit is ignored).
-  REQUIRE(hjt_automaton_measure(a, 0.0, pose, 0.0, 1.0, 1) == HJT_OK);   // -> detected
-  REQUIRE(hjt_automaton_measure(a, 0.1, pose, 0.0, 1.0, 1) == HJT_OK);   // -> characterising
+  REQUIRE(hjt_automaton_measure(a, 0.0, pose, 0.0, 1.0, 1) == HJT_OK);  // -> detected
+  REQUIRE(hjt_automaton_measure(a, 0.1, pose, 0.0, 1.0, 1) == HJT_OK);  // -> characterising
   REQUIRE(hjt_automaton_measure(a, 0.2, pose, -o.delta_max, 1.0, 1) == HJT_OK);
   REQUIRE(hjt_automaton_measure(a, 0.3, pose, o.delta_max, 1.0, 0) == HJT_OK);  // -> avoiding
   CHECK(hjt_automaton_mode(a) == HJT_MODE_AVOIDING);
@@ -165,7 +174,8 @@ TEST_CASE("automaton: the event ring keeps the newest and counts the dropped", "
   CHECK(st == HJT_ERR_ARGUMENT);
 }
 
-TEST_CASE("automaton: detour point beside a circle in the corridor, none once past", "[runtime][automaton]") {
+TEST_CASE("automaton: detour point beside a circle in the corridor, none once past",
+          "[runtime][automaton]") {
   hjt_automaton_options o;
   hjt_automaton_default_options(&o);
   hjt_status st;
@@ -182,7 +192,8 @@ TEST_CASE("automaton: detour point beside a circle in the corridor, none once pa
   for (int k = 0; k <= 240; ++k) {
     const double ang = o.delta_max * (k <= 120 ? -1 + k / 60.0 : 3 - k / 60.0);
     const double r = ray_circle(0, 0, M_PI / 2 + ang, truth);
-    REQUIRE(hjt_automaton_measure(a, 0.01 * k, pose, ang, std::isfinite(r) ? r : 0, std::isfinite(r)) == HJT_OK);
+    REQUIRE(hjt_automaton_measure(a, 0.01 * k, pose, ang, std::isfinite(r) ? r : 0,
+                                  std::isfinite(r)) == HJT_OK);
   }
   REQUIRE(hjt_automaton_mode(a) == HJT_MODE_AVOIDING);
   hjt_circle c;

@@ -32,8 +32,10 @@ bool crosses(const double* p0, const double* p1, const TrueObstacle& a, const Tr
   auto side = [](double ax, double ay, double bx, double by, double cx, double cy) {
     return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
   };
-  const double d1 = side(a.x, a.y, b.x, b.y, p0[0], p0[1]), d2 = side(a.x, a.y, b.x, b.y, p1[0], p1[1]);
-  const double d3 = side(p0[0], p0[1], p1[0], p1[1], a.x, a.y), d4 = side(p0[0], p0[1], p1[0], p1[1], b.x, b.y);
+  const double d1 = side(a.x, a.y, b.x, b.y, p0[0], p0[1]),
+               d2 = side(a.x, a.y, b.x, b.y, p1[0], p1[1]);
+  const double d3 = side(p0[0], p0[1], p1[0], p1[1], a.x, a.y),
+               d4 = side(p0[0], p0[1], p1[0], p1[1], b.x, b.y);
   return d1 * d2 < 0 && d3 * d4 < 0;
 }
 
@@ -41,7 +43,8 @@ bool crosses(const double* p0, const double* p1, const TrueObstacle& a, const Tr
 int passages(const Result& r, const Scenario& sc, int i, int j) {
   int n = 0;
   for (std::size_t k = 1; k < r.samples.size(); ++k)
-    n += crosses(r.samples[k - 1].pose.data(), r.samples[k].pose.data(), sc.obstacles[i], sc.obstacles[j]);
+    n += crosses(r.samples[k - 1].pose.data(), r.samples[k].pose.data(), sc.obstacles[i],
+                 sc.obstacles[j]);
   return n;
 }
 
@@ -56,10 +59,14 @@ TEST_CASE("sim: Fig. 5, both passages safe and taken, B reached", "[sim][closed_
   CHECK(v.controller_errors == 0);
   CHECK(v.min_clearance >= sc.safety_distance);
   CHECK(r.transitions(0) ==
-        "tracking -new_obstacle-> obstacle_detected -sweep_started-> characterising -sweep_done-> avoiding "
-        "-new_obstacle-> second_obstacle_detected -sweep_started-> characterising_second -sweep_done-> "
-        "deciding_passage -passage_safe-> passing -new_obstacle-> second_obstacle_detected -sweep_started-> "
-        "characterising_second -sweep_done-> deciding_passage -passage_safe-> passing -clear-> tracking");
+        "tracking -new_obstacle-> obstacle_detected -sweep_started-> characterising -sweep_done-> "
+        "avoiding "
+        "-new_obstacle-> second_obstacle_detected -sweep_started-> characterising_second "
+        "-sweep_done-> "
+        "deciding_passage -passage_safe-> passing -new_obstacle-> second_obstacle_detected "
+        "-sweep_started-> "
+        "characterising_second -sweep_done-> deciding_passage -passage_safe-> passing -clear-> "
+        "tracking");
   // The passages decided are O1-O2 then O2-O3 (obstacle indices in detection order).
   int decided = 0;
   for (const auto& e : r.events)
@@ -74,7 +81,8 @@ TEST_CASE("sim: Fig. 5, both passages safe and taken, B reached", "[sim][closed_
   CHECK(r.step_median_us > 0);
 }
 
-TEST_CASE("sim: Fig. 5 variant, the O2-O3 passage is unsafe and the vehicle goes around", "[sim][closed_loop]") {
+TEST_CASE("sim: Fig. 5 variant, the O2-O3 passage is unsafe and the vehicle goes around",
+          "[sim][closed_loop]") {
   Scenario sc;
   const Result r = fly("fig5_unsafe.toml", &sc);
   const auto& v = r.vehicles[0];
@@ -92,7 +100,8 @@ TEST_CASE("sim: Fig. 5 variant, the O2-O3 passage is unsafe and the vehicle goes
   CHECK(passages(r, sc, 1, 2) == 0);  // never between O2 and O3
 }
 
-TEST_CASE("sim: Fig. 6, the triangle formation avoids the obstacle and reaches the end", "[sim][closed_loop]") {
+TEST_CASE("sim: Fig. 6, the triangle formation avoids the obstacle and reaches the end",
+          "[sim][closed_loop]") {
   Scenario sc;
   const Result r = fly("fig6_formation.toml", &sc);
   INFO(r.transitions(0) << "\nmin vehicle distance " << r.min_vehicle_distance);

@@ -1,8 +1,8 @@
 // Plant, range finder and references against closed forms.
+#include "hjtab/sim/plant.hpp"
+
 #include <catch2/catch.hpp>
 #include <cmath>
-
-#include "hjtab/sim/plant.hpp"
 
 using namespace hjtab::sim;
 
@@ -53,7 +53,7 @@ TEST_CASE("sim: sinusoid reference and the triangle offsets", "[sim][plant]") {
   const auto a = path_reference(p, 4.0);  // s = 2: a quarter wave, full amplitude to the right
   CHECK(a[0] == Approx(0.0).margin(1e-12));
   CHECK(a[1] == Approx(4.0));
-  CHECK(a[2] == Approx(M_PI / 2));  // slope 0 at the crest
+  CHECK(a[2] == Approx(M_PI / 2));            // slope 0 at the crest
   const auto end = path_reference(p, 100.0);  // clamped at the length
   CHECK(end[1] == Approx(12.0));
   const auto f = follower_reference({0, 0}, M_PI / 2, {-1.2, 1.0});  // leader heading +y

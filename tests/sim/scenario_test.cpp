@@ -1,9 +1,10 @@
 // Scenario files: the shipped examples parse to the stated numbers, and bad fields name themselves.
+#include "hjtab/sim/scenario.hpp"
+
 #include <catch2/catch.hpp>
 #include <string>
 
 #include "hjtab/error.hpp"
-#include "hjtab/sim/scenario.hpp"
 
 using namespace hjtab::sim;
 
@@ -36,6 +37,7 @@ TEST_CASE("sim: scenario errors name the field", "[sim][scenario]") {
   CHECK(msg(t + "[[vehicles]]\nrole='boss'\n").find("vehicles[0].role") != std::string::npos);
   CHECK(msg(t + "[[vehicles]]\nrole='follower'\n").find("exactly one leader") != std::string::npos);
   CHECK(msg(t + "[[vehicles]]\nstart=[1,2]\n").find("vehicles[0].start") != std::string::npos);
-  CHECK(msg("[table.model]\nname='air3d'\n[[vehicles]]\n").find("table.model.name") != std::string::npos);
+  CHECK(msg("[table.model]\nname='air3d'\n[[vehicles]]\n").find("table.model.name") !=
+        std::string::npos);
   CHECK(msg(t + "[simulation]\ndt=-1\n[[vehicles]]\n").find("simulation.dt") != std::string::npos);
 }

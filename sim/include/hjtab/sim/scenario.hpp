@@ -27,9 +27,9 @@ struct SinusoidPath {
 
 struct VehicleSpec {
   std::string name;
-  std::string role = "single";       // "single" (goal), "leader" (path), "follower"
+  std::string role = "single";  // "single" (goal), "leader" (path), "follower"
   std::array<double, 3> start{0, 0, 0};
-  std::array<double, 2> goal{0, 0};  // single vehicles
+  std::array<double, 2> goal{0, 0};    // single vehicles
   std::array<double, 2> offset{0, 0};  // followers: reference in the leader's frame (ahead, left)
 };
 
@@ -53,10 +53,10 @@ struct Scenario {
   double position_noise = 0, heading_noise = 0;
   std::uint64_t seed = 1;
   double duration = 60, dt = 0.02, goal_radius = 0.4;
-  double vehicle_radius = 0.15;    // vehicles closer than twice this collide
-  double formation_bound = 1.5;    // stated bound on follower reference error [m]
-  double lookahead = 3.0;          // relative frame: references at most this far ahead [m]
-  double detour_clearance = 0.9;   // half-width of the corridor the automaton keeps free [m]
+  double vehicle_radius = 0.15;   // vehicles closer than twice this collide
+  double formation_bound = 1.5;   // stated bound on follower reference error [m]
+  double lookahead = 3.0;         // relative frame: references at most this far ahead [m]
+  double detour_clearance = 0.9;  // half-width of the corridor the automaton keeps free [m]
   SinusoidPath path;
   std::vector<TrueObstacle> obstacles;
   std::vector<VehicleSpec> vehicles;
