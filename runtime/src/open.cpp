@@ -136,7 +136,8 @@ bool parse_situations(hjt_table* t, const unsigned char* p, std::uint64_t len, c
     return r.fail(HJT_ERR_NO_MEMORY, "cannot allocate %u situations", sh.count), false;
   const unsigned char* q = p + sizeof sh;
   for (std::uint32_t i = 0; i < sh.param_count; ++i, q += HJT_NAME_SIZE) copy_name(t->param_names[i], reinterpret_cast<const char*>(q), HJT_NAME_SIZE);
-  std::memcpy(t->params, q, std::size_t{sh.count} * sh.param_count * sizeof(double));
+  if (sh.param_count > 0)  // params is NULL without parameters: memcpy(NULL, ..., 0) is UB
+    std::memcpy(t->params, q, std::size_t{sh.count} * sh.param_count * sizeof(double));
   for (std::size_t i = 0; i < std::size_t{sh.count} * sh.param_count; ++i)
     if (!std::isfinite(t->params[i])) return r.fail(HJT_ERR_LAYOUT, "SITUATIONS parameter value %zu is not finite", i), false;
   return true;
