@@ -129,8 +129,12 @@ void run_demo(const DemoArgs& a) {
       if (p != std::string::npos) ratio = std::atof(line.c_str() + p + 6);
     }
   }
-  // ---- hjtab report (issue 8) goes here: write the error report of auv.hjt vs auv_z.hjt into
-  // ---- out/report once that subcommand exists, e.g. self_run("report ...", out / "report.log").
+  std::printf("      %.1f s\n[2b/5] hjtab report (attainable sets, interpolation, compression)\n",
+              since());
+  std::fflush(stdout);
+  self_run("report " + quote((out / "auv.hjt").string()) + " -o " + quote((out / "report").string()) +
+               " -q --points 1000 --reference-sequences 5000",
+           out / "report.log");
   std::printf("      %.1f s\n[3/5] hjtab cloud (AS-MPC cloud, Delta 0.5 s) and step timing\n",
               since());
   std::fflush(stdout);
