@@ -4,6 +4,8 @@
 # sample table (closed-form minimum time, one situation per vehicle speed) inspected and queried.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# ccache keys on paths relative to the checkout, so a fresh clone elsewhere reuses earlier builds.
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 out=${1:-out}
 
 ./scripts/install-deps.sh

@@ -3,6 +3,8 @@
 # once under AddressSanitizer + UndefinedBehaviorSanitizer. CI (.ci/run) runs exactly this.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# ccache keys on paths relative to the checkout, so a fresh clone elsewhere reuses earlier builds.
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 jobs=$(nproc)
 
 ./scripts/install-deps.sh
