@@ -10,18 +10,9 @@
 
 using namespace hjtab;
 using test::Handle;
+using test::open_controller;
 
 namespace {
-
-Handle open_controller(const std::filesystem::path& path, const hjt_controller_options* o = nullptr) {
-  Handle h;
-  hjt_status st;
-  h.table = hjt_open(path.c_str(), &st);
-  REQUIRE(st == HJT_OK);
-  h.ctrl = hjt_controller_create(h.table, o, &st);
-  REQUIRE(st == HJT_OK);
-  return h;
-}
 
 // Exact pose update of x' = u cos psi + wx, y' = u sin psi + wy, psi' = r over time d.
 void pose_plant(double* s, double u, double r, double d, double wx = 0, double wy = 0) {

@@ -1,6 +1,8 @@
 // Test fixtures for the controller: closed-form tables written with a CLOUD section, plants.
 #pragma once
+#include <catch2/catch.hpp>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <vector>
 
@@ -54,5 +56,17 @@ struct Handle {
     hjt_close(table);
   }
 };
+
+// Opens a table and a controller on it; both must succeed.
+inline Handle open_controller(const std::filesystem::path& path,
+                              const hjt_controller_options* o = nullptr) {
+  Handle h;
+  hjt_status st;
+  h.table = hjt_open(path.c_str(), &st);
+  REQUIRE(st == HJT_OK);
+  h.ctrl = hjt_controller_create(h.table, o, &st);
+  REQUIRE(st == HJT_OK);
+  return h;
+}
 
 }  // namespace hjtab::test

@@ -12,6 +12,7 @@
 
 using namespace hjtab;
 using test::Handle;
+using test::open_controller;
 
 namespace {
 
@@ -78,16 +79,6 @@ TableSet two_situations() {
   for (double w : {0.0, 1.0}) set.add({w}, test::table_of(set.grid(), [w](const double* x) { return smooth_v(x, w); }));
   set.outside_slope = 3.0;
   return set;
-}
-
-Handle open_controller(const std::filesystem::path& path, const hjt_controller_options* o = nullptr) {
-  Handle h;
-  hjt_status st;
-  h.table = hjt_open(path.c_str(), &st);
-  REQUIRE(st == HJT_OK);
-  h.ctrl = hjt_controller_create(h.table, o, &st);
-  REQUIRE(st == HJT_OK);
-  return h;
 }
 
 }  // namespace
