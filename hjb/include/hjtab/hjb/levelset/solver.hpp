@@ -205,7 +205,8 @@ class Engine {
   // Flux, tube clip and Runge-Kutta combination along one line of the last axis; the switches are
   // template parameters and the derivative rows are hoisted, so the inner loop has no branches.
   template <bool kLocal, bool kTube>
-  void line(std::size_t l, const R* in, const R* base, R* out, R wa, R wb, R h) const {
+  [[gnu::always_inline]] inline void line_body(std::size_t l, const R* in, const R* base, R* out,
+                                               R wa, R wb, R h) const {
     const std::size_t n = n_[D - 1], f0 = l * n;
     std::array<std::size_t, D> idx{};
     std::array<R, D> x{}, p{}, a = alpha_;
@@ -229,6 +230,29 @@ class Engine {
       R rate = k_.hamiltonian(x.data(), idx.data(), p.data()) + diss;
       if constexpr (kTube) rate = std::min(rate, R(0));
       out[f0 + i] = wa * base[f0 + i] + wb * (in[f0 + i] + h * rate);
+    }
+  }
+
+  // line_body compiled for each vector level (see simd_dispatch.hpp), picked per line.
+  template <bool kLocal, bool kTube>
+  HJTAB_TARGET_AVX512 void line_avx512(std::size_t l, const R* in, const R* base, R* out, R wa,
+                                       R wb, R h) const {
+    line_body<kLocal, kTube>(l, in, base, out, wa, wb, h);
+  }
+  template <bool kLocal, bool kTube>
+  HJTAB_TARGET_AVX2 void line_avx2(std::size_t l, const R* in, const R* base, R* out, R wa, R wb,
+                                   R h) const {
+    line_body<kLocal, kTube>(l, in, base, out, wa, wb, h);
+  }
+  template <bool kLocal, bool kTube>
+  void line(std::size_t l, const R* in, const R* base, R* out, R wa, R wb, R h) const {
+    switch (simd_level()) {
+      case SimdLevel::kAvx512:
+        return line_avx512<kLocal, kTube>(l, in, base, out, wa, wb, h);
+      case SimdLevel::kAvx2:
+        return line_avx2<kLocal, kTube>(l, in, base, out, wa, wb, h);
+      default:
+        return line_body<kLocal, kTube>(l, in, base, out, wa, wb, h);
     }
   }
 

@@ -5,11 +5,15 @@
 #include <cstddef>
 
 #include "hjtab/hjb/levelset/options.hpp"
+#include "hjtab/hjb/simd_dispatch.hpp"
 
 namespace hjtab::levelset::detail {
 
+using hjtab::detail::simd_level;
+using hjtab::detail::SimdLevel;
+
 template <class R>
-inline R smaller_abs(R a, R b) {
+[[gnu::always_inline]] inline R smaller_abs(R a, R b) {
   return std::abs(a) <= std::abs(b) ? a : b;
 }
 
@@ -17,7 +21,7 @@ inline R smaller_abs(R a, R b) {
 // D_{c-2}..D_{c+2} around the cell c+1/2: it gives D- at node c+1 (left) and D+ at node c (right).
 // The two share their smoothness indicators and epsilon; weights use one division each.
 template <class R>
-inline void weno5_pair(R u0, R u1, R u2, R u3, R u4, R& left, R& right) {
+[[gnu::always_inline]] inline void weno5_pair(R u0, R u1, R u2, R u3, R u4, R& left, R& right) {
   const R a = u0 - R(2) * u1 + u2, b = u0 - R(4) * u1 + R(3) * u2;
   const R c = u1 - R(2) * u2 + u3, d = u1 - u3;
   const R e = u2 - R(2) * u3 + u4, f = R(3) * u2 - R(4) * u3 + u4;
@@ -76,8 +80,9 @@ inline R eno(const R* d1, R dx, bool left) {
 // One window of cells c+1/2 per entry j: r[m][j] is the value at node c-2+m (m = 0..5). Writes
 // D- at node c+1 into left and D+ at node c into right, for L contiguous entries.
 template <class R>
-void window_sweep(Scheme scheme, const R* const* r, R* __restrict left, R* __restrict right,
-                  std::size_t L, R dx) {
+[[gnu::always_inline]] inline void window_sweep_body(Scheme scheme, const R* const* r,
+                                                     R* __restrict left, R* __restrict right,
+                                                     std::size_t L, R dx) {
   const R inv = R(1) / dx;
   const R* __restrict r0 = r[0];
   const R* __restrict r1 = r[1];
@@ -126,6 +131,37 @@ void window_sweep(Scheme scheme, const R* const* r, R* __restrict left, R* __res
         right[j] = rv;
       }
       break;
+  }
+}
+
+// The same sweep compiled for wider vector units; window_sweep picks one by the running CPU, so a
+// portable build still uses AVX2/AVX-512 where the machine has it (WENO5's divisions dominate).
+template <class R>
+HJTAB_TARGET_AVX512 void window_sweep_avx512(Scheme scheme, const R* const* r, R* __restrict left,
+                                             R* __restrict right, std::size_t L, R dx) {
+  window_sweep_body<R>(scheme, r, left, right, L, dx);
+}
+template <class R>
+HJTAB_TARGET_AVX2 void window_sweep_avx2(Scheme scheme, const R* const* r, R* __restrict left,
+                                         R* __restrict right, std::size_t L, R dx) {
+  window_sweep_body<R>(scheme, r, left, right, L, dx);
+}
+template <class R>
+void window_sweep_baseline(Scheme scheme, const R* const* r, R* __restrict left,
+                           R* __restrict right, std::size_t L, R dx) {
+  window_sweep_body<R>(scheme, r, left, right, L, dx);
+}
+
+template <class R>
+inline void window_sweep(Scheme scheme, const R* const* r, R* __restrict left,
+                         R* __restrict right, std::size_t L, R dx) {
+  switch (simd_level()) {
+    case SimdLevel::kAvx512:
+      return window_sweep_avx512<R>(scheme, r, left, right, L, dx);
+    case SimdLevel::kAvx2:
+      return window_sweep_avx2<R>(scheme, r, left, right, L, dx);
+    default:
+      return window_sweep_baseline<R>(scheme, r, left, right, L, dx);
   }
 }
 

@@ -1,0 +1,32 @@
+// Run-time choice of the vector instruction set for hot kernels compiled several times over, so a
+// portable (x86-64 baseline) build still runs AVX2 or AVX-512 code on a CPU that has it.
+#pragma once
+#include <atomic>
+
+namespace hjtab::detail {
+
+enum class SimdLevel { kBaseline, kAvx2, kAvx512 };
+
+// Highest level both the CPU and this build support; HJTAB_SIMD=baseline|avx2|avx512 caps it
+// (for comparisons and for machines where the wider unit clocks down).
+SimdLevel detect_simd_level();
+
+// The level in use: detected on first call; a relaxed load, cheap enough to call once per line.
+std::atomic<SimdLevel>& simd_level_slot();
+inline SimdLevel simd_level() { return simd_level_slot().load(std::memory_order_relaxed); }
+
+// Uses `level` from now on, capped at what the CPU supports; returns the level now in use.
+SimdLevel set_simd_level(SimdLevel level);
+
+const char* to_string(SimdLevel level);
+
+}  // namespace hjtab::detail
+
+#if defined(__GNUC__) && defined(__x86_64__)
+#define HJTAB_TARGET_AVX512 \
+  __attribute__((target("avx512f,avx512vl,avx512dq,avx512bw,avx2,fma,bmi,bmi2,popcnt")))
+#define HJTAB_TARGET_AVX2 __attribute__((target("avx2,fma,bmi,bmi2,popcnt")))
+#else
+#define HJTAB_TARGET_AVX512
+#define HJTAB_TARGET_AVX2
+#endif

@@ -1,0 +1,55 @@
+// The vector-level variants of the level-set kernels (baseline SSE2, AVX2, AVX-512, chosen at run
+// time) give the same solution: air3D on a coarse grid, every scheme, compared node by node.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "hjtab/hjb/levelset/models.hpp"
+#include "hjtab/hjb/levelset/solver.hpp"
+#include "hjtab/hjb/simd_dispatch.hpp"
+
+using namespace hjtab;
+using namespace hjtab::levelset;
+using hjtab::detail::SimdLevel;
+
+namespace {
+
+std::vector<double> solve_air3d(Scheme scheme, Integrator integrator, SimdLevel level) {
+  hjtab::detail::set_simd_level(level);
+  LevelSetProblem prob;
+  prob.grid = Grid({Axis{"x", -6, 20, 27, false, ""}, Axis{"y", -10, 10, 21, false, ""},
+                    Axis{"psi", 0, 2 * M_PI, 24, true, "rad"}});
+  std::vector<double> x(3);
+  for (std::size_t f = 0; f < prob.grid.size(); ++f) {
+    prob.grid.node_coordinates(f, x);
+    prob.target.push_back(std::hypot(x[0], x[1]) - 5.0);
+  }
+  LevelSetOptions opt;
+  opt.scheme = scheme;
+  opt.integrator = integrator;
+  opt.final_time = 1.0;
+  opt.threads = 1;
+  return solve_levelset(Air3D{}, prob, opt).values.back();
+}
+
+}  // namespace
+
+TEST_CASE("SIMD levels of the level-set kernels agree", "[hjb][levelset][simd]") {
+  const SimdLevel detected = hjtab::detail::detect_simd_level();
+  const auto [scheme, integrator] = GENERATE(table<Scheme, Integrator>(
+      {{Scheme::kUpwind1, Integrator::kEuler}, {Scheme::kEno2, Integrator::kRk2},
+       {Scheme::kEno3, Integrator::kRk3}, {Scheme::kWeno5, Integrator::kRk3}}));
+  const std::vector<double> base = solve_air3d(scheme, integrator, SimdLevel::kBaseline);
+  for (SimdLevel level : {SimdLevel::kAvx2, SimdLevel::kAvx512}) {
+    if (hjtab::detail::set_simd_level(level) != level) continue;  // the CPU lacks it
+    const std::vector<double> wide = solve_air3d(scheme, integrator, level);
+    REQUIRE(wide.size() == base.size());
+    double worst = 0;
+    for (std::size_t i = 0; i < base.size(); ++i) worst = std::max(worst, std::abs(wide[i] - base[i]));
+    INFO(to_string(scheme) << " at " << hjtab::detail::to_string(level) << ": max |diff| " << worst);
+    // Only fused multiply-adds and the order of rounding differ, so WENO5 (smooth weights) agrees to
+    // round-off. ENO picks a stencil by comparing differences: where two are equal up to round-off
+    // the pick can flip, which changes V by a truncation-error amount (measured 3.5e-7 for ENO3).
+    CHECK(worst < (scheme == Scheme::kEno3 ? 1e-5 : 1e-10));
+  }
+  hjtab::detail::set_simd_level(detected);
+}
