@@ -169,18 +169,40 @@ bool all_clear(const hjt_automaton* a, const double* pose) {
   return true;
 }
 
+// The partner of the newly characterised circle c2: of the penalised obstacles, the one nearest to
+// c2 whose passage with it the way to the goal crosses. Chosen now, not at detection: while passing
+// between two circles, the one nearest the vehicle may be the one just passed, not c2's neighbour.
+int32_t passage_partner(const hjt_automaton* a, int32_t c2, const double* pose, const double* pl) {
+  const hjt_circle& n = a->obstacles[c2].circle;
+  int32_t best = -1;
+  double best_d = INFINITY;
+  for (uint32_t i = 0; i < a->obstacle_count; ++i) {
+    if (static_cast<int32_t>(i) == c2 || !a->obstacles[i].penalised) continue;
+    hjt_passage p;
+    if (hjt_safe_passage(&a->obstacles[i].circle, &n, pose, pl, a->o.safety_distance, &p) !=
+            HJT_OK ||
+        !p.crosses)
+      continue;
+    const double d = boundary_distance(a->obstacles[i].circle, n.x, n.y) - n.r;
+    if (d < best_d) best = static_cast<int32_t>(i), best_d = d;
+  }
+  return best;
+}
+
 void decide(hjt_automaton* a, double t, const double* pose) {
-  const int32_t c1 = a->closest, c2 = a->current;
+  const int32_t c2 = a->current;
   Obstacle& o2 = a->obstacles[c2];
-  o2.penalised = 1;
   a->current = -1;
+  const double pl[2] = {a->has_goal ? a->goal[0] : pose[0] + cos(pose[2]),
+                        a->has_goal ? a->goal[1] : pose[1] + sin(pose[2])};
+  const int32_t partner = passage_partner(a, c2, pose, pl);
+  const int32_t c1 = partner >= 0 ? partner : a->closest;
+  o2.penalised = 1;
   if (c1 < 0) {  // the obstacle being avoided is gone (cleared meanwhile): a plain avoidance
     emit(a, t, HJT_MODE_AVOIDING, HJT_CAUSE_NOT_BETWEEN, c2, -1);
     push(a);
     return;
   }
-  const double pl[2] = {a->has_goal ? a->goal[0] : pose[0] + cos(pose[2]),
-                        a->has_goal ? a->goal[1] : pose[1] + sin(pose[2])};
   hjt_passage p;
   hjt_safe_passage(&a->obstacles[c1].circle, &o2.circle, pose, pl, a->o.safety_distance, &p);
   if (!p.crosses) {

@@ -18,8 +18,9 @@ const hjtab::test::TempDir& tables() {
   return dir;
 }
 
-Result fly(const std::string& name, Scenario* out = nullptr) {
-  const Scenario sc = load_scenario(std::string(HJTAB_SOURCE_DIR) + "/examples/" + name);
+Result fly(const std::string& name, Scenario* out = nullptr, std::uint64_t seed = 0) {
+  Scenario sc = load_scenario(std::string(HJTAB_SOURCE_DIR) + "/examples/" + name);
+  if (seed) sc.seed = seed;  // another draw of the sensing and plant noise
   SimOptions o;
   o.table_dir = tables().path();
   Result r = simulate(sc, o);
@@ -117,4 +118,29 @@ TEST_CASE("sim: Fig. 6, the triangle formation avoids the obstacle and reaches t
   CHECK(!r.any_collision(sc.vehicle_radius));
   CHECK(r.vehicles[0].min_clearance >= sc.safety_distance);
   CHECK(r.transitions(0).find("-sweep_done-> avoiding") != std::string::npos);
+}
+
+// The decisions must not hang on one noise draw: the third obstacle pairs with its neighbour
+// across the path (O2), not with whichever circle is nearest to the vehicle at detection.
+TEST_CASE("sim: Fig. 5 and its variant decide the same passages for other noise seeds",
+          "[sim][closed_loop]") {
+  for (std::uint64_t seed = 2; seed <= 7; ++seed) {
+    Scenario sc;
+    const Result safe = fly("fig5_obstacles.toml", &sc, seed);
+    INFO("seed " << seed << ": " << safe.transitions(0));
+    CHECK(safe.vehicles[0].reached);
+    CHECK(safe.vehicles[0].min_clearance >= sc.safety_distance);
+    int decided = 0;
+    for (const auto& e : safe.events)
+      if (e.cause == HJT_CAUSE_PASSAGE_SAFE) decided += e.other == e.obstacle + 1;
+    CHECK(decided == 2);
+    CHECK(passages(safe, sc, 0, 1) == 1);
+    CHECK(passages(safe, sc, 1, 2) == 1);
+    const Result unsafe = fly("fig5_unsafe.toml", &sc, seed);
+    INFO("unsafe variant: " << unsafe.transitions(0));
+    CHECK(unsafe.vehicles[0].reached);
+    CHECK(unsafe.vehicles[0].min_clearance >= sc.safety_distance);
+    CHECK(unsafe.transitions(0).find("-passage_unsafe-> going_around") != std::string::npos);
+    CHECK(passages(unsafe, sc, 1, 2) == 0);
+  }
 }
