@@ -6,12 +6,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "hjtab/compress/codec.hpp"
 #include "hjtab/error.hpp"
 #include "hjtab/formats/hjt.hpp"
+#include "hjtab/hjb/model_params.hpp"
 #include "hjtab/hjb/models.hpp"
 #include "hjtab/hjb/report/attainable.hpp"
 #include "hjtab/hjb/report/errors.hpp"
@@ -78,6 +80,21 @@ std::string model_name(const TableSet& set) {
   return "";
 }
 
+// The model of situation 0 with the parameters it was built with: the spec's [model] object from
+// the set's metadata with that situation's "model.*" sweep values applied. Empty when the
+// metadata has none (a converted table): the caller falls back to the model's defaults.
+std::optional<hjb::AnyModel> situation_model(const TableSet& set, const std::string& source) {
+  const json s = json::parse(set.metadata_json, nullptr, false);
+  if (!s.is_object() || !s.contains("model") || !s["model"].is_object()) return std::nullopt;
+  json model = s["model"];
+  const json sweeps = s.value("sweep", json::array());
+  for (std::size_t j = 0; j < sweeps.size() && j < set.parameters(0).size(); ++j) {
+    const std::string key = sweeps[j].is_object() ? sweeps[j].value("key", "") : "";
+    if (key.rfind("model.", 0) == 0) model[key.substr(6)] = set.parameters(0)[j];
+  }
+  return hjb::model_from_json(model, source + " (stored spec)");
+}
+
 json attainable_section(const TableSet& set, const ReportArgs& a, const std::string& model,
                         const Progress& progress) {
   rep::AttainableOptions o;
@@ -89,7 +106,9 @@ json attainable_section(const TableSet& set, const ReportArgs& a, const std::str
   o.seed = a.seed;
   progress("attainable sets: " + model + ", " + std::to_string(a.horizons.size()) + " horizons x " +
            std::to_string(a.levels.size()) + " alphabets");
-  const rep::AttainableStudy s = rep::attainable_study(model, o);
+  const std::optional<hjb::AnyModel> built = situation_model(set, a.in);
+  const rep::AttainableStudy s =
+      built ? rep::attainable_study(*built, o) : rep::attainable_study(model, o);
   json rows = json::array();
   for (const auto& r : s.rows)
     rows.push_back({{"horizon", r.horizon},
@@ -101,7 +120,7 @@ json attainable_section(const TableSet& set, const ReportArgs& a, const std::str
                     {"points", r.points},
                     {"reference_points", r.reference_points}});
   json out = {{"model", s.model},
-              {"parameters", "model defaults"},
+              {"parameters", built ? "as built (situation 0)" : "model defaults"},
               {"lipschitz_bound", s.lipschitz_bound},
               {"speed_bound", s.speed_bound},
               {"state", "0"},
@@ -110,19 +129,17 @@ json attainable_section(const TableSet& set, const ReportArgs& a, const std::str
               {"reference_switches", a.reference_switches},
               {"seed", a.seed},
               {"rows", rows}};
-  // The study runs the model with its default parameters; say so when the table's differ.
-  if (set.size() > 0) {
-    const json m = json::parse(set.table(0).metadata_json, nullptr, false);
-    const double kf =
-        m.is_object() ? m.value("lipschitz_bound", s.lipschitz_bound) : s.lipschitz_bound;
-    const double k = m.is_object() ? m.value("speed_bound", s.speed_bound) : s.speed_bound;
-    if (std::abs(kf - s.lipschitz_bound) > 1e-12 * (1 + kf) ||
-        std::abs(k - s.speed_bound) > 1e-12 * (1 + k))
-      out["note"] =
-          "the table's model has K_f = " + std::to_string(kf) + ", K = " + std::to_string(k) +
-          "; this study used the model's default parameters (K_f = " +
-          std::to_string(s.lipschitz_bound) + ", K = " + std::to_string(s.speed_bound) + ")";
-  }
+  // The stored bounds of the table must be the study's; a mismatch means the metadata is not the
+  // spec the table was built from, or the model defaults were used: say so.
+  const json m = json::parse(set.table(0).metadata_json, nullptr, false);
+  const double kf = m.is_object() ? m.value("lipschitz_bound", s.lipschitz_bound) : s.lipschitz_bound;
+  const double k = m.is_object() ? m.value("speed_bound", s.speed_bound) : s.speed_bound;
+  if (std::abs(kf - s.lipschitz_bound) > 1e-12 * (1 + kf) ||
+      std::abs(k - s.speed_bound) > 1e-12 * (1 + k))
+    out["note"] = "the table's model has K_f = " + std::to_string(kf) + ", K = " +
+                  std::to_string(k) + "; this study's model has K_f = " +
+                  std::to_string(s.lipschitz_bound) + ", K = " + std::to_string(s.speed_bound) +
+                  (built ? "" : " (the model's default parameters)");
   return out;
 }
 
@@ -152,8 +169,8 @@ json value_slice(const TableSet& set, const ReportArgs& a, const std::string& mo
   }
   const double horizon = *std::max_element(a.horizons.begin(), a.horizons.end());
   json eps_xy = json::array(), ref_xy = json::array();
-  hjb::visit_model_type(model, [&](auto m) {
-    using M = decltype(m);
+  const auto slice = [&](const auto& m) {
+    using M = std::decay_t<decltype(m)>;
     if (M::kStateDim != g.ndim() || M::kStateDim < 2) return;
     const auto add = [&](json& out, const std::vector<double>& controls, std::size_t segments) {
       const rep::PointCloud c = rep::endpoints(m, x, controls, segments, horizon);
@@ -171,7 +188,11 @@ json value_slice(const TableSet& set, const ReportArgs& a, const std::string& mo
           seq.insert(seq.end(), u, u + M::kControlDim);
         }
     add(ref_xy, seq, 2);
-  });
+  };
+  if (const std::optional<hjb::AnyModel> built = situation_model(set, a.in))
+    std::visit(slice, *built);
+  else
+    hjb::visit_model_type(model, slice);
   return {{"situation", 0},
           {"axes", {ax.name, ay.name}},
           {"state", x},

@@ -1,6 +1,7 @@
 // `hjtab report` on the shipped unicycle example (coarsened): every section is written, report.json
 // holds the numbers the library recomputes, and report.html renders in headless Chromium.
 #include <algorithm>
+#include <cmath>
 #include <catch2/catch.hpp>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -9,6 +10,7 @@
 
 #include "hjtab/compress/codec.hpp"
 #include "hjtab/formats/hjt.hpp"
+#include "hjtab/hjb/models.hpp"
 #include "hjtab/hjb/report/attainable.hpp"
 #include "hjtab/hjb/report/errors.hpp"
 #include "hjtab/hjb/report/refine.hpp"
@@ -182,4 +184,44 @@ TEST_CASE("hjtab report: report.html renders in headless Chromium",
   CHECK(h == 2400);
   CHECK(w == 1000);
   CHECK(distinct > 50);
+}
+
+TEST_CASE("hjtab report: the attainable study uses the model as built, sweeps included",
+          "[cli][report]") {
+  TempDir dir;
+  const std::string t = (dir / "fast.hjt").string();
+  // vmax swept to 2 (situation 0) on top of wmax = 0.5 set in the spec: K_f and the clouds change.
+  const auto b = run_command(
+      cli() + " build " + std::string(HJTAB_SOURCE_DIR) + "/examples/unicycle_target.toml -o " +
+      t + " -q --threads 2 --set 'grid.axes[0].n=5' --set 'grid.axes[1].n=11'" +
+      " --set 'grid.axes[2].n=8' --set 'model.wmax=0.5' --set 'sweep[0].key=\"model.vmax\"'" +
+      " --set 'sweep[0].name=\"vmax\"' --set 'sweep[0].values=[2.0, 3.0]'");
+  INFO(b.out);
+  REQUIRE(b.exit_code == 0);
+  const auto r = run_command(cli() + " report " + t + " -o " + (dir / "rep").string() + kStudy +
+                             " --refine 1 -q");
+  INFO(r.out);
+  REQUIRE(r.exit_code == 0);
+  const json j = json::parse(slurp(dir / "rep/report.json"));
+  CHECK(j["attainable"]["parameters"] == "as built (situation 0)");
+  CHECK_FALSE(j["attainable"].contains("note"));  // the study's K_f and K are the table's
+  hjtab::hjb::Unicycle m;
+  m.vmax = 2.0;
+  m.wmax = 0.5;
+  rep::AttainableOptions o;
+  o.horizons = {0.5, 1.0};
+  o.levels = {2, 3, 5};
+  o.reference_levels = 9;
+  o.reference_sequences = 1500;
+  o.reference_switches = 2;
+  const rep::AttainableStudy s = rep::attainable_study(m, o);
+  CHECK(j["attainable"]["speed_bound"].get<double>() == s.speed_bound);
+  CHECK(s.lipschitz_bound == Approx(2.0));
+  CHECK(s.speed_bound == Approx(std::hypot(2.0, 0.5)));
+  const json& rows = j["attainable"]["rows"];
+  REQUIRE(rows.size() == s.rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    CHECK(rows[i]["hausdorff"].get<double>() == s.rows[i].hausdorff);
+    CHECK(rows[i]["bound"].get<double>() == s.rows[i].bound);
+  }
 }

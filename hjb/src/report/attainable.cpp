@@ -13,4 +13,8 @@ AttainableStudy attainable_study(std::string_view model_name, const AttainableOp
   return out;
 }
 
+AttainableStudy attainable_study(const AnyModel& model, const AttainableOptions& options) {
+  return std::visit([&](const auto& m) { return attainable_study(m, options); }, model);
+}
+
 }  // namespace hjtab::hjb::report

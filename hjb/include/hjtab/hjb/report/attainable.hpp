@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "hjtab/hjb/model_params.hpp"
 #include "hjtab/error.hpp"
 #include "hjtab/hjb/cloud.hpp"
 #include "hjtab/hjb/report/hausdorff.hpp"
@@ -155,5 +156,7 @@ AttainableStudy attainable_study(const M& model, const AttainableOptions& option
 
 // By spec name with the model's default parameters; throws kInvalidArgument for an unknown name.
 AttainableStudy attainable_study(std::string_view model_name, const AttainableOptions& options);
+// ... for a model with the parameters a table was built with (model_params.hpp).
+AttainableStudy attainable_study(const AnyModel& model, const AttainableOptions& options);
 
 }  // namespace hjtab::hjb::report
