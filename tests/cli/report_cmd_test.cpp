@@ -40,6 +40,17 @@ const std::string kStudy =
     " --horizons 0.5,1 --levels 2,3,5 --reference-levels 9 --reference-sequences 1500"
     " --reference-switches 2 --points 400";
 
+// The library options that kStudy passes on the command line.
+rep::AttainableOptions study_options() {
+  rep::AttainableOptions o;
+  o.horizons = {0.5, 1.0};
+  o.levels = {2, 3, 5};
+  o.reference_levels = 9;
+  o.reference_sequences = 1500;
+  o.reference_switches = 2;
+  return o;
+}
+
 std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -79,12 +90,7 @@ TEST_CASE("hjtab report: every section, report.json equals recomputed numbers", 
   CHECK(j["situations"] == 2);
 
   // 1. attainable sets: the same study through the library.
-  rep::AttainableOptions o;
-  o.horizons = {0.5, 1.0};
-  o.levels = {2, 3, 5};
-  o.reference_levels = 9;
-  o.reference_sequences = 1500;
-  o.reference_switches = 2;
+  const rep::AttainableOptions o = study_options();
   const rep::AttainableStudy s = rep::attainable_study("unicycle", o);
   CHECK_FALSE(j["attainable"].contains("note"));  // the example's model has the default parameters
   CHECK(j["attainable"]["lipschitz_bound"] == 1.0);
@@ -208,12 +214,7 @@ TEST_CASE("hjtab report: the attainable study uses the model as built, sweeps in
   hjtab::hjb::Unicycle m;
   m.vmax = 2.0;
   m.wmax = 0.5;
-  rep::AttainableOptions o;
-  o.horizons = {0.5, 1.0};
-  o.levels = {2, 3, 5};
-  o.reference_levels = 9;
-  o.reference_sequences = 1500;
-  o.reference_switches = 2;
+  const rep::AttainableOptions o = study_options();
   const rep::AttainableStudy s = rep::attainable_study(m, o);
   CHECK(j["attainable"]["speed_bound"].get<double>() == s.speed_bound);
   CHECK(s.lipschitz_bound == Approx(2.0));
