@@ -53,6 +53,22 @@ foreach(module runtime tables hjb compress formats sim cli)
   endif()
 endforeach()
 
+# Python bindings (python/): on when pybind11 is found, built for Debian's /usr/bin/python3
+# unless -DPYTHON_EXECUTABLE= names another interpreter.
+option(HJTAB_BUILD_PYTHON "Build the hjtab Python module (pybind11)" ON)
+if(HJTAB_BUILD_PYTHON AND TARGET hjtab_hjb AND TARGET hjtab_compress)
+  if(NOT PYTHON_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python the hjtab module is built for")
+  endif()
+  set(Python_EXECUTABLE ${PYTHON_EXECUTABLE})
+  find_package(pybind11 2.6 CONFIG QUIET)
+  if(pybind11_FOUND)
+    add_subdirectory(python)
+  else()
+    message(STATUS "pybind11 not found: the hjtab Python module is not built")
+  endif()
+endif()
+
 if(HJTAB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

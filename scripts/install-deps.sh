@@ -10,7 +10,7 @@ packages=(
   libzfp-dev zfp libzstd-dev libxxhash-dev
   libhdf5-dev libmatio-dev libzip-dev
   libnanoflann-dev libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
-  pybind11-dev python3-dev python3-numpy python3-h5py python3-scipy python3-matplotlib
+  pybind11-dev python3-dev python3-numpy python3-h5py python3-scipy python3-matplotlib python3-pytest
   libopenmpi-dev openmpi-bin
   clang libclang-rt-14-dev
   chromium

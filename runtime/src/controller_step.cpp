@@ -485,4 +485,18 @@ hjt_status hjt_controller_value(const hjt_controller* c, const double* state, do
   return outside ? HJT_OUTSIDE : HJT_OK;
 }
 
+hjt_status hjt_controller_attainable(const hjt_controller* c, const double* state, double* out, uint64_t capacity) {
+  if (!c || !state || !out) return HJT_ERR_ARGUMENT;
+  const CloudView& v = c->cloud;
+  const std::uint32_t n = v.h.state_dim;
+  if (!finite_state(state, n) || capacity < std::uint64_t{v.h.point_count} * n) return HJT_ERR_ARGUMENT;
+  const std::uint32_t cloud = hjtab::detail::pick_cloud(v, state);
+  double p[HJT_MAX_DIMS];
+  for (std::uint32_t j = 0; j < v.h.point_count; ++j) {
+    for (std::uint32_t k = 0; k < n; ++k) p[k] = v.endpoints(cloud, k)[j];
+    transform_point(v, state, p, out + std::uint64_t{j} * n);
+  }
+  return HJT_OK;
+}
+
 }  // extern "C"

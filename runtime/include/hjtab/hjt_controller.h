@@ -103,6 +103,11 @@ typedef struct hjt_cloud_info {
 } hjt_cloud_info;
 hjt_status hjt_controller_cloud(const hjt_controller* controller, hjt_cloud_info* info);
 
+/* The cloud transformed to `state` (hjt_cloud state_dim entries): the attainable set the step
+ * scores, point_count rows of state_dim values into `out` (capacity >= point_count x state_dim). */
+hjt_status hjt_controller_attainable(const hjt_controller* controller, const double* state, double* out,
+                                     uint64_t capacity);
+
 /* The value the controller uses at a state (situation blend, interpolation option, penalties not
  * included); same outside policy as hjt_value. */
 hjt_status hjt_controller_value(const hjt_controller* controller, const double* state, double* value);
