@@ -19,6 +19,7 @@ from ._hjtab import (  # noqa: F401
     Table,
     TableSet,
     __version__,
+    add_cloud,
     codecs,
     compress,
     format_of,
@@ -30,7 +31,7 @@ from ._hjtab import _build
 from ._progress import TextProgress, default_progress
 
 __all__ = [
-    "Axis", "Controller", "ControlStep", "Error", "Grid", "Table", "TableSet", "build", "codecs",
+    "Axis", "add_cloud", "Controller", "ControlStep", "Error", "Grid", "Table", "TableSet", "build", "codecs",
     "compress", "format_of", "load", "save", "spec_to_toml", "__version__",
 ]
 
@@ -87,8 +88,8 @@ def build(spec: Union[str, "os.PathLike[str]", Mapping[str, Any]], *, overrides:
 
 def __getattr__(name: str) -> Any:
     if name == "plot":  # matplotlib is imported only when plots are asked for
-        from . import plot
-        return plot
+        import importlib
+        return importlib.import_module(".plot", __name__)
     raise AttributeError(f"module 'hjtab' has no attribute '{name}'")
 
 

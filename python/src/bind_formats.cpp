@@ -9,6 +9,7 @@
 #include "bindings.hpp"
 #include "hjtab/error.hpp"
 #include "hjtab/formats/convert.hpp"
+#include "hjtab/hjb/cloud.hpp"
 #include "hjtab/hjt_layout.h"
 
 namespace hjtab::python {
@@ -23,10 +24,12 @@ bool any_encoded(const Store& s, std::size_t only) {
   return false;
 }
 
-// Sections of the set with each compressed situation's payload in place of its raw values.
-void write_compressed_hjt(const std::string& path, const Store& s, std::size_t only, const std::string& command) {
+// Sections of the set (or of situation `only`) with each compressed situation's payload in place
+// of its raw values and the `compression` record in the metadata, as `hjtab compress` writes.
+std::vector<formats::HjtSection> sections_of(const Store& s, std::size_t only, const formats::HjtWriteOptions& o) {
   const TableSet set = s.materialize(only);
-  auto sections = formats::table_set_sections(set, {formats::ValueType::kFloat64, command});
+  auto sections = formats::table_set_sections(set, o);
+  if (!any_encoded(s, only)) return sections;
   nlohmann::json info = nlohmann::json::array();
   for (auto& sec : sections) {
     if (sec.type != HJT_SECTION_VALUES) continue;
@@ -47,13 +50,46 @@ void write_compressed_hjt(const std::string& path, const Store& s, std::size_t o
                          {"verified", "max |V - V'| measured over every node after decoding"}};
   const std::string text = meta.dump(1);
   meta_sec.payload.assign(text.begin(), text.end());
+  return sections;
+}
+
+// Writes the container and opens it through the runtime (every checksum and codec header, as the
+// vehicle will see them); a file the runtime refuses is removed.
+void write_checked(const std::string& path, const std::vector<formats::HjtSection>& sections) {
   formats::write_container(path, sections);
   try {
-    formats::open_hjt(path);  // every checksum and codec header, as the vehicle will see them
+    formats::open_hjt(path);
   } catch (const Error&) {
     std::filesystem::remove(path);
     throw;
   }
+}
+
+PySet add_cloud(py::handle obj, py::handle path_obj, const std::string& model, double horizon,
+                std::vector<std::size_t> levels, std::size_t switches, std::size_t ras_steps, double max_step,
+                double time_weight, std::vector<double> control_weights, std::vector<double> reference) {
+  const Target t = target_of(obj, "add_cloud");
+  const std::string path = path_text(path_obj);
+  hjb::CloudOptions o;
+  o.horizon = horizon;
+  o.levels = std::move(levels);
+  o.switches = switches;
+  o.ras_steps = ras_steps;
+  o.max_step = max_step;
+  o.time_weight = time_weight;
+  o.control_weights = std::move(control_weights);
+  o.reference = std::move(reference);
+  {
+    py::gil_scoped_release release;
+    auto sections = sections_of(*t.store, t.situation, {formats::ValueType::kFloat64, "python hjtab.add_cloud"});
+    formats::HjtSection c;
+    c.type = HJT_SECTION_CLOUD;
+    c.codec = HJT_CODEC_NONE;
+    c.payload = hjb::make_cloud_section(model, o);
+    sections.push_back(std::move(c));
+    write_checked(path, sections);
+  }
+  return PySet{load_hjt_store(path)};
 }
 
 void save(py::handle obj, py::handle path_obj, const std::string& value_type, std::optional<std::size_t> situation,
@@ -94,7 +130,7 @@ void save(py::handle obj, py::handle path_obj, const std::string& value_type, st
   if (formats::format_from_extension(path) == formats::FileFormat::kHjt && any_encoded(*t.store, only)) {
     if (o.value_type != formats::ValueType::kFloat64)
       throw Error(ErrorCode::kInvalidArgument, path + ": a compressed table keeps its codec; value_type must be float64");
-    write_compressed_hjt(path, *t.store, only, o.command);
+    write_checked(path, sections_of(*t.store, only, {o.value_type, o.command}));
     return;
   }
   formats::write_table_set(path, t.store->materialize(only), o);
@@ -123,6 +159,12 @@ void register_formats(py::module_& m) {
         py::arg("compression") = 0,
         "Writes a Table or TableSet in the format named by the extension (atomically, as `hjtab convert`).\n"
         "A table from hjtab.compress keeps its verified payload in .hjt.");
+  m.def("add_cloud", &add_cloud, py::arg("table"), py::arg("path"), py::kw_only(), py::arg("model"),
+        py::arg("horizon"), py::arg("levels"), py::arg("switches") = 0, py::arg("ras_steps") = 0,
+        py::arg("max_step") = 0.0, py::arg("time_weight") = 1.0,
+        py::arg("control_weights") = std::vector<double>{}, py::arg("reference") = std::vector<double>{},
+        "Writes the table(s) to a .hjt with an attainable-set CLOUD section for `model` (its default\n"
+        "parameters), as `hjtab cloud`, and returns the file loaded (ready for hjtab.Controller).");
   m.def("format_of", [](py::handle p) { return formats::format_name(formats::format_from_extension(path_text(p))); },
         py::arg("path"), "The format hjtab picks for a file name");
 }
