@@ -54,9 +54,10 @@ foreach(module runtime tables hjb compress formats sim cli)
 endforeach()
 
 # Python bindings (python/): on when pybind11 is found, built for Debian's /usr/bin/python3
-# unless -DPYTHON_EXECUTABLE= names another interpreter.
+# unless -DPYTHON_EXECUTABLE= names another interpreter. Not in sanitizer builds: python3 cannot
+# load an ASan extension (without LD_PRELOAD), so its tests would not run there anyway.
 option(HJTAB_BUILD_PYTHON "Build the hjtab Python module (pybind11)" ON)
-if(HJTAB_BUILD_PYTHON AND TARGET hjtab_hjb AND TARGET hjtab_compress)
+if(HJTAB_BUILD_PYTHON AND NOT HJTAB_SANITIZE AND TARGET hjtab_hjb AND TARGET hjtab_compress)
   if(NOT PYTHON_EXECUTABLE AND EXISTS /usr/bin/python3)
     set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python the hjtab module is built for")
   endif()

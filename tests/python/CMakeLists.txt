@@ -18,3 +18,8 @@ foreach(test_file ${HJTAB_PY_TESTS})
   set_tests_properties(python_${name} PROPERTIES LABELS no-sanitize TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;HJTAB_CLI=$<TARGET_FILE:hjtab>;HJTAB_RUNTIME_LIB=$<TARGET_FILE:hjtab_runtime_shared>;HJTAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
 endforeach()
+
+add_test(NAME python_install
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_check.sh ${CMAKE_BINARY_DIR} ${PYTHON_EXECUTABLE}
+          ${HJTAB_PYTHON_INSTALL_DIR} $<TARGET_FILE:hjtab>)
+set_tests_properties(python_install PROPERTIES LABELS no-sanitize TIMEOUT 300)
