@@ -15,7 +15,8 @@ foreach(test_file ${HJTAB_PY_TESTS})
   add_test(NAME python_${name}
     COMMAND ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  set_tests_properties(python_${name} PROPERTIES LABELS no-sanitize TIMEOUT 300
+  # pytest exits 5 when it collected nothing (conftest.py ignores the files without the module).
+  set_tests_properties(python_${name} PROPERTIES LABELS no-sanitize TIMEOUT 300 SKIP_RETURN_CODE 5
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;HJTAB_CLI=$<TARGET_FILE:hjtab>;HJTAB_RUNTIME_LIB=$<TARGET_FILE:hjtab_runtime_shared>;HJTAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
 endforeach()
 

@@ -4,7 +4,6 @@ import subprocess
 
 import pytest
 
-hjtab = pytest.importorskip("hjtab", reason="the hjtab module is not built (PYTHONPATH=build/python)")
 
 CLI = os.environ.get("HJTAB_CLI", "")
 SOURCE_DIR = os.environ.get("HJTAB_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))

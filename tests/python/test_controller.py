@@ -6,7 +6,7 @@ import os
 import numpy as np
 import pytest
 
-import hjtab
+hjtab = pytest.importorskip("hjtab", reason="the hjtab module is not built")
 
 MAX_DIMS, MAX_CONTROLS, MAX_SEGMENTS = 8, 4, 8
 

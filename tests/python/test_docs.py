@@ -3,10 +3,13 @@ import os
 import re
 
 import matplotlib
+import pytest
 
 matplotlib.use("Agg")
 
 from conftest import SOURCE_DIR  # noqa: E402
+
+pytest.importorskip("hjtab", reason="the hjtab module is not built")
 
 
 def test_walkthrough_runs(tmp_path, monkeypatch, capsys):

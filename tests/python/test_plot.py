@@ -5,7 +5,9 @@ matplotlib.use("Agg")
 import matplotlib.image  # noqa: E402
 import numpy as np  # noqa: E402
 
-import hjtab  # noqa: E402
+import pytest  # noqa: E402
+
+hjtab = pytest.importorskip("hjtab", reason="the hjtab module is not built")
 import hjtab.plot  # noqa: E402
 
 

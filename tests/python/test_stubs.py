@@ -2,8 +2,10 @@
 import ast
 import os
 
-import hjtab
-import hjtab.plot
+import pytest
+
+hjtab = pytest.importorskip("hjtab", reason="the hjtab module is not built")
+import hjtab.plot  # noqa: E402
 
 
 def stub_names(path):

@@ -5,7 +5,7 @@ import gc
 import numpy as np
 import pytest
 
-import hjtab
+hjtab = pytest.importorskip("hjtab", reason="the hjtab module is not built")
 from conftest import run_cli
 
 
