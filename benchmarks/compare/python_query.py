@@ -51,7 +51,7 @@ def main():
             pass
     for name, s in rows:
         per = f"{s / 1e6 * 1e9:8.1f} ns/point" if "points" in name or "scipy" in name else ""
-        print(f"{name:44s} {s * 1e3:10.3f} ms {per}")
+        print(f"{name:44s} {s * 1e6:12.1f} us {per}")
 
 
 if __name__ == "__main__":
