@@ -3,12 +3,12 @@
 #include <omp.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
+#include <toml++/toml.h>
 
 #include <chrono>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "bindings.hpp"
 #include "hjtab/error.hpp"
@@ -39,10 +39,14 @@ toml::table to_toml_table(py::handle obj, const std::string& where) {
       t.insert_or_assign(k, to_toml_array(value, path));
     else {
       auto n = to_toml(value, path);
-      if (auto* s = n->as_string()) t.insert_or_assign(k, s->get());
-      else if (auto* i = n->as_integer()) t.insert_or_assign(k, i->get());
-      else if (auto* f = n->as_floating_point()) t.insert_or_assign(k, f->get());
-      else if (auto* b = n->as_boolean()) t.insert_or_assign(k, b->get());
+      if (auto* s = n->as_string())
+        t.insert_or_assign(k, s->get());
+      else if (auto* i = n->as_integer())
+        t.insert_or_assign(k, i->get());
+      else if (auto* f = n->as_floating_point())
+        t.insert_or_assign(k, f->get());
+      else if (auto* b = n->as_boolean())
+        t.insert_or_assign(k, b->get());
     }
   }
   return t;
@@ -52,9 +56,12 @@ std::unique_ptr<toml::node> to_toml(py::handle v, const std::string& where) {
   const auto numbers = py::module_::import("numbers");
   if (py::isinstance<py::bool_>(v) || py::isinstance(v, py::module_::import("numpy").attr("bool_")))
     return std::make_unique<toml::value<bool>>(v.cast<bool>());
-  if (py::isinstance(v, numbers.attr("Integral"))) return std::make_unique<toml::value<std::int64_t>>(v.cast<std::int64_t>());
-  if (py::isinstance(v, numbers.attr("Real"))) return std::make_unique<toml::value<double>>(v.cast<double>());
-  if (py::isinstance<py::str>(v)) return std::make_unique<toml::value<std::string>>(v.cast<std::string>());
+  if (py::isinstance(v, numbers.attr("Integral")))
+    return std::make_unique<toml::value<std::int64_t>>(v.cast<std::int64_t>());
+  if (py::isinstance(v, numbers.attr("Real")))
+    return std::make_unique<toml::value<double>>(v.cast<double>());
+  if (py::isinstance<py::str>(v))
+    return std::make_unique<toml::value<std::string>>(v.cast<std::string>());
   throw py::value_error("spec '" + where + "': " + py::repr(v).cast<std::string>() + " (" +
                         py::str(py::type::of(v)).cast<std::string>() +
                         ") has no TOML form; use numbers, strings, booleans, lists and dicts");
@@ -69,14 +76,19 @@ toml::array to_toml_array(py::handle seq, const std::string& where) {
     const std::string path = where + "[" + std::to_string(i++) + "]";
     if (py::isinstance<py::dict>(v))
       a.push_back(to_toml_table(v, path));
-    else if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v) || py::isinstance<py::array>(v))
+    else if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v) ||
+             py::isinstance<py::array>(v))
       a.push_back(to_toml_array(v, path));
     else {
       auto n = to_toml(v, path);
-      if (auto* s = n->as_string()) a.push_back(s->get());
-      else if (auto* k = n->as_integer()) a.push_back(k->get());
-      else if (auto* f = n->as_floating_point()) a.push_back(f->get());
-      else if (auto* b = n->as_boolean()) a.push_back(b->get());
+      if (auto* s = n->as_string())
+        a.push_back(s->get());
+      else if (auto* k = n->as_integer())
+        a.push_back(k->get());
+      else if (auto* f = n->as_floating_point())
+        a.push_back(f->get());
+      else if (auto* b = n->as_boolean())
+        a.push_back(b->get());
     }
   }
   return a;
@@ -114,9 +126,12 @@ struct Progress {
   }
 };
 
-PySet build(const std::string& text, const std::string& source, const std::vector<std::string>& overrides,
-            int threads, py::object on_sweep, py::object on_done) {
-  if (threads < 0) throw Error(ErrorCode::kInvalidArgument, "threads must be >= 1 (got " + std::to_string(threads) + ")");
+PySet build(const std::string& text, const std::string& source,
+            const std::vector<std::string>& overrides, int threads, py::object on_sweep,
+            py::object on_done) {
+  if (threads < 0)
+    throw Error(ErrorCode::kInvalidArgument,
+                "threads must be >= 1 (got " + std::to_string(threads) + ")");
   const int threads_before = omp_get_max_threads();
   if (threads > 0) omp_set_num_threads(threads);
   struct Restore {
@@ -159,9 +174,10 @@ PySet build(const std::string& text, const std::string& source, const std::vecto
 
 void register_build(py::module_& m) {
   m.def("spec_to_toml", &spec_to_toml, py::arg("spec"),
-        "The TOML text of a spec given as a dict with the keys of docs/spec.md (None values left out)");
-  m.def("_build", &build, py::arg("text"), py::arg("source"), py::arg("overrides"), py::arg("threads"),
-        py::arg("on_sweep"), py::arg("on_done"),
+        "The TOML text of a spec given as a dict with the keys of docs/spec.md (None values left "
+        "out)");
+  m.def("_build", &build, py::arg("text"), py::arg("source"), py::arg("overrides"),
+        py::arg("threads"), py::arg("on_sweep"), py::arg("on_done"),
         "Low-level build of spec TOML text; use hjtab.build");
 }
 

@@ -12,13 +12,15 @@ namespace hjtab::python {
 
 namespace {
 
-py::tuple compress_obj(py::handle obj, double tol, const std::string& codec_name, bool relative, std::uint32_t tile,
-                       std::uint32_t block) {
+py::tuple compress_obj(py::handle obj, double tol, const std::string& codec_name, bool relative,
+                       std::uint32_t tile, std::uint32_t block) {
   const Target t = target_of(obj, "compress");
   const compress::Codec codec = compress::parse_codec(codec_name);
-  if (codec != compress::Codec::kLossless && !(tol > 0) )
+  if (codec != compress::Codec::kLossless && !(tol > 0))
     throw Error(ErrorCode::kInvalidArgument, "tol must be > 0 (got " + std::to_string(tol) + ")");
-  if (!std::isfinite(tol)) throw Error(ErrorCode::kInvalidArgument, "tol must be finite (got " + std::to_string(tol) + ")");
+  if (!std::isfinite(tol))
+    throw Error(ErrorCode::kInvalidArgument,
+                "tol must be finite (got " + std::to_string(tol) + ")");
   const Store& src = *t.store;
   const std::size_t one = t.situation;
   auto out = store_of(src.materialize(one), src.source);
@@ -36,28 +38,35 @@ py::tuple compress_obj(py::handle obj, double tol, const std::string& codec_name
       o.tile = tile;
       o.block = block;
       if (codec != compress::Codec::kLossless && !(o.tolerance > 0))
-        throw Error(ErrorCode::kInvalidArgument,
-                    "situation " + std::to_string(k) + ": constant values make the relative tolerance 0");
+        throw Error(
+            ErrorCode::kInvalidArgument,
+            "situation " + std::to_string(k) + ": constant values make the relative tolerance 0");
       compress::Encoded e = compress::encode(g, v, o);
       v = compress::decode(g, e.codec_id, e.payload);
       worst = std::max(worst, e.max_error);
       out->encoded[k] = std::move(e);
     }
   }
-  py::object result = one == static_cast<std::size_t>(-1) ? py::cast(PySet{out}) : py::cast(PyTable{out, 0});
+  py::object result =
+      one == static_cast<std::size_t>(-1) ? py::cast(PySet{out}) : py::cast(PyTable{out, 0});
   return py::make_tuple(result, worst);
 }
 
 }  // namespace
 
 void register_compress(py::module_& m) {
-  m.def("compress", &compress_obj, py::arg("table"), py::arg("tol"), py::arg("codec") = "auto",
-        py::arg("relative") = false, py::kw_only(), py::arg("tile") = 32, py::arg("block") = 4,
-        "Compresses a Table or TableSet so that max |V - V'| <= tol at every node (tol a fraction of\n"
-        "each situation's value range with relative=True); codec auto|tiled|blockq|zfp|tt|lossless.\n"
-        "Returns (compressed, max_error): the decoded, read-only table(s), which hjtab.save writes to\n"
-        ".hjt with the verified payload, and the largest error measured over every node.");
-  m.def("codecs", [] { return std::vector<std::string>{"auto", "tiled", "blockq", "zfp", "tt", "lossless"}; });
+  m.def(
+      "compress", &compress_obj, py::arg("table"), py::arg("tol"), py::arg("codec") = "auto",
+      py::arg("relative") = false, py::kw_only(), py::arg("tile") = 32, py::arg("block") = 4,
+      "Compresses a Table or TableSet so that max |V - V'| <= tol at every node (tol a fraction "
+      "of\n"
+      "each situation's value range with relative=True); codec auto|tiled|blockq|zfp|tt|lossless.\n"
+      "Returns (compressed, max_error): the decoded, read-only table(s), which hjtab.save writes "
+      "to\n"
+      ".hjt with the verified payload, and the largest error measured over every node.");
+  m.def("codecs", [] {
+    return std::vector<std::string>{"auto", "tiled", "blockq", "zfp", "tt", "lossless"};
+  });
 }
 
 }  // namespace hjtab::python
