@@ -5,6 +5,7 @@ import sys
 import threading
 import time
 import tomllib
+import types
 
 import numpy as np
 import pytest
@@ -69,6 +70,34 @@ def test_progress_callback_and_text_line(monkeypatch):
     lines = err.getvalue().splitlines()
     assert any(l.startswith("situation 1/2: converged after") for l in lines), lines
     assert any(l.startswith("situation 2/2: converged after") for l in lines), lines
+
+
+def test_progress_uses_tqdm_when_installed(monkeypatch):
+    bars = []
+
+    class FakeTqdm:  # records what hjtab.build tells a tqdm bar
+        def __init__(self, total, desc, unit):
+            self.total, self.n, self.postfix, self.closed = total, 0, {}, False
+            bars.append(self)
+
+        def set_postfix(self, refresh=True, **kw):
+            self.postfix = kw
+
+        def refresh(self):
+            pass
+
+        def update(self, n):
+            self.n += n
+
+        def close(self):
+            self.closed = True
+
+    fake = types.ModuleType("tqdm.auto")
+    fake.tqdm = FakeTqdm
+    monkeypatch.setitem(sys.modules, "tqdm", types.ModuleType("tqdm"))
+    monkeypatch.setitem(sys.modules, "tqdm.auto", fake)
+    hjtab.build(tomllib.loads(SPEC), progress=True)
+    assert len(bars) == 1 and bars[0].total == 2 and bars[0].n == 2 and bars[0].closed
 
 
 def test_gil_released_while_solving():

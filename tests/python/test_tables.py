@@ -81,6 +81,8 @@ def test_loaded_hjt_is_mapped_read_only(tmp_path):
     assert np.shares_memory(a, b) and not a.flags.writeable and s.read_only
     with pytest.raises(ValueError, match="read-only"):
         a[0, 0] = 1.0
+    with pytest.raises(ValueError, match="WRITEABLE"):
+        a.flags.writeable = True  # numpy refuses too: the mapping is PROT_READ
     with pytest.raises(ValueError, match="read-only.*copy"):
         s[0].values = field(g)
     c = s[0].copy()
@@ -120,6 +122,8 @@ def test_bad_arrays_refused_by_name():
     bad[4, 1] = np.inf
     with pytest.raises(ValueError, match=r"values: 2 NaN or infinite entries, the first at index \(2, 5\)"):
         hjtab.Table(g, bad)
+    f = hjtab.Table(g, np.asfortranarray(v))  # any memory order: copied into C order
+    assert f.values.tobytes() == v.tobytes() and f.values.flags.c_contiguous
     t = hjtab.Table(g, v.astype(np.float32))  # float32 converts exactly
     np.testing.assert_array_equal(t.values, v.astype(np.float32).astype(np.float64))
     with pytest.raises(ValueError, match=r"points: shape \(4, 3\), expected \(n, 2\)"):
