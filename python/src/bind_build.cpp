@@ -152,6 +152,7 @@ PySet build(const std::string& text, const std::string& source,
       table = hjb::solve_situation(plan, k, {&progress, &Progress::call});
     }
     if (progress.error) throw std::move(*progress.error);
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C between situations
     // The per-situation metadata `hjtab build` records (cli/src/cmd_build.cpp).
     auto meta = nlohmann::json::parse(table.metadata_json);
     meta["spec_hash"] = std::to_string(plan.situations[k].hash);
