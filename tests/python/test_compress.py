@@ -49,3 +49,17 @@ def test_compress_one_table_relative_and_errors():
         hjtab.compress(t, 1e-3, codec="gzip")
     with pytest.raises(TypeError, match="expected a hjtab.Table or hjtab.TableSet"):
         hjtab.compress(np.zeros(3), 1e-3)
+
+
+@pytest.mark.parametrize("codec", ["zfp", "lossless"])
+def test_archival_codecs_load_back(built_hjt, tmp_path, codec):
+    s = hjtab.load(built_hjt)
+    c, err = hjtab.compress(s, 1e-3, codec=codec)
+    out = tmp_path / f"{codec}.hjt"
+    hjtab.save(c, out)
+    back = hjtab.load(out)  # the runtime does not decode these: hjtab.compress's decoder does
+    pts = np.random.default_rng(4).uniform(-1.2, 1.2, (200, 2))
+    for k in range(2):
+        assert back[k].values.tobytes() == c[k].values.tobytes()
+        assert np.abs(back[k](pts) - s[k](pts)).max() <= err * (1 + 1e-12)
+    assert err <= 1e-3 and (codec != "lossless" or err == 0.0)
