@@ -116,10 +116,15 @@ std::size_t find_situation(const Store& s, py::handle key) {
     }
     if (d.size() != names.size())
       throw py::key_error("the key names parameters the set does not have");
-  } else if (py::isinstance<py::float_>(key)) {
+  } else if (py::isinstance(key, py::module_::import("numbers").attr("Real"))) {
     want.push_back(key.cast<double>());
   } else {
-    want = key.cast<std::vector<double>>();
+    try {
+      want = key.cast<std::vector<double>>();
+    } catch (const py::cast_error&) {
+      throw py::type_error("key " + py::repr(key).cast<std::string>() +
+                           ": expected a situation index, parameter values or a dict by name");
+    }
   }
   if (want.size() != names.size())
     throw py::key_error(std::to_string(want.size()) + " parameter values given, the set has " +
@@ -134,13 +139,16 @@ std::size_t find_situation(const Store& s, py::handle key) {
 }
 
 PyTable item(const PySet& s, py::handle key) {
-  if (py::isinstance<py::int_>(key) && !py::isinstance<py::bool_>(key)) {
-    auto k = key.cast<long long>();
+  if (PyIndex_Check(key.ptr()) && !PyBool_Check(key.ptr())) {  // int, np.int64, ...
+    auto k = py::reinterpret_steal<py::object>(PyNumber_Index(key.ptr())).cast<long long>();
     const auto size = static_cast<long long>(s.store->size());
     if (k < 0) k += size;
     if (k < 0 || k >= size)
-      throw py::index_error("situation " + std::to_string(key.cast<long long>()) +
-                            " out of range, the set has " + std::to_string(size));
+      throw py::index_error(
+          "situation " +
+          std::to_string(
+              py::reinterpret_steal<py::object>(PyNumber_Index(key.ptr())).cast<long long>()) +
+          " out of range, the set has " + std::to_string(size));
     return {s.store, static_cast<std::size_t>(k)};
   }
   return {s.store, find_situation(*s.store, key)};

@@ -100,7 +100,8 @@ def test_set_indexed_by_parameters():
     assert len(s) == 3
     assert s[(0.5, 0.2)].situation == 1
     assert s[{"speed": 1.0, "current": 0.0}].situation == 2
-    assert s[-1].situation == 2
+    assert s[-1].situation == 2 and s[np.int64(1)].situation == 1
+    assert s[[1.0, np.float32(0.0)]].situation == 2
     assert s.nearest([0.9, 0.05]).situation == 2
     assert s[1].parameters == {"speed": 0.5, "current": 0.2}
     assert [t.values[0, 0] - field(g)[0, 0] for t in s] == [0.0, 1.0, 2.0]
@@ -108,6 +109,8 @@ def test_set_indexed_by_parameters():
         s[(0.7, 0.0)]
     with pytest.raises(IndexError, match="out of range, the set has 3"):
         s[3]
+    with pytest.raises(TypeError, match="expected a situation index, parameter values or a dict"):
+        s["fast"]
 
 
 def test_bad_arrays_refused_by_name():
