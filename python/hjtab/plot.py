@@ -101,6 +101,7 @@ def trajectories(paths: Union[Mapping[str, Path], Sequence[Path]],
         else:
             ax.plot(t[0], t[1], "x", color="green", ms=8)
     ax.set_aspect("equal")
+    ax.margins(0.05)
     ax.autoscale_view()
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
