@@ -13,6 +13,7 @@ struct FastAxis {
   double lo, hi, inv_spacing;
   std::uint32_t n;
   bool periodic;
+  std::uint64_t stride;
 };
 
 struct Located {
@@ -26,7 +27,7 @@ void fast_axes(const Grid& g, FastAxis* ax) {
   for (std::size_t k = 0; k < g.ndim(); ++k) {
     const Axis& a = g.axis(k);
     const double spacing = (a.hi - a.lo) / static_cast<double>(a.periodic ? a.n : a.n - 1);
-    ax[k] = {a.lo, a.hi, 1.0 / spacing, static_cast<std::uint32_t>(a.n), a.periodic};
+    ax[k] = {a.lo, a.hi, 1.0 / spacing, static_cast<std::uint32_t>(a.n), a.periodic, g.stride(k)};
   }
 }
 
@@ -63,13 +64,13 @@ double locate_axis(const FastAxis& a, double x, std::uint32_t& i0, std::uint32_t
   return outside2;
 }
 
-Located locate(const Grid& g, const FastAxis* ax, const double* x) {
+Located locate(std::size_t ndim, const FastAxis* ax, const double* x) {
   Located l;
-  for (std::size_t k = 0; k < g.ndim(); ++k) {
+  for (std::size_t k = 0; k < ndim; ++k) {
     std::uint32_t i0 = 0, i1 = 0;
     l.outside2 += locate_axis(ax[k], x[k], i0, i1, l.w[k], l.delta[k]);
-    l.lo[k] = i0 * g.stride(k);
-    l.hi[k] = i1 * g.stride(k);
+    l.lo[k] = i0 * ax[k].stride;
+    l.hi[k] = i1 * ax[k].stride;
   }
   return l;
 }
@@ -103,7 +104,7 @@ std::size_t query_values(const Grid& grid, std::span<const double> values, doubl
   const std::size_t d = grid.ndim();
   std::size_t outside = 0;
   for (std::size_t n = 0; n < count; ++n) {
-    const Located l = locate(grid, ax, points + n * d);
+    const Located l = locate(d, ax, points + n * d);
     const double v = blend(values.data(), l, d);
     if (l.outside2 > 0.0) {
       out[n] = v + outside_slope * std::sqrt(l.outside2);
@@ -121,7 +122,7 @@ void query_gradients(const Grid& grid, std::span<const double> values, double ou
   fast_axes(grid, ax);
   const std::size_t d = grid.ndim();
   for (std::size_t n = 0; n < count; ++n) {
-    const Located l = locate(grid, ax, points + n * d);
+    const Located l = locate(d, ax, points + n * d);
     const double dist = std::sqrt(l.outside2);
     for (std::size_t k = 0; k < d; ++k) {
       double g = l.delta[k] != 0.0 ? 0.0 : blend(values.data(), l, d, k) * ax[k].inv_spacing;
