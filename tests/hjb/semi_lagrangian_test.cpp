@@ -188,21 +188,34 @@ TEST_CASE("value and policy iteration agree; PI needs at most a fifth of the swe
   SolverOptions o;
   o.control_samples = {21};
   o.tolerance = 1e-10;
-  SolveSummary s1, s2;
+  SolveSummary s1, s2, s3;
   const DoubleIntegrator m{.umax = 4.0, .vbound = 1.5};
   o.scheme = Scheme::kValueIteration;
+  o.gauss_seidel = false;  // the textbook (Jacobi) value iteration for the sweep count
   const auto v1 = solve_semi_lagrangian(m, g, p, o, s1);
+  o.gauss_seidel = true;
+  const auto v3 = solve_semi_lagrangian(m, g, p, o, s3);
   o.scheme = Scheme::kPolicyIteration;
   const auto v2 = solve_semi_lagrangian(m, g, p, o, s2);
-  double d = 0.0;
-  for (std::size_t i = 0; i < v1.size(); ++i) d = std::max(d, std::abs(v1[i] - v2[i]));
-  INFO("VI " << s1.iterations << " sweeps, PI " << s2.iterations << " sweeps, "
-             << s2.linear_solves << " solves, max difference " << d);
+  double d = 0.0, d3 = 0.0;
+  for (std::size_t i = 0; i < v1.size(); ++i) {
+    d = std::max(d, std::abs(v1[i] - v2[i]));
+    d3 = std::max(d3, std::abs(v3[i] - v2[i]));
+  }
+  INFO("Jacobi VI " << s1.iterations << " sweeps, Gauss-Seidel VI " << s3.iterations
+                    << " sweeps, PI " << s2.iterations << " sweeps, " << s2.linear_solves
+                    << " solves, max differences " << d << " " << d3);
   CHECK(s1.termination == "converged");
+  CHECK(s3.termination == "converged");
+  CHECK(s1.sweeps == "jacobi");
+  CHECK(s3.sweeps == "gauss_seidel");
   CHECK(s2.termination != "max_iterations");
   // VI stops at change 1e-10 of a contraction with factor beta: distance <= 1e-10 / (1 - beta).
   CHECK(d < 1e-10 / (1 - std::exp(-s1.dt)) + 1e-12);
+  CHECK(d3 < 1e-10 / (1 - std::exp(-s1.dt)) + 1e-12);
   CHECK(5 * s2.iterations <= s1.iterations);
+  // Gauss-Seidel (in place, alternating, self-solved) needs far fewer sweeps than Jacobi.
+  CHECK(3 * s3.iterations <= s1.iterations);
   CHECK(s2.linear_solvers.front() == "umfpack");
   // Minimum time: both reach the same table too.
   std::size_t vi_sweeps = 0, pi_sweeps = 0;

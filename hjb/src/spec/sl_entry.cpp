@@ -196,6 +196,7 @@ Settings read_settings(const toml::table& root, const std::string& source, const
   if (const toml::table* t = top.table("solver_options")) {
     Fields sf(*t, "solver_options", source);
     o.scheme = static_cast<Scheme>(sf.choice("scheme", {"value_iteration", "policy_iteration"}, 1));
+    o.gauss_seidel = sf.choice("sweeps", {"gauss_seidel", "jacobi"}, 0) == 0;
     o.foot = static_cast<FootScheme>(sf.choice("foot", {"euler", "heun"}, 0));
     o.dt = sf.number("dt", 0.0, 0.0);
     o.cfl = sf.number("cfl", o.cfl, 0.0, INFINITY, true);
@@ -288,6 +289,7 @@ Table solve_semi_lagrangian_spec(const std::string& text, const std::string& sou
         {"store", s.store},
         {"solver", "semi_lagrangian"},
         {"scheme", sum.scheme},
+        {"sweeps", sum.sweeps},
         {"termination", sum.termination},
         {"iterations", sum.iterations},
         {"linear_solves", sum.linear_solves},

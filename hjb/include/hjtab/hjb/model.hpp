@@ -20,6 +20,8 @@ namespace hjtab::hjb {
 //                              indices kSe2Axes = {x, y, psi} when the model's current is zero
 //   se2_invariant()            kSe2Invariant and no current now: a world-frame current breaks the
 //                              rotation part (translation invariance still holds)
+//   kTranslationAxes (optional) std::array<bool, kStateDim>: true for states f does not depend
+//                              on; the solver then precomputes feet per layer of the other states
 // Models whose speed is not bounded by the dynamics alone (double integrator, AUV body
 // velocities) carry the state-domain bounds that K_f and K are computed on.
 template <class M>

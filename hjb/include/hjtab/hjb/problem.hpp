@@ -53,6 +53,9 @@ struct Problem {
 
 struct SolverOptions {
   Scheme scheme = Scheme::kPolicyIteration;
+  // Value iterations (and policy iteration's warm sweeps) in place, Gauss-Seidel with alternating
+  // directions, where the model has translation axes (axis 0 among them); Jacobi otherwise.
+  bool gauss_seidel = true;
   FootScheme foot = FootScheme::kEuler;
   double dt = 0.0;   // time step h [s]; 0: cfl x (smallest spacing) / K
   double cfl = 1.0;
@@ -68,6 +71,7 @@ struct SolverOptions {
 
 struct SolveSummary {
   std::string scheme;                 // "value_iteration" or "policy_iteration"
+  std::string sweeps = "jacobi";      // value iterations: "gauss_seidel" or "jacobi"
   std::string termination;            // "converged", "max_iterations", "policy_stable", "horizon"
   std::size_t iterations = 0;         // Bellman sweeps (value iterations and policy improvements)
   std::size_t linear_solves = 0;      // policy evaluations

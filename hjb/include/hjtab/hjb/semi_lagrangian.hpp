@@ -1,5 +1,5 @@
-// Semi-Lagrangian (Falcone-Ferretti) solver templated over the model: value iteration (Jacobi,
-// OpenMP over nodes) and Howard policy iteration, Euler or Heun feet, multilinear interpolation.
+// Semi-Lagrangian (Falcone-Ferretti) solver templated over the model: value iteration (in-place
+// Gauss-Seidel or Jacobi, OpenMP) and Howard policy iteration, Euler or Heun feet, multilinear.
 #pragma once
 #include <omp.h>
 
@@ -7,10 +7,12 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <vector>
 
+#include "hjtab/hjb/foot_table.hpp"
 #include "hjtab/hjb/grid_kernel.hpp"
 #include "hjtab/hjb/linear_solve.hpp"
 #include "hjtab/hjb/model.hpp"
@@ -53,9 +55,9 @@ class SlSolver {
     std::vector<std::size_t> counts = o.control_samples;
     if (counts.empty()) counts.assign(C, 5);
     if (counts.size() != C)
-      throw Error(ErrorCode::kInvalidArgument,
-                  "control_samples has " + std::to_string(counts.size()) + " entries, expected " +
-                      std::to_string(C));
+      throw Error(ErrorCode::kInvalidArgument, "control_samples has " +
+                                                   std::to_string(counts.size()) +
+                                                   " entries, expected " + std::to_string(C));
     auto samples = control_samples({lo.begin(), lo.end()}, {hi.begin(), hi.end()}, counts);
     for (auto& s : samples) {
       std::array<double, C> u{};
@@ -89,9 +91,10 @@ class SlSolver {
     return v;
   }
 
-  // One Bellman sweep vin -> vout; records the argmin when policy != nullptr. Returns the
+  // One Jacobi Bellman sweep vin -> vout; records the argmin when policy != nullptr. Returns the
   // sup-norm change. The result is independent of the thread count (no reduction on values).
-  double sweep(const std::vector<double>& vin, std::vector<double>& vout, std::vector<int>* policy) {
+  double sweep(const std::vector<double>& vin, std::vector<double>& vout,
+               std::vector<int>* policy) {
     const long n = static_cast<long>(n_);
     double change = 0.0;
     const double* v = vin.data();
@@ -103,23 +106,54 @@ class SlSolver {
         if (policy) (*policy)[i] = -1;
         continue;
       }
-      const double* x = &coords_[i * D];
-      double best = std::numeric_limits<double>::infinity();
       int arg = 0;
-      for (std::size_t j = 0; j < controls_.size(); ++j) {
-        double y[D];
-        foot(x, controls_[j].data(), y);
-        double val;
-        if (!kernel_.interpolate(v, y, clamp(), val)) val = p_.exit_cost;
-        const double q = cost(i, j) + discount(i) * val;
-        if (q < best) {
-          best = q;
-          arg = static_cast<int>(j);
-        }
-      }
+      const double best = update(i, v, policy ? &arg : nullptr);
       vout[i] = best;
       if (policy) (*policy)[i] = arg;
       change = std::max(change, std::abs(best - vin[i]));
+    }
+    updates_ += static_cast<double>(n_ - fixed_count_) * static_cast<double>(controls_.size());
+    return change;
+  }
+
+  // Whether gauss_seidel_sweep can run: it needs the foot table's reach along axis 0.
+  bool gauss_seidel_ready() const { return table_.enabled() && translation_axes<M>()[0]; }
+
+  // One in-place Gauss-Seidel sweep of v (needs gauss_seidel_ready()); bits 0, 1, 2 of `k` reverse
+  // axis 0, axis 1 and the axes after it, so consecutive sweeps cycle through 8 orderings. Slabs
+  // of axis 0 form blocks at least a foot's reach wide; even blocks update in parallel, then odd
+  // ones, each in a fixed order, so a block never reads a block being written and the result does
+  // not depend on the thread count.
+  double gauss_seidel_sweep(std::vector<double>& values, std::size_t k) {
+    const std::size_t n0 = grid_.axis(0).n, slab = grid_.stride(0);
+    const std::size_t n1 = D > 1 ? grid_.axis(1).n : 1, row = D > 1 ? grid_.stride(1) : 1;
+    const auto reach = static_cast<std::size_t>(
+        std::max<std::int64_t>({table_.reach_hi(0), -table_.reach_lo(0), 1}));
+    std::size_t blocks = std::min<std::size_t>(kGaussSeidelBlocks, n0 / reach) & ~std::size_t{1};
+    if (blocks < 2) blocks = 1;
+    const bool down0 = k & 1u, down1 = (k >> 1) & 1u, down2 = (k >> 2) & 1u;
+    double* v = values.data();
+    double change = 0.0;
+    for (std::size_t color = 0; color < std::min<std::size_t>(blocks, 2); ++color) {
+      const long count = static_cast<long>((blocks - color + 1) / 2);
+#pragma omp parallel for schedule(static, 1) reduction(max : change)
+      for (long lb = 0; lb < count; ++lb) {
+        const std::size_t b = color + 2 * static_cast<std::size_t>(lb);
+        const std::size_t a0 = n0 * b / blocks, a1 = n0 * (b + 1) / blocks;
+        for (std::size_t s0 = 0; s0 < a1 - a0; ++s0) {
+          const std::size_t i0 = (down0 ? a1 - 1 - s0 : a0 + s0) * slab;
+          for (std::size_t s1 = 0; s1 < n1; ++s1) {
+            const std::size_t i1 = i0 + (down1 ? n1 - 1 - s1 : s1) * row;
+            for (std::size_t r = 0; r < row; ++r) {
+              const std::size_t i = i1 + (down2 ? row - 1 - r : r);
+              if (fixed_[i]) continue;
+              const double best = update_in_place(i, v);
+              change = std::max(change, std::abs(best - v[i]));
+              v[i] = best;
+            }
+          }
+        }
+      }
     }
     updates_ += static_cast<double>(n_ - fixed_count_) * static_cast<double>(controls_.size());
     return change;
@@ -149,7 +183,7 @@ class SlSolver {
       std::array<std::size_t, K> idx;
       std::array<double, K> wt;
       const double b = discount(i);
-      rhs[i] = cost(i, j);
+      rhs[i] = node_cost(i) + control_cost(j);
       if (!kernel_.corners(y, clamp(), idx.data(), wt.data())) {
         rhs[i] += b * p_.exit_cost;
         continue;
@@ -165,14 +199,122 @@ class SlSolver {
   double updates() const { return updates_; }
 
  private:
+  // Gauss-Seidel blocks along axis 0: fixed, so the result never depends on the thread count;
+  // 4 of each colour keep 2 to 4 threads busy (measured: 2, 4 or 8 blocks take the same sweeps).
+  static constexpr std::size_t kGaussSeidelBlocks = 8;
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+
   bool clamp() const { return p_.out_of_domain == OutOfDomain::kClamp; }
   double discount(std::size_t i) const {
     if (p_.kind == ProblemKind::kMinimumTime) return node_beta_[i];
     return p_.kind == ProblemKind::kDiscounted ? beta_ : 1.0;
   }
-  double cost(std::size_t i, std::size_t j) const {
+  // Stage cost h l(x_i, u_j) = node_cost(i) + control_cost(j) (1 - beta(x) for minimum time).
+  double node_cost(std::size_t i) const {
     if (p_.kind == ProblemKind::kMinimumTime) return 1.0 - node_beta_[i];
-    return h_ * (node_cost_[i] + control_cost_[j]);
+    return h_ * node_cost_[i];
+  }
+  double control_cost(std::size_t j) const {
+    return p_.kind == ProblemKind::kMinimumTime ? 0.0 : h_ * control_cost_[j];
+  }
+
+  // min_j [c(i, j) + beta(i) I[v](y_ij)] and its argmin (when arg != nullptr): the foot table
+  // where node i has a layer, the per-node foot and kernel otherwise.
+  double update(std::size_t i, const double* v, int* arg) const {
+    const double b = discount(i);
+    const bool exit = p_.out_of_domain == OutOfDomain::kExitCost;
+    const std::size_t nc = controls_.size();
+    const double* cc = step_control_cost_.data();
+    double best = kInf;
+    const std::int32_t l = table_.enabled() ? table_.layer_of(i) : -1;
+    if (l >= 0 && !arg) {
+      const detail::FootEntry<D>* e = table_.layer(l);
+      auto q = [&](std::size_t j) {
+        return cc[j] + b * (e[j].exit ? p_.exit_cost : FootTable<D>::interpolate(v, i, e[j]));
+      };
+      best = min_over(nc, q);
+    } else if (l >= 0) {
+      const detail::FootEntry<D>* e = table_.layer(l);
+      for (std::size_t j = 0; j < nc; ++j) {
+        const double val = e[j].exit ? p_.exit_cost : FootTable<D>::interpolate(v, i, e[j]);
+        const double q = cc[j] + b * val;
+        if (q < best) best = q, *arg = static_cast<int>(j);
+      }
+    } else {
+      const double* x = &coords_[i * D];
+      for (std::size_t j = 0; j < nc; ++j) {
+        double y[D];
+        foot(x, controls_[j].data(), y);
+        double val;
+        if (!kernel_.interpolate(v, y, !exit, val)) val = p_.exit_cost;
+        const double q = cc[j] + b * val;
+        if (q < best) {
+          best = q;
+          if (arg) *arg = static_cast<int>(j);
+        }
+      }
+    }
+    return node_cost(i) + best;
+  }
+
+  // The Gauss-Seidel update: as update(), but each control's equation is solved for the node's own
+  // value (weight s of itself among the corners): v_i = (c + beta (I - s v_i)) / (1 - beta s).
+  // The minimum of these fixed points is the fixed point of the minimum (increasing affine maps
+  // with slopes < 1), so the discrete solution is unchanged and self-loops converge at once.
+  double update_in_place(std::size_t i, const double* v) const {
+    const double b = discount(i), a = node_cost(i), vi = v[i];
+    const bool exit = p_.out_of_domain == OutOfDomain::kExitCost;
+    const std::size_t nc = controls_.size();
+    const double* cc = step_control_cost_.data();
+    const std::int32_t l = table_.enabled() ? table_.layer_of(i) : -1;
+    if (l >= 0) {
+      const detail::FootEntry<D>* e = table_.layer(l);
+      auto val = [&](std::size_t j) {
+        return e[j].exit ? p_.exit_cost : FootTable<D>::interpolate(v, i, e[j]);
+      };
+      if (b == beta0_)  // the common discount: 1 / (1 - beta s) is precomputed
+        return min_over(nc, [&](std::size_t j) {
+          return (a + cc[j] + b * (val(j) - e[j].self * vi)) * e[j].inv_den;
+        });
+      return min_over(nc, [&](std::size_t j) {
+        return (a + cc[j] + b * (val(j) - e[j].self * vi)) / (1.0 - b * e[j].self);
+      });
+    }
+    const double* x = &coords_[i * D];
+    double best = kInf;
+    for (std::size_t j = 0; j < nc; ++j) {
+      double y[D];
+      foot(x, controls_[j].data(), y);
+      std::array<std::size_t, K> idx;
+      std::array<double, K> w;
+      double rest = p_.exit_cost, self = 0.0;
+      if (kernel_.corners(y, !exit, idx.data(), w.data())) {
+        rest = 0.0;
+        for (std::size_t c = 0; c < K; ++c) {
+          if (idx[c] == i)
+            self += w[c];
+          else
+            rest += w[c] * v[idx[c]];
+        }
+      }
+      best = std::min(best, (a + cc[j] + b * rest) / (1.0 - b * self));
+    }
+    return best;
+  }
+
+  // min_j q(j) in four independent chains, so the compares do not serialise the loop.
+  template <class Q>
+  static double min_over(std::size_t nc, Q&& q) {
+    double m0 = kInf, m1 = kInf, m2 = kInf, m3 = kInf;
+    std::size_t j = 0;
+    for (; j + 4 <= nc; j += 4) {
+      m0 = std::min(m0, q(j));
+      m1 = std::min(m1, q(j + 1));
+      m2 = std::min(m2, q(j + 2));
+      m3 = std::min(m3, q(j + 3));
+    }
+    for (; j < nc; ++j) m0 = std::min(m0, q(j));
+    return std::min(std::min(m0, m1), std::min(m2, m3));
   }
 
   void foot(const double* x, const double* u, double* y) const {
@@ -245,6 +387,13 @@ class SlSolver {
       }
       control_cost_.push_back(s);
     }
+    for (std::size_t j = 0; j < controls_.size(); ++j)
+      step_control_cost_.push_back(control_cost(j));
+    table_.build(
+        grid_, translation_axes<M>(), controls_.size(), clamp(),
+        [&](const double* z, std::size_t j, double* y) { foot(z, controls_[j].data(), y); });
+    beta0_ = p_.kind == ProblemKind::kMinimumTime ? std::exp(-h_) : discount(0);
+    table_.set_discount(beta0_);
   }
 
   M model_;
@@ -254,9 +403,10 @@ class SlSolver {
   SolverOptions o_;
   std::size_t n_;
   std::vector<std::array<double, C>> controls_;
-  double h_ = 0.0, beta_ = 1.0;
+  double h_ = 0.0, beta_ = 1.0, beta0_ = 1.0;
   std::size_t steps_ = 0;
-  std::vector<double> coords_, node_cost_, node_beta_, control_cost_, terminal_;
+  std::vector<double> coords_, node_cost_, node_beta_, control_cost_, step_control_cost_, terminal_;
+  detail::FootTable<D> table_;
   std::vector<unsigned char> fixed_;
   std::size_t fixed_count_ = 0;
   double updates_ = 0.0;
@@ -275,6 +425,13 @@ std::vector<double> solve_semi_lagrangian(const M& model, const Grid& grid, cons
   summary.controls = s.control_count();
   summary.nodes = s.size();
   std::vector<double> v = s.initial_values(), next(v.size());
+  const bool gauss_seidel = options.gauss_seidel && s.gauss_seidel_ready();
+  auto value_sweep = [&] {
+    if (gauss_seidel) return s.gauss_seidel_sweep(v, summary.iterations);
+    const double change = s.sweep(v, next, nullptr);
+    v.swap(next);
+    return change;
+  };
   auto record = [&](double change) {
     summary.residuals.push_back(change);
     ++summary.iterations;
@@ -289,10 +446,10 @@ std::vector<double> solve_semi_lagrangian(const M& model, const Grid& grid, cons
     summary.termination = "horizon";
   } else if (options.scheme == Scheme::kValueIteration) {
     summary.scheme = "value_iteration";
+    summary.sweeps = gauss_seidel ? "gauss_seidel" : "jacobi";
     summary.termination = "max_iterations";
     while (summary.iterations < options.max_iterations) {
-      const double change = s.sweep(v, next, nullptr);
-      v.swap(next);
+      const double change = value_sweep();
       record(change);
       if (change < options.tolerance) {
         summary.termination = "converged";
@@ -301,11 +458,10 @@ std::vector<double> solve_semi_lagrangian(const M& model, const Grid& grid, cons
     }
   } else {
     summary.scheme = "policy_iteration";
+    summary.sweeps = gauss_seidel ? "gauss_seidel" : "jacobi";
     summary.termination = "max_iterations";
-    for (std::size_t k = 0; k < options.warm_sweeps && k < options.max_iterations; ++k) {
-      record(s.sweep(v, next, nullptr));
-      v.swap(next);
-    }
+    for (std::size_t k = 0; k < options.warm_sweeps && k < options.max_iterations; ++k)
+      record(value_sweep());
     std::vector<int> policy(v.size(), 0), previous;
     while (summary.iterations < options.max_iterations) {
       const double change = s.sweep(v, next, &policy);

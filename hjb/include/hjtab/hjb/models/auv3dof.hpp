@@ -24,6 +24,7 @@ struct Auv3dof {
   static constexpr std::size_t kControlDim = 2;
   static constexpr bool kSe2Invariant = true;
   static constexpr std::array<int, 3> kSe2Axes{0, 1, 2};
+  static constexpr std::array<bool, 6> kTranslationAxes{true, true, false, false, false, false};
   static constexpr std::array<std::string_view, 6> kStateNames{"x", "y", "psi", "u", "v", "r"};
   static constexpr std::array<std::string_view, 2> kControlNames{"tau_u", "tau_r"};
 

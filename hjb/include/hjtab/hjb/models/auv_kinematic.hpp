@@ -16,6 +16,7 @@ struct AuvKinematic {
   static constexpr std::size_t kControlDim = 2;
   static constexpr bool kSe2Invariant = true;  // when current == 0
   static constexpr std::array<int, 3> kSe2Axes{0, 1, 2};
+  static constexpr std::array<bool, 3> kTranslationAxes{true, true, false};  // f(psi, u)
   static constexpr std::array<std::string_view, 3> kStateNames{"x", "y", "psi"};
   static constexpr std::array<std::string_view, 2> kControlNames{"u", "r"};
 

@@ -15,6 +15,7 @@ struct DoubleIntegrator {
   static constexpr std::size_t kControlDim = 1;
   static constexpr bool kSe2Invariant = false;
   static constexpr std::array<int, 3> kSe2Axes = kNoSe2Axes;
+  static constexpr std::array<bool, 2> kTranslationAxes{true, false};  // f(v, u)
   static constexpr std::array<std::string_view, 2> kStateNames{"p", "v"};
   static constexpr std::array<std::string_view, 1> kControlNames{"a"};
 

@@ -16,6 +16,7 @@ struct Integrator2 {
   static constexpr std::size_t kControlDim = 2;
   static constexpr bool kSe2Invariant = false;  // no heading state
   static constexpr std::array<int, 3> kSe2Axes = kNoSe2Axes;
+  static constexpr std::array<bool, 2> kTranslationAxes{true, true};  // f ignores x
   static constexpr std::array<std::string_view, 2> kStateNames{"x", "y"};
   static constexpr std::array<std::string_view, 2> kControlNames{"speed", "heading"};
 
@@ -39,6 +40,7 @@ struct Integrator3 {
   static constexpr std::size_t kControlDim = 3;
   static constexpr bool kSe2Invariant = false;
   static constexpr std::array<int, 3> kSe2Axes = kNoSe2Axes;
+  static constexpr std::array<bool, 3> kTranslationAxes{true, true, true};
   static constexpr std::array<std::string_view, 3> kStateNames{"x", "y", "z"};
   static constexpr std::array<std::string_view, 3> kControlNames{"speed", "azimuth", "elevation"};
 

@@ -15,6 +15,7 @@ struct Unicycle {
   static constexpr std::size_t kControlDim = 2;
   static constexpr bool kSe2Invariant = true;
   static constexpr std::array<int, 3> kSe2Axes{0, 1, 2};
+  static constexpr std::array<bool, 3> kTranslationAxes{true, true, false};  // f(psi, u)
   static constexpr std::array<std::string_view, 3> kStateNames{"x", "y", "psi"};
   static constexpr std::array<std::string_view, 2> kControlNames{"v", "omega"};
 
@@ -41,6 +42,7 @@ struct Dubins {
   static constexpr std::size_t kControlDim = 1;
   static constexpr bool kSe2Invariant = true;
   static constexpr std::array<int, 3> kSe2Axes{0, 1, 2};
+  static constexpr std::array<bool, 3> kTranslationAxes{true, true, false};
   static constexpr std::array<std::string_view, 3> kStateNames{"x", "y", "psi"};
   static constexpr std::array<std::string_view, 1> kControlNames{"omega"};
 

@@ -1,0 +1,202 @@
+// Precomputed characteristic feet for the semi-Lagrangian sweep: when f does not depend on some
+// states (translation axes), a foot's cell offset and weights depend only on the other states.
+#pragma once
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "hjtab/tables/grid.hpp"
+
+namespace hjtab::hjb {
+
+// The states f(x, u) does not depend on: a model may declare
+//   static constexpr std::array<bool, kStateDim> kTranslationAxes
+// (true where f is independent of that state); otherwise none is assumed.
+template <class M>
+constexpr std::array<bool, M::kStateDim> translation_axes() {
+  if constexpr (requires { M::kTranslationAxes; })
+    return M::kTranslationAxes;
+  else
+    return {};
+}
+
+namespace detail {
+
+// One foot of one (layer, control): the flat offsets of its 2^D corners relative to the node and
+// their weights; `exit` when it leaves along a layer axis; `self` the node's own weight among
+// the corners (Gauss-Seidel solves for it).
+template <std::size_t D>
+struct FootEntry {
+  static constexpr std::size_t kCorners = std::size_t{1} << D;
+  std::array<double, kCorners> w{};
+  std::array<std::int32_t, kCorners> off{};
+  double self = 0.0;
+  double inv_den = 1.0;  // 1 / (1 - beta0 self), see FootTable::set_discount
+  std::int32_t exit = 0;
+};
+
+// The feet of every (layer, control) and each node's layer. A layer is a node of the grid spanned
+// by the non-translation axes. Nodes whose feet could cross the box of a translation axis
+// (within `reach` of its ends) get layer -1 and take the generic per-node path.
+template <std::size_t D>
+class FootTable {
+ public:
+  static constexpr std::size_t kCorners = std::size_t{1} << D;
+
+  // foot(x, j, y) writes the foot of state x under control j. Returns false (table unused) when
+  // no axis is a translation axis or the table would exceed max_bytes.
+  template <class FootFn>
+  bool build(const Grid& grid, const std::array<bool, D>& free, std::size_t controls, bool clamp,
+             FootFn&& foot, double max_bytes = 64e6) {
+    enabled_ = false;
+    controls_ = controls;
+    std::size_t layers = 1, nfree = 0;
+    for (std::size_t k = 0; k < D; ++k) {
+      if (free[k])
+        ++nfree;
+      else
+        layers *= grid.axis(k).n;
+    }
+    const double bytes =
+        static_cast<double>(layers) * static_cast<double>(controls) * sizeof(FootEntry<D>) +
+        4.0 * static_cast<double>(grid.size());
+    if (nfree == 0 || bytes > max_bytes ||
+        grid.size() >= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+      return false;
+    std::array<std::size_t, D> n{}, stride{};
+    for (std::size_t k = 0; k < D; ++k) n[k] = grid.axis(k).n, stride[k] = grid.stride(k);
+    entries_.assign(layers * controls, FootEntry<D>{});
+    reach_lo_.fill(0);
+    reach_hi_.fill(0);
+    std::array<double, D> x{};
+    std::array<std::size_t, D> idx{};
+    for (std::size_t l = 0; l < layers; ++l) {
+      // The layer's representative node: translation axes at index 0.
+      std::size_t rest = l;
+      for (std::size_t k = D; k-- > 0;) {
+        if (free[k]) {
+          idx[k] = 0;
+        } else {
+          idx[k] = rest % n[k];
+          rest /= n[k];
+        }
+      }
+      std::size_t flat = 0;
+      for (std::size_t k = 0; k < D; ++k) flat += idx[k] * stride[k];
+      grid.node_coordinates(flat, x);
+      for (std::size_t j = 0; j < controls; ++j) {
+        double y[D];
+        foot(x.data(), j, y);
+        FootEntry<D>& e = entries_[l * controls + j];
+        std::array<double, D> t{};
+        std::array<std::int64_t, D> lo{}, hi{};
+        for (std::size_t k = 0; k < D; ++k) {
+          const Axis& a = grid.axis(k);
+          const double inv_h = 1.0 / a.spacing();
+          const auto st = static_cast<std::int64_t>(stride[k]);
+          if (free[k]) {
+            const double s = (y[k] - x[k]) * inv_h;  // offset in cells, the same for every node
+            const double o = std::floor(s);
+            const auto oi = static_cast<std::int64_t>(o);
+            t[k] = s - o;
+            lo[k] = oi * st;
+            hi[k] = (oi + 1) * st;
+            reach_lo_[k] = std::min<std::int64_t>(reach_lo_[k], oi);
+            reach_hi_[k] = std::max<std::int64_t>(reach_hi_[k], oi + 1);
+            continue;
+          }
+          double s = (y[k] - a.lo) * inv_h;
+          const double nd = static_cast<double>(n[k]);
+          std::size_t i0, i1;
+          if (a.periodic) {
+            s -= nd * std::floor(s / nd);
+            i0 = std::min(static_cast<std::size_t>(s), n[k] - 1);
+            i1 = i0 + 1 == n[k] ? 0 : i0 + 1;
+          } else {
+            constexpr double kSlack = 1e-9;  // as GridKernel: the boundary up to rounding is inside
+            if (s < -kSlack || s > nd - 1.0 + kSlack) e.exit = !clamp;
+            s = std::clamp(s, 0.0, nd - 1.0);
+            i0 = std::min(static_cast<std::size_t>(s), n[k] - 2);
+            i1 = i0 + 1;
+          }
+          t[k] = s - static_cast<double>(i0);
+          const auto here = static_cast<std::int64_t>(idx[k]);
+          lo[k] = (static_cast<std::int64_t>(i0) - here) * st;
+          hi[k] = (static_cast<std::int64_t>(i1) - here) * st;
+        }
+        if (e.exit) continue;  // weights 0: the solver uses the exit cost
+        // Corner m takes the upper end along axis k where bit D-1-k of m is set (GridKernel's
+        // order).
+        for (std::size_t m = 0; m < kCorners; ++m) {
+          std::int64_t o = 0;
+          double w = 1.0;
+          for (std::size_t k = 0; k < D; ++k) {
+            const bool up = (m >> (D - 1 - k)) & 1u;
+            o += up ? hi[k] : lo[k];
+            w *= up ? t[k] : 1.0 - t[k];
+          }
+          e.off[m] = static_cast<std::int32_t>(o);
+          e.w[m] = w;
+          if (o == 0) e.self += w;
+        }
+      }
+    }
+    // Each node's layer, or -1 near the ends of a translation axis.
+    layer_of_.assign(grid.size(), -1);
+    for (std::size_t i = 0; i < grid.size(); ++i) {
+      std::size_t rest = i, l = 0, scale = 1;
+      bool inside = true;
+      for (std::size_t k = D; k-- > 0;) {
+        const auto ik = static_cast<std::int64_t>(rest % n[k]);
+        rest /= n[k];
+        if (free[k]) {
+          inside = inside && ik + reach_lo_[k] >= 0 &&
+                   ik + reach_hi_[k] <= static_cast<std::int64_t>(n[k]) - 1;
+        } else {
+          l += static_cast<std::size_t>(ik) * scale;
+          scale *= n[k];
+        }
+      }
+      if (inside) layer_of_[i] = static_cast<std::int32_t>(l);
+    }
+    enabled_ = true;
+    return true;
+  }
+
+  // Precomputes inv_den of every entry for the discount factor beta0 most nodes share.
+  void set_discount(double beta0) {
+    for (auto& e : entries_) e.inv_den = 1.0 / (1.0 - beta0 * e.self);
+  }
+
+  bool enabled() const { return enabled_; }
+  std::int32_t layer_of(std::size_t i) const { return layer_of_[i]; }
+  const FootEntry<D>* layer(std::int32_t l) const {
+    return &entries_[static_cast<std::size_t>(l) * controls_];
+  }
+  // Cells a foot moves along axis k at most, down (<= 0) and up (>= 1, the upper corner).
+  std::int64_t reach_lo(std::size_t k) const { return reach_lo_[k]; }
+  std::int64_t reach_hi(std::size_t k) const { return reach_hi_[k]; }
+
+  // Multilinear interpolation of v at the foot e of node i (not an exit entry), summed as a tree.
+  static double interpolate(const double* v, std::size_t i, const FootEntry<D>& e) {
+    const double* vi = v + i;
+    double c[kCorners];
+    for (std::size_t m = 0; m < kCorners; ++m) c[m] = e.w[m] * vi[e.off[m]];
+    for (std::size_t half = kCorners / 2; half > 0; half /= 2)
+      for (std::size_t m = 0; m < half; ++m) c[m] += c[m + half];
+    return c[0];
+  }
+
+ private:
+  bool enabled_ = false;
+  std::size_t controls_ = 0;
+  std::vector<FootEntry<D>> entries_;
+  std::vector<std::int32_t> layer_of_;
+  std::array<std::int64_t, D> reach_lo_{}, reach_hi_{};
+};
+
+}  // namespace detail
+}  // namespace hjtab::hjb
