@@ -3,6 +3,7 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -115,6 +116,7 @@ void build(const BuildArgs& a) {
 
   TableSet set(plan.grid, plan.parameter_names);
   std::size_t resumed = 0;
+  double outside_slope = plan.outside_slope;
   for (std::size_t k = 0; k < plan.situations.size(); ++k) {
     Table table;
     const fs::path part = part_path(parts, k);
@@ -143,13 +145,17 @@ void build(const BuildArgs& a) {
                      meta.value("wall_seconds", 0.0));
       }
     }
+    // The set's out-of-domain slope: the steepest of its situations' (each solver's metadata).
+    const auto tmeta = nlohmann::json::parse(table.metadata_json, nullptr, false);
+    if (tmeta.is_object() && tmeta.contains("outside_slope") && tmeta["outside_slope"].is_number())
+      outside_slope = std::max(outside_slope, tmeta["outside_slope"].get<double>());
     set.add(plan.situations[k].parameters, std::move(table));
   }
   auto meta = nlohmann::json::parse(plan.metadata_json);
   meta["situations"] = plan.situations.size();
   meta["threads"] = a.threads > 0 ? a.threads : omp_get_max_threads();
   set.metadata_json = meta.dump();
-  set.outside_slope = plan.outside_slope;
+  set.outside_slope = outside_slope;
   formats::write_hjt(out, set, options);
   fs::remove_all(parts, ec);
   std::printf("wrote %s: %zu situations (%zu resumed) on %zu nodes\n", a.out.c_str(), set.size(),

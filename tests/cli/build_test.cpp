@@ -78,8 +78,19 @@ TEST_CASE("build: one table per swept speed, against the closed form", "[cli][bu
     CHECK(meta["termination"] != "max_iterations");
     CHECK(meta["iterations"].get<int>() > 0);
     CHECK(meta["residuals"].size() == meta["iterations"].get<std::size_t>());
+    // Out-of-domain slope of a time table: 1 / K, K = vmax for the integrator.
+    CHECK(meta["outside_slope"].get<double>() == Approx(1.0 / vmax));
     CHECK(meta["parameters"]["speed"] == vmax);
   }
+  // The set's slope is its steepest situation's: 1 / 0.5 for the slowest vehicle, and a query
+  // 0.5 m beyond the box adds slope x distance to the value at the nearest boundary point.
+  CHECK(set.outside_slope == Approx(2.0));
+  std::ofstream(dir / "p.csv") << "1.5,0\n";
+  r = run_command(cli() + " query " + out + " --points " + (dir / "p.csv").string() +
+                  " --situation 0", false);
+  REQUIRE(r.exit_code == 0);
+  const std::array<double, 2> edge{1.0, 0.0};
+  CHECK(std::stod(r.out) == Approx(set.table(0)(edge) + 2.0 * 0.5).epsilon(1e-9));
   const auto meta = nlohmann::json::parse(set.metadata_json);
   CHECK(meta["model"]["name"] == "integrator2d");
   CHECK(meta["sweep"][0]["key"] == "model.vmax");

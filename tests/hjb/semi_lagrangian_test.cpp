@@ -149,8 +149,8 @@ TEST_CASE("discounted LQ for the double integrator matches the Riccati solution"
   INFO("P = " << pm(0, 0) << " " << pm(0, 1) << " " << pm(1, 1) << ", interior L-inf error " << err
               << " of max " << scale << ", " << s.iterations << " sweeps");
   CHECK(s.termination != "max_iterations");
-  // Measured 0.0315 of 0.653 (4.8%) here and 0.018 at 121 nodes: first order in dx.
-  CHECK(err < 0.06 * scale);
+  // Measured 0.0315 of 0.653 (4.83%) here and 0.018 at 121 nodes: first order in dx.
+  CHECK(err < 0.052 * scale);
 }
 
 TEST_CASE("finite horizon: distance to a disk marched back over T", "[hjb][sl]") {

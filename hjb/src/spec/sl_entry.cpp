@@ -1,9 +1,10 @@
 // The semi-Lagrangian solver behind a spec: [model], [problem] and [solver] tables read into
 // the model type, Problem and SolverOptions, then solved and stored with the solve summary.
+#include <toml++/toml.h>
+
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "fields.hpp"
 #include "hjtab/hjb/models.hpp"
@@ -140,8 +141,8 @@ Settings read_settings(const toml::table& root, const std::string& source, const
   p.r = f.numbers("r", std::vector<double>(nc, 0.0), nc);
   p.x_ref = f.numbers("x_ref", std::vector<double>(nd, 0.0), nd);
   p.u_ref = f.numbers("u_ref", std::vector<double>(nc, 0.0), nc);
-  p.discount_rate = f.number("discount_rate", p.discount_rate, 0.0,
-                             INFINITY, p.kind == ProblemKind::kDiscounted);
+  p.discount_rate =
+      f.number("discount_rate", p.discount_rate, 0.0, INFINITY, p.kind == ProblemKind::kDiscounted);
   p.horizon = f.number("horizon", p.horizon, 0.0, INFINITY, true);
   p.q_terminal = f.numbers("q_terminal", std::vector<double>(nd, 0.0), nd);
   p.terminal_distance_weight = f.number("terminal_distance_weight", 0.0, 0.0);
@@ -203,8 +204,9 @@ Settings read_settings(const toml::table& root, const std::string& source, const
     if (const toml::node* n = sf.node("controls")) {
       const toml::array* a = n->as_array();
       if (!a || a->size() != nc)
-        sf.fail("controls", Fields::show(*n),
-                "an array of " + std::to_string(nc) + " sample counts (" + std::string(M::kName) + ")");
+        sf.fail(
+            "controls", Fields::show(*n),
+            "an array of " + std::to_string(nc) + " sample counts (" + std::string(M::kName) + ")");
       for (const auto& e : *a) {
         if (!e.is_integer() || *e.value<std::int64_t>() < 1)
           sf.fail("controls", Fields::show(*n), "integers >= 1");
@@ -214,18 +216,20 @@ Settings read_settings(const toml::table& root, const std::string& source, const
     o.tolerance = sf.number("tolerance", o.tolerance, 0.0, INFINITY, true);
     o.max_iterations = sf.count("max_iterations", o.max_iterations, 1);
     o.warm_sweeps = sf.count("warm_sweeps", o.warm_sweeps);
-    o.linear_solver = static_cast<LinearSolver>(
-        sf.choice("linear_solver", {"auto", "umfpack", "bicgstab"}, 0));
-    o.direct_memory_limit = sf.number("direct_memory_limit_gb", o.direct_memory_limit / 1e9, 0.0) * 1e9;
+    o.linear_solver =
+        static_cast<LinearSolver>(sf.choice("linear_solver", {"auto", "umfpack", "bicgstab"}, 0));
+    o.direct_memory_limit =
+        sf.number("direct_memory_limit_gb", o.direct_memory_limit / 1e9, 0.0) * 1e9;
     o.direct_flop_limit = sf.number("direct_flop_limit", o.direct_flop_limit, 0.0);
     o.linear_tolerance = sf.number("linear_tolerance", o.linear_tolerance, 0.0, 1.0, true);
     sf.finish();
   }
   top.finish();
   if (grid.ndim() != nd)
-    throw Error(ErrorCode::kInvalidSpec,
-                source + ": field 'grid.axes': found " + std::to_string(grid.ndim()) +
-                    " axes, expected " + std::to_string(nd) + " for model " + std::string(M::kName));
+    throw Error(ErrorCode::kInvalidSpec, source + ": field 'grid.axes': found " +
+                                             std::to_string(grid.ndim()) + " axes, expected " +
+                                             std::to_string(nd) + " for model " +
+                                             std::string(M::kName));
   return s;
 }
 
@@ -244,6 +248,24 @@ void with_model(const toml::table& root, const std::string& source, Fn&& fn) {
     fn(model);
   });
   if (!known) mf.fail("name", "\"" + name + "\"", "one of " + list);
+}
+
+// Discrete Lipschitz constant of node values over the non-periodic axes: L_k the largest
+// |V_i - V_j| / spacing between neighbours along axis k, combined as sqrt(sum L_k^2), so that
+// |V_i - V_j| <= L |x_i - x_j| for any two nodes that differ only along non-periodic axes.
+double lipschitz_estimate(const Grid& grid, const std::vector<double>& v) {
+  double sum = 0.0;
+  for (std::size_t k = 0; k < grid.ndim(); ++k) {
+    const Axis& a = grid.axis(k);
+    if (a.periodic) continue;
+    const std::size_t st = grid.stride(k);
+    double lk = 0.0;
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if ((i / st) % a.n + 1 < a.n) lk = std::max(lk, std::abs(v[i + st] - v[i]));
+    lk /= a.spacing();
+    sum += lk * lk;
+  }
+  return std::sqrt(sum);
 }
 
 toml::table parse(const std::string& text, const std::string& source) {
@@ -266,7 +288,8 @@ void validate_semi_lagrangian(const std::string& text, const std::string& source
       if (const toml::node* a = g->as_table() ? g->as_table()->get("axes") : nullptr)
         nd = a->as_array() ? a->as_array()->size() : 0;
     std::vector<Axis> axes(nd);
-    for (std::size_t k = 0; k < nd; ++k) axes[k] = Axis{"a" + std::to_string(k), 0, 1, 2, false, ""};
+    for (std::size_t k = 0; k < nd; ++k)
+      axes[k] = Axis{"a" + std::to_string(k), 0, 1, 2, false, ""};
     read_settings<M>(root, source, nd ? Grid(axes) : Grid());
   });
 }
@@ -282,8 +305,14 @@ Table solve_semi_lagrangian_spec(const std::string& text, const std::string& sou
     std::vector<double> v = solve_semi_lagrangian(model, grid, s.problem, s.options, sum, observer);
     if (s.store == "time")
       for (double& x : v) x = kruzkov_to_time(x, s.time_cap);
+    // Out-of-domain slope (docs/format.md): a time needs at least d / K to cover a distance d
+    // (|f| <= K); a cost table extends with its own Lipschitz constant.
+    const double k_speed = model.speed_bound();
+    const double slope = s.store == "cost" ? lipschitz_estimate(grid, v)
+                         : k_speed > 0.0   ? 1.0 / k_speed
+                                           : 0.0;
     nlohmann::json meta = {
-        {"values", s.store == "time" ? "minimum time T [s]"
+        {"values", s.store == "time"      ? "minimum time T [s]"
                    : s.store == "kruzkov" ? "Kruzkov transform v = 1 - exp(-T)"
                                           : "cost"},
         {"store", s.store},
@@ -306,6 +335,7 @@ Table solve_semi_lagrangian_spec(const std::string& text, const std::string& sou
         {"lipschitz_bound", model.lipschitz_bound()},
         {"speed_bound", model.speed_bound()},
         {"se2_invariant", model.se2_invariant()},
+        {"outside_slope", slope},
     };
     if (s.store == "time") meta["time_cap"] = s.time_cap;
     table = Table(grid, std::move(v), meta.dump());
