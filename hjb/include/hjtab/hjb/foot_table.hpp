@@ -33,6 +33,7 @@ struct FootEntry {
   static constexpr std::size_t kCorners = std::size_t{1} << D;
   std::array<double, kCorners> w{};
   std::array<std::int32_t, kCorners> off{};
+  std::array<std::int32_t, D> cell{};  // lower corner's offset in cells along translation axes
   double self = 0.0;
   double inv_den = 1.0;  // 1 / (1 - beta0 self), see FootTable::set_discount
   std::int32_t exit = 0;
@@ -40,7 +41,7 @@ struct FootEntry {
 
 // The feet of every (layer, control) and each node's layer. A layer is a node of the grid spanned
 // by the non-translation axes. Nodes whose feet could cross the box of a translation axis
-// (within `reach` of its ends) get layer -1 and take the generic per-node path.
+// (within `reach` of its ends) are marked (edge_layer) and check each foot against their window.
 template <std::size_t D>
 class FootTable {
  public:
@@ -102,6 +103,7 @@ class FootTable {
             const double o = std::floor(s);
             const auto oi = static_cast<std::int64_t>(o);
             t[k] = s - o;
+            e.cell[k] = static_cast<std::int32_t>(oi);
             lo[k] = oi * st;
             hi[k] = (oi + 1) * st;
             reach_lo_[k] = std::min<std::int64_t>(reach_lo_[k], oi);
@@ -160,8 +162,11 @@ class FootTable {
           scale *= n[k];
         }
       }
-      if (inside) layer_of_[i] = static_cast<std::int32_t>(l);
+      layer_of_[i] = inside ? static_cast<std::int32_t>(l) : -2 - static_cast<std::int32_t>(l);
     }
+    free_ = free;
+    n_ = n;
+    stride_ = stride;
     enabled_ = true;
     return true;
   }
@@ -172,7 +177,30 @@ class FootTable {
   }
 
   bool enabled() const { return enabled_; }
+  // The layer of node i, or a negative number for a node near the end of a translation axis.
   std::int32_t layer_of(std::size_t i) const { return layer_of_[i]; }
+  // For such a node: its layer, and the window of cell offsets whose corners stay on the grid.
+  static std::int32_t edge_layer(std::int32_t code) { return -2 - code; }
+  struct Window {
+    std::array<std::int32_t, D> lo, hi;
+  };
+  Window window(std::size_t i) const {
+    Window w;
+    for (std::size_t k = 0; k < D; ++k) {
+      const auto ik = static_cast<std::int32_t>((i / stride_[k]) % n_[k]);
+      w.lo[k] = free_[k] ? -ik : std::numeric_limits<std::int32_t>::min();
+      w.hi[k] = free_[k] ? static_cast<std::int32_t>(n_[k]) - 2 - ik
+                         : std::numeric_limits<std::int32_t>::max();
+    }
+    return w;
+  }
+  // Whether every corner of e lies on the grid for a node with window w (then the table's foot
+  // is the per-node foot: no clamping, no exit along a translation axis).
+  static bool fits(const FootEntry<D>& e, const Window& w) {
+    bool ok = true;
+    for (std::size_t k = 0; k < D; ++k) ok = ok && e.cell[k] >= w.lo[k] && e.cell[k] <= w.hi[k];
+    return ok;
+  }
   const FootEntry<D>* layer(std::int32_t l) const {
     return &entries_[static_cast<std::size_t>(l) * controls_];
   }
@@ -196,6 +224,8 @@ class FootTable {
   std::vector<FootEntry<D>> entries_;
   std::vector<std::int32_t> layer_of_;
   std::array<std::int64_t, D> reach_lo_{}, reach_hi_{};
+  std::array<bool, D> free_{};
+  std::array<std::size_t, D> n_{}, stride_{};
 };
 
 }  // namespace detail

@@ -241,12 +241,20 @@ class SlSolver {
         if (q < best) best = q, *arg = static_cast<int>(j);
       }
     } else {
+      // Near the ends of a translation axis: the table's foot where its corners fit the grid.
+      const detail::FootEntry<D>* e = l < -1 ? table_.layer(FootTable<D>::edge_layer(l)) : nullptr;
+      typename FootTable<D>::Window win{};
+      if (e) win = table_.window(i);
       const double* x = &coords_[i * D];
       for (std::size_t j = 0; j < nc; ++j) {
-        double y[D];
-        foot(x, controls_[j].data(), y);
         double val;
-        if (!kernel_.interpolate(v, y, !exit, val)) val = p_.exit_cost;
+        if (e && FootTable<D>::fits(e[j], win)) {
+          val = e[j].exit ? p_.exit_cost : FootTable<D>::interpolate(v, i, e[j]);
+        } else {
+          double y[D];
+          foot(x, controls_[j].data(), y);
+          if (!kernel_.interpolate(v, y, !exit, val)) val = p_.exit_cost;
+        }
         const double q = cc[j] + b * val;
         if (q < best) {
           best = q;
@@ -280,9 +288,17 @@ class SlSolver {
         return (a + cc[j] + b * (val(j) - e[j].self * vi)) / (1.0 - b * e[j].self);
       });
     }
+    const detail::FootEntry<D>* e = l < -1 ? table_.layer(FootTable<D>::edge_layer(l)) : nullptr;
+    typename FootTable<D>::Window win{};
+    if (e) win = table_.window(i);
     const double* x = &coords_[i * D];
     double best = kInf;
     for (std::size_t j = 0; j < nc; ++j) {
+      if (e && FootTable<D>::fits(e[j], win)) {
+        const double val = e[j].exit ? p_.exit_cost : FootTable<D>::interpolate(v, i, e[j]);
+        best = std::min(best, (a + cc[j] + b * (val - e[j].self * vi)) / (1.0 - b * e[j].self));
+        continue;
+      }
       double y[D];
       foot(x, controls_[j].data(), y);
       std::array<std::size_t, K> idx;
