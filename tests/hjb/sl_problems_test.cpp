@@ -286,6 +286,15 @@ controls = [2, 3]
   const Table tt = solve_situation(tp, 0);
   const auto tm = nlohmann::json::parse(tt.metadata_json);
   CHECK(tm["outside_slope"].get<double>() == Approx(1.0 / std::hypot(2.0, 1.5)));
+  CHECK(tm["sweeps"] == "gauss_seidel");
+  // `sweeps = "jacobi"` selects the textbook sweep; the table is the same fixed point.
+  const BuildPlan jp = plan_build(time_spec, "time.toml", {"solver_options.sweeps=jacobi"});
+  const Table jt = solve_situation(jp, 0);
+  CHECK(nlohmann::json::parse(jt.metadata_json)["sweeps"] == "jacobi");
+  double dj = 0.0;
+  for (std::size_t i = 0; i < tt.values.size(); ++i)
+    dj = std::max(dj, std::abs(tt.values[i] - jt.values[i]));
+  CHECK(dj < 1e-4);  // times; both stop at a change of 1e-6 in v
 
   // Cost tables: the discrete Lipschitz constant, which bounds every pair of nodes.
   const std::string cost_spec = R"(
