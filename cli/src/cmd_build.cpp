@@ -5,30 +5,19 @@
 
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
+#include "build_parts.hpp"
 #include "commands.hpp"
 #include "hjtab/error.hpp"
-#include "hjtab/formats/hjt.hpp"
 #include "hjtab/hjb/spec.hpp"
+#if HJTAB_HAVE_MPI
+#include "hjtab/distributed/mpi.hpp"
+#endif
 
 namespace hjtab::cli {
 namespace {
-
-namespace fs = std::filesystem;
-
-struct BuildArgs {
-  std::string spec, out;
-  std::vector<std::string> overrides;
-  int threads = 0;
-  bool resume = false;
-  bool quiet = false;
-  bool float32 = false;
-};
 
 // Progress of one situation: a redrawn line on a TTY, a log line every few seconds otherwise.
 struct Progress {
@@ -63,97 +52,52 @@ struct Progress {
   }
 };
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorCode::kIo, path + ": cannot read the spec file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-fs::path part_path(const fs::path& dir, std::size_t k) {
-  char name[64];
-  std::snprintf(name, sizeof name, "situation-%05zu.hjt", k);
-  return dir / name;
-}
-
-// A finished situation from an earlier run, if its spec hash and grid match this plan.
-bool load_part(const fs::path& path, const hjb::BuildPlan& plan, std::size_t k, Table& out) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) return false;
-  try {
-    TableSet set = formats::read_hjt(path);
-    if (set.size() != 1 || !(set.grid() == plan.grid)) return false;
-    const auto meta = nlohmann::json::parse(set.table(0).metadata_json);
-    if (meta.value("spec_hash", std::string()) != std::to_string(plan.situations[k].hash))
-      return false;
-    out = set.table(0);
-    return true;
-  } catch (const std::exception&) {
-    return false;  // a part we cannot read is solved again
-  }
-}
-
 void build(const BuildArgs& a) {
   if (a.threads < 0) throw Error(ErrorCode::kInvalidArgument, "--threads must be >= 1");
   if (a.threads > 0) omp_set_num_threads(a.threads);
+#if HJTAB_HAVE_MPI
+  if (distributed::launched_by_mpirun() && build_mpi(a)) return;
+#endif
+  if (a.decompose) {  // one process: the slab drivers with the periodic halo wrapping onto itself
+    const hjb::BuildPlan plan = hjb::plan_build(read_text(a.spec), a.spec, a.overrides);
+    hjb::SerialSlabComm comm;
+    build_decomposed(a, plan, comm, [](std::vector<unsigned char>&) {});
+    return;
+  }
   const hjb::BuildPlan plan = hjb::plan_build(read_text(a.spec), a.spec, a.overrides);
-  const fs::path out(a.out);
-  const fs::path parts = fs::path(a.out + ".parts");
-  std::error_code ec;
-  if (!a.resume) fs::remove_all(parts, ec);
-  fs::create_directories(parts, ec);
-  if (ec) throw Error(ErrorCode::kIo, parts.string() + ": cannot create the folder of partial results");
-
+  prepare_parts(a);
   Progress progress;
   progress.tty = isatty(fileno(stderr));
   progress.quiet = a.quiet;
   progress.total = plan.situations.size();
   progress.build_start = std::chrono::steady_clock::now();
-  const formats::HjtWriteOptions options{
-      a.float32 ? formats::ValueType::kFloat32 : formats::ValueType::kFloat64, command_line()};
 
-  TableSet set(plan.grid, plan.parameter_names);
+  std::vector<Table> tables(plan.situations.size());
   std::size_t resumed = 0;
   for (std::size_t k = 0; k < plan.situations.size(); ++k) {
-    Table table;
-    const fs::path part = part_path(parts, k);
-    if (a.resume && load_part(part, plan, k, table)) {
+    Table& table = tables[k];
+    if (a.resume && load_part(part_path(parts_dir(a), k), plan, k, table)) {
       ++resumed;
-    } else {
-      progress.k = k;
-      progress.start = progress.last = std::chrono::steady_clock::now();
-      table = hjb::solve_situation(plan, k, {&progress, &Progress::on_sweep});
-      auto meta = nlohmann::json::parse(table.metadata_json);
-      meta["spec_hash"] = std::to_string(plan.situations[k].hash);
-      meta["parameters"] = nlohmann::json::object();
-      for (std::size_t j = 0; j < plan.parameter_names.size(); ++j)
-        meta["parameters"][plan.parameter_names[j]] = plan.situations[k].parameters[j];
-      table.metadata_json = meta.dump();
-      formats::write_hjt(part, table, {formats::ValueType::kFloat64, command_line()});
-      progress.solved_seconds += std::chrono::duration<double>(
-                                     std::chrono::steady_clock::now() - progress.start)
-                                     .count();
-      ++progress.done_before;
-      if (!a.quiet) {
-        if (progress.tty) std::fprintf(stderr, "\r\033[K");
-        std::fprintf(stderr, "situation %zu/%zu: %s after %s iterations, %.2f s\n", k + 1,
-                     progress.total, meta.value("termination", "").c_str(),
-                     std::to_string(meta.value("iterations", 0)).c_str(),
-                     meta.value("wall_seconds", 0.0));
-      }
+      continue;
     }
-    set.add(plan.situations[k].parameters, std::move(table));
+    progress.k = k;
+    progress.start = progress.last = std::chrono::steady_clock::now();
+    maybe_inject_failure(k);
+    table = hjb::solve_situation(plan, k, {&progress, &Progress::on_sweep});
+    store_part(a, plan, k, table);
+    progress.solved_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - progress.start).count();
+    ++progress.done_before;
+    if (!a.quiet) {
+      const auto meta = nlohmann::json::parse(table.metadata_json);
+      if (progress.tty) std::fprintf(stderr, "\r\033[K");
+      std::fprintf(stderr, "situation %zu/%zu: %s after %s iterations, %.2f s\n", k + 1,
+                   progress.total, meta.value("termination", "").c_str(),
+                   std::to_string(meta.value("iterations", 0)).c_str(),
+                   meta.value("wall_seconds", 0.0));
+    }
   }
-  auto meta = nlohmann::json::parse(plan.metadata_json);
-  meta["situations"] = plan.situations.size();
-  meta["threads"] = a.threads > 0 ? a.threads : omp_get_max_threads();
-  set.metadata_json = meta.dump();
-  set.outside_slope = plan.outside_slope;
-  formats::write_hjt(out, set, options);
-  fs::remove_all(parts, ec);
-  std::printf("wrote %s: %zu situations (%zu resumed) on %zu nodes\n", a.out.c_str(), set.size(),
-              resumed, plan.grid.size());
+  write_table_set(a, plan, std::move(tables), resumed, "{}");
 }
 
 void register_build(CLI::App& app, Action& action) {
@@ -166,6 +110,8 @@ void register_build(CLI::App& app, Action& action) {
   cmd->add_flag("--resume", a->resume, "reuse the situations an interrupted build finished");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress output");
   cmd->add_flag("--float32", a->float32, "store float32 values");
+  cmd->add_flag("--decompose", a->decompose,
+                "split each situation's grid into slabs across the MPI ranks (docs/cluster.md)");
   cmd->callback([&action, a] { action = [a] { build(*a); }; });
 }
 

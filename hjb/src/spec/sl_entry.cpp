@@ -6,6 +6,7 @@
 #include <toml++/toml.h>
 
 #include "fields.hpp"
+#include "hjtab/hjb/distributed/sl_slab.hpp"
 #include "hjtab/hjb/models.hpp"
 #include "hjtab/hjb/semi_lagrangian.hpp"
 #include "hjtab/hjb/spec.hpp"
@@ -270,6 +271,44 @@ void validate_semi_lagrangian(const std::string& text, const std::string& source
   });
 }
 
+namespace {
+
+// The table of a solved situation: values in the stored unit and the solve summary.
+template <class M>
+Table sl_table(const M& model, const Grid& grid, const Settings& s, const SolveSummary& sum,
+               std::vector<double> v) {
+  if (s.store == "time")
+    for (double& x : v) x = kruzkov_to_time(x, s.time_cap);
+  nlohmann::json meta = {
+      {"values", s.store == "time" ? "minimum time T [s]"
+                 : s.store == "kruzkov" ? "Kruzkov transform v = 1 - exp(-T)"
+                                        : "cost"},
+      {"store", s.store},
+      {"solver", "semi_lagrangian"},
+      {"scheme", sum.scheme},
+      {"termination", sum.termination},
+      {"iterations", sum.iterations},
+      {"linear_solves", sum.linear_solves},
+      {"linear_solvers", sum.linear_solvers},
+      {"residuals", sum.residuals},
+      {"wall_seconds", sum.wall_seconds},
+      {"dt", sum.dt},
+      {"foot", s.options.foot == FootScheme::kEuler ? "euler" : "heun"},
+      {"controls", sum.controls},
+      {"nodes", sum.nodes},
+      {"node_control_updates", sum.node_control_updates},
+      {"shape", grid.shape()},
+      {"model", std::string(M::kName)},
+      {"lipschitz_bound", model.lipschitz_bound()},
+      {"speed_bound", model.speed_bound()},
+      {"se2_invariant", model.se2_invariant()},
+  };
+  if (s.store == "time") meta["time_cap"] = s.time_cap;
+  return Table(grid, std::move(v), meta.dump());
+}
+
+}  // namespace
+
 Table solve_semi_lagrangian_spec(const std::string& text, const std::string& source,
                                  const Grid& grid, const SolveObserver& observer) {
   const toml::table root = parse(text, source);
@@ -279,34 +318,25 @@ Table solve_semi_lagrangian_spec(const std::string& text, const std::string& sou
     const Settings s = read_settings<M>(root, source, grid);
     SolveSummary sum;
     std::vector<double> v = solve_semi_lagrangian(model, grid, s.problem, s.options, sum, observer);
-    if (s.store == "time")
-      for (double& x : v) x = kruzkov_to_time(x, s.time_cap);
-    nlohmann::json meta = {
-        {"values", s.store == "time" ? "minimum time T [s]"
-                   : s.store == "kruzkov" ? "Kruzkov transform v = 1 - exp(-T)"
-                                          : "cost"},
-        {"store", s.store},
-        {"solver", "semi_lagrangian"},
-        {"scheme", sum.scheme},
-        {"termination", sum.termination},
-        {"iterations", sum.iterations},
-        {"linear_solves", sum.linear_solves},
-        {"linear_solvers", sum.linear_solvers},
-        {"residuals", sum.residuals},
-        {"wall_seconds", sum.wall_seconds},
-        {"dt", sum.dt},
-        {"foot", s.options.foot == FootScheme::kEuler ? "euler" : "heun"},
-        {"controls", sum.controls},
-        {"nodes", sum.nodes},
-        {"node_control_updates", sum.node_control_updates},
-        {"shape", grid.shape()},
-        {"model", std::string(M::kName)},
-        {"lipschitz_bound", model.lipschitz_bound()},
-        {"speed_bound", model.speed_bound()},
-        {"se2_invariant", model.se2_invariant()},
-    };
-    if (s.store == "time") meta["time_cap"] = s.time_cap;
-    table = Table(grid, std::move(v), meta.dump());
+    table = sl_table(model, grid, s, sum, std::move(v));
+  });
+  return table;
+}
+
+// The decomposed solve (distributed/ calls it through solve_situation_slab): the table on rank 0,
+// an empty Table on the other ranks.
+Table solve_semi_lagrangian_slab_spec(const std::string& text, const std::string& source,
+                                      const Grid& grid, SlabComm& comm, SlabLayout& layout,
+                                      const SolveObserver& observer) {
+  const toml::table root = parse(text, source);
+  Table table;
+  with_model(root, source, [&](const auto& model) {
+    using M = std::decay_t<decltype(model)>;
+    const Settings s = read_settings<M>(root, source, grid);
+    SolveSummary sum;
+    std::vector<double> v = solve_semi_lagrangian_slab(model, grid, s.problem, s.options, comm,
+                                                       sum, &layout, observer);
+    if (comm.rank() == 0) table = sl_table(model, grid, s, sum, std::move(v));
   });
   return table;
 }

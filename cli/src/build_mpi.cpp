@@ -1,0 +1,103 @@
+// `mpirun -n N hjtab build`: situations handed to ranks by a dynamic work queue, or (with
+// --decompose) each situation's grid split into slabs across the ranks (docs/cluster.md).
+#if HJTAB_HAVE_MPI
+#include <cstdio>
+#include <exception>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+
+#include "build_parts.hpp"
+#include "hjtab/distributed/mpi.hpp"
+#include "hjtab/error.hpp"
+
+namespace hjtab::cli {
+
+namespace {
+
+// Situations across ranks: rank 0 keeps the checkpoints and assembles the table.
+void build_queue(const BuildArgs& a, const hjb::BuildPlan& plan, const distributed::Session& s) {
+  std::vector<std::size_t> pending;
+  std::size_t resumed = 0;
+  std::vector<std::pair<std::size_t, std::string>> failures;
+  const bool root = s.rank() == 0;
+  if (root) {
+    prepare_parts(a);
+    Table t;
+    for (std::size_t k = 0; k < plan.situations.size(); ++k) {
+      if (a.resume && load_part(part_path(parts_dir(a), k), plan, k, t))
+        ++resumed;
+      else
+        pending.push_back(k);
+    }
+    if (!a.quiet)
+      std::fprintf(stderr, "%zu situations to solve on %d worker ranks (%zu resumed)\n",
+                   pending.size(), s.size() - 1, resumed);
+  }
+  distributed::QueueCallbacks cb;
+  cb.solve = [&](std::size_t k) {
+    maybe_inject_failure(k);
+    return hjb::solve_situation(plan, k);
+  };
+  std::size_t done = 0;
+  cb.store = [&](std::size_t k, Table table, int rank) {
+    store_part(a, plan, k, table);
+    ++done;
+    if (!a.quiet) {
+      const auto meta = nlohmann::json::parse(table.metadata_json);
+      std::fprintf(stderr, "situation %zu/%zu on rank %d: %s, %.2f s (%zu of %zu done)\n", k + 1,
+                   plan.situations.size(), rank, meta.value("termination", "solved").c_str(),
+                   meta.value("wall_seconds", 0.0), done, pending.size());
+    }
+  };
+  cb.failed = [&](std::size_t k, int rank, const std::string& why) {
+    std::fprintf(stderr, "situation %zu/%zu failed on rank %d: %s\n", k + 1,
+                 plan.situations.size(), rank, why.c_str());
+    failures.emplace_back(k, "situation " + std::to_string(k + 1) + " (rank " +
+                                 std::to_string(rank) + "): " + why);
+  };
+  try {
+    distributed::run_situation_queue(s, pending, plan.grid, cb);
+  } catch (const std::exception& e) {  // a rank 0 disk error: the workers would wait forever
+    std::fprintf(stderr, "hjtab: error: rank %d: %s\n", s.rank(), e.what());
+    s.abort(1);
+  }
+  if (!root) return;
+  if (!failures.empty()) {
+    std::string list;
+    for (const auto& f : failures) list += (list.empty() ? "" : "; ") + f.second;
+    throw Error(ErrorCode::kNumerical,
+                std::to_string(failures.size()) + " of " + std::to_string(plan.situations.size()) +
+                    " situations failed (" + list + "); the " +
+                    std::to_string(plan.situations.size() - failures.size()) +
+                    " finished ones are kept in " + parts_dir(a).string() +
+                    ", run again with --resume to solve the rest");
+  }
+  const nlohmann::json extra = {{"ranks", s.size()}, {"distribution", "situations"}};
+  write_table_set(a, plan, load_all_parts(a, plan), resumed, extra.dump());
+}
+
+}  // namespace
+
+bool build_mpi(const BuildArgs& a) {
+  distributed::Session session;
+  if (session.size() < 2 && !a.decompose) return false;
+  // Every rank plans (cheap, deterministic); a bad spec fails identically everywhere.
+  const hjb::BuildPlan plan = hjb::plan_build(read_text(a.spec), a.spec, a.overrides);
+  if (!a.decompose) {
+    build_queue(a, plan, session);
+    return true;
+  }
+  distributed::MpiSlabComm comm(session);
+  try {
+    build_decomposed(a, plan, comm, [&](std::vector<unsigned char>& b) { session.broadcast(b); });
+  } catch (const Error& e) {
+    // Errors of the plan and the solver (policy iteration, too few slabs) reach every rank alike.
+    if (session.rank() == 0) throw;
+    return true;
+  }
+  return true;
+}
+
+}  // namespace hjtab::cli
+#endif

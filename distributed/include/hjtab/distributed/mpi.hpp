@@ -1,0 +1,69 @@
+// MPI for hjtab build: the process's MPI session, the slab communicator of --decompose, and the
+// dynamic work queue that hands situations to ranks (docs/cluster.md).
+#pragma once
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "hjtab/hjb/distributed/slab.hpp"
+#include "hjtab/tables/table.hpp"
+
+namespace hjtab::distributed {
+
+// True when a process launcher (mpirun/mpiexec of OpenMPI or MPICH, srun with PMI/PMIx) started
+// this process, so MPI_Init would join a job rather than make a singleton.
+bool launched_by_mpirun();
+
+// MPI_Init_thread (funneled: OpenMP threads do not call MPI) and MPI_Finalize.
+class Session {
+ public:
+  Session();
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  void barrier() const;
+  // Rank 0's bytes on every rank (resized).
+  void broadcast(std::vector<unsigned char>& bytes) const;
+  // Ends every rank of the job (a rank that cannot go on while others wait in a collective).
+  [[noreturn]] void abort(int code) const;
+
+ private:
+  int rank_ = 0, size_ = 1;
+};
+
+// SlabComm over MPI_COMM_WORLD: halo exchange with the neighbour ranks, allreduce, gather.
+class MpiSlabComm final : public hjb::SlabComm {
+ public:
+  explicit MpiSlabComm(const Session& session) : rank_(session.rank()), size_(session.size()) {}
+  int rank() const override { return rank_; }
+  int size() const override { return size_; }
+  double max(double value) override;
+  double sum(double value) override;
+  void exchange(double* window, const hjb::SlabLayout& layout) override;
+  std::vector<double> gather(const double* owned, const hjb::SlabLayout& layout) override;
+  double bytes_exchanged() const { return bytes_; }  // halo bytes this rank sent
+
+ private:
+  int rank_, size_;
+  double bytes_ = 0.0;
+};
+
+// Callbacks of the situation queue. solve runs on worker ranks (it throws to report a failed
+// situation); store and failed run on rank 0 as results arrive.
+struct QueueCallbacks {
+  std::function<Table(std::size_t k)> solve;
+  std::function<void(std::size_t k, Table table, int rank)> store;
+  std::function<void(std::size_t k, int rank, const std::string& why)> failed;
+};
+
+// Dynamic work queue: rank 0 hands the indices in `pending` (read on rank 0 only) one at a time
+// to whichever worker rank asks next, receives each solved table (values and metadata on
+// `grid`) or the reason it failed, and returns once every worker has been told to stop. Rank 0
+// solves nothing; needs at least 2 ranks.
+void run_situation_queue(const Session& session, const std::vector<std::size_t>& pending,
+                         const Grid& grid, const QueueCallbacks& callbacks);
+
+}  // namespace hjtab::distributed

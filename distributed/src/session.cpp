@@ -1,0 +1,110 @@
+// MPI session and the slab communicator: neighbour halo exchange (periodic wrap from the last
+// rank to the first), allreduce and a slab-typed gather to rank 0.
+#include <mpi.h>
+
+#include <cstdlib>
+#include <string>
+
+#include "hjtab/distributed/mpi.hpp"
+#include "hjtab/error.hpp"
+
+namespace hjtab::distributed {
+
+bool launched_by_mpirun() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "PMI_RANK"})
+    if (std::getenv(v)) return true;
+  return false;
+}
+
+Session::Session() {
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+}
+
+Session::~Session() { MPI_Finalize(); }
+
+void Session::barrier() const { MPI_Barrier(MPI_COMM_WORLD); }
+
+void Session::broadcast(std::vector<unsigned char>& bytes) const {
+  unsigned long long n = bytes.size();
+  MPI_Bcast(&n, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+  bytes.resize(n);
+  if (n) MPI_Bcast(bytes.data(), static_cast<int>(n), MPI_UNSIGNED_CHAR, 0, MPI_COMM_WORLD);
+}
+
+void Session::abort(int code) const {
+  MPI_Abort(MPI_COMM_WORLD, code);
+  std::abort();
+}
+
+double MpiSlabComm::max(double value) {
+  double out = value;
+  MPI_Allreduce(&value, &out, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  return out;
+}
+
+double MpiSlabComm::sum(double value) {
+  double out = value;
+  MPI_Allreduce(&value, &out, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  return out;
+}
+
+namespace {
+// One slab of `nodes` doubles as an MPI type, so counts stay small for any grid size.
+struct SlabType {
+  MPI_Datatype type{};
+  explicit SlabType(std::size_t nodes) {
+    MPI_Type_contiguous(static_cast<int>(nodes), MPI_DOUBLE, &type);
+    MPI_Type_commit(&type);
+  }
+  ~SlabType() { MPI_Type_free(&type); }
+};
+constexpr int kToLeft = 101, kToRight = 102;
+}  // namespace
+
+void MpiSlabComm::exchange(double* window, const hjb::SlabLayout& l) {
+  if (l.halo == 0) return;
+  if (l.slab > static_cast<std::size_t>(INT32_MAX))
+    throw Error(ErrorCode::kUnsupported, "--decompose: a slab of " + std::to_string(l.slab) +
+                                             " nodes exceeds one MPI message");
+  const int p = size_, r = rank_;
+  const bool wrap = l.periodic;
+  const int left = r > 0 ? r - 1 : (wrap ? p - 1 : MPI_PROC_NULL);
+  const int right = r + 1 < p ? r + 1 : (wrap ? 0 : MPI_PROC_NULL);
+  const int h = static_cast<int>(l.halo);
+  const std::size_t s = l.slab, own = l.owned();
+  SlabType t(s * l.halo);
+  // My first h owned slabs go left (its right halo); my left halo comes from the left's last h.
+  MPI_Sendrecv(window + l.halo * s, 1, t.type, left, kToLeft, window + (l.halo + own) * s, 1,
+               t.type, right, kToLeft, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  MPI_Sendrecv(window + own * s, 1, t.type, right, kToRight, window, 1, t.type, left, kToRight,
+               MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  bytes_ += static_cast<double>((left != MPI_PROC_NULL) + (right != MPI_PROC_NULL)) * h *
+            static_cast<double>(s) * sizeof(double);
+}
+
+std::vector<double> MpiSlabComm::gather(const double* owned, const hjb::SlabLayout& l) {
+  SlabType t(l.slab);
+  std::vector<int> counts, displs;
+  std::vector<double> all;
+  if (rank_ == 0) {
+    counts.resize(static_cast<std::size_t>(size_));
+    displs.resize(counts.size());
+    const std::size_t base = l.n0 / static_cast<std::size_t>(size_),
+                      extra = l.n0 % static_cast<std::size_t>(size_);
+    int at = 0;
+    for (std::size_t q = 0; q < counts.size(); ++q) {
+      counts[q] = static_cast<int>(base + (q < extra ? 1 : 0));
+      displs[q] = at;
+      at += counts[q];
+    }
+    all.resize(l.n0 * l.slab);
+  }
+  MPI_Gatherv(owned, static_cast<int>(l.owned()), t.type, all.data(), counts.data(),
+              displs.data(), t.type, 0, MPI_COMM_WORLD);
+  return all;
+}
+
+}  // namespace hjtab::distributed
