@@ -1,0 +1,226 @@
+// `mpiexec -n N hjtab build`: situations over ranks give the values of a one-process build bit
+// for bit, a failing situation is reported and --resume finishes it, and --decompose matches the
+// one-process SL and level-set solves (periodic first axis) to 1e-12 on 2 and 3 ranks.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "hjtab/formats/hjt.hpp"
+#include "support/run_command.hpp"
+#include "support/temp_dir.hpp"
+
+using namespace hjtab;
+using namespace hjtab::test;
+
+namespace {
+
+// x' = vmax u + current on a box periodic in x; the target sits next to the seam at x = 1.
+const char* kSlSpec = R"(
+[model]
+name = "integrator3d"
+vmax = 1.0
+current = [0.3, 0.1, 0.0]
+[grid]
+axes = [ { name = "x", lo = -1.0, hi = 1.0, n = 12, periodic = true },
+         { name = "y", lo = -1.0, hi = 1.0, n = 9 }, { name = "z", lo = -1.0, hi = 1.0, n = 9 } ]
+[problem]
+kind = "minimum_time"
+target = { center = [0.8, 0.0, 0.0], radius = 0.4 }
+[solver_options]
+scheme = "value_iteration"
+controls = [2, 6, 3]
+tolerance = 1e-8
+[[sweep]]
+key = "model.vmax"
+name = "speed"
+values = [0.8, 1.0, 1.2, 1.5, 2.0]
+)";
+
+// A Dubins car: the first axis (x) is not periodic, the heading (last) is.
+const char* kDubinsSpec = R"(
+[model]
+name = "dubins"
+v = 1.0
+wmax = 1.5
+[grid]
+axes = [ { name = "x", lo = -2.0, hi = 2.0, n = 12 }, { name = "y", lo = -2.0, hi = 2.0, n = 11 },
+         { name = "psi", lo = 0.0, hi = 6.283185307179586, n = 12, periodic = true } ]
+[problem]
+kind = "minimum_time"
+target = { center = [0.5, 0.0], radius = 0.5 }
+out_of_domain = "exit_cost"
+[solver_options]
+scheme = "value_iteration"
+controls = [5]
+tolerance = 1e-8
+)";
+
+// air3D with a periodic first axis (x wraps), WENO5 and RK3: the 3-slab halo crosses ranks.
+const char* kLevelSetSpec = R"(
+solver = "levelset"
+[grid]
+axes = [ { name = "x", lo = -6.0, hi = 6.0, n = 15, periodic = true },
+         { name = "y", lo = -6.0, hi = 6.0, n = 12 },
+         { name = "psi", lo = 0.0, hi = 6.283185307179586, n = 10, periodic = true } ]
+[levelset]
+model = "air3d"
+scheme = "weno5"
+integrator = "rk3"
+dissipation = "local"
+final_time = 0.5
+target = { shape = "cylinder", center = [1.0, 0.0, 0.0], radius = 2.0, ignore = ["psi"] }
+)";
+
+std::string write_spec(const TempDir& dir, const std::string& text, const std::string& name) {
+  const auto path = (dir / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string mpi(int ranks) {
+  return std::string(HJTAB_MPIEXEC) + " -n " + std::to_string(ranks) +
+         " --oversubscribe --allow-run-as-root -x OMP_NUM_THREADS=1 " + cli();
+}
+
+double max_difference(const TableSet& a, const TableSet& b) {
+  REQUIRE(a.size() == b.size());
+  double d = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    REQUIRE(a.parameters(k) == b.parameters(k));
+    REQUIRE(a.table(k).values.size() == b.table(k).values.size());
+    for (std::size_t i = 0; i < a.table(k).values.size(); ++i)
+      d = std::max(d, std::abs(a.table(k).values[i] - b.table(k).values[i]));
+  }
+  return d;
+}
+
+bool identical_values(const TableSet& a, const TableSet& b) {
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (a.table(k).values != b.table(k).values) return false;
+  return a.size() == b.size();
+}
+
+TableSet build_single(const TempDir& dir, const std::string& spec, const std::string& name) {
+  const auto out = (dir / name).string();
+  const auto r = run_command(cli() + " build -q " + spec + " -o " + out);
+  INFO(r.out);
+  REQUIRE(r.exit_code == 0);
+  return formats::read_hjt(out);
+}
+
+}  // namespace
+
+TEST_CASE("mpi build: 5 situations on 2 worker ranks equal a one-process build bit for bit",
+          "[distributed][queue]") {
+  TempDir dir;
+  const auto spec = write_spec(dir, kSlSpec, "sl.toml");
+  const TableSet single = build_single(dir, spec, "single.hjt");
+  const auto out = (dir / "mpi.hjt").string();
+  const auto r = run_command(mpi(3) + " build " + spec + " -o " + out);
+  INFO(r.out);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("5 situations to solve on 2 worker ranks"));
+  CHECK_THAT(r.out, Catch::Contains("on rank 1") && Catch::Contains("on rank 2"));
+  const TableSet set = formats::read_hjt(out);
+  CHECK(identical_values(set, single));
+  CHECK(max_difference(set, single) == 0.0);
+  const auto meta = nlohmann::json::parse(set.metadata_json);
+  CHECK(meta.at("ranks") == 3);
+  CHECK(meta.at("distribution") == "situations");
+}
+
+TEST_CASE("mpi build: a failing situation is named, the others are kept, --resume finishes",
+          "[distributed][queue]") {
+  TempDir dir;
+  const auto spec = write_spec(dir, kSlSpec, "sl.toml");
+  const TableSet single = build_single(dir, spec, "single.hjt");
+  const auto out = (dir / "mpi.hjt").string();
+  auto r = run_command("HJTAB_TEST_FAIL_SITUATION=2 " + mpi(3) + " build " + spec + " -o " + out);
+  INFO(r.out);
+  CHECK(r.exit_code != 0);
+  CHECK_THAT(r.out, Catch::Contains("situation 3/5 failed on rank"));
+  CHECK_THAT(r.out, Catch::Contains("1 of 5 situations failed") &&
+                        Catch::Contains("HJTAB_TEST_FAIL_SITUATION") &&
+                        Catch::Contains("--resume"));
+  CHECK_FALSE(std::filesystem::exists(out));
+  std::size_t parts = 0;
+  for (const auto& e : std::filesystem::directory_iterator(out + ".parts")) parts += e.is_regular_file();
+  CHECK(parts == 4);
+  CHECK_FALSE(std::filesystem::exists(out + ".parts/situation-00002.hjt"));
+
+  r = run_command(mpi(2) + " build " + spec + " -o " + out + " --resume");
+  INFO(r.out);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("1 situations to solve on 1 worker ranks (4 resumed)"));
+  CHECK_THAT(r.out, Catch::Contains("(4 resumed)"));
+  CHECK(identical_values(formats::read_hjt(out), single));
+  CHECK_FALSE(std::filesystem::exists(out + ".parts"));
+}
+
+TEST_CASE("mpi build --decompose: SL with a periodic first axis on 2 and 3 ranks",
+          "[distributed][decompose]") {
+  TempDir dir;
+  std::string text = kSlSpec;  // two situations are enough here
+  text.replace(text.find("[0.8, 1.0, 1.2, 1.5, 2.0]"), 25, "[0.8, 2.0]");
+  const auto spec = write_spec(dir, text, "sl.toml");
+  const TableSet single = build_single(dir, spec, "single.hjt");
+  for (int ranks : {2, 3}) {
+    const auto out = (dir / ("d" + std::to_string(ranks) + ".hjt")).string();
+    const auto r = run_command(mpi(ranks) + " build " + spec + " -o " + out + " --decompose");
+    INFO(r.out);
+    REQUIRE(r.exit_code == 0);
+    CHECK_THAT(r.out, Catch::Contains(std::to_string(ranks) + " ranks, slabs of 81 nodes, halo 1"));
+    const TableSet set = formats::read_hjt(out);
+    CHECK(max_difference(set, single) <= 1e-12);
+    const auto meta = nlohmann::json::parse(set.metadata_json);
+    CHECK(meta.at("ranks") == ranks);
+    CHECK(meta.at("distribution") == "decompose");
+  }
+}
+
+TEST_CASE("mpi build --decompose: SL with a bounded first axis and exit cost on 3 ranks",
+          "[distributed][decompose]") {
+  TempDir dir;
+  const auto spec = write_spec(dir, kDubinsSpec, "dubins.toml");
+  const TableSet single = build_single(dir, spec, "single.hjt");
+  const auto out = (dir / "d3.hjt").string();
+  const auto r = run_command(mpi(3) + " build " + spec + " -o " + out + " --decompose");
+  INFO(r.out);
+  REQUIRE(r.exit_code == 0);
+  CHECK(max_difference(formats::read_hjt(out), single) <= 1e-12);
+}
+
+TEST_CASE("mpi build --decompose: WENO5 level set with a periodic first axis on 2 and 3 ranks",
+          "[distributed][decompose]") {
+  TempDir dir;
+  const auto spec = write_spec(dir, kLevelSetSpec, "ls.toml");
+  const TableSet single = build_single(dir, spec, "single.hjt");
+  const auto& v = single.table(0).values;
+  REQUIRE(*std::min_element(v.begin(), v.end()) < 0.0);  // the tube is not empty
+  for (int ranks : {2, 3}) {
+    const auto out = (dir / ("d" + std::to_string(ranks) + ".hjt")).string();
+    const auto r = run_command(mpi(ranks) + " build " + spec + " -o " + out + " --decompose");
+    INFO(r.out);
+    REQUIRE(r.exit_code == 0);
+    CHECK_THAT(r.out, Catch::Contains("halo 3"));
+    CHECK(max_difference(formats::read_hjt(out), single) <= 1e-12);
+  }
+}
+
+TEST_CASE("mpi build --decompose: policy iteration and too many ranks are refused by name",
+          "[distributed][decompose]") {
+  TempDir dir;
+  std::string text = kDubinsSpec;
+  text.replace(text.find("value_iteration"), 15, "policy_iteration");
+  const auto spec = write_spec(dir, text, "pi.toml");
+  auto r = run_command(mpi(2) + " build " + spec + " -o " + (dir / "o.hjt").string() + " --decompose");
+  CHECK(r.exit_code != 0);
+  CHECK_THAT(r.out, Catch::Contains("policy iteration") && Catch::Contains("value_iteration"));
+  // 15 x-nodes over 6 ranks leave 2 slabs a rank, fewer than the WENO5 halo of 3.
+  const auto ls = write_spec(dir, kLevelSetSpec, "ls.toml");
+  r = run_command(mpi(6) + " build " + ls + " -o " + (dir / "l.hjt").string() + " --decompose");
+  CHECK(r.exit_code != 0);
+  CHECK_THAT(r.out, Catch::Contains("the halo needs 3 slabs") && Catch::Contains("owns only 2"));
+}
