@@ -7,6 +7,8 @@
 #include <string>
 #include <utility>
 
+#include <mpi.h>
+
 #include "build_parts.hpp"
 #include "hjtab/distributed/mpi.hpp"
 #include "hjtab/error.hpp"
@@ -90,8 +92,13 @@ bool build_mpi(const BuildArgs& a) {
   }
   distributed::MpiSlabComm comm(session);
   try {
+    const double t0 = MPI_Wtime();
     build_decomposed(a, plan, comm, [&](std::vector<unsigned char>& b) { session.broadcast(b); });
-  } catch (const Error& e) {
+    if (!a.quiet)  // per rank: what the weak-scaling model in docs/benchmarks.md is built from
+      std::fprintf(stderr, "rank %d: %zu halo exchanges, %.1f MB sent, %.3f s exchanging of %.3f s\n",
+                   session.rank(), comm.exchanges(), comm.bytes_exchanged() / 1e6,
+                   comm.seconds_exchanging(), MPI_Wtime() - t0);
+  } catch (const Error&) {
     // Errors of the plan and the solver (policy iteration, too few slabs) reach every rank alike.
     if (session.rank() == 0) throw;
     return true;

@@ -66,6 +66,7 @@ constexpr int kToLeft = 101, kToRight = 102;
 
 void MpiSlabComm::exchange(double* window, const hjb::SlabLayout& l) {
   if (l.halo == 0) return;
+  const double t0 = MPI_Wtime();
   if (l.slab > static_cast<std::size_t>(INT32_MAX))
     throw Error(ErrorCode::kUnsupported, "--decompose: a slab of " + std::to_string(l.slab) +
                                              " nodes exceeds one MPI message");
@@ -83,6 +84,8 @@ void MpiSlabComm::exchange(double* window, const hjb::SlabLayout& l) {
                MPI_COMM_WORLD, MPI_STATUS_IGNORE);
   bytes_ += static_cast<double>((left != MPI_PROC_NULL) + (right != MPI_PROC_NULL)) * h *
             static_cast<double>(s) * sizeof(double);
+  seconds_ += MPI_Wtime() - t0;
+  ++exchanges_;
 }
 
 std::vector<double> MpiSlabComm::gather(const double* owned, const hjb::SlabLayout& l) {

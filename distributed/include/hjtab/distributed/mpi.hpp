@@ -44,11 +44,14 @@ class MpiSlabComm final : public hjb::SlabComm {
   double sum(double value) override;
   void exchange(double* window, const hjb::SlabLayout& layout) override;
   std::vector<double> gather(const double* owned, const hjb::SlabLayout& layout) override;
-  double bytes_exchanged() const { return bytes_; }  // halo bytes this rank sent
+  double bytes_exchanged() const { return bytes_; }        // halo bytes this rank sent
+  double seconds_exchanging() const { return seconds_; }   // wall time in exchange()
+  std::size_t exchanges() const { return exchanges_; }
 
  private:
   int rank_, size_;
-  double bytes_ = 0.0;
+  double bytes_ = 0.0, seconds_ = 0.0;
+  std::size_t exchanges_ = 0;
 };
 
 // Callbacks of the situation queue. solve runs on worker ranks (it throws to report a failed
