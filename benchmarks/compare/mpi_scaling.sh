@@ -1,7 +1,7 @@
 #!/bin/bash
 # Strong scaling of `hjtab build --decompose` on this machine: one process, then 1 and 2 MPI
 # ranks (one OpenMP thread each), max RSS per rank, halo statistics. docs/benchmarks.md.
-# Usage: benchmarks/compare/mpi_scaling.sh [build dir] [nx] [npsi] [level-set horizon]
+# Usage: [SOLVERS="sl ls"] benchmarks/compare/mpi_scaling.sh [build dir] [nx] [npsi] [ls horizon]
 set -euo pipefail
 BUILD=${1:-build}
 NX=${2:-400}
@@ -42,15 +42,15 @@ target = { shape = "cylinder", center = [0.0, 0.0, 0.0], radius = 5.0, ignore = 
 SPEC
 
 echo "grid $NX x $NX x $NPSI = $((NX * NX * NPSI)) nodes; $(nproc) cores; uptime: $(uptime)"
-for solver in sl ls; do
+for solver in ${SOLVERS:-sl ls}; do
   for flag in "" "--decompose"; do
     echo "== $solver: one process (no MPI) $flag, 1 thread"
-    OMP_NUM_THREADS=1 /usr/bin/time -f "wall %e s, max RSS %M KB" "$HJTAB" build "$DIR/$solver.toml" \
+    OMP_NUM_THREADS=1 /usr/bin/time -f "wall %e s, user CPU %U s, max RSS %M KB" "$HJTAB" build "$DIR/$solver.toml" \
       -o "$DIR/a.hjt" $flag 2>&1 | grep -v "^situation .*iteration"
   done
   for n in 1 2; do
     echo "== $solver: mpiexec -n $n --decompose, 1 thread a rank; uptime: $(uptime)"
-    /usr/bin/time -f "mpiexec wall %e s" $MPI -n $n /usr/bin/time -f "rank max RSS %M KB" \
+    /usr/bin/time -f "mpiexec wall %e s" $MPI -n $n /usr/bin/time -f "rank: user CPU %U s, max RSS %M KB" \
       "$HJTAB" build "$DIR/$solver.toml" -o "$DIR/b$n.hjt" --decompose 2>&1 | grep -v "^situation"
   done
 done

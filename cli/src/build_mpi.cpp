@@ -84,14 +84,14 @@ void build_queue(const BuildArgs& a, const hjb::BuildPlan& plan, const distribut
 bool build_mpi(const BuildArgs& a) {
   distributed::Session session;
   if (session.size() < 2 && !a.decompose) return false;
-  // Every rank plans (cheap, deterministic); a bad spec fails identically everywhere.
-  const hjb::BuildPlan plan = hjb::plan_build(read_text(a.spec), a.spec, a.overrides);
-  if (!a.decompose) {
-    build_queue(a, plan, session);
-    return true;
-  }
-  distributed::MpiSlabComm comm(session);
   try {
+    // Every rank plans (cheap, deterministic); a bad spec fails identically everywhere.
+    const hjb::BuildPlan plan = hjb::plan_build(read_text(a.spec), a.spec, a.overrides);
+    if (!a.decompose) {
+      build_queue(a, plan, session);
+      return true;
+    }
+    distributed::MpiSlabComm comm(session);
     const double t0 = MPI_Wtime();
     build_decomposed(a, plan, comm, [&](std::vector<unsigned char>& b) { session.broadcast(b); });
     if (!a.quiet)  // per rank: what the weak-scaling model in docs/benchmarks.md is built from
@@ -99,9 +99,12 @@ bool build_mpi(const BuildArgs& a) {
                    session.rank(), comm.exchanges(), comm.bytes_exchanged() / 1e6,
                    comm.seconds_exchanging(), MPI_Wtime() - t0);
   } catch (const Error&) {
-    // Errors of the plan and the solver (policy iteration, too few slabs) reach every rank alike.
+    // hjtab::Error reaches every rank alike (plan, solver settings, rank 0's disk: build_decomposed
+    // shares that verdict), so all ranks finalise; rank 0 alone reports it.
     if (session.rank() == 0) throw;
-    return true;
+  } catch (const std::exception& e) {  // one rank only (out of memory): the others cannot go on
+    std::fprintf(stderr, "hjtab: error: rank %d: %s\n", session.rank(), e.what());
+    session.abort(1);
   }
   return true;
 }

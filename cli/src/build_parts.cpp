@@ -135,10 +135,21 @@ void build_decomposed(const BuildArgs& a, const hjb::BuildPlan& plan, hjb::SlabC
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     wall += seconds;
+    // Rank 0's disk error must stop every rank, not leave them waiting in the next solve.
+    std::string why;
+    if (root) {
+      try {
+        store_part(a, plan, k, table);
+      } catch (const std::exception& e) {
+        why = e.what();
+      }
+    }
+    if (comm.max(why.empty() ? 0.0 : 1.0) > 0.0) {
+      if (root) throw Error(ErrorCode::kIo, why);
+      throw Error(ErrorCode::kIo, "rank 0 could not store situation " + std::to_string(k + 1));
+    }
     if (!root) continue;
-    store_part(a, plan, k, table);
     if (!a.quiet) {
-      const auto meta = nlohmann::json::parse(table.metadata_json);
       std::fprintf(stderr, "situation %zu/%zu: %d ranks, slabs of %zu nodes, halo %zu, %.2f s\n",
                    k + 1, todo.size(), comm.size(), layout.slab, layout.halo, seconds);
     }

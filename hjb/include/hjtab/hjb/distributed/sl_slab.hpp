@@ -79,6 +79,8 @@ class SlabSl {
     l_ = partition_slabs(n_[0], stride_[0], comm.rank(), comm.size(), periodic_[0]);
     precompute_nodes();
     set_halo(l_, measure_halo(), "semi_lagrangian");
+    base_ = static_cast<long>(l_.begin) - static_cast<long>(l_.halo);
+    n0_ = static_cast<long>(n_[0]);
   }
 
   const SlabLayout& layout() const { return l_; }
@@ -188,8 +190,8 @@ class SlabSl {
     std::size_t i0[D], i1[D];
     double t[D];
     if (!cells(y, i0, i1, t)) return false;
-    i0[0] = l_.local(i0[0]);
-    i1[0] = l_.local(i1[0]);
+    i0[0] = local_slab(i0[0]);
+    i1[0] = local_slab(i1[0]);
     double s = 0.0;
     for (std::size_t c = 0; c < K; ++c) {
       std::size_t flat = 0;
@@ -203,6 +205,14 @@ class SlabSl {
     }
     value = s;
     return true;
+  }
+
+  // SlabLayout::local without its modulo (hot loop): g - (begin - halo), wrapped once; the
+  // measured halo guarantees the result lies in the window.
+  std::size_t local_slab(std::size_t g) const {
+    long k = static_cast<long>(g) - base_;
+    if (l_.periodic) k += k < 0 ? n0_ : (k >= n0_ ? -n0_ : 0);
+    return static_cast<std::size_t>(k);
   }
 
   // Halo in slabs: the farthest axis-0 cell any owned foot reads, over all ranks (the largest
@@ -307,6 +317,7 @@ class SlabSl {
   std::array<std::size_t, D> n_{}, stride_{};
   std::array<bool, D> periodic_{};
   std::vector<std::array<double, C>> controls_;
+  long base_ = 0, n0_ = 0;
   double h_ = 0.0, beta_ = 1.0, fixed_total_ = 0.0;
   std::size_t steps_ = 0;
   std::vector<double> coords_, node_cost_, node_beta_, control_cost_, terminal_;
