@@ -34,23 +34,25 @@ cases = [  # name, halo slabs, compute seconds of one exchange interval, exchang
 ]
 print(f"6D block of {a.m}^6 = {local:.3g} nodes a rank, {a.controls} SL controls, "
       f"{a.ranks_per_node} ranks of {a.threads} threads a node, latency {a.latency_us} us")
-print("| ranks | decomposition | solver | compute a step | halo sent a rank a step | "
-      "allreduce | bandwidth a node for comm < 10 % |")
-print("|---|---|---|---|---|---|---|")
+print("| ranks | decomposition | solver | compute a step | halo a rank a step | "
+      "off-node a node a step | allreduce | network a node for comm < 10 % |")
+print("|---|---|---|---|---|---|---|---|")
 for ranks in (64, 1024):
-    for split_axes, name in ((1, "slabs (axis 0, implemented)"), (3, "blocks in 3 axes (model only)")):
+    # Ranks of a node are neighbours: slabs put a run of ranks_per_node slabs on a node (2 of its
+    # rank faces leave it); blocks in 3 axes put a 2 x 2 x 2 cube of ranks on it (24 of 48 leave).
+    for split_axes, off_faces, name in ((1, 2, "slabs (axis 0, implemented)"),
+                                        (3, 24, "blocks in 3 axes (model only)")):
         for solver, halo, t_interval, per_step in cases:
-            # Each split axis: two faces of `halo` slabs, sent both ways at once (sendrecv).
-            bytes_interval = split_axes * 2 * halo * face * 8
+            face_bytes = halo * face * 8                    # one rank face, one direction
+            rank_bytes = 2 * split_axes * face_bytes * per_step
+            node_bytes = off_faces * face_bytes * per_step  # sent off the node a step
             t_step = t_interval * per_step
             allreduce = 2 * math.log2(ranks) * a.latency_us * 1e-6
+            # comm <= 10 % of (compute + comm), exchanges not overlapped with compute
             budget = t_step / 9 - per_step * (2 * split_axes * a.latency_us * 1e-6) - allreduce
-            rank_bw = bytes_interval * per_step / budget           # bytes/s a rank
-            node_bw = rank_bw * a.ranks_per_node
-            print(f"| {ranks} | {name} | {solver} | {t_step:.3g} s | "
-                  f"{bytes_interval * per_step / 1e6:.3g} MB | {allreduce * 1e6:.0f} us | "
-                  f"{node_bw / 1e9:.3g} GB/s |")
-grid_nodes_64 = 64 * local
-print(f"\nGrid at 64 ranks: {grid_nodes_64:.3g} nodes ({grid_nodes_64 * 8 / 1e9:.0f} GB of values); "
-      f"at 1024 ranks: {1024 * local:.3g} nodes ({1024 * local * 8 / 1e9:.0f} GB). "
-      f"Slabs need the first axis to have >= ranks x halo nodes: {64 * 3} / {1024 * 3} for the level set.")
+            print(f"| {ranks} | {name} | {solver} | {t_step:.3g} s | {rank_bytes / 1e6:.3g} MB | "
+                  f"{node_bytes / 1e6:.3g} MB | {allreduce * 1e6:.0f} us | "
+                  f"{node_bytes / budget / 1e9:.3g} GB/s |")
+print(f"\nGrid at 64 ranks: {64 * local:.3g} nodes ({64 * local * 8 / 1e9:.0f} GB of values); "
+      f"at 1024 ranks: {1024 * local:.3g} nodes ({1024 * local * 8 / 1e9:.0f} GB). Slabs need a "
+      f"first axis of >= ranks x halo nodes: {64 * 3} / {1024 * 3} for the level set.")
