@@ -95,7 +95,8 @@ bool build_mpi(const BuildArgs& a) {
     const double t0 = MPI_Wtime();
     build_decomposed(a, plan, comm, [&](std::vector<unsigned char>& b) { session.broadcast(b); });
     if (!a.quiet)  // per rank: what the weak-scaling model in docs/benchmarks.md is built from
-      std::fprintf(stderr, "rank %d: %zu halo exchanges, %.1f MB sent, %.3f s exchanging of %.3f s\n",
+      std::fprintf(stderr,
+                   "rank %d: %zu halo exchanges, %.1f MB sent, %.3f s exchanging of %.3f s\n",
                    session.rank(), comm.exchanges(), comm.bytes_exchanged() / 1e6,
                    comm.seconds_exchanging(), MPI_Wtime() - t0);
   } catch (const Error&) {

@@ -41,7 +41,8 @@ void prepare_parts(const BuildArgs& a) {
   std::error_code ec;
   if (!a.resume) fs::remove_all(parts, ec);
   fs::create_directories(parts, ec);
-  if (ec) throw Error(ErrorCode::kIo, parts.string() + ": cannot create the folder of partial results");
+  if (ec)
+    throw Error(ErrorCode::kIo, parts.string() + ": cannot create the folder of partial results");
 }
 
 bool load_part(const fs::path& path, const hjb::BuildPlan& plan, std::size_t k, Table& out) {

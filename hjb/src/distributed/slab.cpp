@@ -27,8 +27,9 @@ SlabLayout partition_slabs(std::size_t n0, std::size_t slab, int rank, int size,
   const std::size_t base = n0 / p, extra = n0 % p;
   if (base == 0)
     throw Error(ErrorCode::kInvalidArgument,
-                "--decompose: the first grid axis has " + std::to_string(n0) + " nodes, fewer than " +
-                    std::to_string(size) + " ranks; use fewer ranks or put a longer axis first");
+                "--decompose: the first grid axis has " + std::to_string(n0) +
+                    " nodes, fewer than " + std::to_string(size) +
+                    " ranks; use fewer ranks or put a longer axis first");
   SlabLayout l;
   l.n0 = n0;
   l.slab = slab;
@@ -44,8 +45,8 @@ SlabLayout partition_slabs(std::size_t n0, std::size_t slab, int rank, int size,
 void set_halo(SlabLayout& layout, std::size_t halo, const char* solver) {
   if (layout.size > 1 && halo > layout.min_owned)
     throw Error(ErrorCode::kInvalidArgument,
-                std::string("--decompose (") + solver + "): the halo needs " + std::to_string(halo) +
-                    " slabs of the first axis but a rank owns only " +
+                std::string("--decompose (") + solver + "): the halo needs " +
+                    std::to_string(halo) + " slabs of the first axis but a rank owns only " +
                     std::to_string(layout.min_owned) + " of its " + std::to_string(layout.n0) +
                     " nodes; use fewer ranks or a finer first axis");
   layout.halo = halo;

@@ -320,7 +320,8 @@ LevelSetResult solve_levelset_slab(const Model& model, const LevelSetProblem& pr
   if (layout_out) *layout_out = engine.layout();
   const std::size_t n = engine.owned_nodes();
   const bool ttr = opt.time_to_reach;
-  std::vector<double> reach(ttr ? n : 0, std::numeric_limits<double>::infinity()), prev(reach.size());
+  std::vector<double> reach(ttr ? n : 0, std::numeric_limits<double>::infinity());
+  std::vector<double> prev(reach.size());
   auto record_ttr = [&](double tau, double h) {
     const double* phi = engine.owned_phi();
     for (std::size_t i = 0; i < n; ++i) {
@@ -371,8 +372,8 @@ LevelSetResult solve_levelset_slab(const Model& model, const LevelSetProblem& pr
   s.dt = dt;
   s.wall_seconds = comm.max(wall);
   s.cpu_seconds = comm.sum(cpu);
-  s.node_steps_per_second =
-      s.wall_seconds > 0 ? static_cast<double>(s.nodes) * static_cast<double>(steps) / s.wall_seconds : 0;
+  const double node_steps = static_cast<double>(s.nodes) * static_cast<double>(steps);
+  s.node_steps_per_second = s.wall_seconds > 0 ? node_steps / s.wall_seconds : 0;
   s.min_value = -comm.max(-lowest);
   s.negative_nodes = static_cast<std::size_t>(comm.sum(negative));
   for (std::size_t d = 0; d < D; ++d) s.alpha.push_back(engine.alpha()[d]);
