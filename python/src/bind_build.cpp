@@ -167,7 +167,7 @@ PySet build(const std::string& text, const std::string& source,
   meta["situations"] = plan.situations.size();
   meta["threads"] = threads > 0 ? threads : threads_before;
   set.metadata_json = meta.dump();
-  set.outside_slope = plan.outside_slope;
+  set.outside_slope = hjb::set_outside_slope(plan, set);
   return PySet{store_of(std::move(set))};
 }
 

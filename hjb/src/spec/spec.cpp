@@ -226,4 +226,14 @@ Table solve_situation(const BuildPlan& plan, std::size_t k, const SolveObserver&
   return t;
 }
 
+double set_outside_slope(const BuildPlan& plan, const TableSet& set) {
+  double slope = plan.outside_slope;
+  for (std::size_t k = 0; k < set.size(); ++k) {
+    const auto meta = nlohmann::json::parse(set.table(k).metadata_json, nullptr, false);
+    if (meta.is_object() && meta.contains("outside_slope") && meta["outside_slope"].is_number())
+      slope = std::max(slope, meta["outside_slope"].get<double>());
+  }
+  return slope;
+}
+
 }  // namespace hjtab::hjb

@@ -37,6 +37,11 @@ BuildPlan plan_build(const std::string& text, const std::string& source,
 // Solves situation k of the plan. The Table's metadata_json holds the solve summary.
 Table solve_situation(const BuildPlan& plan, std::size_t k, const SolveObserver& observer = {});
 
+// The slope the built set declares beyond its grid: the plan's, raised to the steepest that a
+// situation's solver stored in its metadata ("outside_slope"; 1/K for times, the Lipschitz
+// constant for costs).
+double set_outside_slope(const BuildPlan& plan, const TableSet& set);
+
 // Solver registry for `solver = "NAME"`. A solver validates and solves one situation's TOML text.
 // The built-in list (src/spec/solvers.cpp) is the hook a new solver adds its line to.
 struct SolverEntry {
