@@ -41,6 +41,8 @@ std::uint32_t pick_cloud(const CloudView& view, const double* state);
 
 constexpr std::uint32_t kMaxBlend = HJT_MAX_DIMS + 1;
 
+struct Fast3;  // scan3.cpp: bounds and patch buffers of the 3-D fast path
+
 }  // namespace hjtab::detail
 
 struct hjt_controller {
@@ -57,4 +59,6 @@ struct hjt_controller {
   std::uint32_t obstacle_count;
   std::uint32_t* scratch_index;  // situation_count entries, for set_params
   double* scratch_distance;
+  hjtab::detail::Fast3* fast3;     // null when the fast path does not apply
+  std::uint64_t blend_generation;  // bumped when the situation blend changes (patch reuse key)
 };

@@ -3,7 +3,7 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "cloud_internal.h"
+#include "scan_internal.h"
 
 using hjtab::detail::kMaxBlend;
 
@@ -24,6 +24,7 @@ void hjt_controller_default_options(hjt_controller_options* o) {
 
 void hjt_controller_destroy(hjt_controller* c) {
   if (!c) return;
+  hjtab::detail::fast3_destroy(c);
   std::free(c->obstacles);
   std::free(c->scratch_index);
   std::free(c->scratch_distance);
@@ -79,12 +80,14 @@ hjt_controller* hjt_controller_create(const hjt_table* t, const hjt_controller_o
     st = HJT_ERR_NO_MEMORY;
     return hjt_controller_destroy(c), nullptr;
   }
-  st = HJT_OK;
+  st = hjtab::detail::fast3_create(c);
+  if (st != HJT_OK) return hjt_controller_destroy(c), nullptr;
   return c;
 }
 
 hjt_status hjt_controller_set_situation(hjt_controller* c, uint32_t situation) {
   if (!c || situation >= c->table->situation_count) return HJT_ERR_ARGUMENT;
+  ++c->blend_generation;
   c->blend_count = 1;
   c->blend_situation[0] = situation;
   c->blend_weight[0] = 1.0;
@@ -126,6 +129,7 @@ hjt_status hjt_controller_set_params(hjt_controller* c, const double* params) {
   if (want == 1 || c->scratch_distance[0] == 0.0) return hjt_controller_set_situation(c, c->scratch_index[0]);
   double sum = 0;
   for (std::uint32_t i = 0; i < want; ++i) sum += 1.0 / c->scratch_distance[i];
+  ++c->blend_generation;
   c->blend_count = want;
   for (std::uint32_t i = 0; i < want; ++i) {
     c->blend_situation[i] = c->scratch_index[i];

@@ -3,43 +3,18 @@
 #include <cmath>
 #include <cstring>
 
-#include "cloud_internal.h"
+#include "scan_internal.h"
 
 namespace {
 
+using hjtab::detail::Best;
 using hjtab::detail::CloudView;
+using hjtab::detail::coordinate_form;
+using hjtab::detail::Form;
+using hjtab::detail::Frame;
+using hjtab::detail::penalties;
+using hjtab::detail::pose_axis;
 using hjtab::detail::RuntimeAxis;
-
-// z_j = a + b e1[j] + c e2[j]: one coordinate of a transformed cloud point.
-struct Form {
-  double a, b, c;
-  const double* e1;
-  const double* e2;
-};
-
-struct Frame {
-  Form table[HJT_MAX_DIMS];
-  Form ox, oy;  // the planar position, for obstacle penalties
-  bool planar;
-};
-
-int pose_axis(const CloudView& v, int which) {
-  return v.h.flags == HJT_CLOUD_SE2 ? v.h.se2_axes[which] : (static_cast<int>(v.h.state_dim) > which ? which : -1);
-}
-
-// The affine form of state coordinate k of the cloud transformed to `state`.
-Form coordinate_form(const CloudView& v, std::uint32_t cloud, const double* state, std::uint32_t k,
-                     double cs, double sn) {
-  const double* e = v.endpoints(cloud, k);
-  if (v.h.flags == HJT_CLOUD_TRANSLATE) return {state[k], 1.0, 0.0, e, e};
-  const auto& ax = v.h.se2_axes;
-  const double* ex = v.endpoints(cloud, ax[0]);
-  const double* ey = v.endpoints(cloud, ax[1]);
-  if (static_cast<int>(k) == ax[0]) return {state[ax[0]], cs, -sn, ex, ey};
-  if (static_cast<int>(k) == ax[1]) return {state[ax[1]], sn, cs, ex, ey};
-  if (static_cast<int>(k) == ax[2]) return {state[ax[2]], 1.0, 0.0, e, e};
-  return {0.0, 1.0, 0.0, e, e};  // body-frame coordinates (u, v, r) are stored absolute
-}
 
 // Same transform applied to one stored state p (cloud frame) -> out (world frame).
 void transform_point(const CloudView& v, const double* state, const double* p, double* out) {
@@ -214,21 +189,6 @@ double value_generic(const hjt_controller* c, const AxisFast* ax, const double* 
   return outside ? v + t->outside_slope * std::sqrt(out2) : v;
 }
 
-inline double penalties(const hjt_controller* c, double px, double py) {
-  double p = 0.0;
-  for (std::uint32_t i = 0; i < c->obstacle_count; ++i) {
-    const hjt_obstacle& o = c->obstacles[i];
-    const double d = std::hypot(px - o.x, py - o.y) - o.radius;
-    p += hjt_obstacle_penalty(c->options.obstacle_weight, c->options.safety_distance, d);
-  }
-  return p;
-}
-
-struct Best {
-  double value = INFINITY;
-  std::uint32_t index = 0;
-};
-
 // One table axis of the hot loop in index units: t_j = a + b e1[j] + c e2[j] is the fractional
 // node index of cloud point j.
 struct IndexForm {
@@ -369,7 +329,35 @@ bool finite_state(const double* x, std::uint32_t n) {
   return true;
 }
 
+// The cloud `cloud` transformed to `state`, as affine forms per table axis and planar position.
+void make_frame(const hjt_controller* c, std::uint32_t cloud, const double* state, Frame& f) {
+  const CloudView& v = c->cloud;
+  const bool se2 = v.h.flags == HJT_CLOUD_SE2;
+  const double cs = se2 ? std::cos(state[v.h.se2_axes[2]]) : 1.0;
+  const double sn = se2 ? std::sin(state[v.h.se2_axes[2]]) : 0.0;
+  for (std::uint32_t k = 0; k < c->table_ndim; ++k) f.table[k] = coordinate_form(v, cloud, state, c->table_axes[k], cs, sn);
+  const int px = pose_axis(v, 0), py = pose_axis(v, 1);
+  f.planar = px >= 0 && py >= 0;
+  if (f.planar) {
+    f.ox = coordinate_form(v, cloud, state, px, cs, sn);
+    f.oy = coordinate_form(v, cloud, state, py, cs, sn);
+  }
+}
+
 }  // namespace
+
+namespace hjtab::detail {
+
+int asmpc_fast_scores(const hjt_controller* c, const double* state, double* scores) {
+  if (!c || !state || !scores || !finite_state(state, c->cloud.h.state_dim)) return kFastNone;
+  const std::uint32_t cloud = pick_cloud(c->cloud, state);
+  Frame f;
+  make_frame(c, cloud, state, f);
+  Best best;
+  return fast3_scan(c, cloud, f, best, scores);
+}
+
+}  // namespace hjtab::detail
 
 extern "C" {
 
@@ -379,23 +367,15 @@ hjt_status hjt_asmpc_step(const hjt_controller* c, const double* state, hjt_asmp
   const std::uint32_t n = v.h.state_dim;
   if (!finite_state(state, n)) return HJT_ERR_ARGUMENT;
   const std::uint32_t cloud = hjtab::detail::pick_cloud(v, state);
-  const bool se2 = v.h.flags == HJT_CLOUD_SE2;
-  const double cs = se2 ? std::cos(state[v.h.se2_axes[2]]) : 1.0;
-  const double sn = se2 ? std::sin(state[v.h.se2_axes[2]]) : 0.0;
   Frame f;
-  for (std::uint32_t k = 0; k < c->table_ndim; ++k) f.table[k] = coordinate_form(v, cloud, state, c->table_axes[k], cs, sn);
+  make_frame(c, cloud, state, f);
   const int px = pose_axis(v, 0), py = pose_axis(v, 1);
-  f.planar = px >= 0 && py >= 0;
-  if (f.planar) {
-    f.ox = coordinate_form(v, cloud, state, px, cs, sn);
-    f.oy = coordinate_form(v, cloud, state, py, cs, sn);
-  }
   AxisFast ax[HJT_MAX_DIMS];
   fast_axes(c->table, ax);
   const double* cost = v.cost(cloud);
   Best best;
-  bool done = false;
-  if (c->raw && c->blend_count == 1 && c->options.interpolation == HJT_INTERP_MULTILINEAR) {
+  bool done = hjtab::detail::fast3_scan(c, cloud, f, best, nullptr) != hjtab::detail::kFastNone;
+  if (!done && c->raw && c->blend_count == 1 && c->options.interpolation == HJT_INTERP_MULTILINEAR) {
     const hjtab::detail::ValueArray& va = c->table->values[c->blend_situation[0]];
     done = va.codec == HJT_CODEC_RAW_F64
                ? dispatch(c, f, ax, cost, static_cast<const double*>(va.data), best)

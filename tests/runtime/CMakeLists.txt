@@ -7,6 +7,12 @@ target_include_directories(test_runtime PRIVATE ${PROJECT_SOURCE_DIR}/runtime/sr
 if(TARGET hjtab::hjb)
   hjtab_add_test(test_runtime_controller SOURCES controller_test.cpp closed_loop_test.cpp closed_loop_solved_test.cpp
     LIBS hjtab::runtime hjtab::formats hjtab::hjb)
+  # The fast scan against a reference, on raw and compressed tables (internal entry points).
+  if(TARGET hjtab::compress)
+    hjtab_add_test(test_runtime_fast_scan SOURCES fast_scan_test.cpp
+      LIBS hjtab::runtime hjtab::formats hjtab::hjb hjtab::compress)
+    target_include_directories(test_runtime_fast_scan PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
+  endif()
   # Its own executable: it replaces malloc to count allocations.
   hjtab_add_test(test_runtime_alloc SOURCES alloc_test.cpp LIBS hjtab::runtime hjtab::formats hjtab::hjb)
 endif()

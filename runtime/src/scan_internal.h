@@ -1,0 +1,73 @@
+// Pieces shared by the AS-MPC step (controller_step.cpp) and its fast 3-D kernel (scan3.cpp):
+// the cloud-to-state transform as affine forms, obstacle penalties, the argmin record.
+#pragma once
+#include <cmath>
+#include <cstdint>
+
+#include "cloud_internal.h"
+
+namespace hjtab::detail {
+
+// z_j = a + b e1[j] + c e2[j]: one coordinate of a transformed cloud point.
+struct Form {
+  double a, b, c;
+  const double* e1;
+  const double* e2;
+};
+
+struct Frame {
+  Form table[HJT_MAX_DIMS];
+  Form ox, oy;  // the planar position, for obstacle penalties
+  bool planar;
+};
+
+struct Best {
+  double value = INFINITY;
+  std::uint32_t index = 0;
+};
+
+inline int pose_axis(const CloudView& v, int which) {
+  return v.h.flags == HJT_CLOUD_SE2 ? v.h.se2_axes[which]
+                                    : (static_cast<int>(v.h.state_dim) > which ? which : -1);
+}
+
+// The affine form of state coordinate k of the cloud transformed to `state`.
+inline Form coordinate_form(const CloudView& v, std::uint32_t cloud, const double* state,
+                            std::uint32_t k, double cs, double sn) {
+  const double* e = v.endpoints(cloud, k);
+  if (v.h.flags == HJT_CLOUD_TRANSLATE) return {state[k], 1.0, 0.0, e, e};
+  const auto& ax = v.h.se2_axes;
+  const double* ex = v.endpoints(cloud, ax[0]);
+  const double* ey = v.endpoints(cloud, ax[1]);
+  if (static_cast<int>(k) == ax[0]) return {state[ax[0]], cs, -sn, ex, ey};
+  if (static_cast<int>(k) == ax[1]) return {state[ax[1]], sn, cs, ex, ey};
+  if (static_cast<int>(k) == ax[2]) return {state[ax[2]], 1.0, 0.0, e, e};
+  return {0.0, 1.0, 0.0, e, e};  // body-frame coordinates (u, v, r) are stored absolute
+}
+
+inline double penalties(const hjt_controller* c, double px, double py) {
+  double p = 0.0;
+  for (std::uint32_t i = 0; i < c->obstacle_count; ++i) {
+    const hjt_obstacle& o = c->obstacles[i];
+    const double d = std::hypot(px - o.x, py - o.y) - o.radius;
+    p += hjt_obstacle_penalty(c->options.obstacle_weight, c->options.safety_distance, d);
+  }
+  return p;
+}
+
+// Fast path for 3-D multilinear tables (scan3.cpp): per-cloud bounds and patch buffers made at
+// create; fast3_create returns HJT_OK also when the fast path does not apply (it stays off).
+hjt_status fast3_create(hjt_controller* c);
+void fast3_destroy(hjt_controller* c);
+// Scores every point of `cloud` for frame f and takes the argmin (lowest index on ties); when
+// `scores` is non-null it also stores each point's score. Returns the path taken, kFastNone when
+// the fast path does not apply to this step (nothing written; the caller uses the general scan).
+enum FastPath { kFastNone = 0, kFastDirect = 1, kFastPatch = 2 };
+int fast3_scan(const hjt_controller* c, std::uint32_t cloud, const Frame& f, Best& best,
+               double* scores);
+// Turns the CPU-specific (AVX2) kernel on or off (tests check both); returns the old setting.
+bool fast3_use_simd(bool on);
+// The fast path's per-point scores at `state` (tests compare them with a reference evaluation).
+int asmpc_fast_scores(const hjt_controller* c, const double* state, double* scores);
+
+}  // namespace hjtab::detail
