@@ -100,6 +100,7 @@ void check_states(const Handle& h, const double* weights, const std::vector<hjt_
       }
       double ref = cost[j] + v;
       for (const auto& o : obs) ref += hjt_obstacle_penalty(10.0, 0.5, std::hypot(q[0] - o.x, q[1] - o.y) - o.radius);
+      INFO("trial " << trial << " j " << j << " path " << path << " s " << s[0] << " " << s[1] << " " << s[2]);
       REQUIRE(fast[j] == Approx(ref).margin(1e-12).epsilon(1e-12));
       best = std::min(best, ref);
     }
