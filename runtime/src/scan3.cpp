@@ -63,6 +63,7 @@ struct KAxis {
 struct KArgs {
   KAxis ax[3];
   std::int64_t s0, s1;  // strides of axes 0 and 1 (axis 2 is contiguous)
+  double ds0, ds1;      // the same as doubles (index arithmetic in double lanes is exact)
   const double* cost;
   double cw, vw, slope;
   std::uint32_t P;
@@ -182,17 +183,32 @@ __attribute__((target("avx2"))) inline __m256d lerp(__m256d p, __m256d q, __m256
   return _mm256_add_pd(p, _mm256_mul_pd(t, _mm256_sub_pd(q, p)));
 }
 
-template <typename T, bool Out, bool Store>
+// Shapes of the three forms: generic; SE(2) (axes 0, 1 rotate the same pair, axis 2 has one
+// input and c = 0); one input each with c = 0 (translation clouds). A dropped term c e2 is
+// +-0 there, so every shape gives the generic sums.
+enum Shape { kShapeGeneric = 0, kShapeSe2 = 1, kShapeSingle = 2 };
+
+template <int S>
+__attribute__((target("avx2"))) inline __m256d coordinate(const KArgs& k, int a, const double* const* in,
+                                                          std::uint32_t off) {
+  const KAxis& x = k.ax[a];
+  const __m256d e1 = _mm256_loadu_pd(in[S == kShapeSe2 && a == 1 ? 0 : 2 * a] + off);
+  const __m256d t = _mm256_add_pd(_mm256_set1_pd(x.a), _mm256_mul_pd(_mm256_set1_pd(x.b), e1));
+  if (S == kShapeSingle || (S == kShapeSe2 && a == 2)) return t;
+  const __m256d e2 = _mm256_loadu_pd(in[S == kShapeSe2 && a == 1 ? 1 : 2 * a + 1] + off);
+  return _mm256_add_pd(t, _mm256_mul_pd(_mm256_set1_pd(x.c), e2));
+}
+
+template <typename T, bool Out, bool Store, int S>
 __attribute__((target("avx2"))) inline void lanes4(const hjt_controller* c, const KArgs& k, const T* v,
                                                    const Frame& f, bool obstacles, const double* const* in,
-                                                   std::uint32_t j0, std::uint32_t valid, __m256d& best_v,
-                                                   __m256d& best_j, double* scores) {
+                                                   std::uint32_t off, std::uint32_t j0, std::uint32_t valid,
+                                                   __m256d& best_v, __m256d& best_j, double* scores) {
   __m256d w[3], cf[3], out2 = _mm256_setzero_pd();
   const __m256d zero = _mm256_setzero_pd();
   for (int a = 0; a < 3; ++a) {
     const KAxis& x = k.ax[a];
-    const __m256d t = _mm256_add_pd(_mm256_add_pd(_mm256_set1_pd(x.a), _mm256_mul_pd(_mm256_set1_pd(x.b), _mm256_loadu_pd(in[2 * a]))),
-                                    _mm256_mul_pd(_mm256_set1_pd(x.c), _mm256_loadu_pd(in[2 * a + 1])));
+    const __m256d t = coordinate<S>(k, a, in, off);
     const __m256d tc = _mm256_min_pd(_mm256_max_pd(t, zero), _mm256_set1_pd(x.top));
     if (Out) {
       const __m256d g = _mm256_min_pd(_mm256_max_pd(t, _mm256_set1_pd(x.glo)), _mm256_set1_pd(x.ghi));
@@ -205,8 +221,7 @@ __attribute__((target("avx2"))) inline void lanes4(const hjt_controller* c, cons
     cf[a] = cd;
   }
   const __m128i idx = _mm256_cvttpd_epi32(_mm256_add_pd(
-      _mm256_add_pd(_mm256_mul_pd(cf[0], _mm256_set1_pd(static_cast<double>(k.s0))),
-                    _mm256_mul_pd(cf[1], _mm256_set1_pd(static_cast<double>(k.s1)))), cf[2]));
+      _mm256_add_pd(_mm256_mul_pd(cf[0], _mm256_set1_pd(k.ds0)), _mm256_mul_pd(cf[1], _mm256_set1_pd(k.ds1))), cf[2]));
   const T* pa = v + _mm_cvtsi128_si32(idx);
   const T* pb = v + _mm_extract_epi32(idx, 1);
   const T* pc = v + _mm_extract_epi32(idx, 2);
@@ -225,7 +240,7 @@ __attribute__((target("avx2"))) inline void lanes4(const hjt_controller* c, cons
     const __m256d plus = _mm256_add_pd(val, _mm256_mul_pd(_mm256_set1_pd(k.slope), _mm256_sqrt_pd(out2)));
     val = _mm256_blendv_pd(val, plus, outside);
   }
-  __m256d s = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(k.cw), _mm256_loadu_pd(in[6])), _mm256_mul_pd(_mm256_set1_pd(k.vw), val));
+  __m256d s = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(k.cw), _mm256_loadu_pd(in[6] + off)), _mm256_mul_pd(_mm256_set1_pd(k.vw), val));
   if (obstacles || valid < 4 || Store) {
     alignas(32) double sc[4];
     _mm256_store_pd(sc, s);
@@ -245,27 +260,25 @@ __attribute__((target("avx2"))) inline void lanes4(const hjt_controller* c, cons
   best_j = _mm256_blendv_pd(best_j, j, better);
 }
 
-template <typename T, bool Out, bool Store>
+template <typename T, bool Out, bool Store, int S>
 __attribute__((target("avx2"))) Best kernel4(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f,
                                              double* scores) {
   const bool obstacles = c->obstacle_count > 0 && f.planar;
   __m256d best_v = _mm256_set1_pd(INFINITY), best_j = _mm256_setzero_pd();
   const double* in[7];
+  for (int a = 0; a < 3; ++a) in[2 * a] = k.ax[a].e1, in[2 * a + 1] = k.ax[a].e2;
+  in[6] = k.cost;
   std::uint32_t j0 = 0;
-  for (; j0 + 4 <= k.P; j0 += 4) {
-    for (int a = 0; a < 3; ++a) in[2 * a] = k.ax[a].e1 + j0, in[2 * a + 1] = k.ax[a].e2 + j0;
-    in[6] = k.cost + j0;
-    lanes4<T, Out, Store>(c, k, v, f, obstacles, in, j0, 4, best_v, best_j, scores);
-  }
-  if (j0 < k.P) {
+  for (; j0 + 4 <= k.P; j0 += 4) lanes4<T, Out, Store, S>(c, k, v, f, obstacles, in, j0, j0, 4, best_v, best_j, scores);
+  if (j0 < k.P) {  // the tail, padded with copies of the last point
     double pad[7][4];
+    const double* tail[7];
     const std::uint32_t valid = k.P - j0;
     for (int q = 0; q < 7; ++q) {
-      const double* src = q < 6 ? (q % 2 ? k.ax[q / 2].e2 : k.ax[q / 2].e1) : k.cost;
-      for (std::uint32_t l = 0; l < 4; ++l) pad[q][l] = src[j0 + (l < valid ? l : valid - 1)];
-      in[q] = pad[q];
+      for (std::uint32_t l = 0; l < 4; ++l) pad[q][l] = in[q][j0 + (l < valid ? l : valid - 1)];
+      tail[q] = pad[q];
     }
-    lanes4<T, Out, Store>(c, k, v, f, obstacles, in, j0, valid, best_v, best_j, scores);
+    lanes4<T, Out, Store, S>(c, k, v, f, obstacles, tail, 0, j0, valid, best_v, best_j, scores);
   }
   alignas(32) double bv[4], bj[4];
   _mm256_store_pd(bv, best_v);
@@ -276,6 +289,12 @@ __attribute__((target("avx2"))) Best kernel4(const hjt_controller* c, const KArg
     if (bv[l] < best.value || (bv[l] == best.value && j < best.index)) best.value = bv[l], best.index = j;
   }
   return best;
+}
+
+template <typename T, int S>
+Best shaped(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f, bool out, double* scores) {
+  if (scores) return out ? kernel4<T, true, true, S>(c, k, v, f, scores) : kernel4<T, false, true, S>(c, k, v, f, scores);
+  return out ? kernel4<T, true, false, S>(c, k, v, f, scores) : kernel4<T, false, false, S>(c, k, v, f, scores);
 }
 #endif
 
@@ -292,31 +311,57 @@ template <typename T>
 Best run(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f, bool out, double* scores) {
 #ifdef HJT_SCAN_AVX2
   if (g_use_avx2) {
-    if (scores) return out ? kernel4<T, true, true>(c, k, v, f, scores) : kernel4<T, false, true>(c, k, v, f, scores);
-    return out ? kernel4<T, true, false>(c, k, v, f, scores) : kernel4<T, false, false>(c, k, v, f, scores);
+    const KAxis* a = k.ax;
+    const bool single = a[0].e1 == a[0].e2 && a[1].e1 == a[1].e2 && a[2].e1 == a[2].e2 && a[0].c == 0 &&
+                        a[1].c == 0 && a[2].c == 0;
+    const bool se2 = a[0].e1 == a[1].e1 && a[0].e2 == a[1].e2 && a[2].e1 == a[2].e2 && a[2].c == 0;
+    if (single) return shaped<T, kShapeSingle>(c, k, v, f, out, scores);
+    if (se2) return shaped<T, kShapeSe2>(c, k, v, f, out, scores);
+    return shaped<T, kShapeGeneric>(c, k, v, f, out, scores);
   }
 #endif
   if (scores) return out ? kernel<T, true, true>(c, k, v, f, scores) : kernel<T, false, true>(c, k, v, f, scores);
   return out ? kernel<T, true, false>(c, k, v, f, scores) : kernel<T, false, false>(c, k, v, f, scores);
 }
 
-// Node g of the controller's situation blend.
-double blend_node(const hjt_controller* c, hjt_cache* cache, const std::uint32_t* g) {
+// Adds w times situation `sit`'s nodes over the patch to out (first: stores them).
+void fill_member(const hjt_controller* c, PatchSlot& p, std::uint32_t sit, double w, bool first) {
   const hjt_table* t = c->table;
-  const std::uint64_t index = g[0] * t->strides[0] + g[1] * t->strides[1] + g[2];
-  double v = 0.0;
-  for (std::uint32_t b = 0; b < c->blend_count; ++b) {
-    const std::uint32_t s = c->blend_situation[b];
-    const ValueArray& va = t->values[s];
-    double x;
-    if (va.codec == HJT_CODEC_RAW_F64) x = static_cast<const double*>(va.data)[index];
-    else if (va.codec == HJT_CODEC_RAW_F32) x = static_cast<const float*>(va.data)[index];
-    else x = node_value(t, cache, s, g);
-    v += c->blend_weight[b] * x;
-  }
-  return v;
+  const ValueArray& va = t->values[sit];
+  const std::uint32_t* m0 = p.map[0];
+  const std::uint32_t* m1 = p.map[1];
+  const std::uint32_t* m2 = p.map[2];
+  const std::uint32_t e2 = p.ext[2];
+  double* out = p.values;
+  auto put = [&](std::uint32_t i, double x) { out[i] = first ? w * x : out[i] + w * x; };
+  for (std::uint32_t i0 = 0; i0 < p.ext[0]; ++i0)
+    for (std::uint32_t i1 = 0; i1 < p.ext[1]; ++i1, out += e2) {
+      const std::uint64_t row = m0[i0] * t->strides[0] + m1[i1] * t->strides[1];
+      if (va.codec == HJT_CODEC_RAW_F64) {
+        const double* d = static_cast<const double*>(va.data) + row;
+        for (std::uint32_t i = 0; i < e2; ++i) put(i, d[m2[i]]);
+      } else if (va.codec == HJT_CODEC_RAW_F32) {
+        const float* d = static_cast<const float*>(va.data) + row;
+        for (std::uint32_t i = 0; i < e2; ++i) put(i, static_cast<double>(d[m2[i]]));
+      } else if (va.codec == HJT_CODEC_TILED) {  // one cache lookup per tile the row crosses
+        const std::uint32_t B0 = va.block[0], B1 = va.block[1], B2 = va.block[2];
+        const std::uint64_t tile01 = (m0[i0] / B0) * va.block_stride[0] + (m1[i1] / B1) * va.block_stride[1];
+        const std::uint64_t local01 = (std::uint64_t{m0[i0] % B0} * B1 + m1[i1] % B1) * B2;
+        std::uint32_t last = ~0u;
+        const double* tile = nullptr;
+        for (std::uint32_t i = 0; i < e2; ++i) {
+          const std::uint32_t b2 = m2[i] / B2;
+          if (b2 != last) tile = tile_data(t, p.cache, sit, tile01 + b2 * va.block_stride[2]), last = b2;
+          put(i, tile[local01 + m2[i] - b2 * B2]);
+        }
+      } else {
+        std::uint32_t g[3] = {m0[i0], m1[i1], 0};
+        for (std::uint32_t i = 0; i < e2; ++i) g[2] = m2[i], put(i, node_value(t, p.cache, sit, g));
+      }
+    }
 }
 
+// The patch's nodes: the blend of the controller's situations at the clamped / wrapped indices.
 void fill_patch(const hjt_controller* c, PatchSlot& p) {
   const hjt_table* t = c->table;
   for (int k = 0; k < 3; ++k) {
@@ -329,14 +374,8 @@ void fill_patch(const hjt_controller* c, PatchSlot& p) {
       p.map[k][i] = static_cast<std::uint32_t>(g);
     }
   }
-  double* out = p.values;
-  std::uint32_t g[3];
-  for (std::uint32_t i0 = 0; i0 < p.ext[0]; ++i0)
-    for (std::uint32_t i1 = 0; i1 < p.ext[1]; ++i1)
-      for (std::uint32_t i2 = 0; i2 < p.ext[2]; ++i2) {
-        g[0] = p.map[0][i0], g[1] = p.map[1][i1], g[2] = p.map[2][i2];
-        *out++ = blend_node(c, p.cache, g);
-      }
+  for (std::uint32_t b = 0; b < c->blend_count; ++b)
+    fill_member(c, p, c->blend_situation[b], c->blend_weight[b], b == 0);
 }
 
 }  // namespace
@@ -478,6 +517,7 @@ int fast3_scan(const hjt_controller* c, std::uint32_t cloud, const Frame& f, Bes
   }
   k.s0 = static_cast<std::int64_t>(t->strides[0]);
   k.s1 = static_cast<std::int64_t>(t->strides[1]);
+  k.ds0 = static_cast<double>(k.s0), k.ds1 = static_cast<double>(k.s1);
   k.cost = v.cost(cloud);
   k.cw = c->options.cost_weight;
   k.vw = c->options.value_weight;
@@ -522,6 +562,7 @@ int fast3_scan(const hjt_controller* c, std::uint32_t cloud, const Frame& f, Bes
   }
   k.s0 = std::int64_t{ext[1]} * ext[2];
   k.s1 = ext[2];
+  k.ds0 = static_cast<double>(k.s0), k.ds1 = static_cast<double>(k.s1);
   best = run(c, k, static_cast<const double*>(p->values), f, out, scores);
   __atomic_store_n(&p->busy, 0, __ATOMIC_RELEASE);
   return kFastPatch;
