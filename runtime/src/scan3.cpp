@@ -209,7 +209,8 @@ __attribute__((target("avx2"))) inline void lanes4(const hjt_controller* c, cons
   for (int a = 0; a < 3; ++a) {
     const KAxis& x = k.ax[a];
     const __m256d t = coordinate<S>(k, a, in, off);
-    const __m256d tc = _mm256_min_pd(_mm256_max_pd(t, zero), _mm256_set1_pd(x.top));
+    // Without Out the step's bounds put every t inside [kMargin, top - kMargin]: no clamp needed.
+    const __m256d tc = Out ? _mm256_min_pd(_mm256_max_pd(t, zero), _mm256_set1_pd(x.top)) : t;
     if (Out) {
       const __m256d g = _mm256_min_pd(_mm256_max_pd(t, _mm256_set1_pd(x.glo)), _mm256_set1_pd(x.ghi));
       const __m256d e = _mm256_mul_pd(_mm256_sub_pd(t, g), _mm256_set1_pd(x.h));
@@ -222,10 +223,12 @@ __attribute__((target("avx2"))) inline void lanes4(const hjt_controller* c, cons
   }
   const __m128i idx = _mm256_cvttpd_epi32(_mm256_add_pd(
       _mm256_add_pd(_mm256_mul_pd(cf[0], _mm256_set1_pd(k.ds0)), _mm256_mul_pd(cf[1], _mm256_set1_pd(k.ds1))), cf[2]));
-  const T* pa = v + _mm_cvtsi128_si32(idx);
-  const T* pb = v + _mm_extract_epi32(idx, 1);
-  const T* pc = v + _mm_extract_epi32(idx, 2);
-  const T* pd = v + _mm_extract_epi32(idx, 3);
+  alignas(16) std::int32_t ix[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(ix), idx);
+  const T* pa = v + ix[0];
+  const T* pb = v + ix[1];
+  const T* pc = v + ix[2];
+  const T* pd = v + ix[3];
   const std::int64_t s0 = k.s0, s1 = k.s1, s01 = k.s0 + k.s1;
   __m256d c000, c001, c100, c101, c010, c011, c110, c111;
   corners(pa, pb, pc, pd, c000, c001);
