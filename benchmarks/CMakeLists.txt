@@ -22,7 +22,7 @@ hjtab_benchmark(make_fields LIBS hjtab::formats)
 hjtab_benchmark(compress_benchmark LIBS hjtab::compress hjtab::formats benchmark::benchmark)
 
 # AS-MPC step latency, with the IPOPT NMPC baseline when coinor-libipopt-dev is installed.
-hjtab_benchmark(controller_benchmark LIBS benchmark::benchmark hjtab::runtime hjtab::formats hjtab::hjb)
+hjtab_benchmark(controller_benchmark LIBS benchmark::benchmark hjtab::runtime hjtab::formats hjtab::hjb hjtab::compress)
 if(TARGET controller_benchmark)
   find_package(PkgConfig QUIET)
   if(PkgConfig_FOUND)

@@ -1,5 +1,6 @@
 // AS-MPC step latency (median, p99, p99.9, max over 1e5 steps) for clouds of 100, 1000, 10000
-// points on raw float64/float32 tables, and the warm-started IPOPT NMPC step in the same run.
+// points on raw float64/float32 and compressed (tiled, blockq) tables, and the warm-started IPOPT
+// NMPC step in the same run.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -9,8 +10,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <random>
+#include <string>
+#include <time.h>
 #include <vector>
 
+#include "hjtab/compress/codec.hpp"
 #include "hjtab/formats/hjt.hpp"
 #include "hjtab/hjb/cloud.hpp"
 #include "hjtab/hjb/models.hpp"
@@ -34,8 +38,13 @@ struct Fixture {
   hjt_controller* ctrl = nullptr;
 };
 
-// The unicycle pose table (101 x 101 x 64) with one cloud of levels[0] x levels[1] points.
-Fixture make_fixture(std::size_t lv, std::size_t lw, formats::ValueType type) {
+enum Storage { kRawF64 = 0, kRawF32 = 1, kTiled = 2, kBlockq = 3 };
+const char* const kStorageName[] = {"raw f64", "raw f32", "tiled", "blockq"};
+constexpr double kTolerance = 1e-3;  // absolute, for the compressed tables (V spans 0..17)
+constexpr std::uint32_t kTile = 8, kBlock = 4;
+
+// The unicycle pose table (101 x 101 x 64) with one cloud of lv x lw points, stored as `storage`.
+Fixture make_fixture(std::size_t lv, std::size_t lw, int storage, double* ratio = nullptr) {
   static std::filesystem::path dir = [] {
     auto d = std::filesystem::temp_directory_path() / ("hjtab-bench-" + std::to_string(getpid()));
     std::filesystem::create_directories(d);
@@ -52,12 +61,26 @@ Fixture make_fixture(std::size_t lv, std::size_t lw, formats::ValueType type) {
   hjb::CloudOptions co;
   co.horizon = 0.5;
   co.levels = {lv, lw};
+  const auto type = storage == kRawF32 ? formats::ValueType::kFloat32 : formats::ValueType::kFloat64;
   auto sections = formats::table_set_sections(set, {type, "benchmark"});
+  for (auto& sec : sections) {
+    if (sec.type != HJT_SECTION_VALUES || storage < kTiled) continue;
+    compress::EncodeOptions o;
+    o.codec = storage == kTiled ? compress::Codec::kTiled : compress::Codec::kBlockq;
+    o.tolerance = kTolerance;
+    o.tile = kTile;
+    o.block = kBlock;
+    const auto e = compress::encode(g, set.table(sec.situation).values, o);
+    if (ratio) *ratio = static_cast<double>(g.size() * 8) / static_cast<double>(e.payload.size());
+    sec.codec = e.codec_id;
+    sec.payload = e.payload;
+    sec.decoded_length = g.size() * sizeof(double);
+  }
   formats::HjtSection cloud;
   cloud.type = HJT_SECTION_CLOUD;
   cloud.payload = hjb::make_cloud_section(hjb::Unicycle{}, co);
   sections.push_back(std::move(cloud));
-  const auto path = dir / ("t" + std::to_string(lv * lw) + (type == formats::ValueType::kFloat32 ? "f" : "d") + ".hjt");
+  const auto path = dir / ("t" + std::to_string(lv * lw) + "s" + std::to_string(storage) + ".hjt");
   formats::write_container(path, sections);
   Fixture f;
   hjt_status st;
@@ -95,8 +118,7 @@ const std::size_t kSizes[3][2] = {{10, 10}, {40, 25}, {100, 100}};
 
 void BM_asmpc_step(benchmark::State& state) {
   const std::size_t which = static_cast<std::size_t>(state.range(0));
-  const auto type = state.range(1) ? formats::ValueType::kFloat32 : formats::ValueType::kFloat64;
-  Fixture f = make_fixture(kSizes[which][0], kSizes[which][1], type);
+  Fixture f = make_fixture(kSizes[which][0], kSizes[which][1], static_cast<int>(state.range(1)));
   const auto states = walk_states(4096);
   std::size_t i = 0;
   for (auto _ : state) {
@@ -111,7 +133,7 @@ void BM_asmpc_step(benchmark::State& state) {
   hjt_controller_destroy(f.ctrl);
   hjt_close(f.table);
 }
-BENCHMARK(BM_asmpc_step)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_asmpc_step)->ArgsProduct({{0, 1, 2}, {kRawF64, kRawF32, kTiled, kBlockq}})->Unit(benchmark::kMicrosecond);
 
 struct Percentiles {
   double median, p99, p999, max;
@@ -123,19 +145,28 @@ Percentiles percentiles(std::vector<double> t) {
   return {at(0.5), at(0.99), at(0.999), t.back()};
 }
 
-// 1e5 individually timed steps per cloud size; prints a Markdown table. Mode 0: states along a
-// trajectory (warm cache); mode 1: independent random states (cold table cache every step).
+double thread_cpu_us() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e6 + ts.tv_nsec * 1e-3;
+}
+
+// 1e5 individually timed steps per cloud size and storage; prints a Markdown table. States along
+// a trajectory (consecutive steps see nearby cells: warm caches) or independent random states
+// (every step starts cold). "cpu" is the thread's CPU time over all 1e5 steps, per step.
 double latency_study() {
   const auto walk = walk_states(1 << 16);
   const auto random = random_states(1 << 16);
   double median_1000 = 0;
-  std::printf("| table | states | points | median [us] | p99 [us] | p99.9 [us] | max [us] | ns/point (median) |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
-  for (int mode = 0; mode < 3; ++mode)
+  std::printf("| table | states | points | median [us] | p99 [us] | p99.9 [us] | max [us] | cpu/step [us] | ns/point (median) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  const int rows[][2] = {{kRawF64, 0}, {kRawF32, 0}, {kTiled, 0}, {kBlockq, 0}, {kRawF64, 1}, {kTiled, 1}, {kBlockq, 1}};
+  for (const auto& row : rows)
     for (const auto& sz : kSizes) {
-      const int type = mode == 1 ? 1 : 0;
-      const auto& states = mode == 2 ? random : walk;
-      Fixture f = make_fixture(sz[0], sz[1], type ? formats::ValueType::kFloat32 : formats::ValueType::kFloat64);
+      const int storage = row[0];
+      const auto& states = row[1] ? random : walk;
+      double ratio = 1.0;
+      Fixture f = make_fixture(sz[0], sz[1], storage, &ratio);
       std::vector<double> t(100000);
       double sink = 0;
       for (std::size_t i = 0; i < 2000; ++i) {  // warm up caches and the branch predictor
@@ -143,6 +174,7 @@ double latency_study() {
         hjt_asmpc_step(f.ctrl, &states[3 * (i & 0xffff)], &out);
         sink += out.value;
       }
+      const double cpu0 = thread_cpu_us();
       for (std::size_t i = 0; i < t.size(); ++i) {
         hjt_asmpc_out out;
         const auto t0 = std::chrono::steady_clock::now();
@@ -151,13 +183,17 @@ double latency_study() {
         sink += out.value;
         t[i] = std::chrono::duration<double, std::micro>(t1 - t0).count();
       }
+      const double cpu = (thread_cpu_us() - cpu0) / static_cast<double>(t.size());
       benchmark::DoNotOptimize(sink);
       const Percentiles p = percentiles(t);
       const std::size_t pts = sz[0] * sz[1];
-      if (pts == 1000 && mode == 0) median_1000 = p.median;
-      std::printf("| raw %s | %s | %zu | %.3f | %.3f | %.3f | %.1f | %.2f |\n", type ? "f32" : "f64",
-                  mode == 2 ? "random" : "trajectory", pts, p.median,
-                  p.p99, p.p999, p.max, 1000.0 * p.median / pts);
+      if (pts == 1000 && storage == kRawF64 && !row[1]) median_1000 = p.median;
+      std::string name = kStorageName[storage];
+      if (storage >= kTiled) name += " (" + std::to_string(static_cast<int>(ratio + 0.5)) + "x)";
+      std::printf("| %s | %s | %zu | %.3f | %.3f | %.3f | %.1f | %.3f | %.2f |\n", name.c_str(),
+                  row[1] ? "random" : "trajectory", pts, p.median, p.p99, p.p999, p.max, cpu,
+                  1000.0 * p.median / pts);
+      std::fflush(stdout);
       hjt_controller_destroy(f.ctrl);
       hjt_close(f.table);
     }

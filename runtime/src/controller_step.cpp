@@ -374,7 +374,8 @@ hjt_status hjt_asmpc_step(const hjt_controller* c, const double* state, hjt_asmp
   fast_axes(c->table, ax);
   const double* cost = v.cost(cloud);
   Best best;
-  bool done = hjtab::detail::fast3_scan(c, cloud, f, best, nullptr) != hjtab::detail::kFastNone;
+  const bool fast = hjtab::detail::fast3_scan(c, cloud, f, best, nullptr) != hjtab::detail::kFastNone;
+  bool done = fast;
   if (!done && c->raw && c->blend_count == 1 && c->options.interpolation == HJT_INTERP_MULTILINEAR) {
     const hjtab::detail::ValueArray& va = c->table->values[c->blend_situation[0]];
     done = va.codec == HJT_CODEC_RAW_F64
@@ -392,8 +393,8 @@ hjt_status hjt_asmpc_step(const hjt_controller* c, const double* state, hjt_asmp
   std::memcpy(out->start, state, n * sizeof(double));
   double q[HJT_MAX_DIMS];
   for (std::uint32_t k = 0; k < c->table_ndim; ++k) q[k] = out->predicted[c->table_axes[k]];
-  bool outside = false;
-  out->table_value = value_generic(c, ax, q, outside);
+  bool outside = best.outside;
+  out->table_value = fast ? best.table_value : value_generic(c, ax, q, outside);
   out->running_cost = cost[j];
   out->penalty = f.planar ? penalties(c, out->predicted[px], out->predicted[py]) : 0.0;
   out->value = best.value;

@@ -23,7 +23,6 @@ typedef std::int32_t VI __attribute__((vector_size(4 * kW)));
 
 constexpr std::uint32_t kSlots = 4;             // concurrent steps served by patches
 constexpr std::uint64_t kMaxPatch = 1u << 16;   // nodes per patch (512 KiB)
-constexpr std::uint32_t kTileSlots = 8;         // decoded tiles per patch slot's cache
 constexpr double kMargin = 1e-7;                // cells of slack on the per-step bounds
 
 }  // namespace
@@ -37,8 +36,12 @@ struct PatchSlot {
   std::uint32_t ext[3];
   std::uint64_t generation;
   double* values;
-  std::uint32_t* map[3];
+  std::uint32_t* map[3];  // table node index of each patch index, per axis
+  std::uint32_t* blk[3];  // its block along the axis (TILED / BLOCKQ fills), scratch
+  std::uint32_t* loc[3];  // its index inside that block
+  std::uint32_t* bext[3]; // that block's extent (edge blocks are clipped in BLOCKQ)
   hjt_cache* cache;  // private tile cache for TILED situations
+  bool memo;         // the cache outnumbers the tiles one fill touches: pointers stay valid
 };
 
 struct Fast3 {
@@ -310,8 +313,46 @@ bool g_use_avx2 = [] {
 #endif
 }();
 
+// V at point j read from the same array with the same sums (clamped, so valid anywhere).
+template <typename T>
+double point_value(const KArgs& k, const T* v, std::uint32_t j, bool& outside) {
+  double w[3], cf[3], out2 = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    const KAxis& x = k.ax[a];
+    const double t = x.a + x.b * x.e1[j] + x.c * x.e2[j];
+    const double tc = t < 0.0 ? 0.0 : (t > x.top ? x.top : t);
+    const double g = t < x.glo ? x.glo : (t > x.ghi ? x.ghi : t);
+    const double e = (t - g) * x.h;
+    out2 += e * e;
+    double cd = static_cast<double>(static_cast<std::int64_t>(tc));
+    cd = cd > x.cell_max ? x.cell_max : cd;
+    w[a] = tc - cd;
+    cf[a] = cd;
+  }
+  const T* p = v + static_cast<std::int64_t>(cf[0] * k.ds0 + cf[1] * k.ds1 + cf[2]);
+  const std::int64_t s0 = k.s0, s1 = k.s1, s01 = k.s0 + k.s1;
+  auto lerp = [](double a, double b, double t) { return a + t * (b - a); };
+  const double q00 = lerp(p[0], p[s0], w[0]), q10 = lerp(p[s1], p[s01], w[0]);
+  const double q01 = lerp(p[1], p[s0 + 1], w[0]), q11 = lerp(p[s1 + 1], p[s01 + 1], w[0]);
+  double val = lerp(lerp(q00, q10, w[1]), lerp(q01, q11, w[1]), w[2]);
+  outside = out2 > 0;
+  if (outside) val += k.slope * std::sqrt(out2);
+  return val;
+}
+
+template <typename T>
+Best run_kernel(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f, bool out, double* scores);
+
+// The scan, then the chosen point's value from the same array (the step reports it).
 template <typename T>
 Best run(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f, bool out, double* scores) {
+  Best b = run_kernel(c, k, v, f, out, scores);
+  b.table_value = point_value(k, v, b.index, b.outside);
+  return b;
+}
+
+template <typename T>
+Best run_kernel(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f, bool out, double* scores) {
 #ifdef HJT_SCAN_AVX2
   if (g_use_avx2) {
     const KAxis* a = k.ax;
@@ -337,6 +378,17 @@ void fill_member(const hjt_controller* c, PatchSlot& p, std::uint32_t sit, doubl
   const std::uint32_t e2 = p.ext[2];
   double* out = p.values;
   auto put = [&](std::uint32_t i, double x) { out[i] = first ? w * x : out[i] + w * x; };
+  // TILED: bext holds each index's run of equal blocks along its axis; runs[k] counts them. The
+  // cache holds more slots than a patch touches tiles, so memoised pointers stay valid.
+  constexpr std::uint32_t kMemo = 64;
+  const double* memo[kMemo] = {};
+  std::uint32_t runs[3] = {1, 1, 1};
+  if (va.codec == HJT_CODEC_TILED)
+    for (int k = 0; k < 3; ++k) {
+      p.bext[k][0] = 0;
+      for (std::uint32_t i = 1; i < p.ext[k]; ++i) p.bext[k][i] = p.bext[k][i - 1] + (p.blk[k][i] != p.blk[k][i - 1]);
+      runs[k] = p.bext[k][p.ext[k] - 1] + 1;
+    }
   for (std::uint32_t i0 = 0; i0 < p.ext[0]; ++i0)
     for (std::uint32_t i1 = 0; i1 < p.ext[1]; ++i1, out += e2) {
       const std::uint64_t row = m0[i0] * t->strides[0] + m1[i1] * t->strides[1];
@@ -346,16 +398,49 @@ void fill_member(const hjt_controller* c, PatchSlot& p, std::uint32_t sit, doubl
       } else if (va.codec == HJT_CODEC_RAW_F32) {
         const float* d = static_cast<const float*>(va.data) + row;
         for (std::uint32_t i = 0; i < e2; ++i) put(i, static_cast<double>(d[m2[i]]));
-      } else if (va.codec == HJT_CODEC_TILED) {  // one cache lookup per tile the row crosses
-        const std::uint32_t B0 = va.block[0], B1 = va.block[1], B2 = va.block[2];
-        const std::uint64_t tile01 = (m0[i0] / B0) * va.block_stride[0] + (m1[i1] / B1) * va.block_stride[1];
-        const std::uint64_t local01 = (std::uint64_t{m0[i0] % B0} * B1 + m1[i1] % B1) * B2;
+      } else if (va.codec == HJT_CODEC_TILED) {  // each tile looked up once per fill (memo)
+        const std::uint32_t B1 = va.block[1], B2 = va.block[2];
+        const std::uint64_t tile01 = p.blk[0][i0] * va.block_stride[0] + p.blk[1][i1] * va.block_stride[1];
+        const std::uint64_t local01 = (std::uint64_t{p.loc[0][i0]} * B1 + p.loc[1][i1]) * B2;
+        const std::uint32_t key01 = (p.bext[0][i0] * runs[1] + p.bext[1][i1]) * runs[2];
         std::uint32_t last = ~0u;
         const double* tile = nullptr;
         for (std::uint32_t i = 0; i < e2; ++i) {
-          const std::uint32_t b2 = m2[i] / B2;
-          if (b2 != last) tile = tile_data(t, p.cache, sit, tile01 + b2 * va.block_stride[2]), last = b2;
-          put(i, tile[local01 + m2[i] - b2 * B2]);
+          const std::uint32_t b2 = p.blk[2][i];
+          if (b2 != last) {
+            const std::uint32_t key = key01 + p.bext[2][i];
+            if (key >= kMemo || !p.memo) tile = tile_data(t, p.cache, sit, tile01 + b2 * va.block_stride[2]);
+            else if (!(tile = memo[key])) tile = memo[key] = tile_data(t, p.cache, sit, tile01 + b2 * va.block_stride[2]);
+            last = b2;
+          }
+          put(i, tile[local01 + p.loc[2][i]]);
+        }
+      } else if (va.codec == HJT_CODEC_BLOCKQ) {  // blockq_node with the divisions done per axis
+        const auto* base = static_cast<const unsigned char*>(va.data);
+        const std::uint64_t b01 = p.blk[0][i0] * va.block_stride[0] + p.blk[1][i1] * va.block_stride[1];
+        for (std::uint32_t i = 0; i < e2; ++i) {
+          const std::uint64_t b = b01 + p.blk[2][i] * va.block_stride[2];
+          std::uint32_t o;
+          std::memcpy(&o, base + sizeof(hjt_blockq_header) + b * 4, sizeof o);
+          const std::uint64_t local =
+              (std::uint64_t{p.loc[0][i0]} * p.bext[1][i1] + p.loc[1][i1]) * p.bext[2][i] + p.loc[2][i];
+          float b0;
+          std::memcpy(&b0, base + o, sizeof b0);
+          const std::uint32_t bits = base[o + 4];
+          const unsigned char* data = base + o + 5;
+          double x;
+          if (bits == HJT_BLOCKQ_RAW_BITS) {
+            std::memcpy(&x, data + local * 8, sizeof x);
+          } else if (bits == 0) {
+            x = static_cast<double>(b0);
+          } else {
+            const std::uint64_t bit = local * bits;
+            std::uint64_t word;
+            std::memcpy(&word, data + bit / 8, sizeof word);  // the payload's tail pad keeps this inside
+            const std::uint64_t q = (word >> (bit % 8)) & ((std::uint64_t{1} << bits) - 1);
+            x = static_cast<double>(b0) + va.step * static_cast<double>(q);
+          }
+          put(i, x);
         }
       } else {
         std::uint32_t g[3] = {m0[i0], m1[i1], 0};
@@ -377,8 +462,16 @@ void fill_patch(const hjt_controller* c, PatchSlot& p) {
       p.map[k][i] = static_cast<std::uint32_t>(g);
     }
   }
-  for (std::uint32_t b = 0; b < c->blend_count; ++b)
+  for (std::uint32_t b = 0; b < c->blend_count; ++b) {
+    const ValueArray& va = t->values[c->blend_situation[b]];
+    if (va.codec == HJT_CODEC_TILED || va.codec == HJT_CODEC_BLOCKQ)
+      for (int k = 0; k < 3; ++k)
+        for (std::uint32_t i = 0; i < p.ext[k]; ++i) {
+          const std::uint32_t g = p.map[k][i], B = va.block[k], bk = g / B, left = t->axes[k].n - bk * B;
+          p.blk[k][i] = bk, p.loc[k][i] = g - bk * B, p.bext[k][i] = left < B ? left : B;
+        }
     fill_member(c, p, c->blend_situation[b], c->blend_weight[b], b == 0);
+  }
 }
 
 }  // namespace
@@ -437,12 +530,29 @@ hjt_status fast3_create(hjt_controller* c) {
                               codec == HJT_CODEC_BLOCKQ || codec == HJT_CODEC_TT);
   }
   if (capacity > kMaxPatch || !decodable) return HJT_OK;
+  // Tile cache per slot: four times the tiles a patch can touch, so a vehicle turning on the
+  // spot or drifting across tile borders keeps hitting.
+  std::uint64_t tiles = 1;
+  for (std::uint32_t s = 0; s < t->situation_count; ++s) {
+    const ValueArray& va = t->values[s];
+    if (va.codec != HJT_CODEC_TILED) continue;
+    std::uint64_t touch = 1;
+    for (std::uint32_t k = 0; k < 3; ++k) touch *= (F->max_ext[k] + va.block[k] - 2) / va.block[k] + 1;
+    tiles = touch > tiles ? touch : tiles;
+  }
+  const bool memo = tiles + 1 <= 64;  // wrapped rows may touch one block more
+  tiles = 4 * tiles < 128 ? 4 * tiles : 128;
   for (PatchSlot& p : F->slots) {
     p.values = static_cast<double*>(std::malloc(capacity * sizeof(double)));
-    for (std::uint32_t k = 0; k < 3; ++k)
-      p.map[k] = static_cast<std::uint32_t*>(std::malloc(F->max_ext[k] * sizeof(std::uint32_t)));
-    if (tiled) p.cache = cache_create(t, kTileSlots);
-    if (!p.values || !p.map[0] || !p.map[1] || !p.map[2] || (tiled && !p.cache)) return HJT_ERR_NO_MEMORY;
+    bool ok = true;
+    for (std::uint32_t k = 0; k < 3; ++k) {
+      std::uint32_t** arrays[4] = {&p.map[k], &p.blk[k], &p.loc[k], &p.bext[k]};
+      for (std::uint32_t** a : arrays) *a = static_cast<std::uint32_t*>(std::malloc(F->max_ext[k] * sizeof(std::uint32_t)));
+      ok = ok && p.map[k] && p.blk[k] && p.loc[k] && p.bext[k];
+    }
+    if (tiled) p.cache = cache_create(t, static_cast<std::uint32_t>(tiles));
+    p.memo = memo;
+    if (!p.values || !ok || (tiled && !p.cache)) return HJT_ERR_NO_MEMORY;
   }
   F->patch = true;
   return HJT_OK;
@@ -453,7 +563,7 @@ void fast3_destroy(hjt_controller* c) {
   if (!F) return;
   for (PatchSlot& p : F->slots) {
     std::free(p.values);
-    for (auto* m : p.map) std::free(m);
+    for (int k = 0; k < 3; ++k) std::free(p.map[k]), std::free(p.blk[k]), std::free(p.loc[k]), std::free(p.bext[k]);
     cache_destroy(p.cache);
   }
   std::free(F->emin);

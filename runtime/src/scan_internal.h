@@ -24,6 +24,8 @@ struct Frame {
 struct Best {
   double value = INFINITY;
   std::uint32_t index = 0;
+  double table_value = 0.0;  // V at the chosen point (set by the fast path)
+  bool outside = false;      // the chosen point lies outside the grid (set by the fast path)
 };
 
 inline int pose_axis(const CloudView& v, int which) {

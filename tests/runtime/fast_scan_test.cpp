@@ -77,7 +77,8 @@ void check_states(const Handle& h, const double* weights, const std::vector<hjt_
   const double* cost = ends + 3 * info.point_count;
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> ux(-6.0, 6.0), uy(-5.0, 5.0), up(-M_PI, M_PI);
-  std::vector<double> fast(info.point_count);
+  std::vector<double> fast(info.point_count), table_v(info.point_count);
+  std::vector<int> outside(info.point_count);
   for (int trial = 0; trial < 150; ++trial) {
     double s[3] = {ux(rng), uy(rng), up(rng)};
     if (trial % 5 == 0) s[2] = (trial % 10 ? 1 : -1) * (M_PI - 0.01 * trial / 5);  // near the seam
@@ -95,9 +96,12 @@ void check_states(const Handle& h, const double* weights, const std::vector<hjt_
       for (std::uint32_t b = 0; b < 2; ++b) {
         if (weights[b] == 0.0) continue;
         double vb;
-        REQUIRE(hjt_value(h.table, b, q, &vb) >= 0);
+        const hjt_status st = hjt_value(h.table, b, q, &vb);
+        REQUIRE(st >= 0);
+        outside[j] = st == HJT_OUTSIDE;
         v += weights[b] * vb;
       }
+      table_v[j] = v;
       double ref = cost[j] + v;
       for (const auto& o : obs) ref += hjt_obstacle_penalty(10.0, 0.5, std::hypot(q[0] - o.x, q[1] - o.y) - o.radius);
       INFO("trial " << trial << " j " << j << " path " << path << " s " << s[0] << " " << s[1] << " " << s[2]);
@@ -107,6 +111,8 @@ void check_states(const Handle& h, const double* weights, const std::vector<hjt_
     hjt_asmpc_out out;
     REQUIRE(hjt_asmpc_step(h.ctrl, s, &out) >= 0);
     CHECK(out.value == Approx(best).margin(1e-12).epsilon(1e-12));
+    CHECK(out.table_value == Approx(table_v[out.point]).margin(1e-12).epsilon(1e-12));
+    CHECK((out.status == HJT_OUTSIDE) == (outside[out.point] != 0));
   }
 }
 
