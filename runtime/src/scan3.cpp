@@ -21,9 +21,9 @@ typedef double VD __attribute__((vector_size(8 * kW)));
 typedef std::int64_t VL __attribute__((vector_size(8 * kW)));
 typedef std::int32_t VI __attribute__((vector_size(4 * kW)));
 
-constexpr std::uint32_t kSlots = 4;             // concurrent steps served by patches
-constexpr std::uint64_t kMaxPatch = 1u << 16;   // nodes per patch (512 KiB)
-constexpr double kMargin = 1e-7;                // cells of slack on the per-step bounds
+constexpr std::uint32_t kSlots = 4;            // concurrent steps served by patches
+constexpr std::uint64_t kMaxPatch = 1u << 16;  // nodes per patch (512 KiB)
+constexpr double kMargin = 1e-7;               // cells of slack on the per-step bounds
 
 }  // namespace
 
@@ -36,18 +36,18 @@ struct PatchSlot {
   std::uint32_t ext[3];
   std::uint64_t generation;
   double* values;
-  std::uint32_t* map[3];  // table node index of each patch index, per axis
-  std::uint32_t* blk[3];  // its block along the axis (TILED / BLOCKQ fills), scratch
-  std::uint32_t* loc[3];  // its index inside that block
-  std::uint32_t* bext[3]; // that block's extent (edge blocks are clipped in BLOCKQ)
-  hjt_cache* cache;  // private tile cache for TILED situations
-  bool memo;         // the cache outnumbers the tiles one fill touches: pointers stay valid
+  std::uint32_t* map[3];   // table node index of each patch index, per axis
+  std::uint32_t* blk[3];   // its block along the axis (TILED / BLOCKQ fills), scratch
+  std::uint32_t* loc[3];   // its index inside that block
+  std::uint32_t* bext[3];  // that block's extent (edge blocks are clipped in BLOCKQ)
+  hjt_cache* cache;        // private tile cache for TILED situations
+  bool memo;               // the cache outnumbers the tiles one fill touches: pointers stay valid
 };
 
 struct Fast3 {
   double* emin;  // cloud_count * state_dim: endpoint ranges, for the per-step bounds
   double* emax;
-  double* rxy;   // cloud_count: max planar radius (SE(2) clouds)
+  double* rxy;  // cloud_count: max planar radius (SE(2) clouds)
   std::uint32_t max_ext[3];
   bool patch;
   PatchSlot slots[kSlots];
@@ -83,9 +83,9 @@ inline VD vmax(VD a, VD b) { return a > b ? a : b; }
 // Lane body for points j0 .. j0 + kW - 1 read from in[0..5] (e1, e2 per axis) and in[6] (cost);
 // lanes at or past `valid` score +inf.
 template <typename T, bool Out, bool Store>
-inline void lanes(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f, bool obstacles,
-                  const double* const* in, std::uint32_t j0, std::uint32_t valid, VD& best_v, VL& best_j,
-                  double* scores) {
+inline void lanes(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f,
+                  bool obstacles, const double* const* in, std::uint32_t j0, std::uint32_t valid,
+                  VD& best_v, VL& best_j, double* scores) {
   VD w[3], cf[3], out2 = {};
   for (int a = 0; a < 3; ++a) {
     const KAxis& x = k.ax[a];
@@ -95,15 +95,19 @@ inline void lanes(const hjt_controller* c, const KArgs& k, const T* v, const Fra
       const VD e = (t - vmin(vmax(t, VD{} + x.glo), VD{} + x.ghi)) * x.h;
       out2 += e * e;
     }
-    const VD cd = vmin(__builtin_convertvector(__builtin_convertvector(tc, VI), VD), VD{} + x.cell_max);
+    const VD cd =
+        vmin(__builtin_convertvector(__builtin_convertvector(tc, VI), VD), VD{} + x.cell_max);
     w[a] = tc - cd;
     cf[a] = cd;
   }
-  const VI idx = __builtin_convertvector(cf[0] * static_cast<double>(k.s0) + cf[1] * static_cast<double>(k.s1) + cf[2], VI);
+  const VI idx = __builtin_convertvector(
+      cf[0] * static_cast<double>(k.s0) + cf[1] * static_cast<double>(k.s1) + cf[2], VI);
   const std::int64_t s0 = k.s0, s1 = k.s1, s01 = k.s0 + k.s1;
   const T* p0 = v + idx[0];
   const T* p1 = v + idx[1];
-  auto at = [&](std::int64_t o) -> VD { return VD{static_cast<double>(p0[o]), static_cast<double>(p1[o])}; };
+  auto at = [&](std::int64_t o) -> VD {
+    return VD{static_cast<double>(p0[o]), static_cast<double>(p1[o])};
+  };
   const VD c000 = at(0), c001 = at(1), c100 = at(s0), c101 = at(s0 + 1);
   const VD c010 = at(s1), c011 = at(s1 + 1), c110 = at(s01), c111 = at(s01 + 1);
   // Axis by axis in the order of the general kernel (axis 0 first), so the sums agree.
@@ -148,7 +152,8 @@ Best kernel(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f,
     const std::uint32_t valid = k.P - j0;
     for (int q = 0; q < 7; ++q) {
       const double* src = q < 6 ? (q % 2 ? k.ax[q / 2].e2 : k.ax[q / 2].e1) : k.cost;
-      for (int l = 0; l < kW; ++l) pad[q][l] = src[j0 + (static_cast<std::uint32_t>(l) < valid ? l : valid - 1)];
+      for (int l = 0; l < kW; ++l)
+        pad[q][l] = src[j0 + (static_cast<std::uint32_t>(l) < valid ? l : valid - 1)];
       in[q] = pad[q];
     }
     lanes<T, Out, Store>(c, k, v, f, obstacles, in, j0, valid, best_v, best_j, scores);
@@ -162,22 +167,25 @@ Best kernel(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f,
   return best;
 }
 
-
 #ifdef HJT_SCAN_AVX2
 // The same lane body, 4 points at a time with AVX2 (no FMA, so every sum rounds as above). The
 // two nodes along the contiguous axis are one 16-byte load; 4 such pairs are transposed into
 // the lower and upper corner vectors.
 template <typename T>
 __attribute__((target("avx2"))) inline __m128d pair(const T* p) {
-  if constexpr (sizeof(T) == 8) return _mm_loadu_pd(reinterpret_cast<const double*>(p));
-  else return _mm_cvtps_pd(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(p))));
+  if constexpr (sizeof(T) == 8)
+    return _mm_loadu_pd(reinterpret_cast<const double*>(p));
+  else
+    return _mm_cvtps_pd(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(p))));
 }
 
 template <typename T>
-__attribute__((target("avx2"))) inline void corners(const T* pa, const T* pb, const T* pc, const T* pd, __m256d& lo,
-                                                    __m256d& hi) {
-  const __m256d x = _mm256_insertf128_pd(_mm256_castpd128_pd256(pair(pa)), pair(pc), 1);  // a0 a1 c0 c1
-  const __m256d y = _mm256_insertf128_pd(_mm256_castpd128_pd256(pair(pb)), pair(pd), 1);  // b0 b1 d0 d1
+__attribute__((target("avx2"))) inline void corners(const T* pa, const T* pb, const T* pc,
+                                                    const T* pd, __m256d& lo, __m256d& hi) {
+  const __m256d x =
+      _mm256_insertf128_pd(_mm256_castpd128_pd256(pair(pa)), pair(pc), 1);  // a0 a1 c0 c1
+  const __m256d y =
+      _mm256_insertf128_pd(_mm256_castpd128_pd256(pair(pb)), pair(pd), 1);  // b0 b1 d0 d1
   lo = _mm256_unpacklo_pd(x, y);
   hi = _mm256_unpackhi_pd(x, y);
 }
@@ -192,7 +200,8 @@ __attribute__((target("avx2"))) inline __m256d lerp(__m256d p, __m256d q, __m256
 enum Shape { kShapeGeneric = 0, kShapeSe2 = 1, kShapeSingle = 2 };
 
 template <int S>
-__attribute__((target("avx2"))) inline __m256d coordinate(const KArgs& k, int a, const double* const* in,
+__attribute__((target("avx2"))) inline __m256d coordinate(const KArgs& k, int a,
+                                                          const double* const* in,
                                                           std::uint32_t off) {
   const KAxis& x = k.ax[a];
   const __m256d e1 = _mm256_loadu_pd(in[S == kShapeSe2 && a == 1 ? 0 : 2 * a] + off);
@@ -203,10 +212,12 @@ __attribute__((target("avx2"))) inline __m256d coordinate(const KArgs& k, int a,
 }
 
 template <typename T, bool Out, bool Store, int S>
-__attribute__((target("avx2"))) inline void lanes4(const hjt_controller* c, const KArgs& k, const T* v,
-                                                   const Frame& f, bool obstacles, const double* const* in,
-                                                   std::uint32_t off, std::uint32_t j0, std::uint32_t valid,
-                                                   __m256d& best_v, __m256d& best_j, double* scores) {
+__attribute__((target("avx2"))) inline void lanes4(const hjt_controller* c, const KArgs& k,
+                                                   const T* v, const Frame& f, bool obstacles,
+                                                   const double* const* in, std::uint32_t off,
+                                                   std::uint32_t j0, std::uint32_t valid,
+                                                   __m256d& best_v, __m256d& best_j,
+                                                   double* scores) {
   __m256d w[3], cf[3], out2 = _mm256_setzero_pd();
   const __m256d zero = _mm256_setzero_pd();
   for (int a = 0; a < 3; ++a) {
@@ -215,17 +226,21 @@ __attribute__((target("avx2"))) inline void lanes4(const hjt_controller* c, cons
     // Without Out the step's bounds put every t inside [kMargin, top - kMargin]: no clamp needed.
     const __m256d tc = Out ? _mm256_min_pd(_mm256_max_pd(t, zero), _mm256_set1_pd(x.top)) : t;
     if (Out) {
-      const __m256d g = _mm256_min_pd(_mm256_max_pd(t, _mm256_set1_pd(x.glo)), _mm256_set1_pd(x.ghi));
+      const __m256d g =
+          _mm256_min_pd(_mm256_max_pd(t, _mm256_set1_pd(x.glo)), _mm256_set1_pd(x.ghi));
       const __m256d e = _mm256_mul_pd(_mm256_sub_pd(t, g), _mm256_set1_pd(x.h));
       out2 = _mm256_add_pd(out2, _mm256_mul_pd(e, e));
     }
     // tc >= 0: truncation is the floor
-    const __m256d cd = _mm256_min_pd(_mm256_round_pd(tc, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), _mm256_set1_pd(x.cell_max));
+    const __m256d cd = _mm256_min_pd(_mm256_round_pd(tc, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC),
+                                     _mm256_set1_pd(x.cell_max));
     w[a] = _mm256_sub_pd(tc, cd);
     cf[a] = cd;
   }
-  const __m128i idx = _mm256_cvttpd_epi32(_mm256_add_pd(
-      _mm256_add_pd(_mm256_mul_pd(cf[0], _mm256_set1_pd(k.ds0)), _mm256_mul_pd(cf[1], _mm256_set1_pd(k.ds1))), cf[2]));
+  const __m128i idx =
+      _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(cf[0], _mm256_set1_pd(k.ds0)),
+                                                      _mm256_mul_pd(cf[1], _mm256_set1_pd(k.ds1))),
+                                        cf[2]));
   alignas(16) std::int32_t ix[4];
   _mm_store_si128(reinterpret_cast<__m128i*>(ix), idx);
   const T* pa = v + ix[0];
@@ -243,10 +258,12 @@ __attribute__((target("avx2"))) inline void lanes4(const hjt_controller* c, cons
   __m256d val = lerp(lerp(q00, q10, w[1]), lerp(q01, q11, w[1]), w[2]);
   if (Out) {
     const __m256d outside = _mm256_cmp_pd(out2, zero, _CMP_GT_OQ);
-    const __m256d plus = _mm256_add_pd(val, _mm256_mul_pd(_mm256_set1_pd(k.slope), _mm256_sqrt_pd(out2)));
+    const __m256d plus =
+        _mm256_add_pd(val, _mm256_mul_pd(_mm256_set1_pd(k.slope), _mm256_sqrt_pd(out2)));
     val = _mm256_blendv_pd(val, plus, outside);
   }
-  __m256d s = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(k.cw), _mm256_loadu_pd(in[6] + off)), _mm256_mul_pd(_mm256_set1_pd(k.vw), val));
+  __m256d s = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(k.cw), _mm256_loadu_pd(in[6] + off)),
+                            _mm256_mul_pd(_mm256_set1_pd(k.vw), val));
   if (obstacles || valid < 4 || Store) {
     alignas(32) double sc[4];
     _mm256_store_pd(sc, s);
@@ -260,22 +277,24 @@ __attribute__((target("avx2"))) inline void lanes4(const hjt_controller* c, cons
     for (std::uint32_t l = valid; l < 4; ++l) sc[l] = INFINITY;
     s = _mm256_load_pd(sc);
   }
-  const __m256d j = _mm256_add_pd(_mm256_set1_pd(static_cast<double>(j0)), _mm256_set_pd(3, 2, 1, 0));
+  const __m256d j =
+      _mm256_add_pd(_mm256_set1_pd(static_cast<double>(j0)), _mm256_set_pd(3, 2, 1, 0));
   const __m256d better = _mm256_cmp_pd(s, best_v, _CMP_LT_OQ);
   best_v = _mm256_blendv_pd(best_v, s, better);
   best_j = _mm256_blendv_pd(best_j, j, better);
 }
 
 template <typename T, bool Out, bool Store, int S>
-__attribute__((target("avx2"))) Best kernel4(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f,
-                                             double* scores) {
+__attribute__((target("avx2"))) Best kernel4(const hjt_controller* c, const KArgs& k, const T* v,
+                                             const Frame& f, double* scores) {
   const bool obstacles = c->obstacle_count > 0 && f.planar;
   __m256d best_v = _mm256_set1_pd(INFINITY), best_j = _mm256_setzero_pd();
   const double* in[7];
   for (int a = 0; a < 3; ++a) in[2 * a] = k.ax[a].e1, in[2 * a + 1] = k.ax[a].e2;
   in[6] = k.cost;
   std::uint32_t j0 = 0;
-  for (; j0 + 4 <= k.P; j0 += 4) lanes4<T, Out, Store, S>(c, k, v, f, obstacles, in, j0, j0, 4, best_v, best_j, scores);
+  for (; j0 + 4 <= k.P; j0 += 4)
+    lanes4<T, Out, Store, S>(c, k, v, f, obstacles, in, j0, j0, 4, best_v, best_j, scores);
   if (j0 < k.P) {  // the tail, padded with copies of the last point
     double pad[7][4];
     const double* tail[7];
@@ -292,15 +311,20 @@ __attribute__((target("avx2"))) Best kernel4(const hjt_controller* c, const KArg
   Best best;
   for (int l = 0; l < 4; ++l) {
     const auto j = static_cast<std::uint32_t>(bj[l]);
-    if (bv[l] < best.value || (bv[l] == best.value && j < best.index)) best.value = bv[l], best.index = j;
+    if (bv[l] < best.value || (bv[l] == best.value && j < best.index))
+      best.value = bv[l], best.index = j;
   }
   return best;
 }
 
 template <typename T, int S>
-Best shaped(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f, bool out, double* scores) {
-  if (scores) return out ? kernel4<T, true, true, S>(c, k, v, f, scores) : kernel4<T, false, true, S>(c, k, v, f, scores);
-  return out ? kernel4<T, true, false, S>(c, k, v, f, scores) : kernel4<T, false, false, S>(c, k, v, f, scores);
+Best shaped(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f, bool out,
+            double* scores) {
+  if (scores)
+    return out ? kernel4<T, true, true, S>(c, k, v, f, scores)
+               : kernel4<T, false, true, S>(c, k, v, f, scores);
+  return out ? kernel4<T, true, false, S>(c, k, v, f, scores)
+             : kernel4<T, false, false, S>(c, k, v, f, scores);
 }
 #endif
 
@@ -341,31 +365,37 @@ double point_value(const KArgs& k, const T* v, std::uint32_t j, bool& outside) {
 }
 
 template <typename T>
-Best run_kernel(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f, bool out, double* scores);
+Best run_kernel(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f, bool out,
+                double* scores);
 
 // The scan, then the chosen point's value from the same array (the step reports it).
 template <typename T>
-Best run(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f, bool out, double* scores) {
+Best run(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f, bool out,
+         double* scores) {
   Best b = run_kernel(c, k, v, f, out, scores);
   b.table_value = point_value(k, v, b.index, b.outside);
   return b;
 }
 
 template <typename T>
-Best run_kernel(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f, bool out, double* scores) {
+Best run_kernel(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f, bool out,
+                double* scores) {
 #ifdef HJT_SCAN_AVX2
   if (g_use_avx2) {
     const KAxis* a = k.ax;
-    const bool single = a[0].e1 == a[0].e2 && a[1].e1 == a[1].e2 && a[2].e1 == a[2].e2 && a[0].c == 0 &&
-                        a[1].c == 0 && a[2].c == 0;
+    const bool single = a[0].e1 == a[0].e2 && a[1].e1 == a[1].e2 && a[2].e1 == a[2].e2 &&
+                        a[0].c == 0 && a[1].c == 0 && a[2].c == 0;
     const bool se2 = a[0].e1 == a[1].e1 && a[0].e2 == a[1].e2 && a[2].e1 == a[2].e2 && a[2].c == 0;
     if (single) return shaped<T, kShapeSingle>(c, k, v, f, out, scores);
     if (se2) return shaped<T, kShapeSe2>(c, k, v, f, out, scores);
     return shaped<T, kShapeGeneric>(c, k, v, f, out, scores);
   }
 #endif
-  if (scores) return out ? kernel<T, true, true>(c, k, v, f, scores) : kernel<T, false, true>(c, k, v, f, scores);
-  return out ? kernel<T, true, false>(c, k, v, f, scores) : kernel<T, false, false>(c, k, v, f, scores);
+  if (scores)
+    return out ? kernel<T, true, true>(c, k, v, f, scores)
+               : kernel<T, false, true>(c, k, v, f, scores);
+  return out ? kernel<T, true, false>(c, k, v, f, scores)
+             : kernel<T, false, false>(c, k, v, f, scores);
 }
 
 // Adds w times situation `sit`'s nodes over the patch to out (first: stores them).
@@ -386,7 +416,8 @@ void fill_member(const hjt_controller* c, PatchSlot& p, std::uint32_t sit, doubl
   if (va.codec == HJT_CODEC_TILED)
     for (int k = 0; k < 3; ++k) {
       p.bext[k][0] = 0;
-      for (std::uint32_t i = 1; i < p.ext[k]; ++i) p.bext[k][i] = p.bext[k][i - 1] + (p.blk[k][i] != p.blk[k][i - 1]);
+      for (std::uint32_t i = 1; i < p.ext[k]; ++i)
+        p.bext[k][i] = p.bext[k][i - 1] + (p.blk[k][i] != p.blk[k][i - 1]);
       runs[k] = p.bext[k][p.ext[k] - 1] + 1;
     }
   for (std::uint32_t i0 = 0; i0 < p.ext[0]; ++i0)
@@ -400,7 +431,8 @@ void fill_member(const hjt_controller* c, PatchSlot& p, std::uint32_t sit, doubl
         for (std::uint32_t i = 0; i < e2; ++i) put(i, static_cast<double>(d[m2[i]]));
       } else if (va.codec == HJT_CODEC_TILED) {  // each tile looked up once per fill (memo)
         const std::uint32_t B1 = va.block[1], B2 = va.block[2];
-        const std::uint64_t tile01 = p.blk[0][i0] * va.block_stride[0] + p.blk[1][i1] * va.block_stride[1];
+        const std::uint64_t tile01 =
+            p.blk[0][i0] * va.block_stride[0] + p.blk[1][i1] * va.block_stride[1];
         const std::uint64_t local01 = (std::uint64_t{p.loc[0][i0]} * B1 + p.loc[1][i1]) * B2;
         const std::uint32_t key01 = (p.bext[0][i0] * runs[1] + p.bext[1][i1]) * runs[2];
         std::uint32_t last = ~0u;
@@ -409,21 +441,25 @@ void fill_member(const hjt_controller* c, PatchSlot& p, std::uint32_t sit, doubl
           const std::uint32_t b2 = p.blk[2][i];
           if (b2 != last) {
             const std::uint32_t key = key01 + p.bext[2][i];
-            if (key >= kMemo || !p.memo) tile = tile_data(t, p.cache, sit, tile01 + b2 * va.block_stride[2]);
-            else if (!(tile = memo[key])) tile = memo[key] = tile_data(t, p.cache, sit, tile01 + b2 * va.block_stride[2]);
+            if (key >= kMemo || !p.memo)
+              tile = tile_data(t, p.cache, sit, tile01 + b2 * va.block_stride[2]);
+            else if (!(tile = memo[key]))
+              tile = memo[key] = tile_data(t, p.cache, sit, tile01 + b2 * va.block_stride[2]);
             last = b2;
           }
           put(i, tile[local01 + p.loc[2][i]]);
         }
       } else if (va.codec == HJT_CODEC_BLOCKQ) {  // blockq_node with the divisions done per axis
         const auto* base = static_cast<const unsigned char*>(va.data);
-        const std::uint64_t b01 = p.blk[0][i0] * va.block_stride[0] + p.blk[1][i1] * va.block_stride[1];
+        const std::uint64_t b01 =
+            p.blk[0][i0] * va.block_stride[0] + p.blk[1][i1] * va.block_stride[1];
         for (std::uint32_t i = 0; i < e2; ++i) {
           const std::uint64_t b = b01 + p.blk[2][i] * va.block_stride[2];
           std::uint32_t o;
           std::memcpy(&o, base + sizeof(hjt_blockq_header) + b * 4, sizeof o);
           const std::uint64_t local =
-              (std::uint64_t{p.loc[0][i0]} * p.bext[1][i1] + p.loc[1][i1]) * p.bext[2][i] + p.loc[2][i];
+              (std::uint64_t{p.loc[0][i0]} * p.bext[1][i1] + p.loc[1][i1]) * p.bext[2][i] +
+              p.loc[2][i];
           float b0;
           std::memcpy(&b0, base + o, sizeof b0);
           const std::uint32_t bits = base[o + 4];
@@ -436,7 +472,8 @@ void fill_member(const hjt_controller* c, PatchSlot& p, std::uint32_t sit, doubl
           } else {
             const std::uint64_t bit = local * bits;
             std::uint64_t word;
-            std::memcpy(&word, data + bit / 8, sizeof word);  // the payload's tail pad keeps this inside
+            std::memcpy(&word, data + bit / 8,
+                        sizeof word);  // the payload's tail pad keeps this inside
             const std::uint64_t q = (word >> (bit % 8)) & ((std::uint64_t{1} << bits) - 1);
             x = static_cast<double>(b0) + va.step * static_cast<double>(q);
           }
@@ -457,8 +494,10 @@ void fill_patch(const hjt_controller* c, PatchSlot& p) {
     const std::int64_t n = a.n;
     for (std::uint32_t i = 0; i < p.ext[k]; ++i) {
       std::int64_t g = p.origin[k] + i;
-      if (a.periodic) g = ((g % n) + n) % n;
-      else g = g < 0 ? 0 : (g >= n ? n - 1 : g);
+      if (a.periodic)
+        g = ((g % n) + n) % n;
+      else
+        g = g < 0 ? 0 : (g >= n ? n - 1 : g);
       p.map[k][i] = static_cast<std::uint32_t>(g);
     }
   }
@@ -467,7 +506,8 @@ void fill_patch(const hjt_controller* c, PatchSlot& p) {
     if (va.codec == HJT_CODEC_TILED || va.codec == HJT_CODEC_BLOCKQ)
       for (int k = 0; k < 3; ++k)
         for (std::uint32_t i = 0; i < p.ext[k]; ++i) {
-          const std::uint32_t g = p.map[k][i], B = va.block[k], bk = g / B, left = t->axes[k].n - bk * B;
+          const std::uint32_t g = p.map[k][i], B = va.block[k], bk = g / B,
+                              left = t->axes[k].n - bk * B;
           p.blk[k][i] = bk, p.loc[k][i] = g - bk * B, p.bext[k][i] = left < B ? left : B;
         }
     fill_member(c, p, c->blend_situation[b], c->blend_weight[b], b == 0);
@@ -480,8 +520,8 @@ hjt_status fast3_create(hjt_controller* c) {
   const hjt_table* t = c->table;
   const CloudView& v = c->cloud;
   const std::uint32_t n = v.h.state_dim, P = v.h.point_count, C = v.h.cloud_count;
-  if (t->ndim != 3 || c->options.interpolation != HJT_INTERP_MULTILINEAR || t->node_count >= (1ull << 31) ||
-      std::uint64_t{C} * n > (1u << 22))
+  if (t->ndim != 3 || c->options.interpolation != HJT_INTERP_MULTILINEAR ||
+      t->node_count >= (1ull << 31) || std::uint64_t{C} * n > (1u << 22))
     return HJT_OK;
   for (std::uint32_t k = 0; k < 3; ++k)
     if (t->axes[k].n < 2) return HJT_OK;
@@ -507,7 +547,8 @@ hjt_status fast3_create(hjt_controller* c) {
       const double* ex = v.endpoints(q, v.h.se2_axes[0]);
       const double* ey = v.endpoints(q, v.h.se2_axes[1]);
       double r2 = 0.0;
-      for (std::uint32_t j = 0; j < P; ++j) r2 = ex[j] * ex[j] + ey[j] * ey[j] > r2 ? ex[j] * ex[j] + ey[j] * ey[j] : r2;
+      for (std::uint32_t j = 0; j < P; ++j)
+        r2 = ex[j] * ex[j] + ey[j] * ey[j] > r2 ? ex[j] * ex[j] + ey[j] * ey[j] : r2;
       F->rxy[q] = std::sqrt(r2);
       rmax = F->rxy[q] > rmax ? F->rxy[q] : rmax;
     }
@@ -517,7 +558,8 @@ hjt_status fast3_create(hjt_controller* c) {
   for (std::uint32_t k = 0; k < 3; ++k) {
     const int d = static_cast<int>(c->table_axes[k]);
     const bool planar = se2 && (d == v.h.se2_axes[0] || d == v.h.se2_axes[1]);
-    const double width = (planar ? 2.0 * rmax : width_state[d]) * t->axes[k].inv_spacing + 2 * kMargin;
+    const double width =
+        (planar ? 2.0 * rmax : width_state[d]) * t->axes[k].inv_spacing + 2 * kMargin;
     if (!(width < 1e6)) return HJT_OK;
     F->max_ext[k] = static_cast<std::uint32_t>(width) + 3;
     capacity *= F->max_ext[k];
@@ -526,8 +568,9 @@ hjt_status fast3_create(hjt_controller* c) {
   for (std::uint32_t s = 0; s < t->situation_count; ++s) {
     const std::uint32_t codec = t->values[s].codec;
     tiled = tiled || codec == HJT_CODEC_TILED;
-    decodable = decodable && (codec == HJT_CODEC_RAW_F64 || codec == HJT_CODEC_RAW_F32 || codec == HJT_CODEC_TILED ||
-                              codec == HJT_CODEC_BLOCKQ || codec == HJT_CODEC_TT);
+    decodable = decodable &&
+                (codec == HJT_CODEC_RAW_F64 || codec == HJT_CODEC_RAW_F32 ||
+                 codec == HJT_CODEC_TILED || codec == HJT_CODEC_BLOCKQ || codec == HJT_CODEC_TT);
   }
   if (capacity > kMaxPatch || !decodable) return HJT_OK;
   // Tile cache per slot: four times the tiles a patch can touch, so a vehicle turning on the
@@ -537,7 +580,8 @@ hjt_status fast3_create(hjt_controller* c) {
     const ValueArray& va = t->values[s];
     if (va.codec != HJT_CODEC_TILED) continue;
     std::uint64_t touch = 1;
-    for (std::uint32_t k = 0; k < 3; ++k) touch *= (F->max_ext[k] + va.block[k] - 2) / va.block[k] + 1;
+    for (std::uint32_t k = 0; k < 3; ++k)
+      touch *= (F->max_ext[k] + va.block[k] - 2) / va.block[k] + 1;
     tiles = touch > tiles ? touch : tiles;
   }
   const bool memo = tiles + 1 <= 64;  // wrapped rows may touch one block more
@@ -547,7 +591,8 @@ hjt_status fast3_create(hjt_controller* c) {
     bool ok = true;
     for (std::uint32_t k = 0; k < 3; ++k) {
       std::uint32_t** arrays[4] = {&p.map[k], &p.blk[k], &p.loc[k], &p.bext[k]};
-      for (std::uint32_t** a : arrays) *a = static_cast<std::uint32_t*>(std::malloc(F->max_ext[k] * sizeof(std::uint32_t)));
+      for (std::uint32_t** a : arrays)
+        *a = static_cast<std::uint32_t*>(std::malloc(F->max_ext[k] * sizeof(std::uint32_t)));
       ok = ok && p.map[k] && p.blk[k] && p.loc[k] && p.bext[k];
     }
     if (tiled) p.cache = cache_create(t, static_cast<std::uint32_t>(tiles));
@@ -563,7 +608,8 @@ void fast3_destroy(hjt_controller* c) {
   if (!F) return;
   for (PatchSlot& p : F->slots) {
     std::free(p.values);
-    for (int k = 0; k < 3; ++k) std::free(p.map[k]), std::free(p.blk[k]), std::free(p.loc[k]), std::free(p.bext[k]);
+    for (int k = 0; k < 3; ++k)
+      std::free(p.map[k]), std::free(p.blk[k]), std::free(p.loc[k]), std::free(p.bext[k]);
     cache_destroy(p.cache);
   }
   std::free(F->emin);
@@ -583,7 +629,8 @@ bool fast3_use_simd(bool on) {
   return was;
 }
 
-int fast3_scan(const hjt_controller* c, std::uint32_t cloud, const Frame& f, Best& best, double* scores) {
+int fast3_scan(const hjt_controller* c, std::uint32_t cloud, const Frame& f, Best& best,
+               double* scores) {
   Fast3* F = c->fast3;
   if (!F) return kFastNone;
   const hjt_table* t = c->table;
@@ -638,8 +685,9 @@ int fast3_scan(const hjt_controller* c, std::uint32_t cloud, const Frame& f, Bes
   k.P = v.h.point_count;
   if (c->raw && c->blend_count == 1 && !seam) {
     const ValueArray& va = t->values[c->blend_situation[0]];
-    best = va.codec == HJT_CODEC_RAW_F64 ? run(c, k, static_cast<const double*>(va.data), f, out, scores)
-                                         : run(c, k, static_cast<const float*>(va.data), f, out, scores);
+    best = va.codec == HJT_CODEC_RAW_F64
+               ? run(c, k, static_cast<const double*>(va.data), f, out, scores)
+               : run(c, k, static_cast<const float*>(va.data), f, out, scores);
     return kFastDirect;
   }
   if (!F->patch) return kFastNone;
@@ -659,7 +707,8 @@ int fast3_scan(const hjt_controller* c, std::uint32_t cloud, const Frame& f, Bes
     }
   if (!p) return kFastNone;  // more concurrent steps than slots: the general scan
   const bool same = p->valid && p->generation == c->blend_generation &&
-                    std::memcmp(p->origin, origin, sizeof origin) == 0 && std::memcmp(p->ext, ext, sizeof ext) == 0;
+                    std::memcmp(p->origin, origin, sizeof origin) == 0 &&
+                    std::memcmp(p->ext, ext, sizeof ext) == 0;
   if (!same) {
     std::memcpy(p->origin, origin, sizeof origin);
     std::memcpy(p->ext, ext, sizeof ext);

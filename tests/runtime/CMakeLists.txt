@@ -15,4 +15,8 @@ if(TARGET hjtab::hjb)
   endif()
   # Its own executable: it replaces malloc to count allocations.
   hjtab_add_test(test_runtime_alloc SOURCES alloc_test.cpp LIBS hjtab::runtime hjtab::formats hjtab::hjb)
+  if(TARGET hjtab::compress)
+    target_link_libraries(test_runtime_alloc PRIVATE hjtab::compress)
+    target_compile_definitions(test_runtime_alloc PRIVATE HJTAB_TEST_COMPRESS)
+  endif()
 endif()

@@ -16,7 +16,8 @@ using test::open_controller;
 namespace {
 
 Grid grid() {
-  return Grid({{"x", -5.0, 5.0, 41, false, "m"}, {"y", -4.0, 4.0, 33, false, "m"},
+  return Grid({{"x", -5.0, 5.0, 41, false, "m"},
+               {"y", -4.0, 4.0, 33, false, "m"},
                {"psi", -M_PI, M_PI, 32, true, "rad"}});
 }
 
@@ -64,7 +65,8 @@ struct Counts {
 };
 
 // Every point's score from the fast path equals cost + sum_b w_b hjt_value_b + penalties.
-void check_states(const Handle& h, const double* weights, const std::vector<hjt_obstacle>& obs, Counts& n) {
+void check_states(const Handle& h, const double* weights, const std::vector<hjt_obstacle>& obs,
+                  Counts& n) {
   hjt_cloud_info info;
   REQUIRE(hjt_controller_cloud(h.ctrl, &info) == HJT_OK);
   hjt_section_view cs{};
@@ -82,7 +84,7 @@ void check_states(const Handle& h, const double* weights, const std::vector<hjt_
   for (int trial = 0; trial < 150; ++trial) {
     double s[3] = {ux(rng), uy(rng), up(rng)};
     if (trial % 5 == 0) s[2] = (trial % 10 ? 1 : -1) * (M_PI - 0.01 * trial / 5);  // near the seam
-    if (trial % 7 == 0) s[0] *= 0.3, s[1] *= 0.3;                                   // well inside
+    if (trial % 7 == 0) s[0] *= 0.3, s[1] *= 0.3;                                  // well inside
     const int path = detail::asmpc_fast_scores(h.ctrl, s, fast.data());
     REQUIRE(path != detail::kFastNone);
     (path == detail::kFastDirect ? n.direct : n.patch) += 1;
@@ -90,7 +92,8 @@ void check_states(const Handle& h, const double* weights, const std::vector<hjt_
     const double cs = std::cos(s[2]), sn = std::sin(s[2]);
     double best = INFINITY;
     for (std::uint32_t j = 0; j < info.point_count; ++j) {
-      const double ex = ends[j], ey = ends[info.point_count + j], ep = ends[2 * info.point_count + j];
+      const double ex = ends[j], ey = ends[info.point_count + j],
+                   ep = ends[2 * info.point_count + j];
       const double q[3] = {s[0] + cs * ex - sn * ey, s[1] + sn * ex + cs * ey, s[2] + ep};
       double v = 0.0;
       for (std::uint32_t b = 0; b < 2; ++b) {
@@ -103,8 +106,10 @@ void check_states(const Handle& h, const double* weights, const std::vector<hjt_
       }
       table_v[j] = v;
       double ref = cost[j] + v;
-      for (const auto& o : obs) ref += hjt_obstacle_penalty(10.0, 0.5, std::hypot(q[0] - o.x, q[1] - o.y) - o.radius);
-      INFO("trial " << trial << " j " << j << " path " << path << " s " << s[0] << " " << s[1] << " " << s[2]);
+      for (const auto& o : obs)
+        ref += hjt_obstacle_penalty(10.0, 0.5, std::hypot(q[0] - o.x, q[1] - o.y) - o.radius);
+      INFO("trial " << trial << " j " << j << " path " << path << " s " << s[0] << " " << s[1]
+                    << " " << s[2]);
       REQUIRE(fast[j] == Approx(ref).margin(1e-12).epsilon(1e-12));
       best = std::min(best, ref);
     }
@@ -136,20 +141,24 @@ void check_table(const std::filesystem::path& path, bool raw) {
     detail::fast3_use_simd(was);
     INFO("direct " << n.direct << " patch " << n.patch);
     CHECK(n.patch > 0);
-    if (raw) CHECK(n.direct > 0);  // single raw situation away from the seam
-    else CHECK(n.direct == 0);
+    if (raw)
+      CHECK(n.direct > 0);  // single raw situation away from the seam
+    else
+      CHECK(n.direct == 0);
   }
 }
 
 }  // namespace
 
-TEST_CASE("fast AS-MPC scan equals a point-by-point reference on raw tables", "[runtime][fast_scan]") {
+TEST_CASE("fast AS-MPC scan equals a point-by-point reference on raw tables",
+          "[runtime][fast_scan]") {
   test::TempDir dir;
   check_table(write_table(dir, "f64.hjt", 0), true);
   check_table(write_table(dir, "f32.hjt", 1), true);
 }
 
-TEST_CASE("fast AS-MPC scan equals a point-by-point reference on compressed tables", "[runtime][fast_scan]") {
+TEST_CASE("fast AS-MPC scan equals a point-by-point reference on compressed tables",
+          "[runtime][fast_scan]") {
   test::TempDir dir;
   check_table(write_table(dir, "tiled.hjt", 2), false);
   check_table(write_table(dir, "blockq.hjt", 3), false);
