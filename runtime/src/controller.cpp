@@ -42,7 +42,8 @@ hjt_controller* hjt_controller_create(const hjt_table* t, const hjt_controller_o
       o.situation >= t->situation_count || o.table_axes_count > HJT_MAX_DIMS ||
       !(std::isfinite(o.value_weight) && std::isfinite(o.cost_weight)) ||
       !(std::isfinite(o.obstacle_weight) && o.obstacle_weight >= 0) ||
-      !(std::isfinite(o.safety_distance) && o.safety_distance > 0) || o.max_obstacles > (1u << 16)) {
+      !(std::isfinite(o.safety_distance) && o.safety_distance > 0) ||
+      o.max_obstacles > (1u << 16) || o.ras_switches > 1) {
     st = HJT_ERR_ARGUMENT;
     return nullptr;
   }
@@ -69,12 +70,14 @@ hjt_controller* hjt_controller_create(const hjt_table* t, const hjt_controller_o
   }
   c->raw = true;
   for (std::uint32_t s = 0; s < t->situation_count; ++s)
-    if (t->values[s].codec != HJT_CODEC_RAW_F64 && t->values[s].codec != HJT_CODEC_RAW_F32) c->raw = false;
+    if (t->values[s].codec != HJT_CODEC_RAW_F64 && t->values[s].codec != HJT_CODEC_RAW_F32)
+      c->raw = false;
   c->blend_count = 1;
   c->blend_situation[0] = o.situation;
   c->blend_weight[0] = 1.0;
   c->obstacles = static_cast<hjt_obstacle*>(std::calloc(o.max_obstacles + 1, sizeof(hjt_obstacle)));
-  c->scratch_index = static_cast<std::uint32_t*>(std::calloc(t->situation_count, sizeof(std::uint32_t)));
+  c->scratch_index =
+      static_cast<std::uint32_t*>(std::calloc(t->situation_count, sizeof(std::uint32_t)));
   c->scratch_distance = static_cast<double*>(std::calloc(t->situation_count, sizeof(double)));
   if (!c->obstacles || !c->scratch_index || !c->scratch_distance) {
     st = HJT_ERR_NO_MEMORY;
@@ -126,7 +129,8 @@ hjt_status hjt_controller_set_params(hjt_controller* c, const double* params) {
     c->scratch_distance[best] = d;
     c->scratch_index[best] = x;
   }
-  if (want == 1 || c->scratch_distance[0] == 0.0) return hjt_controller_set_situation(c, c->scratch_index[0]);
+  if (want == 1 || c->scratch_distance[0] == 0.0)
+    return hjt_controller_set_situation(c, c->scratch_index[0]);
   double sum = 0;
   for (std::uint32_t i = 0; i < want; ++i) sum += 1.0 / c->scratch_distance[i];
   ++c->blend_generation;
@@ -138,7 +142,8 @@ hjt_status hjt_controller_set_params(hjt_controller* c, const double* params) {
   return HJT_OK;
 }
 
-hjt_status hjt_controller_set_obstacles(hjt_controller* c, const hjt_obstacle* obstacles, uint32_t count) {
+hjt_status hjt_controller_set_obstacles(hjt_controller* c, const hjt_obstacle* obstacles,
+                                        uint32_t count) {
   if (!c || count > c->options.max_obstacles || (count > 0 && !obstacles)) return HJT_ERR_ARGUMENT;
   for (std::uint32_t i = 0; i < count; ++i)
     if (!(std::isfinite(obstacles[i].x) && std::isfinite(obstacles[i].y) &&
@@ -159,7 +164,7 @@ hjt_status hjt_controller_cloud(const hjt_controller* c, hjt_cloud_info* info) {
   if (!c || !info) return HJT_ERR_ARGUMENT;
   const hjt_cloud_header& h = c->cloud.h;
   *info = {h.state_dim, h.control_dim, h.point_count, h.segment_count, h.alphabet_size,
-           h.ras_steps, h.family_dim, h.cloud_count, h.flags, h.horizon};
+           h.ras_steps, h.family_dim,  h.cloud_count, h.flags,         h.horizon};
   return HJT_OK;
 }
 

@@ -44,7 +44,8 @@ inline double locate(const AxisFast& a, double x, std::uint64_t& o0, std::uint64
     double t = (x - a.lo) * a.inv_spacing;
     const double turns = t * a.inv_n;
     // floor without a libm call (baseline x86-64 has no inline floor); |turns| < 2^62 here
-    double fl = (std::fabs(turns) < 4.0e18) ? static_cast<double>(static_cast<std::int64_t>(turns)) : 0.0;
+    double fl =
+        (std::fabs(turns) < 4.0e18) ? static_cast<double>(static_cast<std::int64_t>(turns)) : 0.0;
     if (fl > turns) fl -= 1.0;
     t -= a.n * fl;
     if (t >= a.n || t < 0.0) t = 0.0;  // rounding of a tiny negative t
@@ -71,13 +72,16 @@ inline double locate(const AxisFast& a, double x, std::uint64_t& o0, std::uint64
 void fast_axes(const hjt_table* t, AxisFast* f) {
   for (std::uint32_t k = 0; k < t->ndim; ++k) {
     const RuntimeAxis& a = t->axes[k];
-    f[k] = {a.lo, a.hi, a.inv_spacing, static_cast<double>(a.n), 1.0 / a.n,
-            a.periodic ? a.n - 1 : a.n - 2, a.periodic, t->strides[k]};
+    f[k] = {a.lo,          a.hi,
+            a.inv_spacing, static_cast<double>(a.n),
+            1.0 / a.n,     a.periodic ? a.n - 1 : a.n - 2,
+            a.periodic,    t->strides[k]};
   }
 }
 
 template <typename T, int D>
-inline double multilinear(const T* v, const std::uint64_t* o0, const std::uint64_t* o1, const double* w) {
+inline double multilinear(const T* v, const std::uint64_t* o0, const std::uint64_t* o1,
+                          const double* w) {
   // Gather the 2^D corners (bit k = upper on axis k), then lerp axis by axis: 2^D - 1 lerps.
   double c[1 << D];
   for (int i = 0; i < (1 << D); ++i) {
@@ -92,13 +96,15 @@ inline double multilinear(const T* v, const std::uint64_t* o0, const std::uint64
 
 double node_value(const hjt_table* t, std::uint32_t s, std::uint64_t index) {
   const hjtab::detail::ValueArray& va = t->values[s];
-  return va.codec == HJT_CODEC_RAW_F64 ? static_cast<const double*>(va.data)[index]
-                                       : static_cast<double>(static_cast<const float*>(va.data)[index]);
+  return va.codec == HJT_CODEC_RAW_F64
+             ? static_cast<const double*>(va.data)[index]
+             : static_cast<double>(static_cast<const float*>(va.data)[index]);
 }
 
 // Seed Proposition 3 on the Kuhn simplex of the cell: the n + 1 nodes nearest along the sorted
 // fractional coordinates, gradient from the simplex's edges, inverse-distance blend of V_i.
-double simplex_value(const hjt_controller* c, std::uint32_t s, const AxisFast* ax, const double* q) {
+double simplex_value(const hjt_controller* c, std::uint32_t s, const AxisFast* ax,
+                     const double* q) {
   const hjt_table* t = c->table;
   const std::uint32_t d = t->ndim;
   std::uint64_t o0[HJT_MAX_DIMS], o1[HJT_MAX_DIMS];
@@ -285,10 +291,18 @@ template <typename T>
 bool dispatch(const hjt_controller* c, const Frame& f, const AxisFast* ax, const double* cost,
               const T* values, Best& best) {
   switch (c->table_ndim) {
-    case 1: best = scan_fast<T, 1>(c, f, ax, cost, values); return true;
-    case 2: best = scan_fast<T, 2>(c, f, ax, cost, values); return true;
-    case 3: best = scan_fast<T, 3>(c, f, ax, cost, values); return true;
-    case 4: best = scan_fast<T, 4>(c, f, ax, cost, values); return true;
+    case 1:
+      best = scan_fast<T, 1>(c, f, ax, cost, values);
+      return true;
+    case 2:
+      best = scan_fast<T, 2>(c, f, ax, cost, values);
+      return true;
+    case 3:
+      best = scan_fast<T, 3>(c, f, ax, cost, values);
+      return true;
+    case 4:
+      best = scan_fast<T, 4>(c, f, ax, cost, values);
+      return true;
   }
   return false;
 }
@@ -299,9 +313,11 @@ Best scan_generic(const hjt_controller* c, const Frame& f, const AxisFast* ax, c
   Best best;
   for (std::uint32_t j = 0; j < P; ++j) {
     double q[HJT_MAX_DIMS];
-    for (std::uint32_t k = 0; k < d; ++k) q[k] = f.table[k].a + f.table[k].b * f.table[k].e1[j] + f.table[k].c * f.table[k].e2[j];
+    for (std::uint32_t k = 0; k < d; ++k)
+      q[k] = f.table[k].a + f.table[k].b * f.table[k].e1[j] + f.table[k].c * f.table[k].e2[j];
     bool outside;
-    double score = c->options.cost_weight * cost[j] + c->options.value_weight * value_generic(c, ax, q, outside);
+    double score = c->options.cost_weight * cost[j] +
+                   c->options.value_weight * value_generic(c, ax, q, outside);
     if (obstacles)
       score += penalties(c, f.ox.a + f.ox.b * f.ox.e1[j] + f.ox.c * f.ox.e2[j],
                          f.oy.a + f.oy.b * f.oy.e1[j] + f.oy.c * f.oy.e2[j]);
@@ -323,6 +339,19 @@ double state_distance(const hjt_controller* c, const double* a, const double* b)
   return std::sqrt(d2);
 }
 
+// min over constant controls b of the distance from `target` to w moved by b for k sub-steps.
+double forward_miss(const hjt_controller* c, std::uint32_t cloud, const double* w, std::uint32_t k,
+                    const double* target) {
+  double miss = INFINITY;
+  for (std::uint32_t b = 0; b < c->cloud.h.alphabet_size; ++b) {
+    double z[HJT_MAX_DIMS];
+    transform_point(c->cloud, w, c->cloud.path(cloud, b, k), z);
+    const double d = state_distance(c, z, target);
+    if (d < miss) miss = d;
+  }
+  return miss;
+}
+
 bool finite_state(const double* x, std::uint32_t n) {
   for (std::uint32_t k = 0; k < n; ++k)
     if (!std::isfinite(x[k])) return false;
@@ -335,7 +364,8 @@ void make_frame(const hjt_controller* c, std::uint32_t cloud, const double* stat
   const bool se2 = v.h.flags == HJT_CLOUD_SE2;
   const double cs = se2 ? std::cos(state[v.h.se2_axes[2]]) : 1.0;
   const double sn = se2 ? std::sin(state[v.h.se2_axes[2]]) : 0.0;
-  for (std::uint32_t k = 0; k < c->table_ndim; ++k) f.table[k] = coordinate_form(v, cloud, state, c->table_axes[k], cs, sn);
+  for (std::uint32_t k = 0; k < c->table_ndim; ++k)
+    f.table[k] = coordinate_form(v, cloud, state, c->table_axes[k], cs, sn);
   const int px = pose_axis(v, 0), py = pose_axis(v, 1);
   f.planar = px >= 0 && py >= 0;
   if (f.planar) {
@@ -374,9 +404,11 @@ hjt_status hjt_asmpc_step(const hjt_controller* c, const double* state, hjt_asmp
   fast_axes(c->table, ax);
   const double* cost = v.cost(cloud);
   Best best;
-  const bool fast = hjtab::detail::fast3_scan(c, cloud, f, best, nullptr) != hjtab::detail::kFastNone;
+  const bool fast =
+      hjtab::detail::fast3_scan(c, cloud, f, best, nullptr) != hjtab::detail::kFastNone;
   bool done = fast;
-  if (!done && c->raw && c->blend_count == 1 && c->options.interpolation == HJT_INTERP_MULTILINEAR) {
+  if (!done && c->raw && c->blend_count == 1 &&
+      c->options.interpolation == HJT_INTERP_MULTILINEAR) {
     const hjtab::detail::ValueArray& va = c->table->values[c->blend_situation[0]];
     done = va.codec == HJT_CODEC_RAW_F64
                ? dispatch(c, f, ax, cost, static_cast<const double*>(va.data), best)
@@ -407,7 +439,8 @@ hjt_status hjt_asmpc_step(const hjt_controller* c, const double* state, hjt_asmp
   std::memset(out->control, 0, sizeof out->control);
   for (std::uint32_t s = 0; s < v.h.segment_count; ++s)
     for (std::uint32_t m = 0; m < v.h.control_dim; ++m)
-      out->controls[s * v.h.control_dim + m] = v.alphabet[std::uint64_t{seq[s]} * v.h.control_dim + m];
+      out->controls[s * v.h.control_dim + m] =
+          v.alphabet[std::uint64_t{seq[s]} * v.h.control_dim + m];
   for (std::uint32_t m = 0; m < v.h.control_dim; ++m) out->control[m] = out->controls[m];
   out->status = outside ? HJT_OUTSIDE : HJT_OK;
   return out->status;
@@ -433,13 +466,16 @@ hjt_status hjt_rasmpc_substep(const hjt_controller* c, const hjt_asmpc_out* plan
     } else {
       // Distance from z* to the forward set of w over the remaining time: zero iff w lies in the
       // (cloud-approximated) backward attainable set of z*.
-      miss = INFINITY;
-      for (std::uint32_t b = 0; b < K; ++b) {
-        double z[HJT_MAX_DIMS];
-        transform_point(v, w, v.path(cloud, b, remaining), z);
-        const double d = state_distance(c, z, plan->predicted);
-        if (d < miss) miss = d;
-      }
+      miss = forward_miss(c, cloud, w, remaining, plan->predicted);
+      // One switch after m sub-steps: b for m, then the best constant control for the rest (the
+      // stored sub-step samples compose by the cloud's transform, exact for invariant models).
+      for (std::uint32_t m = 1; c->options.ras_switches && m < remaining; ++m)
+        for (std::uint32_t b = 0; b < K; ++b) {
+          double y[HJT_MAX_DIMS];
+          transform_point(v, w, v.path(cloud, b, m), y);
+          const double d = forward_miss(c, cloud, y, remaining - m, plan->predicted);
+          if (d < miss) miss = d;
+        }
     }
     if (miss < best) {
       best = miss;
@@ -448,7 +484,8 @@ hjt_status hjt_rasmpc_substep(const hjt_controller* c, const hjt_asmpc_out* plan
     }
   }
   std::memset(out, 0, sizeof *out);
-  for (std::uint32_t m = 0; m < v.h.control_dim; ++m) out->control[m] = v.alphabet[std::uint64_t{best_a} * v.h.control_dim + m];
+  for (std::uint32_t m = 0; m < v.h.control_dim; ++m)
+    out->control[m] = v.alphabet[std::uint64_t{best_a} * v.h.control_dim + m];
   out->alphabet_index = best_a;
   std::memcpy(out->target, best_target, n * sizeof(double));
   out->miss = best;

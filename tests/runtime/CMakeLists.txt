@@ -6,6 +6,7 @@ target_include_directories(test_runtime PRIVATE ${PROJECT_SOURCE_DIR}/runtime/sr
 # Controller tests build clouds with hjb's generator (offline side) and fly them with the runtime.
 if(TARGET hjtab::hjb)
   hjtab_add_test(test_runtime_controller SOURCES controller_test.cpp closed_loop_test.cpp closed_loop_solved_test.cpp
+    ras_switch_test.cpp
     LIBS hjtab::runtime hjtab::formats hjtab::hjb)
   # The fast scan against a reference, on raw and compressed tables (internal entry points).
   if(TARGET hjtab::compress)

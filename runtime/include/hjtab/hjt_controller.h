@@ -33,6 +33,10 @@ typedef struct hjt_controller_options {
   double safety_distance;  /* d_s: the penalty is zero, its minimum, from d_s outward */
   /* RAS-MPC metric: weight of each state coordinate in re-steering distances (0 drops it). */
   double ras_weights[HJT_MAX_DIMS];
+  /* RAS-MPC backward set of z*: 0 = constant controls over the remaining sub-steps (K^2 work per
+   * sub-step); 1 = also piecewise-constant ones with one switch at a sub-step boundary
+   * (K^2 (1 + K (N_T - i - 1)) transforms at sub-step i). */
+  uint32_t ras_switches;
 } hjt_controller_options;
 
 /* Defaults: first cloud, multilinear, nearest, situation 0, identity axes, weights 1, no
@@ -90,8 +94,10 @@ typedef struct hjt_ras_out {
 
 /* RAS-MPC sub-step i (1..ras_steps) of the plan made by hjt_asmpc_step: from the sensed `state`,
  * picks the alphabet control whose sub-step endpoint z_i lies closest to the backward attainable
- * set of z* (the distance from z* to the forward set of z_i over the remaining time); at i =
- * ras_steps it is the endpoint closest to z*. Work: alphabet_size^2 per call. */
+ * set of z* (the distance from z* to the forward set of z_i over the remaining time, under
+ * constant controls or, with options.ras_switches = 1, also controls switching once at a
+ * sub-step boundary); at i = ras_steps it is the endpoint closest to z*. Work: alphabet_size^2
+ * per call (times 1 + alphabet_size (ras_steps - i - 1) with one switch). */
 hjt_status hjt_rasmpc_substep(const hjt_controller* controller, const hjt_asmpc_out* plan,
                               uint32_t i, const double* state, hjt_ras_out* out);
 
