@@ -145,19 +145,25 @@ Percentiles percentiles(std::vector<double> t) {
   return {at(0.5), at(0.99), at(0.999), t.back()};
 }
 
-double thread_cpu_us() {
+double cpu_us(clockid_t clock) {
   timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  clock_gettime(clock, &ts);
   return ts.tv_sec * 1e6 + ts.tv_nsec * 1e-3;
 }
+double thread_cpu_us() { return cpu_us(CLOCK_THREAD_CPUTIME_ID); }
+double process_cpu_us() { return cpu_us(CLOCK_PROCESS_CPUTIME_ID); }  // IPOPT may use threads
 
 // 1e5 individually timed steps per cloud size and storage; prints a Markdown table. States along
 // a trajectory (consecutive steps see nearby cells: warm caches) or independent random states
 // (every step starts cold). "cpu" is the thread's CPU time over all 1e5 steps, per step.
-double latency_study() {
+struct Step1000 {
+  double median = 0, cpu = 0;
+};
+
+Step1000 latency_study() {
   const auto walk = walk_states(1 << 16);
   const auto random = random_states(1 << 16);
-  double median_1000 = 0;
+  Step1000 ref;
   std::printf("| table | states | points | median [us] | p99 [us] | p99.9 [us] | max [us] | cpu/step [us] | ns/point (median) |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   const int rows[][2] = {{kRawF64, 0}, {kRawF32, 0}, {kTiled, 0}, {kBlockq, 0}, {kRawF64, 1}, {kTiled, 1}, {kBlockq, 1}};
@@ -187,7 +193,7 @@ double latency_study() {
       benchmark::DoNotOptimize(sink);
       const Percentiles p = percentiles(t);
       const std::size_t pts = sz[0] * sz[1];
-      if (pts == 1000 && storage == kRawF64 && !row[1]) median_1000 = p.median;
+      if (pts == 1000 && storage == kRawF64 && !row[1]) ref = {p.median, cpu};
       std::string name = kStorageName[storage];
       if (storage >= kTiled) name += " (" + std::to_string(static_cast<int>(ratio + 0.5)) + "x)";
       std::printf("| %s | %s | %zu | %.3f | %.3f | %.3f | %.1f | %.3f | %.2f |\n", name.c_str(),
@@ -197,27 +203,29 @@ double latency_study() {
       hjt_controller_destroy(f.ctrl);
       hjt_close(f.table);
     }
-  return median_1000;
+  return ref;
 }
 
 #ifdef HJTAB_HAVE_IPOPT
-void ipopt_study(double asmpc_median_us) {
+void ipopt_study(double asmpc_median_us, double asmpc_cpu_us) {
   bench::NmpcSettings s;
   bench::IpoptNmpc nmpc(s);
   double x[3] = {-3.0, -2.0, 0.5};
-  std::vector<double> t;
+  std::vector<double> t, cpu;
   std::vector<int> iters;
   double cold = 0;
   int failures = 0;
   for (int k = 0; k < 150; ++k) {
     double u[2];
     int it = 0;
+    const double c0 = process_cpu_us();
     const auto t0 = std::chrono::steady_clock::now();
     failures += !nmpc.solve(x, u, &it);
     const auto t1 = std::chrono::steady_clock::now();
+    const double c1 = process_cpu_us();
     const double us = std::chrono::duration<double, std::micro>(t1 - t0).count();
     if (k == 0) cold = us;
-    else t.push_back(us), iters.push_back(it);
+    else t.push_back(us), cpu.push_back(c1 - c0), iters.push_back(it);
     const double h = s.horizon / s.steps;  // apply the first control for one stage (exact arc)
     const double lx = std::abs(u[1]) < 1e-12 ? u[0] * h : u[0] / u[1] * std::sin(u[1] * h);
     const double ly = std::abs(u[1]) < 1e-12 ? 0.0 : u[0] / u[1] * (1 - std::cos(u[1] * h));
@@ -226,15 +234,16 @@ void ipopt_study(double asmpc_median_us) {
     x[2] += u[1] * h;
   }
   const Percentiles p = percentiles(t);
+  const Percentiles pc = percentiles(cpu);
   std::sort(iters.begin(), iters.end());
   std::printf("\nIPOPT NMPC (unicycle, N = 20 over 2 s, RK4 multiple shooting, warm-started), 149 warm steps:\n");
-  std::printf("| solver | median [us] | p99 [us] | max [us] | cold first solve [us] | median iterations | failures |\n");
-  std::printf("|---|---|---|---|---|---|---|\n");
-  std::printf("| IPOPT %s | %.0f | %.0f | %.0f | %.0f | %d | %d |\n", "3.11 (MUMPS, L-BFGS)", p.median, p.p99, p.max, cold,
-              iters[iters.size() / 2], failures);
+  std::printf("| solver | median [us] | p99 [us] | max [us] | cpu median [us] | cold first solve [us] | median iterations | failures |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  std::printf("| IPOPT %s | %.0f | %.0f | %.0f | %.0f | %.0f | %d | %d |\n", "3.11 (MUMPS, L-BFGS)", p.median, p.p99, p.max,
+              pc.median, cold, iters[iters.size() / 2], failures);
   std::printf("final distance to target: %.3f m\n", std::hypot(x[0], x[1]));
-  std::printf("speed-up of the 1000-point AS-MPC step over the warm IPOPT step (medians): %.0fx\n",
-              p.median / asmpc_median_us);
+  std::printf("speed-up of the 1000-point AS-MPC step over the warm IPOPT step (medians): %.0fx wall, %.0fx cpu\n",
+              p.median / asmpc_median_us, pc.median / asmpc_cpu_us);
 }
 #endif
 
@@ -242,9 +251,9 @@ void ipopt_study(double asmpc_median_us) {
 
 int main(int argc, char** argv) {
   if (!std::getenv("HJTAB_BENCH_SKIP_LATENCY")) {
-    const double m = latency_study();
+    const Step1000 m = latency_study();
 #ifdef HJTAB_HAVE_IPOPT
-    ipopt_study(m);
+    ipopt_study(m.median, m.cpu);
 #else
     (void)m;
     std::printf("(built without IPOPT: no NMPC baseline)\n");
