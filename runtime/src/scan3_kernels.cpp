@@ -123,8 +123,8 @@ template <typename T>
 __attribute__((target("avx2"))) inline __m128d pair(const T* p) {
   if constexpr (sizeof(T) == 8)
     return _mm_loadu_pd(reinterpret_cast<const double*>(p));
-  else
-    return _mm_cvtps_pd(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(p))));
+  else  // two floats, 4-aligned: copied, not read through a double pointer
+    return _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p))));
 }
 
 template <typename T>
@@ -279,6 +279,7 @@ Best shaped(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f,
 // Whether this CPU runs the AVX2 kernel (tests may turn it off to check the portable one).
 bool g_use_avx2 = [] {
 #ifdef HJT_SCAN_AVX2
+  __builtin_cpu_init();  // this runs as a constructor: the CPU model may not be read yet
   return __builtin_cpu_supports("avx2") != 0;
 #else
   return false;
