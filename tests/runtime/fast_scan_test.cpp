@@ -27,7 +27,9 @@ double field(const double* x, double shift) {
 }
 
 // Two situations (parameter c = 0 and 1) and a cloud of 7 x 5 controls (35 points: a tail).
-std::filesystem::path write_table(const test::TempDir& dir, const std::string& name, int codec) {
+// translate: an integrator3d cloud (TRANSLATE: z moves along the periodic axis) instead.
+std::filesystem::path write_table(const test::TempDir& dir, const std::string& name, int codec,
+                                  bool translate = false) {
   const Grid g = grid();
   TableSet set(g, {"c"});
   set.add({0.0}, test::table_of(g, [](const double* x) { return field(x, 0.0); }));
@@ -35,9 +37,10 @@ std::filesystem::path write_table(const test::TempDir& dir, const std::string& n
   set.outside_slope = 2.0;
   hjb::CloudOptions co;
   co.horizon = 1.0;
-  co.levels = {7, 5};
+  co.levels = translate ? std::vector<std::size_t>{3, 5, 3} : std::vector<std::size_t>{7, 5};
   co.max_step = 0.05;
-  co.control_weights = {0.1, 0.05};
+  co.control_weights =
+      translate ? std::vector<double>{0.1, 0.05, 0.05} : std::vector<double>{0.1, 0.05};
   const auto type = codec == 1 ? formats::ValueType::kFloat32 : formats::ValueType::kFloat64;
   auto sections = formats::table_set_sections(set, {type, "test"});
   for (auto& s : sections) {
@@ -53,7 +56,8 @@ std::filesystem::path write_table(const test::TempDir& dir, const std::string& n
   }
   formats::HjtSection cloud;
   cloud.type = HJT_SECTION_CLOUD;
-  cloud.payload = hjb::make_cloud_section(hjb::Unicycle{}, co);
+  cloud.payload = translate ? hjb::make_cloud_section(hjb::Integrator3{}, co)
+                            : hjb::make_cloud_section(hjb::Unicycle{}, co);
   sections.push_back(std::move(cloud));
   const auto path = dir.path() / name;
   formats::write_container(path, sections);
@@ -65,8 +69,8 @@ struct Counts {
 };
 
 // Every point's score from the fast path equals cost + sum_b w_b hjt_value_b + penalties.
-void check_states(const Handle& h, const double* weights, const std::vector<hjt_obstacle>& obs,
-                  Counts& n) {
+void check_states(bool translate, const Handle& h, const double* weights,
+                  const std::vector<hjt_obstacle>& obs, Counts& n) {
   hjt_cloud_info info;
   REQUIRE(hjt_controller_cloud(h.ctrl, &info) == HJT_OK);
   hjt_section_view cs{};
@@ -94,7 +98,8 @@ void check_states(const Handle& h, const double* weights, const std::vector<hjt_
     for (std::uint32_t j = 0; j < info.point_count; ++j) {
       const double ex = ends[j], ey = ends[info.point_count + j],
                    ep = ends[2 * info.point_count + j];
-      const double q[3] = {s[0] + cs * ex - sn * ey, s[1] + sn * ex + cs * ey, s[2] + ep};
+      const double q[3] = {translate ? s[0] + ex : s[0] + cs * ex - sn * ey,
+                           translate ? s[1] + ey : s[1] + sn * ex + cs * ey, s[2] + ep};
       double v = 0.0;
       for (std::uint32_t b = 0; b < 2; ++b) {
         if (weights[b] == 0.0) continue;
@@ -121,7 +126,7 @@ void check_states(const Handle& h, const double* weights, const std::vector<hjt_
   }
 }
 
-void check_table(const std::filesystem::path& path, bool raw) {
+void check_table(const std::filesystem::path& path, bool raw, bool translate = false) {
   for (const bool simd : {true, false}) {
     const bool was = detail::fast3_use_simd(simd);
     hjt_controller_options o;
@@ -130,14 +135,14 @@ void check_table(const std::filesystem::path& path, bool raw) {
     Handle h = open_controller(path, &o);
     Counts n;
     const double one[2] = {1.0, 0.0};
-    check_states(h, one, {}, n);
+    check_states(translate, h, one, {}, n);
     // A blend of both situations (inverse distance: 0.7 / 0.3) and two obstacles.
     const double c = 0.3;
     REQUIRE(hjt_controller_set_params(h.ctrl, &c) == HJT_OK);
     const std::vector<hjt_obstacle> obs = {{0.5, 0.2, 0.4}, {-1.0, 1.0, 0.3}};
     REQUIRE(hjt_controller_set_obstacles(h.ctrl, obs.data(), 2) == HJT_OK);
     const double blend[2] = {(1 / 0.3) / (1 / 0.3 + 1 / 0.7), (1 / 0.7) / (1 / 0.3 + 1 / 0.7)};
-    check_states(h, blend, obs, n);
+    check_states(translate, h, blend, obs, n);
     detail::fast3_use_simd(was);
     INFO("direct " << n.direct << " patch " << n.patch);
     CHECK(n.patch > 0);
@@ -155,6 +160,7 @@ TEST_CASE("fast AS-MPC scan equals a point-by-point reference on raw tables",
   test::TempDir dir;
   check_table(write_table(dir, "f64.hjt", 0), true);
   check_table(write_table(dir, "f32.hjt", 1), true);
+  check_table(write_table(dir, "translate.hjt", 0, true), true, true);
 }
 
 TEST_CASE("fast AS-MPC scan equals a point-by-point reference on compressed tables",
