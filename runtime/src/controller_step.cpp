@@ -1,5 +1,5 @@
-// The AS-MPC step and RAS-MPC sub-step: transform the cloud, score every point, take the argmin.
-// A templated kernel reads raw float64/float32 tables directly; other codecs go through hjt_value.
+// The AS-MPC step: transform the cloud, score every point, take the argmin. 3-D multilinear
+// tables take the fast scan (scan3.cpp); others a templated raw loop or hjt_value per point.
 #include <cmath>
 #include <cstring>
 
@@ -10,26 +10,13 @@ namespace {
 using hjtab::detail::Best;
 using hjtab::detail::CloudView;
 using hjtab::detail::coordinate_form;
+using hjtab::detail::finite_state;
 using hjtab::detail::Form;
 using hjtab::detail::Frame;
 using hjtab::detail::penalties;
 using hjtab::detail::pose_axis;
 using hjtab::detail::RuntimeAxis;
-
-// Same transform applied to one stored state p (cloud frame) -> out (world frame).
-void transform_point(const CloudView& v, const double* state, const double* p, double* out) {
-  const std::uint32_t n = v.h.state_dim;
-  if (v.h.flags == HJT_CLOUD_TRANSLATE) {
-    for (std::uint32_t k = 0; k < n; ++k) out[k] = state[k] + p[k];
-    return;
-  }
-  const auto& ax = v.h.se2_axes;
-  const double cs = std::cos(state[ax[2]]), sn = std::sin(state[ax[2]]);
-  for (std::uint32_t k = 0; k < n; ++k) out[k] = p[k];
-  out[ax[0]] = state[ax[0]] + cs * p[ax[0]] - sn * p[ax[1]];
-  out[ax[1]] = state[ax[1]] + sn * p[ax[0]] + cs * p[ax[1]];
-  out[ax[2]] = state[ax[2]] + p[ax[2]];
-}
+using hjtab::detail::transform_point;
 
 struct AxisFast {
   double lo, hi, inv_spacing, n, inv_n;
@@ -326,38 +313,6 @@ Best scan_generic(const hjt_controller* c, const Frame& f, const AxisFast* ax, c
   return best;
 }
 
-// Weighted distance between two states, wrapping the heading of SE(2) clouds.
-double state_distance(const hjt_controller* c, const double* a, const double* b) {
-  const CloudView& v = c->cloud;
-  double d2 = 0.0;
-  for (std::uint32_t k = 0; k < v.h.state_dim; ++k) {
-    double e = a[k] - b[k];
-    if (v.h.flags == HJT_CLOUD_SE2 && static_cast<int>(k) == v.h.se2_axes[2])
-      e = std::remainder(e, 2.0 * M_PI);
-    d2 += c->options.ras_weights[k] * e * e;
-  }
-  return std::sqrt(d2);
-}
-
-// min over constant controls b of the distance from `target` to w moved by b for k sub-steps.
-double forward_miss(const hjt_controller* c, std::uint32_t cloud, const double* w, std::uint32_t k,
-                    const double* target) {
-  double miss = INFINITY;
-  for (std::uint32_t b = 0; b < c->cloud.h.alphabet_size; ++b) {
-    double z[HJT_MAX_DIMS];
-    transform_point(c->cloud, w, c->cloud.path(cloud, b, k), z);
-    const double d = state_distance(c, z, target);
-    if (d < miss) miss = d;
-  }
-  return miss;
-}
-
-bool finite_state(const double* x, std::uint32_t n) {
-  for (std::uint32_t k = 0; k < n; ++k)
-    if (!std::isfinite(x[k])) return false;
-  return true;
-}
-
 // The cloud `cloud` transformed to `state`, as affine forms per table axis and planar position.
 void make_frame(const hjt_controller* c, std::uint32_t cloud, const double* state, Frame& f) {
   const CloudView& v = c->cloud;
@@ -444,52 +399,6 @@ hjt_status hjt_asmpc_step(const hjt_controller* c, const double* state, hjt_asmp
   for (std::uint32_t m = 0; m < v.h.control_dim; ++m) out->control[m] = out->controls[m];
   out->status = outside ? HJT_OUTSIDE : HJT_OK;
   return out->status;
-}
-
-hjt_status hjt_rasmpc_substep(const hjt_controller* c, const hjt_asmpc_out* plan, uint32_t i,
-                              const double* state, hjt_ras_out* out) {
-  if (!c || !plan || !state || !out) return HJT_ERR_ARGUMENT;
-  const CloudView& v = c->cloud;
-  const std::uint32_t n = v.h.state_dim, nt = v.h.ras_steps, K = v.h.alphabet_size;
-  if (nt == 0 || i < 1 || i > nt || !finite_state(state, n)) return HJT_ERR_ARGUMENT;
-  const std::uint32_t cloud = hjtab::detail::pick_cloud(v, state);
-  const std::uint32_t remaining = nt - i;  // sub-steps left after this one
-  double best = INFINITY;
-  std::uint32_t best_a = 0;
-  double best_target[HJT_MAX_DIMS] = {0};
-  for (std::uint32_t a = 0; a < K; ++a) {
-    double w[HJT_MAX_DIMS];
-    transform_point(v, state, v.path(cloud, a, 1), w);
-    double miss;
-    if (remaining == 0) {
-      miss = state_distance(c, w, plan->predicted);
-    } else {
-      // Distance from z* to the forward set of w over the remaining time: zero iff w lies in the
-      // (cloud-approximated) backward attainable set of z*.
-      miss = forward_miss(c, cloud, w, remaining, plan->predicted);
-      // One switch after m sub-steps: b for m, then the best constant control for the rest (the
-      // stored sub-step samples compose by the cloud's transform, exact for invariant models).
-      for (std::uint32_t m = 1; c->options.ras_switches && m < remaining; ++m)
-        for (std::uint32_t b = 0; b < K; ++b) {
-          double y[HJT_MAX_DIMS];
-          transform_point(v, w, v.path(cloud, b, m), y);
-          const double d = forward_miss(c, cloud, y, remaining - m, plan->predicted);
-          if (d < miss) miss = d;
-        }
-    }
-    if (miss < best) {
-      best = miss;
-      best_a = a;
-      std::memcpy(best_target, w, n * sizeof(double));
-    }
-  }
-  std::memset(out, 0, sizeof *out);
-  for (std::uint32_t m = 0; m < v.h.control_dim; ++m)
-    out->control[m] = v.alphabet[std::uint64_t{best_a} * v.h.control_dim + m];
-  out->alphabet_index = best_a;
-  std::memcpy(out->target, best_target, n * sizeof(double));
-  out->miss = best;
-  return HJT_OK;
 }
 
 hjt_status hjt_controller_value(const hjt_controller* c, const double* state, double* value) {

@@ -1,4 +1,4 @@
-// Pieces shared by the AS-MPC step (controller_step.cpp) and its fast 3-D kernel (scan3.cpp):
+// Pieces shared by the AS-MPC step (controller_step.cpp), RAS-MPC (ras.cpp) and the fast 3-D scan:
 // the cloud-to-state transform as affine forms, obstacle penalties, the argmin record.
 #pragma once
 #include <cmath>
@@ -45,6 +45,27 @@ inline Form coordinate_form(const CloudView& v, std::uint32_t cloud, const doubl
   if (static_cast<int>(k) == ax[1]) return {state[ax[1]], sn, cs, ex, ey};
   if (static_cast<int>(k) == ax[2]) return {state[ax[2]], 1.0, 0.0, e, e};
   return {0.0, 1.0, 0.0, e, e};  // body-frame coordinates (u, v, r) are stored absolute
+}
+
+// Same transform applied to one stored state p (cloud frame) -> out (world frame).
+inline void transform_point(const CloudView& v, const double* state, const double* p, double* out) {
+  const std::uint32_t n = v.h.state_dim;
+  if (v.h.flags == HJT_CLOUD_TRANSLATE) {
+    for (std::uint32_t k = 0; k < n; ++k) out[k] = state[k] + p[k];
+    return;
+  }
+  const auto& ax = v.h.se2_axes;
+  const double cs = std::cos(state[ax[2]]), sn = std::sin(state[ax[2]]);
+  for (std::uint32_t k = 0; k < n; ++k) out[k] = p[k];
+  out[ax[0]] = state[ax[0]] + cs * p[ax[0]] - sn * p[ax[1]];
+  out[ax[1]] = state[ax[1]] + sn * p[ax[0]] + cs * p[ax[1]];
+  out[ax[2]] = state[ax[2]] + p[ax[2]];
+}
+
+inline bool finite_state(const double* x, std::uint32_t n) {
+  for (std::uint32_t k = 0; k < n; ++k)
+    if (!std::isfinite(x[k])) return false;
+  return true;
 }
 
 inline double penalties(const hjt_controller* c, double px, double py) {
