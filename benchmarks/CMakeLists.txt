@@ -24,6 +24,7 @@ hjtab_benchmark(compress_benchmark LIBS hjtab::compress hjtab::formats benchmark
 # AS-MPC step latency, with the IPOPT NMPC baseline when coinor-libipopt-dev is installed.
 hjtab_benchmark(controller_benchmark LIBS benchmark::benchmark hjtab::runtime hjtab::formats hjtab::hjb hjtab::compress)
 if(TARGET controller_benchmark)
+  target_include_directories(controller_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
   find_package(PkgConfig QUIET)
   if(PkgConfig_FOUND)
     pkg_check_modules(IPOPT IMPORTED_TARGET ipopt)

@@ -19,6 +19,7 @@
 #include "hjtab/hjb/cloud.hpp"
 #include "hjtab/hjb/models.hpp"
 #include "hjtab/hjtab.h"
+#include "scan_internal.h"  // fast3_simd_level: HJTAB_BENCH_SIMD_LEVEL picks the kernel
 #ifdef HJTAB_HAVE_IPOPT
 #include "compare/ipopt_nmpc.hpp"
 #endif
@@ -250,6 +251,7 @@ void ipopt_study(double asmpc_median_us, double asmpc_cpu_us) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (const char* level = std::getenv("HJTAB_BENCH_SIMD_LEVEL")) hjtab::detail::fast3_simd_level(std::atoi(level));
   if (!std::getenv("HJTAB_BENCH_SKIP_LATENCY")) {
     const Step1000 m = latency_study();
 #ifdef HJTAB_HAVE_IPOPT

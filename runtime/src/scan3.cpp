@@ -264,7 +264,7 @@ void fast3_destroy(hjt_controller* c) {
   c->fast3 = nullptr;
 }
 
-bool fast3_use_simd(bool on) { return scan3_use_avx2(on); }
+int fast3_simd_level(int level) { return scan3_simd_level(level); }
 
 int fast3_scan(const hjt_controller* c, std::uint32_t cloud, const Frame& f, Best& best,
                double* scores) {

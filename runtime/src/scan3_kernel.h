@@ -31,7 +31,29 @@ Best scan3_run(const hjt_controller* c, const KArgs& k, const double* v, const F
                double* scores);
 Best scan3_run(const hjt_controller* c, const KArgs& k, const float* v, const Frame& f, bool out,
                double* scores);
-// Turns the AVX2 kernel on (where the CPU has it) or off; returns the previous setting.
-bool scan3_use_avx2(bool on);
+// Selects the kernel: 0 portable, 1 AVX2, 2 AVX-512F, capped at what the CPU has; returns the
+// previous level.
+int scan3_simd_level(int level);
+
+// Shapes of the three forms: generic; SE(2) (axes 0, 1 rotate the same pair, axis 2 has one
+// input and c = 0); one input each with c = 0 (translation clouds). A dropped term c e2 is
+// +-0 there, so every shape gives the generic sums.
+enum Shape { kShapeGeneric = 0, kShapeSe2 = 1, kShapeSingle = 2 };
+inline int kernel_shape(const KArgs& k) {
+  const KAxis* a = k.ax;
+  if (a[0].e1 == a[0].e2 && a[1].e1 == a[1].e2 && a[2].e1 == a[2].e2 && a[0].c == 0 &&
+      a[1].c == 0 && a[2].c == 0)
+    return kShapeSingle;
+  if (a[0].e1 == a[1].e1 && a[0].e2 == a[1].e2 && a[2].e1 == a[2].e2 && a[2].c == 0)
+    return kShapeSe2;
+  return kShapeGeneric;
+}
+
+// The AVX-512F kernel (scan3_avx512.cpp) and whether this CPU runs it.
+bool scan3_avx512_available();
+Best scan3_avx512(const hjt_controller* c, const KArgs& k, const double* v, const Frame& f,
+                  bool out, double* scores);
+Best scan3_avx512(const hjt_controller* c, const KArgs& k, const float* v, const Frame& f, bool out,
+                  double* scores);
 
 }  // namespace hjtab::detail

@@ -142,11 +142,6 @@ __attribute__((target("avx2"))) inline __m256d lerp(__m256d p, __m256d q, __m256
   return _mm256_add_pd(p, _mm256_mul_pd(t, _mm256_sub_pd(q, p)));
 }
 
-// Shapes of the three forms: generic; SE(2) (axes 0, 1 rotate the same pair, axis 2 has one
-// input and c = 0); one input each with c = 0 (translation clouds). A dropped term c e2 is
-// +-0 there, so every shape gives the generic sums.
-enum Shape { kShapeGeneric = 0, kShapeSe2 = 1, kShapeSingle = 2 };
-
 template <int S>
 __attribute__((target("avx2"))) inline __m256d coordinate(const KArgs& k, int a,
                                                           const double* const* in,
@@ -276,15 +271,17 @@ Best shaped(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f,
 }
 #endif
 
-// Whether this CPU runs the AVX2 kernel (tests may turn it off to check the portable one).
-bool g_use_avx2 = [] {
+// The kernel this CPU runs: 0 portable, 1 AVX2, 2 AVX-512F (tests step it down).
+int max_level() {
 #ifdef HJT_SCAN_AVX2
-  __builtin_cpu_init();  // this runs as a constructor: the CPU model may not be read yet
-  return __builtin_cpu_supports("avx2") != 0;
+  __builtin_cpu_init();  // this may run as a constructor: the CPU model may not be read yet
+  if (scan3_avx512_available()) return 2;
+  return __builtin_cpu_supports("avx2") != 0 ? 1 : 0;
 #else
-  return false;
+  return 0;
 #endif
-}();
+}
+int g_level = max_level();
 
 // V at point j read from the same array with the same sums (clamped, so valid anywhere).
 template <typename T>
@@ -330,14 +327,16 @@ template <typename T>
 Best run_kernel(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f, bool out,
                 double* scores) {
 #ifdef HJT_SCAN_AVX2
-  if (g_use_avx2) {
-    const KAxis* a = k.ax;
-    const bool single = a[0].e1 == a[0].e2 && a[1].e1 == a[1].e2 && a[2].e1 == a[2].e2 &&
-                        a[0].c == 0 && a[1].c == 0 && a[2].c == 0;
-    const bool se2 = a[0].e1 == a[1].e1 && a[0].e2 == a[1].e2 && a[2].e1 == a[2].e2 && a[2].c == 0;
-    if (single) return shaped<T, kShapeSingle>(c, k, v, f, out, scores);
-    if (se2) return shaped<T, kShapeSe2>(c, k, v, f, out, scores);
-    return shaped<T, kShapeGeneric>(c, k, v, f, out, scores);
+  if (g_level >= 2) return scan3_avx512(c, k, v, f, out, scores);
+  if (g_level == 1) {
+    switch (kernel_shape(k)) {
+      case kShapeSingle:
+        return shaped<T, kShapeSingle>(c, k, v, f, out, scores);
+      case kShapeSe2:
+        return shaped<T, kShapeSe2>(c, k, v, f, out, scores);
+      default:
+        return shaped<T, kShapeGeneric>(c, k, v, f, out, scores);
+    }
   }
 #endif
   if (scores)
@@ -359,13 +358,9 @@ Best scan3_run(const hjt_controller* c, const KArgs& k, const float* v, const Fr
   return run(c, k, v, f, out, scores);
 }
 
-bool scan3_use_avx2(bool on) {
-  const bool was = g_use_avx2;
-#ifdef HJT_SCAN_AVX2
-  g_use_avx2 = on && __builtin_cpu_supports("avx2") != 0;
-#else
-  (void)on;
-#endif
+int scan3_simd_level(int level) {
+  const int was = g_level, top = max_level();
+  g_level = level < 0 ? 0 : (level > top ? top : level);
   return was;
 }
 

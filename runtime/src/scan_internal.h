@@ -88,8 +88,9 @@ void fast3_destroy(hjt_controller* c);
 enum FastPath { kFastNone = 0, kFastDirect = 1, kFastPatch = 2 };
 int fast3_scan(const hjt_controller* c, std::uint32_t cloud, const Frame& f, Best& best,
                double* scores);
-// Turns the CPU-specific (AVX2) kernel on or off (tests check both); returns the old setting.
-bool fast3_use_simd(bool on);
+// Selects the scan kernel: 0 portable, 1 AVX2, 2 AVX-512F (capped at what the CPU has; tests
+// check each); returns the previous level.
+int fast3_simd_level(int level);
 // The fast path's per-point scores at `state` (tests compare them with a reference evaluation).
 int asmpc_fast_scores(const hjt_controller* c, const double* state, double* scores);
 

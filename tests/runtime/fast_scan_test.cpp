@@ -127,8 +127,8 @@ void check_states(bool translate, const Handle& h, const double* weights,
 }
 
 void check_table(const std::filesystem::path& path, bool raw, bool translate = false) {
-  for (const bool simd : {true, false}) {
-    const bool was = detail::fast3_use_simd(simd);
+  for (const int level : {2, 1, 0}) {  // AVX-512F, AVX2, portable (capped at this CPU's)
+    const int was = detail::fast3_simd_level(level);
     hjt_controller_options o;
     hjt_controller_default_options(&o);
     o.situation_mode = HJT_SITUATION_INTERPOLATED;
@@ -143,7 +143,7 @@ void check_table(const std::filesystem::path& path, bool raw, bool translate = f
     REQUIRE(hjt_controller_set_obstacles(h.ctrl, obs.data(), 2) == HJT_OK);
     const double blend[2] = {(1 / 0.3) / (1 / 0.3 + 1 / 0.7), (1 / 0.7) / (1 / 0.3 + 1 / 0.7)};
     check_states(translate, h, blend, obs, n);
-    detail::fast3_use_simd(was);
+    detail::fast3_simd_level(was);
     INFO("direct " << n.direct << " patch " << n.patch);
     CHECK(n.patch > 0);
     if (raw)
