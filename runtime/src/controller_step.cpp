@@ -1,60 +1,22 @@
-// The AS-MPC step and RAS-MPC sub-step: transform the cloud, score every point, take the argmin.
-// A templated kernel reads raw float64/float32 tables directly; other codecs go through hjt_value.
+// The AS-MPC step: transform the cloud, score every point, take the argmin. 3-D multilinear
+// tables take the fast scan (scan3.cpp); others a templated raw loop or hjt_value per point.
 #include <cmath>
 #include <cstring>
 
-#include "cloud_internal.h"
+#include "scan_internal.h"
 
 namespace {
 
+using hjtab::detail::Best;
 using hjtab::detail::CloudView;
+using hjtab::detail::coordinate_form;
+using hjtab::detail::finite_state;
+using hjtab::detail::Form;
+using hjtab::detail::Frame;
+using hjtab::detail::penalties;
+using hjtab::detail::pose_axis;
 using hjtab::detail::RuntimeAxis;
-
-// z_j = a + b e1[j] + c e2[j]: one coordinate of a transformed cloud point.
-struct Form {
-  double a, b, c;
-  const double* e1;
-  const double* e2;
-};
-
-struct Frame {
-  Form table[HJT_MAX_DIMS];
-  Form ox, oy;  // the planar position, for obstacle penalties
-  bool planar;
-};
-
-int pose_axis(const CloudView& v, int which) {
-  return v.h.flags == HJT_CLOUD_SE2 ? v.h.se2_axes[which] : (static_cast<int>(v.h.state_dim) > which ? which : -1);
-}
-
-// The affine form of state coordinate k of the cloud transformed to `state`.
-Form coordinate_form(const CloudView& v, std::uint32_t cloud, const double* state, std::uint32_t k,
-                     double cs, double sn) {
-  const double* e = v.endpoints(cloud, k);
-  if (v.h.flags == HJT_CLOUD_TRANSLATE) return {state[k], 1.0, 0.0, e, e};
-  const auto& ax = v.h.se2_axes;
-  const double* ex = v.endpoints(cloud, ax[0]);
-  const double* ey = v.endpoints(cloud, ax[1]);
-  if (static_cast<int>(k) == ax[0]) return {state[ax[0]], cs, -sn, ex, ey};
-  if (static_cast<int>(k) == ax[1]) return {state[ax[1]], sn, cs, ex, ey};
-  if (static_cast<int>(k) == ax[2]) return {state[ax[2]], 1.0, 0.0, e, e};
-  return {0.0, 1.0, 0.0, e, e};  // body-frame coordinates (u, v, r) are stored absolute
-}
-
-// Same transform applied to one stored state p (cloud frame) -> out (world frame).
-void transform_point(const CloudView& v, const double* state, const double* p, double* out) {
-  const std::uint32_t n = v.h.state_dim;
-  if (v.h.flags == HJT_CLOUD_TRANSLATE) {
-    for (std::uint32_t k = 0; k < n; ++k) out[k] = state[k] + p[k];
-    return;
-  }
-  const auto& ax = v.h.se2_axes;
-  const double cs = std::cos(state[ax[2]]), sn = std::sin(state[ax[2]]);
-  for (std::uint32_t k = 0; k < n; ++k) out[k] = p[k];
-  out[ax[0]] = state[ax[0]] + cs * p[ax[0]] - sn * p[ax[1]];
-  out[ax[1]] = state[ax[1]] + sn * p[ax[0]] + cs * p[ax[1]];
-  out[ax[2]] = state[ax[2]] + p[ax[2]];
-}
+using hjtab::detail::transform_point;
 
 struct AxisFast {
   double lo, hi, inv_spacing, n, inv_n;
@@ -69,7 +31,8 @@ inline double locate(const AxisFast& a, double x, std::uint64_t& o0, std::uint64
     double t = (x - a.lo) * a.inv_spacing;
     const double turns = t * a.inv_n;
     // floor without a libm call (baseline x86-64 has no inline floor); |turns| < 2^62 here
-    double fl = (std::fabs(turns) < 4.0e18) ? static_cast<double>(static_cast<std::int64_t>(turns)) : 0.0;
+    double fl =
+        (std::fabs(turns) < 4.0e18) ? static_cast<double>(static_cast<std::int64_t>(turns)) : 0.0;
     if (fl > turns) fl -= 1.0;
     t -= a.n * fl;
     if (t >= a.n || t < 0.0) t = 0.0;  // rounding of a tiny negative t
@@ -96,13 +59,16 @@ inline double locate(const AxisFast& a, double x, std::uint64_t& o0, std::uint64
 void fast_axes(const hjt_table* t, AxisFast* f) {
   for (std::uint32_t k = 0; k < t->ndim; ++k) {
     const RuntimeAxis& a = t->axes[k];
-    f[k] = {a.lo, a.hi, a.inv_spacing, static_cast<double>(a.n), 1.0 / a.n,
-            a.periodic ? a.n - 1 : a.n - 2, a.periodic, t->strides[k]};
+    f[k] = {a.lo,          a.hi,
+            a.inv_spacing, static_cast<double>(a.n),
+            1.0 / a.n,     a.periodic ? a.n - 1 : a.n - 2,
+            a.periodic,    t->strides[k]};
   }
 }
 
 template <typename T, int D>
-inline double multilinear(const T* v, const std::uint64_t* o0, const std::uint64_t* o1, const double* w) {
+inline double multilinear(const T* v, const std::uint64_t* o0, const std::uint64_t* o1,
+                          const double* w) {
   // Gather the 2^D corners (bit k = upper on axis k), then lerp axis by axis: 2^D - 1 lerps.
   double c[1 << D];
   for (int i = 0; i < (1 << D); ++i) {
@@ -117,13 +83,15 @@ inline double multilinear(const T* v, const std::uint64_t* o0, const std::uint64
 
 double node_value(const hjt_table* t, std::uint32_t s, std::uint64_t index) {
   const hjtab::detail::ValueArray& va = t->values[s];
-  return va.codec == HJT_CODEC_RAW_F64 ? static_cast<const double*>(va.data)[index]
-                                       : static_cast<double>(static_cast<const float*>(va.data)[index]);
+  return va.codec == HJT_CODEC_RAW_F64
+             ? static_cast<const double*>(va.data)[index]
+             : static_cast<double>(static_cast<const float*>(va.data)[index]);
 }
 
 // Seed Proposition 3 on the Kuhn simplex of the cell: the n + 1 nodes nearest along the sorted
 // fractional coordinates, gradient from the simplex's edges, inverse-distance blend of V_i.
-double simplex_value(const hjt_controller* c, std::uint32_t s, const AxisFast* ax, const double* q) {
+double simplex_value(const hjt_controller* c, std::uint32_t s, const AxisFast* ax,
+                     const double* q) {
   const hjt_table* t = c->table;
   const std::uint32_t d = t->ndim;
   std::uint64_t o0[HJT_MAX_DIMS], o1[HJT_MAX_DIMS];
@@ -213,21 +181,6 @@ double value_generic(const hjt_controller* c, const AxisFast* ax, const double* 
   outside = out2 > 0;
   return outside ? v + t->outside_slope * std::sqrt(out2) : v;
 }
-
-inline double penalties(const hjt_controller* c, double px, double py) {
-  double p = 0.0;
-  for (std::uint32_t i = 0; i < c->obstacle_count; ++i) {
-    const hjt_obstacle& o = c->obstacles[i];
-    const double d = std::hypot(px - o.x, py - o.y) - o.radius;
-    p += hjt_obstacle_penalty(c->options.obstacle_weight, c->options.safety_distance, d);
-  }
-  return p;
-}
-
-struct Best {
-  double value = INFINITY;
-  std::uint32_t index = 0;
-};
 
 // One table axis of the hot loop in index units: t_j = a + b e1[j] + c e2[j] is the fractional
 // node index of cloud point j.
@@ -325,10 +278,18 @@ template <typename T>
 bool dispatch(const hjt_controller* c, const Frame& f, const AxisFast* ax, const double* cost,
               const T* values, Best& best) {
   switch (c->table_ndim) {
-    case 1: best = scan_fast<T, 1>(c, f, ax, cost, values); return true;
-    case 2: best = scan_fast<T, 2>(c, f, ax, cost, values); return true;
-    case 3: best = scan_fast<T, 3>(c, f, ax, cost, values); return true;
-    case 4: best = scan_fast<T, 4>(c, f, ax, cost, values); return true;
+    case 1:
+      best = scan_fast<T, 1>(c, f, ax, cost, values);
+      return true;
+    case 2:
+      best = scan_fast<T, 2>(c, f, ax, cost, values);
+      return true;
+    case 3:
+      best = scan_fast<T, 3>(c, f, ax, cost, values);
+      return true;
+    case 4:
+      best = scan_fast<T, 4>(c, f, ax, cost, values);
+      return true;
   }
   return false;
 }
@@ -339,9 +300,11 @@ Best scan_generic(const hjt_controller* c, const Frame& f, const AxisFast* ax, c
   Best best;
   for (std::uint32_t j = 0; j < P; ++j) {
     double q[HJT_MAX_DIMS];
-    for (std::uint32_t k = 0; k < d; ++k) q[k] = f.table[k].a + f.table[k].b * f.table[k].e1[j] + f.table[k].c * f.table[k].e2[j];
+    for (std::uint32_t k = 0; k < d; ++k)
+      q[k] = f.table[k].a + f.table[k].b * f.table[k].e1[j] + f.table[k].c * f.table[k].e2[j];
     bool outside;
-    double score = c->options.cost_weight * cost[j] + c->options.value_weight * value_generic(c, ax, q, outside);
+    double score = c->options.cost_weight * cost[j] +
+                   c->options.value_weight * value_generic(c, ax, q, outside);
     if (obstacles)
       score += penalties(c, f.ox.a + f.ox.b * f.ox.e1[j] + f.ox.c * f.ox.e2[j],
                          f.oy.a + f.oy.b * f.oy.e1[j] + f.oy.c * f.oy.e2[j]);
@@ -350,26 +313,36 @@ Best scan_generic(const hjt_controller* c, const Frame& f, const AxisFast* ax, c
   return best;
 }
 
-// Weighted distance between two states, wrapping the heading of SE(2) clouds.
-double state_distance(const hjt_controller* c, const double* a, const double* b) {
+// The cloud `cloud` transformed to `state`, as affine forms per table axis and planar position.
+void make_frame(const hjt_controller* c, std::uint32_t cloud, const double* state, Frame& f) {
   const CloudView& v = c->cloud;
-  double d2 = 0.0;
-  for (std::uint32_t k = 0; k < v.h.state_dim; ++k) {
-    double e = a[k] - b[k];
-    if (v.h.flags == HJT_CLOUD_SE2 && static_cast<int>(k) == v.h.se2_axes[2])
-      e = std::remainder(e, 2.0 * M_PI);
-    d2 += c->options.ras_weights[k] * e * e;
+  const bool se2 = v.h.flags == HJT_CLOUD_SE2;
+  const double cs = se2 ? std::cos(state[v.h.se2_axes[2]]) : 1.0;
+  const double sn = se2 ? std::sin(state[v.h.se2_axes[2]]) : 0.0;
+  for (std::uint32_t k = 0; k < c->table_ndim; ++k)
+    f.table[k] = coordinate_form(v, cloud, state, c->table_axes[k], cs, sn);
+  const int px = pose_axis(v, 0), py = pose_axis(v, 1);
+  f.planar = px >= 0 && py >= 0;
+  if (f.planar) {
+    f.ox = coordinate_form(v, cloud, state, px, cs, sn);
+    f.oy = coordinate_form(v, cloud, state, py, cs, sn);
   }
-  return std::sqrt(d2);
-}
-
-bool finite_state(const double* x, std::uint32_t n) {
-  for (std::uint32_t k = 0; k < n; ++k)
-    if (!std::isfinite(x[k])) return false;
-  return true;
 }
 
 }  // namespace
+
+namespace hjtab::detail {
+
+int asmpc_fast_scores(const hjt_controller* c, const double* state, double* scores) {
+  if (!c || !state || !scores || !finite_state(state, c->cloud.h.state_dim)) return kFastNone;
+  const std::uint32_t cloud = pick_cloud(c->cloud, state);
+  Frame f;
+  make_frame(c, cloud, state, f);
+  Best best;
+  return fast3_scan(c, cloud, f, best, scores);
+}
+
+}  // namespace hjtab::detail
 
 extern "C" {
 
@@ -379,23 +352,18 @@ hjt_status hjt_asmpc_step(const hjt_controller* c, const double* state, hjt_asmp
   const std::uint32_t n = v.h.state_dim;
   if (!finite_state(state, n)) return HJT_ERR_ARGUMENT;
   const std::uint32_t cloud = hjtab::detail::pick_cloud(v, state);
-  const bool se2 = v.h.flags == HJT_CLOUD_SE2;
-  const double cs = se2 ? std::cos(state[v.h.se2_axes[2]]) : 1.0;
-  const double sn = se2 ? std::sin(state[v.h.se2_axes[2]]) : 0.0;
   Frame f;
-  for (std::uint32_t k = 0; k < c->table_ndim; ++k) f.table[k] = coordinate_form(v, cloud, state, c->table_axes[k], cs, sn);
+  make_frame(c, cloud, state, f);
   const int px = pose_axis(v, 0), py = pose_axis(v, 1);
-  f.planar = px >= 0 && py >= 0;
-  if (f.planar) {
-    f.ox = coordinate_form(v, cloud, state, px, cs, sn);
-    f.oy = coordinate_form(v, cloud, state, py, cs, sn);
-  }
   AxisFast ax[HJT_MAX_DIMS];
   fast_axes(c->table, ax);
   const double* cost = v.cost(cloud);
   Best best;
-  bool done = false;
-  if (c->raw && c->blend_count == 1 && c->options.interpolation == HJT_INTERP_MULTILINEAR) {
+  const bool fast =
+      hjtab::detail::fast3_scan(c, cloud, f, best, nullptr) != hjtab::detail::kFastNone;
+  bool done = fast;
+  if (!done && c->raw && c->blend_count == 1 &&
+      c->options.interpolation == HJT_INTERP_MULTILINEAR) {
     const hjtab::detail::ValueArray& va = c->table->values[c->blend_situation[0]];
     done = va.codec == HJT_CODEC_RAW_F64
                ? dispatch(c, f, ax, cost, static_cast<const double*>(va.data), best)
@@ -412,8 +380,8 @@ hjt_status hjt_asmpc_step(const hjt_controller* c, const double* state, hjt_asmp
   std::memcpy(out->start, state, n * sizeof(double));
   double q[HJT_MAX_DIMS];
   for (std::uint32_t k = 0; k < c->table_ndim; ++k) q[k] = out->predicted[c->table_axes[k]];
-  bool outside = false;
-  out->table_value = value_generic(c, ax, q, outside);
+  bool outside = best.outside;
+  out->table_value = fast ? best.table_value : value_generic(c, ax, q, outside);
   out->running_cost = cost[j];
   out->penalty = f.planar ? penalties(c, out->predicted[px], out->predicted[py]) : 0.0;
   out->value = best.value;
@@ -426,52 +394,11 @@ hjt_status hjt_asmpc_step(const hjt_controller* c, const double* state, hjt_asmp
   std::memset(out->control, 0, sizeof out->control);
   for (std::uint32_t s = 0; s < v.h.segment_count; ++s)
     for (std::uint32_t m = 0; m < v.h.control_dim; ++m)
-      out->controls[s * v.h.control_dim + m] = v.alphabet[std::uint64_t{seq[s]} * v.h.control_dim + m];
+      out->controls[s * v.h.control_dim + m] =
+          v.alphabet[std::uint64_t{seq[s]} * v.h.control_dim + m];
   for (std::uint32_t m = 0; m < v.h.control_dim; ++m) out->control[m] = out->controls[m];
   out->status = outside ? HJT_OUTSIDE : HJT_OK;
   return out->status;
-}
-
-hjt_status hjt_rasmpc_substep(const hjt_controller* c, const hjt_asmpc_out* plan, uint32_t i,
-                              const double* state, hjt_ras_out* out) {
-  if (!c || !plan || !state || !out) return HJT_ERR_ARGUMENT;
-  const CloudView& v = c->cloud;
-  const std::uint32_t n = v.h.state_dim, nt = v.h.ras_steps, K = v.h.alphabet_size;
-  if (nt == 0 || i < 1 || i > nt || !finite_state(state, n)) return HJT_ERR_ARGUMENT;
-  const std::uint32_t cloud = hjtab::detail::pick_cloud(v, state);
-  const std::uint32_t remaining = nt - i;  // sub-steps left after this one
-  double best = INFINITY;
-  std::uint32_t best_a = 0;
-  double best_target[HJT_MAX_DIMS] = {0};
-  for (std::uint32_t a = 0; a < K; ++a) {
-    double w[HJT_MAX_DIMS];
-    transform_point(v, state, v.path(cloud, a, 1), w);
-    double miss;
-    if (remaining == 0) {
-      miss = state_distance(c, w, plan->predicted);
-    } else {
-      // Distance from z* to the forward set of w over the remaining time: zero iff w lies in the
-      // (cloud-approximated) backward attainable set of z*.
-      miss = INFINITY;
-      for (std::uint32_t b = 0; b < K; ++b) {
-        double z[HJT_MAX_DIMS];
-        transform_point(v, w, v.path(cloud, b, remaining), z);
-        const double d = state_distance(c, z, plan->predicted);
-        if (d < miss) miss = d;
-      }
-    }
-    if (miss < best) {
-      best = miss;
-      best_a = a;
-      std::memcpy(best_target, w, n * sizeof(double));
-    }
-  }
-  std::memset(out, 0, sizeof *out);
-  for (std::uint32_t m = 0; m < v.h.control_dim; ++m) out->control[m] = v.alphabet[std::uint64_t{best_a} * v.h.control_dim + m];
-  out->alphabet_index = best_a;
-  std::memcpy(out->target, best_target, n * sizeof(double));
-  out->miss = best;
-  return HJT_OK;
 }
 
 hjt_status hjt_controller_value(const hjt_controller* c, const double* state, double* value) {

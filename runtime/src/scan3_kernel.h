@@ -1,0 +1,59 @@
+// The 3-D scan kernel's arguments (scan3.cpp sets them up, scan3_kernels.cpp runs them): forms in
+// node-index units of the array read (the raw table or a patch), strides, weights.
+#pragma once
+#include <cstdint>
+
+#include "scan_internal.h"
+
+namespace hjtab::detail {
+
+struct KAxis {
+  double a, b, c;  // t = a + b e1 + c e2 in node-index units of the array read
+  const double* e1;
+  const double* e2;
+  double top, cell_max;  // memory clamp [0, top], cells 0..cell_max
+  double glo, ghi, h;    // the grid's box in the same units (outside distance), spacing
+};
+
+struct KArgs {
+  KAxis ax[3];
+  std::int64_t s0, s1;  // strides of axes 0 and 1 (axis 2 is contiguous)
+  double ds0, ds1;      // the same as doubles (index arithmetic in double lanes is exact)
+  const double* cost;
+  double cw, vw, slope;
+  std::uint32_t P;
+};
+
+// Scores every point (argmin, lowest index on ties; each score into `scores` when non-null) and
+// the chosen point's V. `out`: some point may lie outside the grid (clamp plus slope); without
+// it the caller guarantees every point inside [0, top] on every axis.
+Best scan3_run(const hjt_controller* c, const KArgs& k, const double* v, const Frame& f, bool out,
+               double* scores);
+Best scan3_run(const hjt_controller* c, const KArgs& k, const float* v, const Frame& f, bool out,
+               double* scores);
+// Selects the kernel: 0 portable, 1 AVX2, 2 AVX-512F, capped at what the CPU has; returns the
+// previous level.
+int scan3_simd_level(int level);
+
+// Shapes of the three forms: generic; SE(2) (axes 0, 1 rotate the same pair, axis 2 has one
+// input and c = 0); one input each with c = 0 (translation clouds). A dropped term c e2 is
+// +-0 there, so every shape gives the generic sums.
+enum Shape { kShapeGeneric = 0, kShapeSe2 = 1, kShapeSingle = 2 };
+inline int kernel_shape(const KArgs& k) {
+  const KAxis* a = k.ax;
+  if (a[0].e1 == a[0].e2 && a[1].e1 == a[1].e2 && a[2].e1 == a[2].e2 && a[0].c == 0 &&
+      a[1].c == 0 && a[2].c == 0)
+    return kShapeSingle;
+  if (a[0].e1 == a[1].e1 && a[0].e2 == a[1].e2 && a[2].e1 == a[2].e2 && a[2].c == 0)
+    return kShapeSe2;
+  return kShapeGeneric;
+}
+
+// The AVX-512F kernel (scan3_avx512.cpp) and whether this CPU runs it.
+bool scan3_avx512_available();
+Best scan3_avx512(const hjt_controller* c, const KArgs& k, const double* v, const Frame& f,
+                  bool out, double* scores);
+Best scan3_avx512(const hjt_controller* c, const KArgs& k, const float* v, const Frame& f, bool out,
+                  double* scores);
+
+}  // namespace hjtab::detail
