@@ -104,8 +104,9 @@ def test_gil_released_while_solving():
     spec = tomllib.loads(SPEC)
     spec["solver_options"]["tolerance"] = 1e-13
     spec["solver_options"]["scheme"] = "value_iteration"
-    spec["grid"]["axes"][0]["n"] = 61
-    spec["grid"]["axes"][1]["n"] = 61
+    spec["solver_options"]["sweeps"] = "jacobi"  # Gauss-Seidel converges too fast to watch
+    spec["grid"]["axes"][0]["n"] = 121
+    spec["grid"]["axes"][1]["n"] = 121
     done = threading.Event()
     ticks = 0
 
