@@ -70,27 +70,28 @@ class RangeEncoder {
 };
 
 // Codes one residual q (or an escaped verbatim value) in the decoder's context layout.
-inline void encode_residual(RangeEncoder& re, ResidualModel& m, int level, int& prev_nz, bool escape, std::int64_t q,
-                            double raw) {
-  if (level >= kModelLevels) level = kModelLevels - 1;
+inline void encode_residual(RangeEncoder& re, ResidualModel& m, hjtab::detail::ResidualContext& c, bool escape,
+                            std::int64_t q, double raw) {
+  const int level = c.level >= kModelLevels ? kModelLevels - 1 : c.level;
   if (!escape && q == 0) {
-    re.bit(m.zero[level][prev_nz], 0);
-    prev_nz = 0;
+    re.bit(m.zero[level][c.cls][c.prev_nz], 0);
+    c.prev_nz = 0;
     return;
   }
-  re.bit(m.zero[level][prev_nz], 1);
-  prev_nz = 1;
-  re.bit(m.sign[level], escape ? 0 : q < 0);
+  re.bit(m.zero[level][c.cls][c.prev_nz], 1);
+  c.prev_nz = 1;
+  re.bit(m.sign[c.cls][c.convex], escape ? 0 : q < 0);
+  std::uint16_t* mp = m.mag[level][c.cls];
   const std::uint64_t mag = escape ? 0 : static_cast<std::uint64_t>(q < 0 ? -q : q);
   const int k = escape ? kEscapeExponent : 63 - __builtin_clzll(mag);
-  for (int j = 0; j < k; ++j) re.bit(m.mag[level][j < kMagSlots ? j : kMagSlots - 1], 1);
+  for (int j = 0; j < k; ++j) re.bit(mp[j < kMagSlots ? j : kMagSlots - 1], 1);
   if (escape) {
     std::uint64_t bits;
     std::memcpy(&bits, &raw, sizeof bits);
     re.direct(bits, 64);
     return;
   }
-  re.bit(m.mag[level][k < kMagSlots ? k : kMagSlots - 1], 0);
+  re.bit(mp[k < kMagSlots ? k : kMagSlots - 1], 0);
   re.direct(mag, k);  // the low k bits; direct() masks by position
 }
 

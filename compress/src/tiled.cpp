@@ -17,14 +17,15 @@ using detail::Box;
 constexpr double kEscapeBound = 1125899906842624.0;  // 2^50: larger residuals are sent verbatim
 
 std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, const std::vector<double>& orig, double tol,
-                                       double step, bool cubic, int scheme) {
-  std::vector<unsigned char> out{static_cast<unsigned char>((cubic ? 1 : 0) | (scheme << 1))};
-  double steps[hjtab::detail::kMaxLevels];
+                                       double step, int predictor, int scheme) {
+  std::vector<unsigned char> out{static_cast<unsigned char>(predictor | (scheme << 2))};
+  double steps[hjtab::detail::kMaxLevels], inv[hjtab::detail::kMaxLevels];
   hjtab::detail::level_steps(step, scheme, steps);
+  for (int l = 0; l < hjtab::detail::kMaxLevels; ++l) inv[l] = 1.0 / steps[l];
   detail::RangeEncoder re(out);
   detail::ResidualModel model;
   model.reset();
-  int prev_nz = 0;
+  hjtab::detail::ResidualContext ctx{0, 0, 0, 0};
   std::int64_t str[HJT_MAX_DIMS];
   std::int64_t s = 1;
   for (std::size_t k = d; k-- > 0;) {
@@ -32,19 +33,22 @@ std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, const std:
     s *= box.ext[k];
   }
   std::vector<double> rec(box.nodes);
-  hjtab::detail::interp_order(static_cast<std::uint32_t>(d), box.ext, str, cubic, rec.data(),
-                              [&](std::int64_t off, double pred, int level) {
+  hjtab::detail::interp_order(static_cast<std::uint32_t>(d), box.ext, str, predictor, rec.data(),
+                              [&](std::int64_t off, double pred, int level, double diff, bool has) {
+    ctx.level = level;
+    ctx.cls = hjtab::detail::context_class(diff, has, inv[level]);
+    ctx.convex = diff > 0;
     const double x = orig[static_cast<std::size_t>(off)];
-    const double dq = (x - pred) / steps[level];
+    const double dq = (x - pred) * inv[level];
     if (std::fabs(dq) < kEscapeBound) {
       const auto q = static_cast<std::int64_t>(std::llround(dq));
       const double r = pred + steps[level] * static_cast<double>(q);
       if (std::fabs(r - x) <= tol) {
-        detail::encode_residual(re, model, level, prev_nz, false, q, 0.0);
+        detail::encode_residual(re, model, ctx, false, q, 0.0);
         return r;
       }
     }
-    detail::encode_residual(re, model, level, prev_nz, true, 0, x);  // keeps the bound whatever happens
+    detail::encode_residual(re, model, ctx, true, 0, x);  // keeps the bound whatever happens
     return x;
   });
   re.finish();
@@ -67,8 +71,9 @@ std::vector<unsigned char> encode_tiled(const Grid& grid, std::span<const double
   for (std::size_t b = 0; b < boxes.size(); ++b) {
     const std::vector<double> orig = detail::gather(grid, boxes[b], v.data());
     // Every predictor and step scheme; the smallest stream wins (the tile byte records which).
-    for (int mode = 0; mode < 2 * hjtab::detail::kStepSchemes; ++mode) {
-      auto s = encode_tile(grid.ndim(), boxes[b], orig, tol, h.step, (mode & 1) != 0, mode >> 1);
+    for (int mode = 0; mode < hjtab::detail::kPredictors * hjtab::detail::kStepSchemes; ++mode) {
+      auto s = encode_tile(grid.ndim(), boxes[b], orig, tol, h.step, mode % hjtab::detail::kPredictors,
+                           mode / hjtab::detail::kPredictors);
       if (mode == 0 || s.size() < streams[b].size()) streams[b] = std::move(s);
     }
   }

@@ -139,16 +139,21 @@ void decode_tile(const hjt_table* t, const ValueArray& va, std::uint64_t b, doub
   std::uint32_t origin[HJT_MAX_DIMS], ext[HJT_MAX_DIMS];
   block_box(t, va, b, origin, ext);
   const unsigned mode = end > beg ? p[beg] : 0u;
-  double steps[kMaxLevels];
-  level_steps(va.step, static_cast<int>((mode >> 1) & 3u), steps);
+  double steps[kMaxLevels], inv[kMaxLevels];
+  level_steps(va.step, static_cast<int>((mode >> 2) & 3u), steps);
+  for (int l = 0; l < kMaxLevels; ++l) inv[l] = 1.0 / steps[l];
   RangeDecoder rd(p + beg + 1, p + end);
   ResidualModel model;
   model.reset();
-  int prev_nz = 0;
-  interp_order(t->ndim, ext, ostr, (mode & 1u) != 0, out, [&](std::int64_t, double pred, int level) {
+  ResidualContext ctx{0, 0, 0, 0};
+  const int predictor = static_cast<int>(mode & 3u) < kPredictors ? static_cast<int>(mode & 3u) : kPredLinear;
+  interp_order(t->ndim, ext, ostr, predictor, out, [&](std::int64_t, double pred, int level, double diff, bool has) {
+    ctx.level = level;
+    ctx.cls = context_class(diff, has, inv[level]);
+    ctx.convex = diff > 0;
     std::int64_t q;
     double raw;
-    if (!decode_residual(rd, model, level, prev_nz, q, raw)) return raw;
+    if (!decode_residual(rd, model, ctx, q, raw)) return raw;
     return pred + steps[level] * static_cast<double>(q);
   });
 }

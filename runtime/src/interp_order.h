@@ -22,11 +22,18 @@ inline void level_steps(double step, int scheme, double* steps) {
   }
 }
 
+// Predictors, the low bits of a tile's mode byte: linear, cubic (quadratic near the tile edge),
+// and ENO (cubic where both sides agree, else the one-sided quadratic of smaller curvature,
+// which does not smear a kink of the value function over its neighbours).
+inline constexpr int kPredLinear = 0, kPredCubic = 1, kPredEno = 2, kPredictors = 3;
+
 // Visits every node of a box with extents e[0..ndim) whose values live at v[sum idx_k * str_k].
 // For each node in coding order it computes the prediction from already visited nodes and stores
-// v[off] = code(off, prediction, level). Level 0 is the finest half-stride; anchors get the top level.
+// v[off] = code(off, prediction, level, diff, has_diff). Level 0 is the finest half-stride;
+// anchors get the top level. diff (cubic or quadratic minus linear, when has_diff) measures the
+// local curvature change, a kink detector both coder sides can compute: it selects contexts.
 template <class Code>
-void interp_order(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t* str, bool cubic, double* v,
+void interp_order(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t* str, int predictor, double* v,
                   Code&& code) {
   std::uint32_t emax = 1;
   for (std::uint32_t k = 0; k < ndim; ++k) emax = e[k] > emax ? e[k] : emax;
@@ -60,7 +67,7 @@ void interp_order(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t
   // Anchors: the nodes on the coarsest lattice, each predicted by the previous one.
   for (std::uint32_t k = 0; k < ndim; ++k) start[k] = 0, step[k] = s;
   double prev = 0.0;
-  sweep([&](std::int64_t off) { prev = v[off] = code(off, prev, top + 1); });
+  sweep([&](std::int64_t off) { prev = v[off] = code(off, prev, top + 1, 0.0, false); });
   for (std::uint32_t h = s / 2, level = top - 1; h >= 1; h /= 2, --level) {
     for (std::uint32_t k = 0; k < ndim; ++k) {
       for (std::uint32_t j = 0; j < ndim; ++j) {
@@ -70,18 +77,38 @@ void interp_order(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t
       const std::int64_t d = std::int64_t{h} * str[k];
       sweep([&](std::int64_t off) {
         const std::uint32_t i = idx[k];
-        double pred;
+        double pred, diff = 0.0;
+        bool has = false;
         if (i + h < e[k]) {
-          if (cubic && i >= 3 * h && i + 3 * h < e[k])
-            pred = (-v[off - 3 * d] + 9.0 * v[off - d] + 9.0 * v[off + d] - v[off + 3 * d]) * 0.0625;
-          else
-            pred = 0.5 * (v[off - d] + v[off + d]);
+          const double a = v[off - d], b = v[off + d];
+          pred = 0.5 * (a + b);
+          const bool left = i >= 3 * h, right = i + 3 * h < e[k];
+          if (left && right) {
+            const double a3 = v[off - 3 * d], b3 = v[off + 3 * d];
+            diff = (a + b - a3 - b3) * 0.0625;  // cubic - linear
+            has = true;
+            if (predictor == kPredCubic) {
+              pred += diff;
+            } else if (predictor == kPredEno) {
+              const double dl = a3 - 2.0 * a + b, dr = a - 2.0 * b + b3;
+              const double adl = dl < 0 ? -dl : dl, adr = dr < 0 ? -dr : dr;
+              if (adl + adr <= 0.0 || (adl < 2.0 * adr && adr < 2.0 * adl)) pred += diff;
+              else if (adl < adr) pred = (6.0 * a + 3.0 * b - a3) * 0.125;
+              else pred = (3.0 * a + 6.0 * b - b3) * 0.125;
+            }
+          } else if (left || right) {
+            const double q = left ? (6.0 * a + 3.0 * b - v[off - 3 * d]) * 0.125
+                                  : (3.0 * a + 6.0 * b - v[off + 3 * d]) * 0.125;
+            diff = q - pred;
+            has = true;
+            if (predictor != kPredLinear) pred = q;
+          }
         } else if (i >= 3 * h) {
           pred = 1.5 * v[off - d] - 0.5 * v[off - 3 * d];
         } else {
           pred = v[off - d];
         }
-        v[off] = code(off, pred, static_cast<int>(level));
+        v[off] = code(off, pred, static_cast<int>(level), diff, has);
       });
     }
     if (h == 1) break;

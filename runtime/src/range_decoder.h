@@ -1,6 +1,7 @@
 // Binary adaptive range decoder and the residual model of the TILED codec (docs/format.md).
 // The encoder in compress/ mirrors it bit for bit; the verification after encoding proves it.
 #pragma once
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 
@@ -64,38 +65,54 @@ class RangeDecoder {
   std::uint32_t range_ = 0xFFFFFFFFu;
 };
 
-// Contexts of one tile: zero flag by (level, previous residual nonzero), sign and unary exponent by level.
+inline constexpr int kClasses = 6;  // curvature classes of a node (context_class)
+
+// Context class of a node from the predictor's curvature change diff against the level's step:
+// 0-4 for |diff| / step below 1/16, 1/4, 1, 4 and above; 5 when the node has no such stencil.
+inline int context_class(double diff, bool has, double inv_step) {
+  if (!has) return kClasses - 1;
+  const double r = (diff < 0 ? -diff : diff) * inv_step;
+  return r < 0.0625 ? 0 : r < 0.25 ? 1 : r < 1.0 ? 2 : r < 4.0 ? 3 : 4;
+}
+
+// The context of one residual: interpolation level, curvature class, sign of the curvature change
+// and whether the previous residual in coding order was nonzero.
+struct ResidualContext {
+  int level, cls, convex, prev_nz;
+};
+
+// Contexts of one tile: zero flag by (level, class, previous nonzero), sign by (class, sign of the
+// curvature change), unary exponent by (level, class).
 struct ResidualModel {
-  std::uint16_t zero[kModelLevels][2];
-  std::uint16_t sign[kModelLevels];
-  std::uint16_t mag[kModelLevels][kMagSlots];
+  std::uint16_t zero[kModelLevels][kClasses][2];
+  std::uint16_t sign[kClasses][2];
+  std::uint16_t mag[kModelLevels][kClasses][kMagSlots];
   void reset() {
-    for (auto& z : zero) z[0] = z[1] = kProbInit;
-    for (auto& s : sign) s = kProbInit;
-    for (auto& m : mag)
-      for (auto& b : m) b = kProbInit;
+    std::uint16_t* p = &zero[0][0][0];
+    for (std::size_t i = 0; i < sizeof(ResidualModel) / 2; ++i) p[i] = kProbInit;
   }
 };
 
 // One residual: returns false and sets `raw` for an escaped (verbatim float64) node, else sets q.
-inline bool decode_residual(RangeDecoder& rd, ResidualModel& m, int level, int& prev_nz, std::int64_t& q, double& raw) {
-  if (level >= kModelLevels) level = kModelLevels - 1;
-  if (rd.bit(m.zero[level][prev_nz]) == 0) {
-    prev_nz = 0;
+inline bool decode_residual(RangeDecoder& rd, ResidualModel& m, ResidualContext& c, std::int64_t& q, double& raw) {
+  const int level = c.level >= kModelLevels ? kModelLevels - 1 : c.level;
+  if (rd.bit(m.zero[level][c.cls][c.prev_nz]) == 0) {
+    c.prev_nz = 0;
     q = 0;
     return true;
   }
-  prev_nz = 1;
-  const std::uint32_t negative = rd.bit(m.sign[level]);
+  c.prev_nz = 1;
+  const std::uint32_t negative = rd.bit(m.sign[c.cls][c.convex]);
+  std::uint16_t* mag = m.mag[level][c.cls];
   int k = 0;
-  while (k < kEscapeExponent && rd.bit(m.mag[level][k < kMagSlots ? k : kMagSlots - 1])) ++k;
+  while (k < kEscapeExponent && rd.bit(mag[k < kMagSlots ? k : kMagSlots - 1])) ++k;
   if (k == kEscapeExponent) {
     const std::uint64_t bits = rd.direct(64);
     std::memcpy(&raw, &bits, sizeof raw);
     return false;
   }
-  const std::int64_t mag = static_cast<std::int64_t>((std::uint64_t{1} << k) | rd.direct(k));
-  q = negative ? -mag : mag;
+  const std::int64_t v = static_cast<std::int64_t>((std::uint64_t{1} << k) | rd.direct(k));
+  q = negative ? -v : v;
   return true;
 }
 
