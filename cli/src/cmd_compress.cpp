@@ -19,7 +19,8 @@ struct CompressArgs {
   std::string in, out, codec = "auto";
   double tol = 0.0;
   bool relative = false;
-  std::uint32_t tile = 32, block = 4;
+  std::vector<std::uint32_t> tile;  // empty: the codec's default shape
+  std::uint32_t block = 4;
 };
 
 void run_compress(const CompressArgs& a) {
@@ -39,7 +40,7 @@ void run_compress(const CompressArgs& a) {
     compress::EncodeOptions o;
     o.codec = codec;
     o.tolerance = a.relative ? a.tol * (*hi - *lo) : a.tol;
-    o.tile = a.tile;
+    o.tile_shape = a.tile;
     o.block = a.block;
     if (codec != compress::Codec::kLossless && !(o.tolerance > 0))
       throw Error(ErrorCode::kInvalidArgument, "situation " + std::to_string(sec.situation) + ": constant values make the relative tolerance 0");
@@ -83,7 +84,8 @@ void register_compress(CLI::App& app, Action& action) {
   cmd->add_option("--tol", a->tol, "max |V - V'| allowed at every node (absolute unless --relative)");
   cmd->add_flag("--relative", a->relative, "--tol is a fraction of each situation's value range");
   cmd->add_option("--codec", a->codec, "auto|tiled|blockq|zfp|tt|lossless (auto: smallest the runtime decodes)");
-  cmd->add_option("--tile", a->tile, "tiled: tile edge in nodes (default 32)");
+  cmd->add_option("--tile", a->tile, "tiled: tile edge in nodes, one for all axes or one per axis (e.g. 33,33,64)")
+      ->delimiter(',');
   cmd->add_option("--block", a->block, "blockq: block edge in nodes (default 4)");
   cmd->callback([&action, a] { action = [a] { run_compress(*a); }; });
 }

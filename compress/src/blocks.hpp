@@ -15,13 +15,14 @@ struct Box {
   std::uint64_t offset;  // flat index of the origin in the grid
 };
 
-inline std::vector<Box> cut_boxes(const Grid& grid, std::uint32_t edge, std::uint32_t* edges) {
+// want[k]: the box edge wanted along axis k (clipped to the axis); edges[k] receives it.
+inline std::vector<Box> cut_boxes(const Grid& grid, const std::uint32_t* want, std::uint32_t* edges) {
   const std::size_t d = grid.ndim();
   std::uint32_t count[HJT_MAX_DIMS];
   std::uint64_t total = 1;
   for (std::size_t k = 0; k < d; ++k) {
     const auto n = static_cast<std::uint32_t>(grid.axis(k).n);
-    edges[k] = edge < n ? edge : n;
+    edges[k] = want[k] < n ? want[k] : n;
     count[k] = (n + edges[k] - 1) / edges[k];
     total *= count[k];
   }
@@ -58,6 +59,12 @@ inline std::vector<double> gather(const Grid& grid, const Box& box, const double
       else i[k] = 0;
   }
   return out;
+}
+
+inline std::vector<Box> cut_boxes(const Grid& grid, std::uint32_t edge, std::uint32_t* edges) {
+  std::uint32_t want[HJT_MAX_DIMS];
+  for (auto& w : want) w = edge;
+  return cut_boxes(grid, want, edges);
 }
 
 template <typename T>

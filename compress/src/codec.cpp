@@ -39,8 +39,11 @@ Encoded encode_one(const Grid& grid, std::span<const double> v, const EncodeOpti
     const auto t0 = Clock::now();
     switch (codec) {
       case Codec::kTiled:
-        e.payload = encode_tiled(grid, v, o.tolerance, o.tile);
-        params = {{"tile", o.tile}, {"step", quant_step(o.tolerance)}};
+      {
+        const std::vector<std::uint32_t> shape = o.tile_shape.empty() ? std::vector<std::uint32_t>{o.tile} : o.tile_shape;
+        e.payload = encode_tiled(grid, v, o.tolerance, shape);
+        params = {{"tile", shape}, {"step", quant_step(o.tolerance)}};
+      }
         break;
       case Codec::kBlockq:
         e.payload = encode_blockq(grid, v, o.tolerance, o.block);

@@ -16,8 +16,8 @@ using detail::Box;
 
 constexpr double kEscapeBound = 1125899906842624.0;  // 2^50: larger residuals are sent verbatim
 
-std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, const std::vector<double>& orig, double tol,
-                                       double step, int predictor, int scheme) {
+std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, std::uint32_t wrap, const std::vector<double>& orig,
+                                       double tol, double step, int predictor, int scheme) {
   std::vector<unsigned char> out{static_cast<unsigned char>(predictor | (scheme << 2))};
   double steps[hjtab::detail::kMaxLevels], inv[hjtab::detail::kMaxLevels];
   hjtab::detail::level_steps(step, scheme, steps);
@@ -33,7 +33,7 @@ std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, const std:
     s *= box.ext[k];
   }
   std::vector<double> rec(box.nodes);
-  hjtab::detail::interp_order(static_cast<std::uint32_t>(d), box.ext, str, predictor, rec.data(),
+  hjtab::detail::interp_order(static_cast<std::uint32_t>(d), box.ext, str, predictor, wrap, rec.data(),
                               [&](std::int64_t off, double pred, int level, double diff, bool has) {
     ctx.level = level;
     ctx.cls = hjtab::detail::context_class(diff, has, inv[level]);
@@ -59,20 +59,34 @@ std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, const std:
 
 double quant_step(double tol) { return 2.0 * tol * (1.0 - 1e-9); }
 
-std::vector<unsigned char> encode_tiled(const Grid& grid, std::span<const double> v, double tol, std::uint32_t tile) {
+std::vector<unsigned char> encode_tiled(const Grid& grid, std::span<const double> v, double tol,
+                                       std::span<const std::uint32_t> tile) {
   if (!(tol > 0)) throw Error(ErrorCode::kInvalidArgument, "tiled codec: tolerance must be > 0, got " + std::to_string(tol));
-  if (tile < 2) throw Error(ErrorCode::kInvalidArgument, "tiled codec: tile edge must be >= 2, got " + std::to_string(tile));
+  if (tile.size() != 1 && tile.size() != grid.ndim())
+    throw Error(ErrorCode::kInvalidArgument, "tiled codec: " + std::to_string(tile.size()) + " tile edges for a " +
+                                                 std::to_string(grid.ndim()) + "-D grid, expected 1 or one per axis");
+  std::uint32_t want[HJT_MAX_DIMS];
+  for (std::size_t k = 0; k < grid.ndim(); ++k) {
+    want[k] = tile[tile.size() == 1 ? 0 : k];
+    if (want[k] < 2) throw Error(ErrorCode::kInvalidArgument, "tiled codec: tile edge must be >= 2, got " + std::to_string(want[k]));
+  }
   hjt_tiled_header h{};
   h.ndim = static_cast<std::uint32_t>(grid.ndim());
-  const std::vector<Box> boxes = detail::cut_boxes(grid, tile, h.tile);
+  const std::vector<Box> boxes = detail::cut_boxes(grid, want, h.tile);
+  std::uint32_t n[HJT_MAX_DIMS];
+  for (std::size_t k = 0; k < grid.ndim(); ++k) {
+    n[k] = static_cast<std::uint32_t>(grid.axis(k).n);
+    if (grid.axis(k).periodic) h.wrap_axes |= 1u << k;
+  }
   h.tile_count = static_cast<std::uint32_t>(boxes.size());
   h.step = quant_step(tol);
   std::vector<std::vector<unsigned char>> streams(boxes.size());
   for (std::size_t b = 0; b < boxes.size(); ++b) {
     const std::vector<double> orig = detail::gather(grid, boxes[b], v.data());
+    const std::uint32_t wrap = hjtab::detail::wrap_mask(h.ndim, boxes[b].ext, n, h.wrap_axes);
     // Every predictor and step scheme; the smallest stream wins (the tile byte records which).
     for (int mode = 0; mode < hjtab::detail::kPredictors * hjtab::detail::kStepSchemes; ++mode) {
-      auto s = encode_tile(grid.ndim(), boxes[b], orig, tol, h.step, mode % hjtab::detail::kPredictors,
+      auto s = encode_tile(grid.ndim(), boxes[b], wrap, orig, tol, h.step, mode % hjtab::detail::kPredictors,
                            mode / hjtab::detail::kPredictors);
       if (mode == 0 || s.size() < streams[b].size()) streams[b] = std::move(s);
     }

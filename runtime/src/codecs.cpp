@@ -83,6 +83,8 @@ const char* parse_compressed(const hjt_table* t, ValueArray& va) {
       if (const char* e = parse_blocks(t, va, h.ndim, h.tile_count, h.tile)) return e;
       if (!(std::isfinite(h.step) && h.step >= 0)) return "step/tolerance not finite and >= 0";
       va.step = h.step;
+      va.wrap = va.codec == HJT_CODEC_TILED ? h.wrap_axes : 0u;
+      if (va.wrap >> h.ndim) return "wrap axes beyond ndim";
       return check_offsets64(va, va.block_count);
     }
     case HJT_CODEC_BLOCKQ: {
@@ -147,7 +149,10 @@ void decode_tile(const hjt_table* t, const ValueArray& va, std::uint64_t b, doub
   model.reset();
   ResidualContext ctx{0, 0, 0, 0};
   const int predictor = static_cast<int>(mode & 3u) < kPredictors ? static_cast<int>(mode & 3u) : kPredLinear;
-  interp_order(t->ndim, ext, ostr, predictor, out, [&](std::int64_t, double pred, int level, double diff, bool has) {
+  std::uint32_t n[HJT_MAX_DIMS];
+  for (std::uint32_t k = 0; k < t->ndim; ++k) n[k] = t->axes[k].n;
+  const std::uint32_t wrap = wrap_mask(t->ndim, ext, n, va.wrap);
+  interp_order(t->ndim, ext, ostr, predictor, wrap, out, [&](std::int64_t, double pred, int level, double diff, bool has) {
     ctx.level = level;
     ctx.cls = context_class(diff, has, inv[level]);
     ctx.convex = diff > 0;

@@ -27,19 +27,34 @@ inline void level_steps(double step, int scheme, double* steps) {
 // which does not smear a kink of the value function over its neighbours).
 inline constexpr int kPredLinear = 0, kPredCubic = 1, kPredEno = 2, kPredictors = 3;
 
+// Axes along which a tile wraps around: marked periodic (`periodic`, bit k for axis k), covered
+// whole by the tile, 2^j >= 2 nodes (then every coarse node a prediction needs exists modulo
+// the axis).
+inline std::uint32_t wrap_mask(std::uint32_t ndim, const std::uint32_t* ext, const std::uint32_t* n,
+                               std::uint32_t periodic) {
+  std::uint32_t m = 0;
+  for (std::uint32_t k = 0; k < ndim; ++k)
+    if (((periodic >> k) & 1u) && ext[k] == n[k] && n[k] >= 2 && (n[k] & (n[k] - 1)) == 0) m |= 1u << k;
+  return m;
+}
+
 // Visits every node of a box with extents e[0..ndim) whose values live at v[sum idx_k * str_k].
 // For each node in coding order it computes the prediction from already visited nodes and stores
 // v[off] = code(off, prediction, level, diff, has_diff). Level 0 is the finest half-stride;
 // anchors get the top level. diff (cubic or quadratic minus linear, when has_diff) measures the
 // local curvature change, a kink detector both coder sides can compute: it selects contexts.
+// Along the axes of `wrap` neighbours are taken modulo the extent.
 template <class Code>
-void interp_order(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t* str, int predictor, double* v,
-                  Code&& code) {
-  std::uint32_t emax = 1;
-  for (std::uint32_t k = 0; k < ndim; ++k) emax = e[k] > emax ? e[k] : emax;
+void interp_order(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t* str, int predictor,
+                  std::uint32_t wrap, double* v, Code&& code) {
+  std::uint32_t need = 1;
+  for (std::uint32_t k = 0; k < ndim; ++k) {
+    const std::uint32_t nk = (wrap >> k) & 1u ? e[k] : e[k] - 1;
+    need = nk > need ? nk : need;
+  }
   std::uint32_t s = 1;
   int top = 0;
-  while (s + 1 < emax) s <<= 1, ++top;  // s >= emax - 1
+  while (s < need) s <<= 1, ++top;  // the coarsest lattice spans the box (and its wrap node)
   std::uint32_t start[HJT_MAX_DIMS], step[HJT_MAX_DIMS], idx[HJT_MAX_DIMS];
   // Rows along the last axis are walked in a tight loop; the odometer runs over the others.
   auto sweep = [&](auto&& visit) {
@@ -75,16 +90,33 @@ void interp_order(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t
         step[j] = j < k ? h : 2 * h;
       }
       const std::int64_t d = std::int64_t{h} * str[k];
+      const bool wk = (wrap >> k) & 1u;
+      const std::uint32_t mask = e[k] - 1;
       sweep([&](std::int64_t off) {
         const std::uint32_t i = idx[k];
+        double a, b = 0.0, a3 = 0.0, b3 = 0.0;
+        bool hasb, left, right;
+        if (wk) {  // unsigned arithmetic modulo 2^32 is modulo the 2^k extent too
+          auto at = [&](std::uint32_t m) {
+            return v[off + (static_cast<std::int64_t>((i + m * h) & mask) - std::int64_t{i}) * str[k]];
+          };
+          a = at(static_cast<std::uint32_t>(-1)), b = at(1u);
+          a3 = at(static_cast<std::uint32_t>(-3)), b3 = at(3u);
+          hasb = left = right = true;
+        } else {
+          a = v[off - d];
+          hasb = i + h < e[k];
+          left = i >= 3 * h;
+          right = i + 3 * h < e[k];
+          if (hasb) b = v[off + d];
+          if (left) a3 = v[off - 3 * d];
+          if (hasb && right) b3 = v[off + 3 * d];
+        }
         double pred, diff = 0.0;
         bool has = false;
-        if (i + h < e[k]) {
-          const double a = v[off - d], b = v[off + d];
+        if (hasb) {
           pred = 0.5 * (a + b);
-          const bool left = i >= 3 * h, right = i + 3 * h < e[k];
           if (left && right) {
-            const double a3 = v[off - 3 * d], b3 = v[off + 3 * d];
             diff = (a + b - a3 - b3) * 0.0625;  // cubic - linear
             has = true;
             if (predictor == kPredCubic) {
@@ -97,16 +129,15 @@ void interp_order(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t
               else pred = (3.0 * a + 6.0 * b - b3) * 0.125;
             }
           } else if (left || right) {
-            const double q = left ? (6.0 * a + 3.0 * b - v[off - 3 * d]) * 0.125
-                                  : (3.0 * a + 6.0 * b - v[off + 3 * d]) * 0.125;
+            const double q = left ? (6.0 * a + 3.0 * b - a3) * 0.125 : (3.0 * a + 6.0 * b - b3) * 0.125;
             diff = q - pred;
             has = true;
             if (predictor != kPredLinear) pred = q;
           }
-        } else if (i >= 3 * h) {
-          pred = 1.5 * v[off - d] - 0.5 * v[off - 3 * d];
+        } else if (left) {
+          pred = 1.5 * a - 0.5 * a3;
         } else {
-          pred = v[off - d];
+          pred = a;
         }
         v[off] = code(off, pred, static_cast<int>(level), diff, has);
       });

@@ -27,6 +27,7 @@ struct ValueArray {
   std::uint64_t block_count;
   std::uint64_t block_values;  // nodes in a full block
   double step;
+  std::uint32_t wrap;  // TILED: axes whose predictions wrap around (hjt_tiled_header.wrap_axes)
   std::uint32_t rank[HJT_MAX_DIMS + 1];  // TT
   const unsigned char* cores[HJT_MAX_DIMS];  // TT cores (8-aligned float64)
 };

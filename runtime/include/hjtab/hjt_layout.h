@@ -64,14 +64,17 @@ enum {
 };
 
 /* TILED payload: this header; tile_count + 1 uint64 offsets (from the payload start; the last is
- * the payload length); the tiles in row-major tile order. Each tile: one predictor byte
- * (0 linear, 1 cubic), then a binary range-coded stream of quantised residuals. */
+ * the payload length); the tiles in row-major tile order. Each tile: one mode byte (predictor,
+ * step scheme), then a binary range-coded stream of quantised residuals. */
 typedef struct hjt_tiled_header {
   uint32_t ndim;
   uint32_t tile_count;
   uint32_t tile[HJT_MAX_DIMS]; /* tile edge in nodes per axis; edge tiles are clipped */
   double step;                 /* quantisation step, 2 eps (slightly less, see docs) */
-  uint64_t reserved[2];
+  uint32_t wrap_axes;          /* bit k: axis k is periodic, predictions wrap around it where a
+                                  tile covers all of its 2^j nodes (docs/format.md) */
+  uint32_t reserved32;
+  uint64_t reserved;
 } hjt_tiled_header;
 
 /* BLOCKQ payload: this header; block_count uint32 offsets (from the payload start); block records
