@@ -1,9 +1,11 @@
-// Point-query time on a compressed 101x101x64 min-time table versus the raw one: scattered
-// random states, and AS-MPC-like clouds around a slowly moving vehicle (tile decodes included).
+// Point-query time on a compressed min-time table versus the raw one: scattered random states,
+// AS-MPC-like clouds around a moving vehicle (tile decodes included), and full-decode speed.
+// HJTAB_BENCH_TABLE=FILE.hjt picks the table (situation 0, e.g. from `hjtab build
+// benchmarks/compare/unicycle_101.toml`); without it the closed-form 101x101x64 min-time field.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <random>
@@ -18,37 +20,63 @@ namespace {
 
 using namespace hjtab;
 
+Table load_table() {
+  if (const char* path = std::getenv("HJTAB_BENCH_TABLE")) {
+    const TableSet set = formats::read_hjt(path);
+    return set.table(0);
+  }
+  return test::min_time_field(101, 101, 64);
+}
+
+struct Variant {
+  const char* name;
+  compress::Codec codec;
+  std::vector<std::uint32_t> tile;  // empty: the default shape
+};
+
 struct Fixture {
-  Table table = test::min_time_field(101, 101, 64);
+  Table table = load_table();
   std::map<std::string, formats::HjtHandle> handles;
   std::vector<double> random_points, cloud_points;
   Fixture() {
-    const auto dir = std::filesystem::temp_directory_path() / "hjtab-compress-bench";
+    const auto dir = std::filesystem::temp_directory_path() / ("hjtab-compress-bench-" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     formats::write_hjt(dir / "raw.hjt", table);
     handles.emplace("raw", formats::open_hjt(dir / "raw.hjt"));
     const auto [lo, hi] = std::minmax_element(table.values.begin(), table.values.end());
-    for (auto c : {compress::Codec::kTiled, compress::Codec::kBlockq, compress::Codec::kTt}) {
+    const Variant variants[] = {{"tiled", compress::Codec::kTiled, {}},
+                                {"tiled17", compress::Codec::kTiled, {17, 17, 64}},
+                                {"tiled33", compress::Codec::kTiled, {33}},
+                                {"blockq", compress::Codec::kBlockq, {}},
+                                {"tt", compress::Codec::kTt, {}}};
+    for (const Variant& v : variants) {
+      if (!v.tile.empty() && v.tile.size() != 1 && v.tile.size() != table.grid.ndim()) continue;
       compress::EncodeOptions o;
-      o.codec = c;
+      o.codec = v.codec;
       o.tolerance = 1e-3 * (*hi - *lo);
+      o.tile_shape = v.tile;
+      const auto path = dir / (std::string(v.name) + ".hjt");
       const auto e = compress::encode(table.grid, table.values, o);
-      const auto path = dir / (std::string(compress::codec_name(c)) + ".hjt");
+      std::fprintf(stderr, "%-8s ratio %.1f\n", v.name, 8.0 * static_cast<double>(table.values.size()) / static_cast<double>(e.payload.size()));
       test::write_compressed(path, table, e);
-      handles.emplace(compress::codec_name(c), formats::open_hjt(path));
-      if (c == compress::Codec::kTiled) {  // smaller tiles: cheaper decodes, lower ratio
-        o.tile = 16;
-        test::write_compressed(dir / "tiled16.hjt", table, compress::encode(table.grid, table.values, o));
-        handles.emplace("tiled16", formats::open_hjt(dir / "tiled16.hjt"));
-      }
+      handles.emplace(v.name, formats::open_hjt(path));
     }
+    std::filesystem::remove_all(dir);  // the handles keep their mappings
+    std::vector<double> lo_x, hi_x;
+    for (const Axis& a : table.grid.axes()) lo_x.push_back(a.lo), hi_x.push_back(a.hi);
     std::mt19937_64 rng(1);
-    std::uniform_real_distribution<double> ux(-5.0, 5.0), uth(-3.1, 3.1);
-    for (int i = 0; i < 4096; ++i) random_points.insert(random_points.end(), {ux(rng), ux(rng), uth(rng)});
-    // 400 MPC steps along a curve, 64 states per step within 0.3 m and 0.3 rad of the vehicle.
-    std::uniform_real_distribution<double> d(-0.3, 0.3);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (int i = 0; i < 4096; ++i)
+      for (std::size_t k = 0; k < 3; ++k) random_points.push_back(lo_x[k] + (hi_x[k] - lo_x[k]) * u(rng));
+    // 400 AS-MPC steps of 0.02 s at 1 m/s along a curve over the middle 80% of the plane, each a
+    // cloud of 64 states within 0.5 m and 0.5 rad of the vehicle (the reach of a 0.5 s horizon).
+    std::uniform_real_distribution<double> d(-0.5, 0.5);
+    const double cx0 = 0.5 * (lo_x[0] + hi_x[0]), cy0 = 0.5 * (lo_x[1] + hi_x[1]);
+    const double ax = 0.4 * (hi_x[0] - lo_x[0]), ay = 0.3 * (hi_x[1] - lo_x[1]);
     for (int s = 0; s < 400; ++s) {
-      const double cx = -4.0 + 0.02 * s, cy = 3.0 * std::sin(0.01 * s), th = 0.5 * std::cos(0.01 * s);
+      const double f = s / 400.0;
+      const double cx = cx0 - ax + 2.0 * ax * f, cy = cy0 + ay * std::sin(3.0 * f);
+      const double th = std::atan2(3.0 * ay * std::cos(3.0 * f), 2.0 * ax);
       for (int j = 0; j < 64; ++j) cloud_points.insert(cloud_points.end(), {cx + d(rng), cy + d(rng), th + d(rng)});
     }
   }
@@ -60,13 +88,14 @@ Fixture& fixture() {
 }
 
 void run(benchmark::State& state, const char* codec, const std::vector<double>& pts) {
-  const hjt_table* t = fixture().handles.at(codec).get();
+  const auto it = fixture().handles.find(codec);
+  if (it == fixture().handles.end()) return state.SkipWithError("variant not built for this grid");
+  const hjt_table* t = it->second.get();
   const std::size_t n = pts.size() / 3;
   std::size_t i = 0;
   double sum = 0.0;
   std::uint64_t hits0 = 0, decodes0 = 0;
   hjt_cache_stats(hjt_shared_cache(t), &hits0, &decodes0);
-  const std::uint64_t queries = state.max_iterations;
   for (auto _ : state) {
     double v;
     hjt_value(t, 0, &pts[3 * i], &v);
@@ -77,24 +106,41 @@ void run(benchmark::State& state, const char* codec, const std::vector<double>& 
   if (const hjt_cache* c = hjt_shared_cache(t)) {
     std::uint64_t hits, decodes;
     hjt_cache_stats(c, &hits, &decodes);
-    state.counters["tile_decodes_per_1k_queries"] = 1000.0 * static_cast<double>(decodes - decodes0) / static_cast<double>(queries);
+    state.counters["decodes_per_1k"] = 1000.0 * static_cast<double>(decodes - decodes0) / static_cast<double>(state.iterations());
   }
 }
 
 void BM_query_random(benchmark::State& s, const char* codec) { run(s, codec, fixture().random_points); }
 void BM_query_trajectory(benchmark::State& s, const char* codec) { run(s, codec, fixture().cloud_points); }
 
+// Full decode of situation 0 by the runtime: bytes of float64 produced per second.
+void BM_decode_all(benchmark::State& state, const char* codec) {
+  const auto it = fixture().handles.find(codec);
+  if (it == fixture().handles.end()) return state.SkipWithError("variant not built for this grid");
+  const hjt_table* t = it->second.get();
+  std::vector<double> out(hjt_node_count(t));
+  for (auto _ : state) {
+    hjt_decode_values(t, 0, out.data(), out.size());
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * out.size() * sizeof(double)));
+}
+
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_query_random, raw, "raw");
-BENCHMARK_CAPTURE(BM_query_random, tiled, "tiled");
-BENCHMARK_CAPTURE(BM_query_random, tiled16, "tiled16");
-BENCHMARK_CAPTURE(BM_query_random, blockq, "blockq");
-BENCHMARK_CAPTURE(BM_query_random, tt, "tt");
-BENCHMARK_CAPTURE(BM_query_trajectory, raw, "raw");
-BENCHMARK_CAPTURE(BM_query_trajectory, tiled, "tiled");
-BENCHMARK_CAPTURE(BM_query_trajectory, tiled16, "tiled16");
-BENCHMARK_CAPTURE(BM_query_trajectory, blockq, "blockq");
-BENCHMARK_CAPTURE(BM_query_trajectory, tt, "tt");
+#define HJTAB_VARIANTS(BM)             \
+  BENCHMARK_CAPTURE(BM, raw, "raw");         \
+  BENCHMARK_CAPTURE(BM, tiled, "tiled");     \
+  BENCHMARK_CAPTURE(BM, tiled17, "tiled17"); \
+  BENCHMARK_CAPTURE(BM, tiled33, "tiled33"); \
+  BENCHMARK_CAPTURE(BM, blockq, "blockq");   \
+  BENCHMARK_CAPTURE(BM, tt, "tt")
+
+HJTAB_VARIANTS(BM_query_random);
+HJTAB_VARIANTS(BM_query_trajectory);
+BENCHMARK_CAPTURE(BM_decode_all, tiled, "tiled");
+BENCHMARK_CAPTURE(BM_decode_all, tiled17, "tiled17");
+BENCHMARK_CAPTURE(BM_decode_all, tiled33, "tiled33");
+BENCHMARK_CAPTURE(BM_decode_all, blockq, "blockq");
 
 BENCHMARK_MAIN();

@@ -2,6 +2,7 @@
 // refuse a violated bound, and `auto` (the smallest runtime-decodable encoding).
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <nlohmann/json.hpp>
 
 #include "hjtab/compress/codec.hpp"
@@ -40,9 +41,13 @@ Encoded encode_one(const Grid& grid, std::span<const double> v, const EncodeOpti
     switch (codec) {
       case Codec::kTiled:
       {
-        const std::vector<std::uint32_t> shape = o.tile_shape.empty() ? std::vector<std::uint32_t>{o.tile} : o.tile_shape;
+        std::vector<std::uint32_t> shape = o.tile_shape;
+        if (shape.empty() && o.tile > 0) shape = {o.tile};
         e.payload = encode_tiled(grid, v, o.tolerance, shape);
-        params = {{"tile", shape}, {"step", quant_step(o.tolerance)}};
+        hjt_tiled_header h;
+        std::memcpy(&h, e.payload.data(), sizeof h);
+        params = {{"tile", std::vector<std::uint32_t>(h.tile, h.tile + h.ndim)}, {"wrap_axes", h.wrap_axes},
+                  {"step", h.step}};
       }
         break;
       case Codec::kBlockq:

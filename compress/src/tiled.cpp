@@ -14,6 +14,7 @@ namespace {
 
 using detail::Box;
 
+constexpr std::uint32_t kDefaultEdge = 17, kWholePeriodicMax = 64;
 constexpr double kEscapeBound = 1125899906842624.0;  // 2^50: larger residuals are sent verbatim
 
 std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, std::uint32_t wrap, const std::vector<double>& orig,
@@ -55,6 +56,14 @@ std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, std::uint3
   return out;
 }
 
+// Default shape: 2^5 + 1 nodes (coarsest lattice at both tile faces, no extrapolation), and a
+// whole periodic axis of 2^j <= 64 nodes (predictions wrap around it).
+std::uint32_t default_edge(const Axis& a) {
+  const auto n = static_cast<std::uint32_t>(a.n);
+  if (a.periodic && n <= kWholePeriodicMax && (n & (n - 1)) == 0) return n;
+  return kDefaultEdge;
+}
+
 }  // namespace
 
 double quant_step(double tol) { return 2.0 * tol * (1.0 - 1e-9); }
@@ -62,12 +71,12 @@ double quant_step(double tol) { return 2.0 * tol * (1.0 - 1e-9); }
 std::vector<unsigned char> encode_tiled(const Grid& grid, std::span<const double> v, double tol,
                                        std::span<const std::uint32_t> tile) {
   if (!(tol > 0)) throw Error(ErrorCode::kInvalidArgument, "tiled codec: tolerance must be > 0, got " + std::to_string(tol));
-  if (tile.size() != 1 && tile.size() != grid.ndim())
+  if (!tile.empty() && tile.size() != 1 && tile.size() != grid.ndim())
     throw Error(ErrorCode::kInvalidArgument, "tiled codec: " + std::to_string(tile.size()) + " tile edges for a " +
                                                  std::to_string(grid.ndim()) + "-D grid, expected 1 or one per axis");
   std::uint32_t want[HJT_MAX_DIMS];
   for (std::size_t k = 0; k < grid.ndim(); ++k) {
-    want[k] = tile[tile.size() == 1 ? 0 : k];
+    want[k] = tile.empty() ? default_edge(grid.axis(k)) : tile[tile.size() == 1 ? 0 : k];
     if (want[k] < 2) throw Error(ErrorCode::kInvalidArgument, "tiled codec: tile edge must be >= 2, got " + std::to_string(want[k]));
   }
   hjt_tiled_header h{};

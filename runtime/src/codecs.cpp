@@ -42,6 +42,9 @@ const char* parse_blocks(const hjt_table* t, ValueArray& va, std::uint32_t ndim,
   }
   va.block_count = n;
   va.block_values = vals;
+  // Exact for i < 2^32 / block (the error term i * (magic * block - 2^32) / 2^32 stays below 1).
+  for (std::uint32_t k = 0; k < ndim; ++k)
+    va.block_magic[k] = std::uint64_t{t->axes[k].n} * block[k] < (1ULL << 32) ? (1ULL << 32) / block[k] + 1 : 0;
   return nullptr;
 }
 
@@ -238,6 +241,47 @@ double node_value(const hjt_table* t, hjt_cache* cache, std::uint32_t situation,
     local = local * va.block[k] + (g[k] - bk * va.block[k]);
   }
   return tile_data(t, cache, situation, b)[local];
+}
+
+bool tiled_cell(const hjt_table* t, hjt_cache* cache, std::uint32_t situation, const std::uint32_t* i0,
+                const std::uint32_t* i1, const double* w, double* value) {
+  const ValueArray& va = t->values[situation];
+  const std::uint32_t d = t->ndim;
+  std::uint64_t b = 0, lo[HJT_MAX_DIMS], hi[HJT_MAX_DIMS], stride = 1;
+  for (std::uint32_t k = d; k-- > 0;) {
+    const std::uint64_t m = va.block_magic[k];
+    const std::uint32_t b0 = m ? static_cast<std::uint32_t>((i0[k] * m) >> 32) : i0[k] / va.block[k];
+    const std::uint32_t b1 = m ? static_cast<std::uint32_t>((i1[k] * m) >> 32) : i1[k] / va.block[k];
+    if (b0 != b1) return false;
+    b += b0 * va.block_stride[k];
+    const std::uint32_t origin = b0 * va.block[k];
+    lo[k] = (i0[k] - origin) * stride;
+    hi[k] = (i1[k] - origin) * stride;
+    stride *= va.block[k];
+  }
+  const double* v = tile_data(t, cache, situation, b);
+  if (d == 3) {  // the common case unrolled: lerp along the last axis, then the others
+    const double w0 = w[0], w1 = w[1], w2 = w[2];
+    auto lerp = [](double a, double c, double x) { return a + x * (c - a); };
+    const std::uint64_t a00 = lo[0] + lo[1], a01 = lo[0] + hi[1], a10 = hi[0] + lo[1], a11 = hi[0] + hi[1];
+    const double c00 = lerp(v[a00 + lo[2]], v[a00 + hi[2]], w2), c01 = lerp(v[a01 + lo[2]], v[a01 + hi[2]], w2);
+    const double c10 = lerp(v[a10 + lo[2]], v[a10 + hi[2]], w2), c11 = lerp(v[a11 + lo[2]], v[a11 + hi[2]], w2);
+    *value = lerp(lerp(c00, c01, w1), lerp(c10, c11, w1), w0);
+    return true;
+  }
+  double sum = 0.0;
+  for (std::uint32_t c = 0; c < (1u << d); ++c) {
+    std::uint64_t index = 0;
+    double weight = 1.0;
+    for (std::uint32_t k = 0; k < d; ++k) {
+      const bool upper = (c >> k) & 1u;
+      index += upper ? hi[k] : lo[k];
+      weight *= upper ? w[k] : 1.0 - w[k];
+    }
+    sum += weight * v[index];
+  }
+  *value = sum;
+  return true;
 }
 
 const double* tile_data(const hjt_table* t, hjt_cache* cache, std::uint32_t situation, std::uint64_t b) {

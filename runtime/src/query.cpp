@@ -113,17 +113,8 @@ __attribute__((noinline)) double compressed_blend(const hjt_table* t, hjt_cache*
   if (va.codec == HJT_CODEC_TT) return hjtab::detail::tt_interpolate(t, va, i0, i1, w);
   const std::uint32_t corners = 1u << t->ndim;
   if (va.codec == HJT_CODEC_TILED) {  // common case: the whole cell inside one tile, one lookup
-    std::uint64_t b = 0, lo[HJT_MAX_DIMS], hi[HJT_MAX_DIMS], stride = 1;
-    bool one = true;
-    for (std::uint32_t k = t->ndim; k-- > 0 && one;) {
-      const std::uint32_t bk = i0[k] / va.block[k];
-      one = bk == i1[k] / va.block[k];
-      b += bk * va.block_stride[k];
-      lo[k] = (i0[k] - bk * va.block[k]) * stride;
-      hi[k] = (i1[k] - bk * va.block[k]) * stride;
-      stride *= va.block[k];
-    }
-    if (one) return blend(hjtab::detail::tile_data(t, cache, situation, b), lo, hi, w, t->ndim);
+    double v;
+    if (hjtab::detail::tiled_cell(t, cache, situation, i0, i1, w, &v)) return v;
   }
   double sum = 0.0;
   std::uint32_t g[HJT_MAX_DIMS];

@@ -69,10 +69,16 @@ inline constexpr int kClasses = 6;  // curvature classes of a node (context_clas
 
 // Context class of a node from the predictor's curvature change diff against the level's step:
 // 0-4 for |diff| / step below 1/16, 1/4, 1, 4 and above; 5 when the node has no such stencil.
+// Read off the binary exponent without branches (the classes are powers of 4 apart).
 inline int context_class(double diff, bool has, double inv_step) {
-  if (!has) return kClasses - 1;
-  const double r = (diff < 0 ? -diff : diff) * inv_step;
-  return r < 0.0625 ? 0 : r < 0.25 ? 1 : r < 1.0 ? 2 : r < 4.0 ? 3 : 4;
+  const double r = diff * inv_step;
+  std::uint64_t bits;
+  std::memcpy(&bits, &r, sizeof bits);
+  const int e = static_cast<int>((bits >> 52) & 0x7ffu) - 1023;  // floor(log2 |r|); r = 0 gives -1023
+  int c = ((e + 4) >> 1) + 1;
+  c = c < 0 ? 0 : c;
+  c = c > 4 ? 4 : c;
+  return has ? c : kClasses - 1;
 }
 
 // The context of one residual: interpolation level, curvature class, sign of the curvature change

@@ -26,6 +26,7 @@ struct ValueArray {
   std::uint64_t block_stride[HJT_MAX_DIMS];  // row-major strides of the block grid
   std::uint64_t block_count;
   std::uint64_t block_values;  // nodes in a full block
+  std::uint64_t block_magic[HJT_MAX_DIMS];  // i / block[k] == (i * magic) >> 32 on this axis (0: divide)
   double step;
   std::uint32_t wrap;  // TILED: axes whose predictions wrap around (hjt_tiled_header.wrap_axes)
   std::uint32_t rank[HJT_MAX_DIMS + 1];  // TT
@@ -79,6 +80,10 @@ const char* parse_compressed(const hjt_table* t, ValueArray& va);
 hjt_status decode_all(const hjt_table* t, const ValueArray& va, double* out);
 // Value of node (multi-index g) through the codec; `cache` serves TILED situations.
 double node_value(const hjt_table* t, hjt_cache* cache, std::uint32_t situation, const std::uint32_t* g);
+// Multilinear value of the cell i0/i1 (weights w) of a TILED situation when the whole cell lies
+// in one tile (then true, one cache lookup); false when it straddles tiles.
+bool tiled_cell(const hjt_table* t, hjt_cache* cache, std::uint32_t situation, const std::uint32_t* i0,
+                const std::uint32_t* i1, const double* w, double* value);
 // Decoded values of tile b (row-major with the full tile edges as strides), via the cache.
 const double* tile_data(const hjt_table* t, hjt_cache* cache, std::uint32_t situation, std::uint64_t b);
 // Multilinear interpolation of a TT situation at cell i0/i1 with weights w (no decompression).

@@ -63,7 +63,13 @@ TEST_CASE("compress: measured errors and tolerances are in the metadata", "[cli]
   CHECK(c["tolerance"].get<double>() == 0.002);
   CHECK(c["measured_max_error"].get<double>() <= 0.002);
   CHECK(c["measured_max_error"].get<double>() > 0.0);
-  CHECK(c["parameters"]["tile"] == 32);
+  CHECK(c["parameters"]["tile"] == nlohmann::json::array({17, 17}));  // the default shape, per axis
+  REQUIRE(run_command(cli() + " compress " + raw + " -o " + out + " --tol 0.002 --codec tiled --tile 8,16").exit_code == 0);
+  std::ifstream g(out, std::ios::binary);
+  const std::string bytes2{std::istreambuf_iterator<char>(g), {}};
+  const auto beg2 = bytes2.find("{\n"), end2 = bytes2.find("\n}", beg2);
+  const auto meta2 = nlohmann::json::parse(bytes2.substr(beg2, end2 + 2 - beg2));
+  CHECK(meta2["compression"]["situations"][0]["parameters"]["tile"] == nlohmann::json::array({8, 16}));
 }
 
 TEST_CASE("compress: bad arguments are one clear line", "[cli][compress]") {

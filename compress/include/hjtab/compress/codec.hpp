@@ -21,8 +21,8 @@ bool runtime_decodable(Codec codec);
 struct EncodeOptions {
   Codec codec = Codec::kAuto;
   double tolerance = 0.0;    // absolute max |V - V'| over the nodes
-  std::uint32_t tile = 32;   // TILED tile edge (nodes per axis)
-  std::vector<std::uint32_t> tile_shape;  // TILED edges per axis; empty: `tile` on every axis
+  std::uint32_t tile = 0;    // TILED tile edge on every axis; 0: the default shape (docs/compression.md)
+  std::vector<std::uint32_t> tile_shape;  // TILED edges per axis (or one for all); overrides `tile`
   std::uint32_t block = 4;   // BLOCKQ block edge
   std::uint32_t zfp_block = 16;
 };
@@ -47,6 +47,7 @@ Encoded encode(const Grid& grid, std::span<const double> values, const EncodeOpt
 std::vector<double> decode(const Grid& grid, std::uint32_t codec_id, std::span<const unsigned char> payload);
 
 // The individual encoders (no verification; encode() calls them and verifies).
+// tile: one edge for every axis, one per axis, or empty for the default shape.
 std::vector<unsigned char> encode_tiled(const Grid& grid, std::span<const double> v, double tol,
                                        std::span<const std::uint32_t> tile);
 std::vector<unsigned char> encode_blockq(const Grid& grid, std::span<const double> v, double tol, std::uint32_t block);
