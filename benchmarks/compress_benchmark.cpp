@@ -2,6 +2,7 @@
 // AS-MPC-like clouds around a moving vehicle (tile decodes included), and full-decode speed.
 // HJTAB_BENCH_TABLE=FILE.hjt picks the table (situation 0, e.g. from `hjtab build
 // benchmarks/compare/unicycle_101.toml`); without it the closed-form 101x101x64 min-time field.
+// HJTAB_BENCH_EPS sets the tolerance (fraction of the value range, default 1e-3).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -26,6 +27,12 @@ Table load_table() {
     return set.table(0);
   }
   return test::min_time_field(101, 101, 64);
+}
+
+// HJTAB_BENCH_EPS: the tolerance as a fraction of the value range (default 1e-3).
+double rel_eps() {
+  const char* e = std::getenv("HJTAB_BENCH_EPS");
+  return e ? std::atof(e) : 1e-3;
 }
 
 struct Variant {
@@ -53,7 +60,7 @@ struct Fixture {
       if (!v.tile.empty() && v.tile.size() != 1 && v.tile.size() != table.grid.ndim()) continue;
       compress::EncodeOptions o;
       o.codec = v.codec;
-      o.tolerance = 1e-3 * (*hi - *lo);
+      o.tolerance = rel_eps() * (*hi - *lo);
       o.tile_shape = v.tile;
       const auto path = dir / (std::string(v.name) + ".hjt");
       const auto e = compress::encode(table.grid, table.values, o);

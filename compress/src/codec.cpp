@@ -29,6 +29,16 @@ std::uint32_t codec_id(Codec c) {
   throw Error(ErrorCode::kInvalidArgument, "codec auto has no id");
 }
 
+// Full decode and max |V - V'| over every node into e.max_error (and the decode time).
+void measure(const Grid& grid, std::span<const double> v, Encoded& e) {
+  const auto t1 = Clock::now();
+  const std::vector<double> back = decode(grid, e.codec_id, e.payload);
+  e.decode_seconds = seconds_since(t1);
+  e.max_error = 0.0;
+  for (std::size_t i = 0; i < v.size(); ++i) e.max_error = std::max(e.max_error, std::fabs(back[i] - v[i]));
+  if (std::isnan(e.max_error) || back.size() != v.size()) e.max_error = INFINITY;
+}
+
 Encoded encode_one(const Grid& grid, std::span<const double> v, const EncodeOptions& o, Codec codec) {
   Encoded e;
   e.codec = codec;
@@ -71,24 +81,31 @@ Encoded encode_one(const Grid& grid, std::span<const double> v, const EncodeOpti
       case Codec::kAuto: break;
     }
     e.encode_seconds = seconds_since(t0);
-    const auto t1 = Clock::now();
-    const std::vector<double> back = decode(grid, e.codec_id, e.payload);
-    e.decode_seconds = seconds_since(t1);
-    e.max_error = 0.0;
-    for (std::size_t i = 0; i < v.size(); ++i) e.max_error = std::max(e.max_error, std::fabs(back[i] - v[i]));
-    if (e.max_error <= e.tolerance) break;
     // zfp's accuracy mode is a target, not a guarantee: tighten it and try again.
-    if (codec != Codec::kZfp || attempt >= 8)
-      throw Error(ErrorCode::kNumerical, std::string("codec ") + codec_name(codec) + ": measured max error " +
-                                             std::to_string(e.max_error) + " exceeds the tolerance " + std::to_string(e.tolerance) +
-                                             "; refusing this encoding");
-    zfp_accuracy *= 0.5;
+    if (codec == Codec::kZfp && attempt < 8) {
+      measure(grid, v, e);
+      if (e.max_error <= e.tolerance) break;
+      zfp_accuracy *= 0.5;
+      continue;
+    }
+    verify(grid, v, e);
+    break;
   }
   e.parameters_json = params.dump();
   return e;
 }
 
 }  // namespace
+
+void verify(const Grid& grid, std::span<const double> v, Encoded& e) {
+  if (v.size() != grid.size())
+    throw Error(ErrorCode::kInvalidArgument, "verify: " + std::to_string(v.size()) + " values for a grid of " + std::to_string(grid.size()));
+  measure(grid, v, e);
+  if (!(e.max_error <= e.tolerance))
+    throw Error(ErrorCode::kNumerical, std::string("codec ") + codec_name(e.codec) + ": measured max error " +
+                                           std::to_string(e.max_error) + " exceeds the tolerance " + std::to_string(e.tolerance) +
+                                           "; refusing this encoding");
+}
 
 Codec parse_codec(const std::string& name) {
   for (Codec c : {Codec::kAuto, Codec::kTiled, Codec::kBlockq, Codec::kZfp, Codec::kTt, Codec::kLossless})

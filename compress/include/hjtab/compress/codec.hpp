@@ -43,6 +43,11 @@ struct Encoded {
 // codec and returns the smallest.
 Encoded encode(const Grid& grid, std::span<const double> values, const EncodeOptions& options);
 
+// Decodes e.payload, measures max |V - V'| over every node into e.max_error and throws
+// hjtab::Error(kNumerical) when it exceeds e.tolerance: the check encode() applies to every
+// encoding before anything can be written.
+void verify(const Grid& grid, std::span<const double> values, Encoded& e);
+
 // Full decode of a payload (runtime codecs through the runtime's own decoder).
 std::vector<double> decode(const Grid& grid, std::uint32_t codec_id, std::span<const unsigned char> payload);
 

@@ -1,0 +1,143 @@
+// TILED tile shapes (per axis, wrap-around on whole periodic axes) and the refusal of any encoding
+// whose measured error exceeds its tolerance.
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include "hjtab/compress/codec.hpp"
+#include "hjtab/error.hpp"
+#include "hjtab/formats/hjt.hpp"
+#include "hjtab/hjt_layout.h"
+#include "hjtab/hjtab.h"
+#include "support/compressed_file.hpp"
+#include "support/fields.hpp"
+#include "support/temp_dir.hpp"
+
+using namespace hjtab;
+using namespace hjtab::test;
+
+namespace {
+
+double range_of(const std::vector<double>& v) {
+  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+  return *hi - *lo;
+}
+
+double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::fabs(a[i] - b[i]));
+  return worst;
+}
+
+hjt_tiled_header header_of(const compress::Encoded& e) {
+  hjt_tiled_header h;
+  std::memcpy(&h, e.payload.data(), sizeof h);
+  return h;
+}
+
+}  // namespace
+
+TEST_CASE("tiled: per-axis and wrap-around tile shapes keep the bound, random access = full decode",
+          "[compress][tiled]") {
+  const std::size_t nth = GENERATE(16, 12);  // 2^4 headings wrap inside a whole-axis tile; 12 cannot
+  const Table t = min_time_field(25, 27, nth);
+  const auto shape = GENERATE(std::vector<std::uint32_t>{}, std::vector<std::uint32_t>{8, 8, 16},
+                              std::vector<std::uint32_t>{9, 5, 3}, std::vector<std::uint32_t>{64});
+  const double rel = GENERATE(1e-2, 1e-3, 1e-4);
+  compress::EncodeOptions o;
+  o.codec = compress::Codec::kTiled;
+  o.tolerance = rel * range_of(t.values);
+  o.tile_shape = shape;
+  const auto e = compress::encode(t.grid, t.values, o);
+  const hjt_tiled_header h = header_of(e);
+  INFO("nth " << nth << " shape size " << shape.size() << " rel " << rel << " bytes " << e.payload.size());
+  CHECK(h.wrap_axes == 4u);  // the heading is periodic
+  if (shape.empty()) {       // default: 17 per planar axis, the whole heading axis
+    CHECK(h.tile[0] == 17u);
+    CHECK(h.tile[1] == 17u);
+    CHECK(h.tile[2] == nth);
+  }
+  const auto back = compress::decode(t.grid, e.codec_id, e.payload);
+  CHECK(max_abs_diff(back, t.values) <= o.tolerance);  // the strict bound at every node
+  CHECK(max_abs_diff(back, t.values) == e.max_error);
+  TempDir dir;
+  write_compressed(dir / "c.hjt", t, e);
+  const auto table = formats::open_hjt(dir / "c.hjt");
+  std::vector<double> full(hjt_node_count(table.get()));
+  REQUIRE(hjt_decode_values(table.get(), 0, full.data(), full.size()) == HJT_OK);
+  CHECK(full == back);
+  // Node queries through the tile cache return exactly the decoded node values.
+  std::vector<double> x(3);
+  double node_worst = 0.0;
+  for (std::size_t i = 0; i < t.grid.size(); i += 7) {
+    t.grid.node_coordinates(i, x);
+    double v;
+    REQUIRE(hjt_value(table.get(), 0, x.data(), &v) == HJT_OK);
+    node_worst = std::max(node_worst, std::fabs(v - full[i]));
+  }
+  CHECK(node_worst < 1e-12);
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> ux(-5.0, 5.0), uth(-4.0, 4.0);
+  double worst = 0.0, raw_worst = 0.0;
+  for (int i = 0; i < 5000; ++i) {
+    x = {ux(rng), ux(rng), uth(rng)};
+    double v;
+    REQUIRE(hjt_value(table.get(), 0, x.data(), &v) == HJT_OK);
+    worst = std::max(worst, std::fabs(v - t.grid.interpolate(full, x)));
+    raw_worst = std::max(raw_worst, std::fabs(v - t(x)));
+  }
+  CHECK(worst < 1e-12);
+  CHECK(raw_worst <= o.tolerance * (1 + 1e-12) + 1e-12);
+}
+
+TEST_CASE("tiled: the default shape compresses the kinked field over twice as well as 8^3 tiles",
+          "[compress][tiled]") {
+  // 49x49x32 kinked field at 1e-3 of the range; measured 2026-12-13: 8^3 tiles 34.0, default
+  // (17x17x32, wrapping heading) 82.1. The floors keep the gain from quietly regressing.
+  const Table t = min_time_field(49, 49, 32);
+  compress::EncodeOptions o;
+  o.codec = compress::Codec::kTiled;
+  o.tolerance = 1e-3 * range_of(t.values);
+  const auto def = compress::encode(t.grid, t.values, o);
+  o.tile = 8;
+  const auto small = compress::encode(t.grid, t.values, o);
+  const double raw = static_cast<double>(t.values.size() * 8);
+  INFO("default " << raw / def.payload.size() << " 8^3 " << raw / small.payload.size());
+  CHECK(raw / static_cast<double>(def.payload.size()) > 70.0);
+  CHECK(2 * def.payload.size() < small.payload.size());
+}
+
+TEST_CASE("an encoding whose measured error exceeds its tolerance is refused", "[compress][codec]") {
+  const Table t = min_time_field(21, 19, 12);
+  const auto codec = GENERATE(compress::Codec::kTiled, compress::Codec::kBlockq, compress::Codec::kTt,
+                              compress::Codec::kZfp, compress::Codec::kLossless);
+  compress::EncodeOptions o;
+  o.codec = codec;
+  o.tolerance = 1e-3 * range_of(t.values);
+  o.tile = 8;
+  o.zfp_block = 8;
+  compress::Encoded e = compress::encode(t.grid, t.values, o);
+  INFO(compress::codec_name(codec));
+  REQUIRE_NOTHROW(compress::verify(t.grid, t.values, e));
+  CHECK(e.max_error <= e.tolerance);
+  // The same payload against values one node of which moved by 3 eps (or 1e-9 for lossless):
+  // the decoded node is then >= 2 eps away, so the check must refuse it.
+  std::vector<double> moved = t.values;
+  moved[moved.size() / 3] += codec == compress::Codec::kLossless ? 1e-9 : 3.0 * o.tolerance;
+  try {
+    compress::verify(t.grid, moved, e);
+    FAIL("verify accepted an encoding 2 eps off at one node");
+  } catch (const Error& err) {
+    CHECK(err.code() == ErrorCode::kNumerical);
+    CHECK_THAT(err.what(), Catch::Contains("refusing"));
+  }
+  CHECK(e.max_error > e.tolerance);
+  if (codec == compress::Codec::kTiled) {
+    // A damaged tile stream decodes to something (never a fault) that the check refuses.
+    compress::Encoded bad = compress::encode(t.grid, t.values, o);
+    for (std::size_t i = bad.payload.size() / 2; i < bad.payload.size(); i += 5) bad.payload[i] ^= 0x5a;
+    CHECK_THROWS_AS(compress::verify(t.grid, t.values, bad), Error);
+  }
+}
