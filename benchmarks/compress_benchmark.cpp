@@ -119,6 +119,12 @@ void run(benchmark::State& state, const char* codec, const std::vector<double>& 
 
 void BM_query_random(benchmark::State& s, const char* codec) { run(s, codec, fixture().random_points); }
 void BM_query_trajectory(benchmark::State& s, const char* codec) { run(s, codec, fixture().cloud_points); }
+// The first 10 steps only (640 queries, 0.2 m of path) over and over: every tile stays cached, so
+// this is the lookup cost without decodes.
+void BM_query_hot(benchmark::State& s, const char* codec) {
+  static const std::vector<double> hot(fixture().cloud_points.begin(), fixture().cloud_points.begin() + 3 * 640);
+  run(s, codec, hot);
+}
 
 // Full decode of situation 0 by the runtime: bytes of float64 produced per second.
 void BM_decode_all(benchmark::State& state, const char* codec) {
@@ -145,6 +151,7 @@ void BM_decode_all(benchmark::State& state, const char* codec) {
 
 HJTAB_VARIANTS(BM_query_random);
 HJTAB_VARIANTS(BM_query_trajectory);
+HJTAB_VARIANTS(BM_query_hot);
 BENCHMARK_CAPTURE(BM_decode_all, tiled, "tiled");
 BENCHMARK_CAPTURE(BM_decode_all, tiled17, "tiled17");
 BENCHMARK_CAPTURE(BM_decode_all, tiled33, "tiled33");

@@ -1,6 +1,7 @@
 // The TILED coding order and predictor (SZ3-style multilevel interpolation), shared by the
 // runtime decoder and the compress/ encoder so that both visit nodes identically.
 #pragma once
+#include <cmath>
 #include <cstdint>
 
 #include "hjtab/hjt_layout.h"
@@ -96,7 +97,7 @@ void interp_order(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t
         const std::uint32_t i = idx[k];
         double a, b = 0.0, a3 = 0.0, b3 = 0.0;
         bool hasb, left, right;
-        if (wk) {  // unsigned arithmetic modulo 2^32 is modulo the 2^k extent too
+        if (wk && (i < 3 * h || i + 3 * h >= e[k])) {  // near the seam: indices modulo the 2^j extent
           auto at = [&](std::uint32_t m) {
             return v[off + (static_cast<std::int64_t>((i + m * h) & mask) - std::int64_t{i}) * str[k]];
           };
@@ -117,16 +118,15 @@ void interp_order(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t
         if (hasb) {
           pred = 0.5 * (a + b);
           if (left && right) {
-            diff = (a + b - a3 - b3) * 0.0625;  // cubic - linear
+            const double dl = a3 - 2.0 * a + b, dr = a - 2.0 * b + b3;  // second differences per side
+            diff = -(dl + dr) * 0.0625;  // cubic - linear
             has = true;
             if (predictor == kPredCubic) {
               pred += diff;
-            } else if (predictor == kPredEno) {
-              const double dl = a3 - 2.0 * a + b, dr = a - 2.0 * b + b3;
-              const double adl = dl < 0 ? -dl : dl, adr = dr < 0 ? -dr : dr;
-              if (adl + adr <= 0.0 || (adl < 2.0 * adr && adr < 2.0 * adl)) pred += diff;
-              else if (adl < adr) pred = (6.0 * a + 3.0 * b - a3) * 0.125;
-              else pred = (3.0 * a + 6.0 * b - b3) * 0.125;
+            } else if (predictor == kPredEno) {  // selects without branches: the choice is data-dependent
+              const double adl = std::fabs(dl), adr = std::fabs(dr);
+              const bool smooth = (adl + adr <= 0.0) | ((adl < 2.0 * adr) & (adr < 2.0 * adl));
+              pred += smooth ? diff : -0.125 * (adl < adr ? dl : dr);  // one-sided quadratic
             }
           } else if (left || right) {
             const double q = left ? (6.0 * a + 3.0 * b - a3) * 0.125 : (3.0 * a + 6.0 * b - b3) * 0.125;
