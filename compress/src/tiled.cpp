@@ -56,11 +56,12 @@ std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, std::uint3
   return out;
 }
 
-// Default shape: 2^5 + 1 nodes (coarsest lattice at both tile faces, no extrapolation), and a
-// whole periodic axis of 2^j <= 64 nodes (predictions wrap around it).
+// Default shape: 2^4 + 1 nodes (coarsest lattice at both tile faces, no extrapolation), and a
+// whole periodic axis of <= 64 nodes: no cell straddles tiles across the heading, and with 2^j
+// nodes predictions wrap around it.
 std::uint32_t default_edge(const Axis& a) {
   const auto n = static_cast<std::uint32_t>(a.n);
-  if (a.periodic && n <= kWholePeriodicMax && (n & (n - 1)) == 0) return n;
+  if (a.periodic && n <= kWholePeriodicMax) return n;
   return kDefaultEdge;
 }
 
