@@ -141,3 +141,26 @@ TEST_CASE("an encoding whose measured error exceeds its tolerance is refused", "
     CHECK_THROWS_AS(compress::verify(t.grid, t.values, bad), Error);
   }
 }
+
+TEST_CASE("tiled: a flat plateau (a saturated Kruzkov value) costs almost nothing", "[compress][tiled]") {
+  // Far from the target 1 - exp(-T) saturates at 1: a constant region must cost a few bytes a
+  // tile (the adaptive contexts learning that every residual is 0), not a bit a node. Measured:
+  // 25 bytes a tile of 9,248 nodes, 0.02 bits a node.
+  Table t = min_time_field(49, 49, 32);
+  for (double& v : t.values) v = std::min(v, 3.0);
+  Table flat = t;
+  for (double& v : flat.values) v = 3.0;
+  compress::EncodeOptions o;
+  o.codec = compress::Codec::kTiled;
+  o.tolerance = 1e-3 * 3.0;
+  const auto e_flat = compress::encode(flat.grid, flat.values, o);
+  const std::size_t tiles = header_of(e_flat).tile_count;
+  const std::size_t index = sizeof(hjt_tiled_header) + (tiles + 1) * 8;
+  INFO("constant field: " << e_flat.payload.size() - index << " stream bytes over " << tiles << " tiles");
+  CHECK(e_flat.payload.size() - index <= tiles * 32);
+  const auto e = compress::encode(t.grid, t.values, o);
+  const auto full = compress::encode(min_time_field(49, 49, 32).grid, min_time_field(49, 49, 32).values, o);
+  INFO("clipped at 3: " << e.payload.size() << " bytes, unclipped: " << full.payload.size());
+  CHECK(e.max_error <= o.tolerance);
+  CHECK(e.payload.size() < full.payload.size());  // the plateau is cheaper than what it replaced
+}
