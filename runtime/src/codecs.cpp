@@ -248,16 +248,35 @@ bool tiled_cell(const hjt_table* t, hjt_cache* cache, std::uint32_t situation, c
   const ValueArray& va = t->values[situation];
   const std::uint32_t d = t->ndim;
   std::uint64_t b = 0, lo[HJT_MAX_DIMS], hi[HJT_MAX_DIMS], stride = 1;
+  std::uint64_t tb0[HJT_MAX_DIMS], tb1[HJT_MAX_DIMS];  // tile-grid offsets of each end, per axis
+  bool straddle = false;
   for (std::uint32_t k = d; k-- > 0;) {
     const std::uint64_t m = va.block_magic[k];
     const std::uint32_t b0 = m ? static_cast<std::uint32_t>((i0[k] * m) >> 32) : i0[k] / va.block[k];
     const std::uint32_t b1 = m ? static_cast<std::uint32_t>((i1[k] * m) >> 32) : i1[k] / va.block[k];
-    if (b0 != b1) return false;
-    b += b0 * va.block_stride[k];
-    const std::uint32_t origin = b0 * va.block[k];
-    lo[k] = (i0[k] - origin) * stride;
-    hi[k] = (i1[k] - origin) * stride;
+    straddle |= b0 != b1;
+    tb0[k] = b0 * va.block_stride[k];
+    tb1[k] = b1 * va.block_stride[k];
+    b += tb0[k];
+    lo[k] = (i0[k] - b0 * va.block[k]) * stride;
+    hi[k] = (i1[k] - b1 * va.block[k]) * stride;
     stride *= va.block[k];
+  }
+  if (straddle) {  // corners in up to 2^d tiles: one lookup each (the last tile is tried first)
+    double sum = 0.0;
+    for (std::uint32_t c = 0; c < (1u << d); ++c) {
+      std::uint64_t tile = 0, index = 0;
+      double weight = 1.0;
+      for (std::uint32_t k = 0; k < d; ++k) {
+        const bool upper = (c >> k) & 1u;
+        tile += upper ? tb1[k] : tb0[k];
+        index += upper ? hi[k] : lo[k];
+        weight *= upper ? w[k] : 1.0 - w[k];
+      }
+      sum += weight * tile_data(t, cache, situation, tile)[index];
+    }
+    *value = sum;
+    return true;
   }
   const double* v = tile_data(t, cache, situation, b);
   if (d == 3) {  // the common case unrolled: lerp along the last axis, then the others

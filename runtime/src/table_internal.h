@@ -80,8 +80,9 @@ const char* parse_compressed(const hjt_table* t, ValueArray& va);
 hjt_status decode_all(const hjt_table* t, const ValueArray& va, double* out);
 // Value of node (multi-index g) through the codec; `cache` serves TILED situations.
 double node_value(const hjt_table* t, hjt_cache* cache, std::uint32_t situation, const std::uint32_t* g);
-// Multilinear value of the cell i0/i1 (weights w) of a TILED situation when the whole cell lies
-// in one tile (then true, one cache lookup); false when it straddles tiles.
+// Multilinear value of the cell i0/i1 (weights w) of a TILED situation: one cache lookup when
+// the whole cell lies in one tile, one per corner when it straddles tiles (returns true; false
+// is reserved for cells it cannot serve).
 bool tiled_cell(const hjt_table* t, hjt_cache* cache, std::uint32_t situation, const std::uint32_t* i0,
                 const std::uint32_t* i1, const double* w, double* value);
 // Decoded values of tile b (row-major with the full tile edges as strides), via the cache.
