@@ -84,7 +84,9 @@ void register_compress(CLI::App& app, Action& action) {
   cmd->add_option("--tol", a->tol, "max |V - V'| allowed at every node (absolute unless --relative)");
   cmd->add_flag("--relative", a->relative, "--tol is a fraction of each situation's value range");
   cmd->add_option("--codec", a->codec, "auto|tiled|blockq|zfp|tt|lossless (auto: smallest the runtime decodes)");
-  cmd->add_option("--tile", a->tile, "tiled: tile edge in nodes, one for all axes or one per axis (e.g. 33,33,64)")
+  cmd->add_option("--tile", a->tile,
+                  "tiled: tile edge in nodes, one for all axes or one per axis (e.g. 33,33,64); "
+                  "default 17, a periodic axis of <= 64 nodes whole")
       ->delimiter(',');
   cmd->add_option("--block", a->block, "blockq: block edge in nodes (default 4)");
   cmd->callback([&action, a] { action = [a] { run_compress(*a); }; });
