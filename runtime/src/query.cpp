@@ -112,7 +112,7 @@ __attribute__((noinline)) double compressed_blend(const hjt_table* t, hjt_cache*
   const hjtab::detail::ValueArray& va = t->values[situation];
   if (va.codec == HJT_CODEC_TT) return hjtab::detail::tt_interpolate(t, va, i0, i1, w);
   const std::uint32_t corners = 1u << t->ndim;
-  if (va.codec == HJT_CODEC_TILED) {  // common case: the whole cell inside one tile, one lookup
+  if (va.codec == HJT_CODEC_TILED) {  // one cache lookup per tile the cell touches (codecs.cpp)
     double v;
     if (hjtab::detail::tiled_cell(t, cache, situation, i0, i1, w, &v)) return v;
   }
