@@ -46,7 +46,8 @@ struct Fixture {
   std::map<std::string, formats::HjtHandle> handles;
   std::vector<double> random_points, cloud_points;
   Fixture() {
-    const auto dir = std::filesystem::temp_directory_path() / ("hjtab-compress-bench-" + std::to_string(::getpid()));
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("hjtab-compress-bench-" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     formats::write_hjt(dir / "raw.hjt", table);
     handles.emplace("raw", formats::open_hjt(dir / "raw.hjt"));
@@ -64,7 +65,9 @@ struct Fixture {
       o.tile_shape = v.tile;
       const auto path = dir / (std::string(v.name) + ".hjt");
       const auto e = compress::encode(table.grid, table.values, o);
-      std::fprintf(stderr, "%-8s ratio %.1f\n", v.name, 8.0 * static_cast<double>(table.values.size()) / static_cast<double>(e.payload.size()));
+      std::fprintf(
+          stderr, "%-8s ratio %.1f\n", v.name,
+          8.0 * static_cast<double>(table.values.size()) / static_cast<double>(e.payload.size()));
       test::write_compressed(path, table, e);
       handles.emplace(v.name, formats::open_hjt(path));
     }
@@ -74,7 +77,8 @@ struct Fixture {
     std::mt19937_64 rng(1);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     for (int i = 0; i < 4096; ++i)
-      for (std::size_t k = 0; k < 3; ++k) random_points.push_back(lo_x[k] + (hi_x[k] - lo_x[k]) * u(rng));
+      for (std::size_t k = 0; k < 3; ++k)
+        random_points.push_back(lo_x[k] + (hi_x[k] - lo_x[k]) * u(rng));
     // 400 AS-MPC steps of 0.02 s at 1 m/s along a curve over the middle 80% of the plane, each a
     // cloud of 64 states within 0.5 m and 0.5 rad of the vehicle (the reach of a 0.5 s horizon).
     std::uniform_real_distribution<double> d(-0.5, 0.5);
@@ -84,7 +88,8 @@ struct Fixture {
       const double f = s / 400.0;
       const double cx = cx0 - ax + 2.0 * ax * f, cy = cy0 + ay * std::sin(3.0 * f);
       const double th = std::atan2(3.0 * ay * std::cos(3.0 * f), 2.0 * ax);
-      for (int j = 0; j < 64; ++j) cloud_points.insert(cloud_points.end(), {cx + d(rng), cy + d(rng), th + d(rng)});
+      for (int j = 0; j < 64; ++j)
+        cloud_points.insert(cloud_points.end(), {cx + d(rng), cy + d(rng), th + d(rng)});
     }
   }
 };
@@ -113,16 +118,22 @@ void run(benchmark::State& state, const char* codec, const std::vector<double>& 
   if (const hjt_cache* c = hjt_shared_cache(t)) {
     std::uint64_t hits, decodes;
     hjt_cache_stats(c, &hits, &decodes);
-    state.counters["decodes_per_1k"] = 1000.0 * static_cast<double>(decodes - decodes0) / static_cast<double>(state.iterations());
+    state.counters["decodes_per_1k"] =
+        1000.0 * static_cast<double>(decodes - decodes0) / static_cast<double>(state.iterations());
   }
 }
 
-void BM_query_random(benchmark::State& s, const char* codec) { run(s, codec, fixture().random_points); }
-void BM_query_trajectory(benchmark::State& s, const char* codec) { run(s, codec, fixture().cloud_points); }
+void BM_query_random(benchmark::State& s, const char* codec) {
+  run(s, codec, fixture().random_points);
+}
+void BM_query_trajectory(benchmark::State& s, const char* codec) {
+  run(s, codec, fixture().cloud_points);
+}
 // The first 10 steps only (640 queries, 0.2 m of path) over and over: every tile stays cached, so
 // this is the lookup cost without decodes.
 void BM_query_hot(benchmark::State& s, const char* codec) {
-  static const std::vector<double> hot(fixture().cloud_points.begin(), fixture().cloud_points.begin() + 3 * 640);
+  static const std::vector<double> hot(fixture().cloud_points.begin(),
+                                       fixture().cloud_points.begin() + 3 * 640);
   run(s, codec, hot);
 }
 
@@ -136,12 +147,13 @@ void BM_decode_all(benchmark::State& state, const char* codec) {
     hjt_decode_values(t, 0, out.data(), out.size());
     benchmark::DoNotOptimize(out.data());
   }
-  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * out.size() * sizeof(double)));
+  state.SetBytesProcessed(
+      static_cast<std::int64_t>(state.iterations() * out.size() * sizeof(double)));
 }
 
 }  // namespace
 
-#define HJTAB_VARIANTS(BM)             \
+#define HJTAB_VARIANTS(BM)                   \
   BENCHMARK_CAPTURE(BM, raw, "raw");         \
   BENCHMARK_CAPTURE(BM, tiled, "tiled");     \
   BENCHMARK_CAPTURE(BM, tiled17, "tiled17"); \

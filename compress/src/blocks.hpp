@@ -16,7 +16,8 @@ struct Box {
 };
 
 // want[k]: the box edge wanted along axis k (clipped to the axis); edges[k] receives it.
-inline std::vector<Box> cut_boxes(const Grid& grid, const std::uint32_t* want, std::uint32_t* edges) {
+inline std::vector<Box> cut_boxes(const Grid& grid, const std::uint32_t* want,
+                                  std::uint32_t* edges) {
   const std::size_t d = grid.ndim();
   std::uint32_t count[HJT_MAX_DIMS];
   std::uint64_t total = 1;
@@ -39,8 +40,10 @@ inline std::vector<Box> cut_boxes(const Grid& grid, const std::uint32_t* want, s
       box.offset += box.origin[k] * grid.stride(k);
     }
     for (std::size_t k = d; k-- > 0;)
-      if (++b[k] < count[k]) break;
-      else b[k] = 0;
+      if (++b[k] < count[k])
+        break;
+      else
+        b[k] = 0;
   }
   return boxes;
 }
@@ -55,8 +58,10 @@ inline std::vector<double> gather(const Grid& grid, const Box& box, const double
     for (std::size_t k = 0; k < d; ++k) off += i[k] * grid.stride(k);
     out[n] = v[off];
     for (std::size_t k = d; k-- > 0;)
-      if (++i[k] < box.ext[k]) break;
-      else i[k] = 0;
+      if (++i[k] < box.ext[k])
+        break;
+      else
+        i[k] = 0;
   }
   return out;
 }

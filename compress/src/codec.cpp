@@ -1,11 +1,12 @@
 // Codec dispatch: encode, verify by decoding every node (runtime codecs through the runtime),
 // refuse a violated bound, and `auto` (the smallest runtime-decodable encoding).
+#include "hjtab/compress/codec.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <nlohmann/json.hpp>
 
-#include "hjtab/compress/codec.hpp"
 #include "hjtab/error.hpp"
 #include "hjtab/hjt_layout.h"
 #include "hjtab/hjtab.h"
@@ -15,16 +16,24 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 std::uint32_t codec_id(Codec c) {
   switch (c) {
-    case Codec::kTiled: return HJT_CODEC_TILED;
-    case Codec::kBlockq: return HJT_CODEC_BLOCKQ;
-    case Codec::kTt: return HJT_CODEC_TT;
-    case Codec::kZfp: return HJT_CODEC_ZFP;
-    case Codec::kLossless: return HJT_CODEC_ZSTD;
-    case Codec::kAuto: break;
+    case Codec::kTiled:
+      return HJT_CODEC_TILED;
+    case Codec::kBlockq:
+      return HJT_CODEC_BLOCKQ;
+    case Codec::kTt:
+      return HJT_CODEC_TT;
+    case Codec::kZfp:
+      return HJT_CODEC_ZFP;
+    case Codec::kLossless:
+      return HJT_CODEC_ZSTD;
+    case Codec::kAuto:
+      break;
   }
   throw Error(ErrorCode::kInvalidArgument, "codec auto has no id");
 }
@@ -35,11 +44,13 @@ void measure(const Grid& grid, std::span<const double> v, Encoded& e) {
   const std::vector<double> back = decode(grid, e.codec_id, e.payload);
   e.decode_seconds = seconds_since(t1);
   e.max_error = 0.0;
-  for (std::size_t i = 0; i < v.size(); ++i) e.max_error = std::max(e.max_error, std::fabs(back[i] - v[i]));
+  for (std::size_t i = 0; i < v.size(); ++i)
+    e.max_error = std::max(e.max_error, std::fabs(back[i] - v[i]));
   if (std::isnan(e.max_error) || back.size() != v.size()) e.max_error = INFINITY;
 }
 
-Encoded encode_one(const Grid& grid, std::span<const double> v, const EncodeOptions& o, Codec codec) {
+Encoded encode_one(const Grid& grid, std::span<const double> v, const EncodeOptions& o,
+                   Codec codec) {
   Encoded e;
   e.codec = codec;
   e.codec_id = codec_id(codec);
@@ -49,17 +60,16 @@ Encoded encode_one(const Grid& grid, std::span<const double> v, const EncodeOpti
   for (int attempt = 0;; ++attempt) {
     const auto t0 = Clock::now();
     switch (codec) {
-      case Codec::kTiled:
-      {
+      case Codec::kTiled: {
         std::vector<std::uint32_t> shape = o.tile_shape;
         if (shape.empty() && o.tile > 0) shape = {o.tile};
         e.payload = encode_tiled(grid, v, o.tolerance, shape);
         hjt_tiled_header h;
         std::memcpy(&h, e.payload.data(), sizeof h);
-        params = {{"tile", std::vector<std::uint32_t>(h.tile, h.tile + h.ndim)}, {"wrap_axes", h.wrap_axes},
+        params = {{"tile", std::vector<std::uint32_t>(h.tile, h.tile + h.ndim)},
+                  {"wrap_axes", h.wrap_axes},
                   {"step", h.step}};
-      }
-        break;
+      } break;
       case Codec::kBlockq:
         e.payload = encode_blockq(grid, v, o.tolerance, o.block);
         params = {{"block", o.block}, {"step", quant_step(o.tolerance)}};
@@ -78,7 +88,8 @@ Encoded encode_one(const Grid& grid, std::span<const double> v, const EncodeOpti
         e.payload = encode_lossless(v);
         params = {{"zstd_level", 9}};
         break;
-      case Codec::kAuto: break;
+      case Codec::kAuto:
+        break;
     }
     e.encode_seconds = seconds_since(t0);
     // zfp's accuracy mode is a target, not a guarantee: tighten it and try again.
@@ -99,63 +110,87 @@ Encoded encode_one(const Grid& grid, std::span<const double> v, const EncodeOpti
 
 void verify(const Grid& grid, std::span<const double> v, Encoded& e) {
   if (v.size() != grid.size())
-    throw Error(ErrorCode::kInvalidArgument, "verify: " + std::to_string(v.size()) + " values for a grid of " + std::to_string(grid.size()));
+    throw Error(ErrorCode::kInvalidArgument, "verify: " + std::to_string(v.size()) +
+                                                 " values for a grid of " +
+                                                 std::to_string(grid.size()));
   measure(grid, v, e);
   if (!(e.max_error <= e.tolerance))
-    throw Error(ErrorCode::kNumerical, std::string("codec ") + codec_name(e.codec) + ": measured max error " +
-                                           std::to_string(e.max_error) + " exceeds the tolerance " + std::to_string(e.tolerance) +
+    throw Error(ErrorCode::kNumerical, std::string("codec ") + codec_name(e.codec) +
+                                           ": measured max error " + std::to_string(e.max_error) +
+                                           " exceeds the tolerance " + std::to_string(e.tolerance) +
                                            "; refusing this encoding");
 }
 
 Codec parse_codec(const std::string& name) {
-  for (Codec c : {Codec::kAuto, Codec::kTiled, Codec::kBlockq, Codec::kZfp, Codec::kTt, Codec::kLossless})
+  for (Codec c :
+       {Codec::kAuto, Codec::kTiled, Codec::kBlockq, Codec::kZfp, Codec::kTt, Codec::kLossless})
     if (name == codec_name(c)) return c;
-  throw Error(ErrorCode::kInvalidArgument, "unknown codec '" + name + "', expected auto, tiled, blockq, zfp, tt or lossless");
+  throw Error(ErrorCode::kInvalidArgument,
+              "unknown codec '" + name + "', expected auto, tiled, blockq, zfp, tt or lossless");
 }
 
 const char* codec_name(Codec c) {
   switch (c) {
-    case Codec::kAuto: return "auto";
-    case Codec::kTiled: return "tiled";
-    case Codec::kBlockq: return "blockq";
-    case Codec::kZfp: return "zfp";
-    case Codec::kTt: return "tt";
-    case Codec::kLossless: return "lossless";
+    case Codec::kAuto:
+      return "auto";
+    case Codec::kTiled:
+      return "tiled";
+    case Codec::kBlockq:
+      return "blockq";
+    case Codec::kZfp:
+      return "zfp";
+    case Codec::kTt:
+      return "tt";
+    case Codec::kLossless:
+      return "lossless";
   }
   return "unknown";
 }
 
 Codec codec_of_id(std::uint32_t id) {
   switch (id) {
-    case HJT_CODEC_TILED: return Codec::kTiled;
-    case HJT_CODEC_BLOCKQ: return Codec::kBlockq;
-    case HJT_CODEC_TT: return Codec::kTt;
-    case HJT_CODEC_ZFP: return Codec::kZfp;
-    case HJT_CODEC_ZSTD: return Codec::kLossless;
+    case HJT_CODEC_TILED:
+      return Codec::kTiled;
+    case HJT_CODEC_BLOCKQ:
+      return Codec::kBlockq;
+    case HJT_CODEC_TT:
+      return Codec::kTt;
+    case HJT_CODEC_ZFP:
+      return Codec::kZfp;
+    case HJT_CODEC_ZSTD:
+      return Codec::kLossless;
   }
   throw Error(ErrorCode::kFormat, "codec id " + std::to_string(id) + " is not a compressed codec");
 }
 
-bool runtime_decodable(Codec c) { return c == Codec::kTiled || c == Codec::kBlockq || c == Codec::kTt; }
+bool runtime_decodable(Codec c) {
+  return c == Codec::kTiled || c == Codec::kBlockq || c == Codec::kTt;
+}
 
-std::vector<double> decode(const Grid& grid, std::uint32_t id, std::span<const unsigned char> payload) {
+std::vector<double> decode(const Grid& grid, std::uint32_t id,
+                           std::span<const unsigned char> payload) {
   if (id == HJT_CODEC_ZFP) return decode_zfp(grid, payload);
   if (id == HJT_CODEC_ZSTD) return decode_lossless(grid, payload);
   std::vector<std::uint32_t> shape;
   for (const Axis& a : grid.axes()) shape.push_back(static_cast<std::uint32_t>(a.n));
   std::vector<double> out(grid.size());
-  const hjt_status s = hjt_decode_payload(id, payload.data(), payload.size(), static_cast<std::uint32_t>(shape.size()),
-                                          shape.data(), out.data());
+  const hjt_status s =
+      hjt_decode_payload(id, payload.data(), payload.size(),
+                         static_cast<std::uint32_t>(shape.size()), shape.data(), out.data());
   if (s != HJT_OK)
-    throw Error(ErrorCode::kFormat, "codec " + std::to_string(id) + " payload: " + hjt_status_message(s));
+    throw Error(ErrorCode::kFormat,
+                "codec " + std::to_string(id) + " payload: " + hjt_status_message(s));
   return out;
 }
 
 Encoded encode(const Grid& grid, std::span<const double> v, const EncodeOptions& o) {
   if (v.size() != grid.size())
-    throw Error(ErrorCode::kInvalidArgument, "encode: " + std::to_string(v.size()) + " values for a grid of " + std::to_string(grid.size()));
+    throw Error(ErrorCode::kInvalidArgument, "encode: " + std::to_string(v.size()) +
+                                                 " values for a grid of " +
+                                                 std::to_string(grid.size()));
   if (o.codec != Codec::kLossless && !(o.tolerance > 0 && std::isfinite(o.tolerance)))
-    throw Error(ErrorCode::kInvalidArgument, "encode: tolerance must be finite and > 0, got " + std::to_string(o.tolerance));
+    throw Error(ErrorCode::kInvalidArgument,
+                "encode: tolerance must be finite and > 0, got " + std::to_string(o.tolerance));
   if (o.codec != Codec::kAuto) return encode_one(grid, v, o, o.codec);
   Encoded best;
   bool have = false;

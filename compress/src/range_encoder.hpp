@@ -70,8 +70,8 @@ class RangeEncoder {
 };
 
 // Codes one residual q (or an escaped verbatim value) in the decoder's context layout.
-inline void encode_residual(RangeEncoder& re, ResidualModel& m, hjtab::detail::ResidualContext& c, bool escape,
-                            std::int64_t q, double raw) {
+inline void encode_residual(RangeEncoder& re, ResidualModel& m, hjtab::detail::ResidualContext& c,
+                            bool escape, std::int64_t q, double raw) {
   const int level = c.level >= kModelLevels ? kModelLevels - 1 : c.level;
   if (!escape && q == 0) {
     re.bit(m.zero[level][c.cls][c.prev_nz], 0);

@@ -17,8 +17,9 @@ using detail::Box;
 constexpr std::uint32_t kDefaultEdge = 17, kWholePeriodicMax = 64;
 constexpr double kEscapeBound = 1125899906842624.0;  // 2^50: larger residuals are sent verbatim
 
-std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, std::uint32_t wrap, const std::vector<double>& orig,
-                                       double tol, double step, int predictor, int scheme) {
+std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, std::uint32_t wrap,
+                                       const std::vector<double>& orig, double tol, double step,
+                                       int predictor, int scheme) {
   std::vector<unsigned char> out{static_cast<unsigned char>(predictor | (scheme << 2))};
   double steps[hjtab::detail::kMaxLevels], inv[hjtab::detail::kMaxLevels];
   hjtab::detail::level_steps(step, scheme, steps);
@@ -34,24 +35,25 @@ std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, std::uint3
     s *= box.ext[k];
   }
   std::vector<double> rec(box.nodes);
-  hjtab::detail::interp_order(static_cast<std::uint32_t>(d), box.ext, str, predictor, wrap, rec.data(),
-                              [&](std::int64_t off, double pred, int level, double diff, bool has) {
-    ctx.level = level;
-    ctx.cls = hjtab::detail::context_class(diff, has, inv[level]);
-    ctx.convex = diff > 0;
-    const double x = orig[static_cast<std::size_t>(off)];
-    const double dq = (x - pred) * inv[level];
-    if (std::fabs(dq) < kEscapeBound) {
-      const auto q = static_cast<std::int64_t>(std::llround(dq));
-      const double r = pred + steps[level] * static_cast<double>(q);
-      if (std::fabs(r - x) <= tol) {
-        detail::encode_residual(re, model, ctx, false, q, 0.0);
-        return r;
-      }
-    }
-    detail::encode_residual(re, model, ctx, true, 0, x);  // keeps the bound whatever happens
-    return x;
-  });
+  hjtab::detail::interp_order(
+      static_cast<std::uint32_t>(d), box.ext, str, predictor, wrap, rec.data(),
+      [&](std::int64_t off, double pred, int level, double diff, bool has) {
+        ctx.level = level;
+        ctx.cls = hjtab::detail::context_class(diff, has, inv[level]);
+        ctx.convex = diff > 0;
+        const double x = orig[static_cast<std::size_t>(off)];
+        const double dq = (x - pred) * inv[level];
+        if (std::fabs(dq) < kEscapeBound) {
+          const auto q = static_cast<std::int64_t>(std::llround(dq));
+          const double r = pred + steps[level] * static_cast<double>(q);
+          if (std::fabs(r - x) <= tol) {
+            detail::encode_residual(re, model, ctx, false, q, 0.0);
+            return r;
+          }
+        }
+        detail::encode_residual(re, model, ctx, true, 0, x);  // keeps the bound whatever happens
+        return x;
+      });
   re.finish();
   return out;
 }
@@ -70,15 +72,20 @@ std::uint32_t default_edge(const Axis& a) {
 double quant_step(double tol) { return 2.0 * tol * (1.0 - 1e-9); }
 
 std::vector<unsigned char> encode_tiled(const Grid& grid, std::span<const double> v, double tol,
-                                       std::span<const std::uint32_t> tile) {
-  if (!(tol > 0)) throw Error(ErrorCode::kInvalidArgument, "tiled codec: tolerance must be > 0, got " + std::to_string(tol));
+                                        std::span<const std::uint32_t> tile) {
+  if (!(tol > 0))
+    throw Error(ErrorCode::kInvalidArgument,
+                "tiled codec: tolerance must be > 0, got " + std::to_string(tol));
   if (!tile.empty() && tile.size() != 1 && tile.size() != grid.ndim())
-    throw Error(ErrorCode::kInvalidArgument, "tiled codec: " + std::to_string(tile.size()) + " tile edges for a " +
-                                                 std::to_string(grid.ndim()) + "-D grid, expected 1 or one per axis");
+    throw Error(ErrorCode::kInvalidArgument,
+                "tiled codec: " + std::to_string(tile.size()) + " tile edges for a " +
+                    std::to_string(grid.ndim()) + "-D grid, expected 1 or one per axis");
   std::uint32_t want[HJT_MAX_DIMS];
   for (std::size_t k = 0; k < grid.ndim(); ++k) {
     want[k] = tile.empty() ? default_edge(grid.axis(k)) : tile[tile.size() == 1 ? 0 : k];
-    if (want[k] < 2) throw Error(ErrorCode::kInvalidArgument, "tiled codec: tile edge must be >= 2, got " + std::to_string(want[k]));
+    if (want[k] < 2)
+      throw Error(ErrorCode::kInvalidArgument,
+                  "tiled codec: tile edge must be >= 2, got " + std::to_string(want[k]));
   }
   hjt_tiled_header h{};
   h.ndim = static_cast<std::uint32_t>(grid.ndim());
@@ -96,8 +103,8 @@ std::vector<unsigned char> encode_tiled(const Grid& grid, std::span<const double
     const std::uint32_t wrap = hjtab::detail::wrap_mask(h.ndim, boxes[b].ext, n, h.wrap_axes);
     // Every predictor and step scheme; the smallest stream wins (the tile byte records which).
     for (int mode = 0; mode < hjtab::detail::kPredictors * hjtab::detail::kStepSchemes; ++mode) {
-      auto s = encode_tile(grid.ndim(), boxes[b], wrap, orig, tol, h.step, mode % hjtab::detail::kPredictors,
-                           mode / hjtab::detail::kPredictors);
+      auto s = encode_tile(grid.ndim(), boxes[b], wrap, orig, tol, h.step,
+                           mode % hjtab::detail::kPredictors, mode / hjtab::detail::kPredictors);
       if (mode == 0 || s.size() < streams[b].size()) streams[b] = std::move(s);
     }
   }

@@ -23,7 +23,8 @@ std::uint32_t read_u32(const unsigned char* p) {
 }
 
 // Shared by TILED, BLOCKQ and ZFP: block edges, block grid, strides; nullptr when consistent.
-const char* parse_blocks(const hjt_table* t, ValueArray& va, std::uint32_t ndim, std::uint32_t count, const std::uint32_t* block) {
+const char* parse_blocks(const hjt_table* t, ValueArray& va, std::uint32_t ndim,
+                         std::uint32_t count, const std::uint32_t* block) {
   if (ndim != t->ndim) return "header ndim differs from the grid";
   std::uint64_t n = 1, vals = 1;
   for (std::uint32_t k = 0; k < ndim; ++k) {
@@ -44,7 +45,8 @@ const char* parse_blocks(const hjt_table* t, ValueArray& va, std::uint32_t ndim,
   va.block_values = vals;
   // Exact for i < 2^32 / block (the error term i * (magic * block - 2^32) / 2^32 stays below 1).
   for (std::uint32_t k = 0; k < ndim; ++k)
-    va.block_magic[k] = std::uint64_t{t->axes[k].n} * block[k] < (1ULL << 32) ? (1ULL << 32) / block[k] + 1 : 0;
+    va.block_magic[k] =
+        std::uint64_t{t->axes[k].n} * block[k] < (1ULL << 32) ? (1ULL << 32) / block[k] + 1 : 0;
   return nullptr;
 }
 
@@ -64,9 +66,11 @@ const char* check_offsets64(const ValueArray& va, std::uint64_t count) {
 }
 
 // Nodes of block b: origin and extents (edge blocks clipped to the grid).
-void block_box(const hjt_table* t, const ValueArray& va, std::uint64_t b, std::uint32_t* origin, std::uint32_t* ext) {
+void block_box(const hjt_table* t, const ValueArray& va, std::uint64_t b, std::uint32_t* origin,
+               std::uint32_t* ext) {
   for (std::uint32_t k = 0; k < t->ndim; ++k) {
-    const std::uint32_t bk = static_cast<std::uint32_t>((b / va.block_stride[k]) % va.block_grid[k]);
+    const std::uint32_t bk =
+        static_cast<std::uint32_t>((b / va.block_stride[k]) % va.block_grid[k]);
     origin[k] = bk * va.block[k];
     const std::uint32_t left = t->axes[k].n - origin[k];
     ext[k] = left < va.block[k] ? left : va.block[k];
@@ -108,7 +112,8 @@ const char* parse_compressed(const hjt_table* t, ValueArray& va) {
         block_box(t, va, b, origin, ext);
         std::uint64_t nodes = 1;
         for (std::uint32_t k = 0; k < t->ndim; ++k) nodes *= ext[k];
-        if (o + 5 + (nodes * bits + 7) / 8 > va.length - 8) return "block data runs past the payload";
+        if (o + 5 + (nodes * bits + 7) / 8 > va.length - 8)
+          return "block data runs past the payload";
       }
       return nullptr;
     }
@@ -137,7 +142,8 @@ const char* parse_compressed(const hjt_table* t, ValueArray& va) {
 }
 
 // Decodes tile b of a TILED situation into out (strides ostr, in doubles).
-void decode_tile(const hjt_table* t, const ValueArray& va, std::uint64_t b, double* out, const std::int64_t* ostr) {
+void decode_tile(const hjt_table* t, const ValueArray& va, std::uint64_t b, double* out,
+                 const std::int64_t* ostr) {
   const auto* p = static_cast<const unsigned char*>(va.data);
   const std::uint64_t beg = read_u64(p + sizeof(hjt_tiled_header) + b * 8);
   const std::uint64_t end = read_u64(p + sizeof(hjt_tiled_header) + (b + 1) * 8);
@@ -151,19 +157,21 @@ void decode_tile(const hjt_table* t, const ValueArray& va, std::uint64_t b, doub
   ResidualModel model;
   model.reset();
   ResidualContext ctx{0, 0, 0, 0};
-  const int predictor = static_cast<int>(mode & 3u) < kPredictors ? static_cast<int>(mode & 3u) : kPredLinear;
+  const int predictor =
+      static_cast<int>(mode & 3u) < kPredictors ? static_cast<int>(mode & 3u) : kPredLinear;
   std::uint32_t n[HJT_MAX_DIMS];
   for (std::uint32_t k = 0; k < t->ndim; ++k) n[k] = t->axes[k].n;
   const std::uint32_t wrap = wrap_mask(t->ndim, ext, n, va.wrap);
-  interp_order(t->ndim, ext, ostr, predictor, wrap, out, [&](std::int64_t, double pred, int level, double diff, bool has) {
-    ctx.level = level;
-    ctx.cls = context_class(diff, has, inv[level]);
-    ctx.convex = diff > 0;
-    std::int64_t q;
-    double raw;
-    if (!decode_residual(rd, model, ctx, q, raw)) return raw;
-    return pred + steps[level] * static_cast<double>(q);
-  });
+  interp_order(t->ndim, ext, ostr, predictor, wrap, out,
+               [&](std::int64_t, double pred, int level, double diff, bool has) {
+                 ctx.level = level;
+                 ctx.cls = context_class(diff, has, inv[level]);
+                 ctx.convex = diff > 0;
+                 std::int64_t q;
+                 double raw;
+                 if (!decode_residual(rd, model, ctx, q, raw)) return raw;
+                 return pred + steps[level] * static_cast<double>(q);
+               });
 }
 
 namespace {
@@ -195,15 +203,16 @@ double blockq_node(const hjt_table* t, const ValueArray& va, const std::uint32_t
   if (bits == 0) return static_cast<double>(base);
   const std::uint64_t bit = local * bits;
   std::uint64_t word;
-  std::memcpy(&word, data + bit / 8, sizeof word);  // the payload's 8-byte tail pad keeps this inside
+  std::memcpy(&word, data + bit / 8,
+              sizeof word);  // the payload's 8-byte tail pad keeps this inside
   const std::uint64_t q = (word >> (bit % 8)) & ((std::uint64_t{1} << bits) - 1);
   return static_cast<double>(base) + va.step * static_cast<double>(q);
 }
 
 }  // namespace
 
-double tt_interpolate(const hjt_table* t, const ValueArray& va, const std::uint32_t* i0, const std::uint32_t* i1,
-                      const double* w) {
+double tt_interpolate(const hjt_table* t, const ValueArray& va, const std::uint32_t* i0,
+                      const std::uint32_t* i1, const double* w) {
   double x[HJT_TT_MAX_RANK], y[HJT_TT_MAX_RANK];
   x[0] = 1.0;
   for (std::uint32_t k = 0; k < t->ndim; ++k) {
@@ -223,15 +232,18 @@ double tt_interpolate(const hjt_table* t, const ValueArray& va, const std::uint3
   return x[0];
 }
 
-double node_value(const hjt_table* t, hjt_cache* cache, std::uint32_t situation, const std::uint32_t* g) {
+double node_value(const hjt_table* t, hjt_cache* cache, std::uint32_t situation,
+                  const std::uint32_t* g) {
   const ValueArray& va = t->values[situation];
   switch (va.codec) {
-    case HJT_CODEC_BLOCKQ: return blockq_node(t, va, g);
+    case HJT_CODEC_BLOCKQ:
+      return blockq_node(t, va, g);
     case HJT_CODEC_TT: {
       double w[HJT_MAX_DIMS] = {};
       return tt_interpolate(t, va, g, g, w);
     }
-    default: break;
+    default:
+      break;
   }
   // TILED through the cache.
   std::uint64_t b = 0, local = 0;
@@ -243,8 +255,8 @@ double node_value(const hjt_table* t, hjt_cache* cache, std::uint32_t situation,
   return tile_data(t, cache, situation, b)[local];
 }
 
-bool tiled_cell(const hjt_table* t, hjt_cache* cache, std::uint32_t situation, const std::uint32_t* i0,
-                const std::uint32_t* i1, const double* w, double* value) {
+bool tiled_cell(const hjt_table* t, hjt_cache* cache, std::uint32_t situation,
+                const std::uint32_t* i0, const std::uint32_t* i1, const double* w, double* value) {
   const ValueArray& va = t->values[situation];
   const std::uint32_t d = t->ndim;
   std::uint64_t b = 0, lo[HJT_MAX_DIMS], hi[HJT_MAX_DIMS], stride = 1;
@@ -252,8 +264,10 @@ bool tiled_cell(const hjt_table* t, hjt_cache* cache, std::uint32_t situation, c
   bool straddle = false;
   for (std::uint32_t k = d; k-- > 0;) {
     const std::uint64_t m = va.block_magic[k];
-    const std::uint32_t b0 = m ? static_cast<std::uint32_t>((i0[k] * m) >> 32) : i0[k] / va.block[k];
-    const std::uint32_t b1 = m ? static_cast<std::uint32_t>((i1[k] * m) >> 32) : i1[k] / va.block[k];
+    const std::uint32_t b0 =
+        m ? static_cast<std::uint32_t>((i0[k] * m) >> 32) : i0[k] / va.block[k];
+    const std::uint32_t b1 =
+        m ? static_cast<std::uint32_t>((i1[k] * m) >> 32) : i1[k] / va.block[k];
     straddle |= b0 != b1;
     tb0[k] = b0 * va.block_stride[k];
     tb1[k] = b1 * va.block_stride[k];
@@ -282,9 +296,12 @@ bool tiled_cell(const hjt_table* t, hjt_cache* cache, std::uint32_t situation, c
   if (d == 3) {  // the common case unrolled: lerp along the last axis, then the others
     const double w0 = w[0], w1 = w[1], w2 = w[2];
     auto lerp = [](double a, double c, double x) { return a + x * (c - a); };
-    const std::uint64_t a00 = lo[0] + lo[1], a01 = lo[0] + hi[1], a10 = hi[0] + lo[1], a11 = hi[0] + hi[1];
-    const double c00 = lerp(v[a00 + lo[2]], v[a00 + hi[2]], w2), c01 = lerp(v[a01 + lo[2]], v[a01 + hi[2]], w2);
-    const double c10 = lerp(v[a10 + lo[2]], v[a10 + hi[2]], w2), c11 = lerp(v[a11 + lo[2]], v[a11 + hi[2]], w2);
+    const std::uint64_t a00 = lo[0] + lo[1], a01 = lo[0] + hi[1], a10 = hi[0] + lo[1],
+                        a11 = hi[0] + hi[1];
+    const double c00 = lerp(v[a00 + lo[2]], v[a00 + hi[2]], w2),
+                 c01 = lerp(v[a01 + lo[2]], v[a01 + hi[2]], w2);
+    const double c10 = lerp(v[a10 + lo[2]], v[a10 + hi[2]], w2),
+                 c11 = lerp(v[a11 + lo[2]], v[a11 + hi[2]], w2);
     *value = lerp(lerp(c00, c01, w1), lerp(c10, c11, w1), w0);
     return true;
   }
@@ -303,7 +320,8 @@ bool tiled_cell(const hjt_table* t, hjt_cache* cache, std::uint32_t situation, c
   return true;
 }
 
-const double* tile_data(const hjt_table* t, hjt_cache* cache, std::uint32_t situation, std::uint64_t b) {
+const double* tile_data(const hjt_table* t, hjt_cache* cache, std::uint32_t situation,
+                        std::uint64_t b) {
   const ValueArray& va = t->values[situation];
   const std::uint64_t key = ((std::uint64_t{situation} << 40) | b) + 1;
   if (cache->keys[cache->last] == key) {
@@ -339,9 +357,12 @@ hjt_status decode_all(const hjt_table* t, const ValueArray& va, double* out) {
   std::int64_t gstr[HJT_MAX_DIMS];
   for (std::uint32_t k = 0; k < t->ndim; ++k) gstr[k] = static_cast<std::int64_t>(t->strides[k]);
   switch (va.codec) {
-    case HJT_CODEC_RAW_F64: std::memcpy(out, va.data, t->node_count * 8); return HJT_OK;
+    case HJT_CODEC_RAW_F64:
+      std::memcpy(out, va.data, t->node_count * 8);
+      return HJT_OK;
     case HJT_CODEC_RAW_F32:
-      for (std::uint64_t i = 0; i < t->node_count; ++i) out[i] = static_cast<const float*>(va.data)[i];
+      for (std::uint64_t i = 0; i < t->node_count; ++i)
+        out[i] = static_cast<const float*>(va.data)[i];
       return HJT_OK;
     case HJT_CODEC_TILED:
       for (std::uint64_t b = 0; b < va.block_count; ++b) {
@@ -357,10 +378,13 @@ hjt_status decode_all(const hjt_table* t, const ValueArray& va, double* out) {
       std::uint32_t g[HJT_MAX_DIMS] = {};
       const double zero[HJT_MAX_DIMS] = {};
       for (std::uint64_t i = 0; i < t->node_count; ++i) {
-        out[i] = va.codec == HJT_CODEC_BLOCKQ ? blockq_node(t, va, g) : tt_interpolate(t, va, g, g, zero);
+        out[i] = va.codec == HJT_CODEC_BLOCKQ ? blockq_node(t, va, g)
+                                              : tt_interpolate(t, va, g, g, zero);
         for (std::uint32_t k = t->ndim; k-- > 0;)
-          if (++g[k] < t->axes[k].n) break;
-          else g[k] = 0;
+          if (++g[k] < t->axes[k].n)
+            break;
+          else
+            g[k] = 0;
       }
       return HJT_OK;
     }

@@ -35,7 +35,8 @@ inline std::uint32_t wrap_mask(std::uint32_t ndim, const std::uint32_t* ext, con
                                std::uint32_t periodic) {
   std::uint32_t m = 0;
   for (std::uint32_t k = 0; k < ndim; ++k)
-    if (((periodic >> k) & 1u) && ext[k] == n[k] && n[k] >= 2 && (n[k] & (n[k] - 1)) == 0) m |= 1u << k;
+    if (((periodic >> k) & 1u) && ext[k] == n[k] && n[k] >= 2 && (n[k] & (n[k] - 1)) == 0)
+      m |= 1u << k;
   return m;
 }
 
@@ -46,8 +47,8 @@ inline std::uint32_t wrap_mask(std::uint32_t ndim, const std::uint32_t* ext, con
 // local curvature change, a kink detector both coder sides can compute: it selects contexts.
 // Along the axes of `wrap` neighbours are taken modulo the extent.
 template <class Code>
-void interp_order(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t* str, int predictor,
-                  std::uint32_t wrap, double* v, Code&& code) {
+void interp_order(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t* str,
+                  int predictor, std::uint32_t wrap, double* v, Code&& code) {
   std::uint32_t need = 1;
   for (std::uint32_t k = 0; k < ndim; ++k) {
     const std::uint32_t nk = (wrap >> k) & 1u ? e[k] : e[k] - 1;
@@ -69,7 +70,8 @@ void interp_order(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t
       std::int64_t off = 0;
       for (std::uint32_t k = 0; k < last; ++k) off += idx[k] * str[k];
       off += idx[last] * str[last];
-      for (idx[last] = start[last]; idx[last] < e[last]; idx[last] += step[last], off += inner) visit(off);
+      for (idx[last] = start[last]; idx[last] < e[last]; idx[last] += step[last], off += inner)
+        visit(off);
       idx[last] = start[last];
       std::uint32_t k = last;
       while (k-- > 0) {
@@ -97,9 +99,11 @@ void interp_order(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t
         const std::uint32_t i = idx[k];
         double a, b = 0.0, a3 = 0.0, b3 = 0.0;
         bool hasb, left, right;
-        if (wk && (i < 3 * h || i + 3 * h >= e[k])) {  // near the seam: indices modulo the 2^j extent
+        if (wk &&
+            (i < 3 * h || i + 3 * h >= e[k])) {  // near the seam: indices modulo the 2^j extent
           auto at = [&](std::uint32_t m) {
-            return v[off + (static_cast<std::int64_t>((i + m * h) & mask) - std::int64_t{i}) * str[k]];
+            return v[off +
+                     (static_cast<std::int64_t>((i + m * h) & mask) - std::int64_t{i}) * str[k]];
           };
           a = at(static_cast<std::uint32_t>(-1)), b = at(1u);
           a3 = at(static_cast<std::uint32_t>(-3)), b3 = at(3u);
@@ -118,18 +122,21 @@ void interp_order(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t
         if (hasb) {
           pred = 0.5 * (a + b);
           if (left && right) {
-            const double dl = a3 - 2.0 * a + b, dr = a - 2.0 * b + b3;  // second differences per side
-            diff = -(dl + dr) * 0.0625;  // cubic - linear
+            const double dl = a3 - 2.0 * a + b,
+                         dr = a - 2.0 * b + b3;  // second differences per side
+            diff = -(dl + dr) * 0.0625;          // cubic - linear
             has = true;
             if (predictor == kPredCubic) {
               pred += diff;
-            } else if (predictor == kPredEno) {  // selects without branches: the choice is data-dependent
+            } else if (predictor ==
+                       kPredEno) {  // selects without branches: the choice is data-dependent
               const double adl = std::fabs(dl), adr = std::fabs(dr);
               const bool smooth = (adl + adr <= 0.0) | ((adl < 2.0 * adr) & (adr < 2.0 * adl));
               pred += smooth ? diff : -0.125 * (adl < adr ? dl : dr);  // one-sided quadratic
             }
           } else if (left || right) {
-            const double q = left ? (6.0 * a + 3.0 * b - a3) * 0.125 : (3.0 * a + 6.0 * b - b3) * 0.125;
+            const double q =
+                left ? (6.0 * a + 3.0 * b - a3) * 0.125 : (3.0 * a + 6.0 * b - b3) * 0.125;
             diff = q - pred;
             has = true;
             if (predictor != kPredLinear) pred = q;

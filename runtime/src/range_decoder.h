@@ -74,7 +74,8 @@ inline int context_class(double diff, bool has, double inv_step) {
   const double r = diff * inv_step;
   std::uint64_t bits;
   std::memcpy(&bits, &r, sizeof bits);
-  const int e = static_cast<int>((bits >> 52) & 0x7ffu) - 1023;  // floor(log2 |r|); r = 0 gives -1023
+  const int e =
+      static_cast<int>((bits >> 52) & 0x7ffu) - 1023;  // floor(log2 |r|); r = 0 gives -1023
   int c = ((e + 4) >> 1) + 1;
   c = c < 0 ? 0 : c;
   c = c > 4 ? 4 : c;
@@ -100,7 +101,8 @@ struct ResidualModel {
 };
 
 // One residual: returns false and sets `raw` for an escaped (verbatim float64) node, else sets q.
-inline bool decode_residual(RangeDecoder& rd, ResidualModel& m, ResidualContext& c, std::int64_t& q, double& raw) {
+inline bool decode_residual(RangeDecoder& rd, ResidualModel& m, ResidualContext& c, std::int64_t& q,
+                            double& raw) {
   const int level = c.level >= kModelLevels ? kModelLevels - 1 : c.level;
   if (rd.bit(m.zero[level][c.cls][c.prev_nz]) == 0) {
     c.prev_nz = 0;

@@ -41,7 +41,8 @@ hjt_tiled_header header_of(const compress::Encoded& e) {
 
 TEST_CASE("tiled: per-axis and wrap-around tile shapes keep the bound, random access = full decode",
           "[compress][tiled]") {
-  const std::size_t nth = GENERATE(16, 12);  // 2^4 headings wrap inside a whole-axis tile; 12 cannot
+  const std::size_t nth =
+      GENERATE(16, 12);  // 2^4 headings wrap inside a whole-axis tile; 12 cannot
   const Table t = min_time_field(25, 27, nth);
   const auto shape = GENERATE(std::vector<std::uint32_t>{}, std::vector<std::uint32_t>{8, 8, 16},
                               std::vector<std::uint32_t>{9, 5, 3}, std::vector<std::uint32_t>{64});
@@ -52,7 +53,8 @@ TEST_CASE("tiled: per-axis and wrap-around tile shapes keep the bound, random ac
   o.tile_shape = shape;
   const auto e = compress::encode(t.grid, t.values, o);
   const hjt_tiled_header h = header_of(e);
-  INFO("nth " << nth << " shape size " << shape.size() << " rel " << rel << " bytes " << e.payload.size());
+  INFO("nth " << nth << " shape size " << shape.size() << " rel " << rel << " bytes "
+              << e.payload.size());
   CHECK(h.wrap_axes == 4u);  // the heading is periodic
   if (shape.empty()) {       // default: 17 per planar axis, the whole heading axis
     CHECK(h.tile[0] == 17u);
@@ -109,10 +111,12 @@ TEST_CASE("tiled: the default shape compresses the kinked field over twice as we
   CHECK(2 * def.payload.size() < small.payload.size());
 }
 
-TEST_CASE("an encoding whose measured error exceeds its tolerance is refused", "[compress][codec]") {
+TEST_CASE("an encoding whose measured error exceeds its tolerance is refused",
+          "[compress][codec]") {
   const Table t = min_time_field(21, 19, 12);
-  const auto codec = GENERATE(compress::Codec::kTiled, compress::Codec::kBlockq, compress::Codec::kTt,
-                              compress::Codec::kZfp, compress::Codec::kLossless);
+  const auto codec =
+      GENERATE(compress::Codec::kTiled, compress::Codec::kBlockq, compress::Codec::kTt,
+               compress::Codec::kZfp, compress::Codec::kLossless);
   compress::EncodeOptions o;
   o.codec = codec;
   o.tolerance = 1e-3 * range_of(t.values);
@@ -137,12 +141,14 @@ TEST_CASE("an encoding whose measured error exceeds its tolerance is refused", "
   if (codec == compress::Codec::kTiled) {
     // A damaged tile stream decodes to something (never a fault) that the check refuses.
     compress::Encoded bad = compress::encode(t.grid, t.values, o);
-    for (std::size_t i = bad.payload.size() / 2; i < bad.payload.size(); i += 5) bad.payload[i] ^= 0x5a;
+    for (std::size_t i = bad.payload.size() / 2; i < bad.payload.size(); i += 5)
+      bad.payload[i] ^= 0x5a;
     CHECK_THROWS_AS(compress::verify(t.grid, t.values, bad), Error);
   }
 }
 
-TEST_CASE("tiled: a flat plateau (a saturated Kruzkov value) costs almost nothing", "[compress][tiled]") {
+TEST_CASE("tiled: a flat plateau (a saturated Kruzkov value) costs almost nothing",
+          "[compress][tiled]") {
   // Far from the target 1 - exp(-T) saturates at 1: a constant region must cost a few bytes a
   // tile (the adaptive contexts learning that every residual is 0), not a bit a node. Measured:
   // 25 bytes a tile of 9,248 nodes, 0.02 bits a node.
@@ -156,10 +162,12 @@ TEST_CASE("tiled: a flat plateau (a saturated Kruzkov value) costs almost nothin
   const auto e_flat = compress::encode(flat.grid, flat.values, o);
   const std::size_t tiles = header_of(e_flat).tile_count;
   const std::size_t index = sizeof(hjt_tiled_header) + (tiles + 1) * 8;
-  INFO("constant field: " << e_flat.payload.size() - index << " stream bytes over " << tiles << " tiles");
+  INFO("constant field: " << e_flat.payload.size() - index << " stream bytes over " << tiles
+                          << " tiles");
   CHECK(e_flat.payload.size() - index <= tiles * 32);
   const auto e = compress::encode(t.grid, t.values, o);
-  const auto full = compress::encode(min_time_field(49, 49, 32).grid, min_time_field(49, 49, 32).values, o);
+  const auto full =
+      compress::encode(min_time_field(49, 49, 32).grid, min_time_field(49, 49, 32).values, o);
   INFO("clipped at 3: " << e.payload.size() << " bytes, unclipped: " << full.payload.size());
   CHECK(e.max_error <= o.tolerance);
   CHECK(e.payload.size() < full.payload.size());  // the plateau is cheaper than what it replaced

@@ -14,28 +14,29 @@ enum class Codec { kAuto, kTiled, kBlockq, kZfp, kTt, kLossless };
 
 Codec parse_codec(const std::string& name);  // throws hjtab::Error on an unknown name
 const char* codec_name(Codec codec);
-Codec codec_of_id(std::uint32_t codec_id);   // HJT_CODEC_* -> Codec
+Codec codec_of_id(std::uint32_t codec_id);  // HJT_CODEC_* -> Codec
 // True when the onboard runtime decodes the codec (so hjt_value answers on it).
 bool runtime_decodable(Codec codec);
 
 struct EncodeOptions {
   Codec codec = Codec::kAuto;
-  double tolerance = 0.0;    // absolute max |V - V'| over the nodes
-  std::uint32_t tile = 0;    // TILED tile edge on every axis; 0: the default shape (docs/compression.md)
+  double tolerance = 0.0;  // absolute max |V - V'| over the nodes
+  std::uint32_t tile =
+      0;  // TILED tile edge on every axis; 0: the default shape (docs/compression.md)
   std::vector<std::uint32_t> tile_shape;  // TILED edges per axis (or one for all); overrides `tile`
-  std::uint32_t block = 4;   // BLOCKQ block edge
+  std::uint32_t block = 4;                // BLOCKQ block edge
   std::uint32_t zfp_block = 16;
 };
 
 struct Encoded {
   Codec codec = Codec::kTiled;
-  std::uint32_t codec_id = 0;            // HJT_CODEC_*
+  std::uint32_t codec_id = 0;  // HJT_CODEC_*
   std::vector<unsigned char> payload;
   double tolerance = 0.0;
-  double max_error = 0.0;                // measured over every node after decoding
-  std::string parameters_json = "{}";    // codec parameters (tile, step, ranks, ...)
+  double max_error = 0.0;              // measured over every node after decoding
+  std::string parameters_json = "{}";  // codec parameters (tile, step, ranks, ...)
   double encode_seconds = 0.0;
-  double decode_seconds = 0.0;           // the verifying full decode
+  double decode_seconds = 0.0;  // the verifying full decode
 };
 
 // Encodes and verifies; throws hjtab::Error(kNumerical) if the measured error exceeds the
@@ -49,15 +50,19 @@ Encoded encode(const Grid& grid, std::span<const double> values, const EncodeOpt
 void verify(const Grid& grid, std::span<const double> values, Encoded& e);
 
 // Full decode of a payload (runtime codecs through the runtime's own decoder).
-std::vector<double> decode(const Grid& grid, std::uint32_t codec_id, std::span<const unsigned char> payload);
+std::vector<double> decode(const Grid& grid, std::uint32_t codec_id,
+                           std::span<const unsigned char> payload);
 
 // The individual encoders (no verification; encode() calls them and verifies).
 // tile: one edge for every axis, one per axis, or empty for the default shape.
 std::vector<unsigned char> encode_tiled(const Grid& grid, std::span<const double> v, double tol,
-                                       std::span<const std::uint32_t> tile);
-std::vector<unsigned char> encode_blockq(const Grid& grid, std::span<const double> v, double tol, std::uint32_t block);
-std::vector<unsigned char> encode_tt(const Grid& grid, std::span<const double> v, double tol, std::string& params);
-std::vector<unsigned char> encode_zfp(const Grid& grid, std::span<const double> v, double tol, std::uint32_t block);
+                                        std::span<const std::uint32_t> tile);
+std::vector<unsigned char> encode_blockq(const Grid& grid, std::span<const double> v, double tol,
+                                         std::uint32_t block);
+std::vector<unsigned char> encode_tt(const Grid& grid, std::span<const double> v, double tol,
+                                     std::string& params);
+std::vector<unsigned char> encode_zfp(const Grid& grid, std::span<const double> v, double tol,
+                                      std::uint32_t block);
 std::vector<unsigned char> encode_lossless(std::span<const double> v);
 std::vector<double> decode_zfp(const Grid& grid, std::span<const unsigned char> payload);
 std::vector<double> decode_lossless(const Grid& grid, std::span<const unsigned char> payload);
