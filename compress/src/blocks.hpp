@@ -15,13 +15,15 @@ struct Box {
   std::uint64_t offset;  // flat index of the origin in the grid
 };
 
-inline std::vector<Box> cut_boxes(const Grid& grid, std::uint32_t edge, std::uint32_t* edges) {
+// want[k]: the box edge wanted along axis k (clipped to the axis); edges[k] receives it.
+inline std::vector<Box> cut_boxes(const Grid& grid, const std::uint32_t* want,
+                                  std::uint32_t* edges) {
   const std::size_t d = grid.ndim();
   std::uint32_t count[HJT_MAX_DIMS];
   std::uint64_t total = 1;
   for (std::size_t k = 0; k < d; ++k) {
     const auto n = static_cast<std::uint32_t>(grid.axis(k).n);
-    edges[k] = edge < n ? edge : n;
+    edges[k] = want[k] < n ? want[k] : n;
     count[k] = (n + edges[k] - 1) / edges[k];
     total *= count[k];
   }
@@ -38,8 +40,10 @@ inline std::vector<Box> cut_boxes(const Grid& grid, std::uint32_t edge, std::uin
       box.offset += box.origin[k] * grid.stride(k);
     }
     for (std::size_t k = d; k-- > 0;)
-      if (++b[k] < count[k]) break;
-      else b[k] = 0;
+      if (++b[k] < count[k])
+        break;
+      else
+        b[k] = 0;
   }
   return boxes;
 }
@@ -54,10 +58,18 @@ inline std::vector<double> gather(const Grid& grid, const Box& box, const double
     for (std::size_t k = 0; k < d; ++k) off += i[k] * grid.stride(k);
     out[n] = v[off];
     for (std::size_t k = d; k-- > 0;)
-      if (++i[k] < box.ext[k]) break;
-      else i[k] = 0;
+      if (++i[k] < box.ext[k])
+        break;
+      else
+        i[k] = 0;
   }
   return out;
+}
+
+inline std::vector<Box> cut_boxes(const Grid& grid, std::uint32_t edge, std::uint32_t* edges) {
+  std::uint32_t want[HJT_MAX_DIMS];
+  for (auto& w : want) w = edge;
+  return cut_boxes(grid, want, edges);
 }
 
 template <typename T>

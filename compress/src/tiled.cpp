@@ -14,17 +14,20 @@ namespace {
 
 using detail::Box;
 
+constexpr std::uint32_t kDefaultEdge = 17, kWholePeriodicMax = 64;
 constexpr double kEscapeBound = 1125899906842624.0;  // 2^50: larger residuals are sent verbatim
 
-std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, const std::vector<double>& orig, double tol,
-                                       double step, bool cubic, int scheme) {
-  std::vector<unsigned char> out{static_cast<unsigned char>((cubic ? 1 : 0) | (scheme << 1))};
-  double steps[hjtab::detail::kMaxLevels];
+std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, std::uint32_t wrap,
+                                       const std::vector<double>& orig, double tol, double step,
+                                       int predictor, int scheme) {
+  std::vector<unsigned char> out{static_cast<unsigned char>(predictor | (scheme << 2))};
+  double steps[hjtab::detail::kMaxLevels], inv[hjtab::detail::kMaxLevels];
   hjtab::detail::level_steps(step, scheme, steps);
+  for (int l = 0; l < hjtab::detail::kMaxLevels; ++l) inv[l] = 1.0 / steps[l];
   detail::RangeEncoder re(out);
   detail::ResidualModel model;
   model.reset();
-  int prev_nz = 0;
+  hjtab::detail::ResidualContext ctx{0, 0, 0, 0};
   std::int64_t str[HJT_MAX_DIMS];
   std::int64_t s = 1;
   for (std::size_t k = d; k-- > 0;) {
@@ -32,43 +35,76 @@ std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, const std:
     s *= box.ext[k];
   }
   std::vector<double> rec(box.nodes);
-  hjtab::detail::interp_order(static_cast<std::uint32_t>(d), box.ext, str, cubic, rec.data(),
-                              [&](std::int64_t off, double pred, int level) {
-    const double x = orig[static_cast<std::size_t>(off)];
-    const double dq = (x - pred) / steps[level];
-    if (std::fabs(dq) < kEscapeBound) {
-      const auto q = static_cast<std::int64_t>(std::llround(dq));
-      const double r = pred + steps[level] * static_cast<double>(q);
-      if (std::fabs(r - x) <= tol) {
-        detail::encode_residual(re, model, level, prev_nz, false, q, 0.0);
-        return r;
-      }
-    }
-    detail::encode_residual(re, model, level, prev_nz, true, 0, x);  // keeps the bound whatever happens
-    return x;
-  });
+  hjtab::detail::interp_order(
+      static_cast<std::uint32_t>(d), box.ext, str, predictor, wrap, rec.data(),
+      [&](std::int64_t off, double pred, int level, double diff, bool has) {
+        ctx.level = level;
+        ctx.cls = hjtab::detail::context_class(diff, has, inv[level]);
+        ctx.convex = diff > 0;
+        const double x = orig[static_cast<std::size_t>(off)];
+        const double dq = (x - pred) * inv[level];
+        if (std::fabs(dq) < kEscapeBound) {
+          const auto q = static_cast<std::int64_t>(std::llround(dq));
+          const double r = pred + steps[level] * static_cast<double>(q);
+          if (std::fabs(r - x) <= tol) {
+            detail::encode_residual(re, model, ctx, false, q, 0.0);
+            return r;
+          }
+        }
+        detail::encode_residual(re, model, ctx, true, 0, x);  // keeps the bound whatever happens
+        return x;
+      });
   re.finish();
   return out;
+}
+
+// Default shape: 2^4 + 1 nodes (coarsest lattice at both tile faces, no extrapolation), and a
+// whole periodic axis of <= 64 nodes: no cell straddles tiles across the heading, and with 2^j
+// nodes predictions wrap around it.
+std::uint32_t default_edge(const Axis& a) {
+  const auto n = static_cast<std::uint32_t>(a.n);
+  if (a.periodic && n <= kWholePeriodicMax) return n;
+  return kDefaultEdge;
 }
 
 }  // namespace
 
 double quant_step(double tol) { return 2.0 * tol * (1.0 - 1e-9); }
 
-std::vector<unsigned char> encode_tiled(const Grid& grid, std::span<const double> v, double tol, std::uint32_t tile) {
-  if (!(tol > 0)) throw Error(ErrorCode::kInvalidArgument, "tiled codec: tolerance must be > 0, got " + std::to_string(tol));
-  if (tile < 2) throw Error(ErrorCode::kInvalidArgument, "tiled codec: tile edge must be >= 2, got " + std::to_string(tile));
+std::vector<unsigned char> encode_tiled(const Grid& grid, std::span<const double> v, double tol,
+                                        std::span<const std::uint32_t> tile) {
+  if (!(tol > 0))
+    throw Error(ErrorCode::kInvalidArgument,
+                "tiled codec: tolerance must be > 0, got " + std::to_string(tol));
+  if (!tile.empty() && tile.size() != 1 && tile.size() != grid.ndim())
+    throw Error(ErrorCode::kInvalidArgument,
+                "tiled codec: " + std::to_string(tile.size()) + " tile edges for a " +
+                    std::to_string(grid.ndim()) + "-D grid, expected 1 or one per axis");
+  std::uint32_t want[HJT_MAX_DIMS];
+  for (std::size_t k = 0; k < grid.ndim(); ++k) {
+    want[k] = tile.empty() ? default_edge(grid.axis(k)) : tile[tile.size() == 1 ? 0 : k];
+    if (want[k] < 2)
+      throw Error(ErrorCode::kInvalidArgument,
+                  "tiled codec: tile edge must be >= 2, got " + std::to_string(want[k]));
+  }
   hjt_tiled_header h{};
   h.ndim = static_cast<std::uint32_t>(grid.ndim());
-  const std::vector<Box> boxes = detail::cut_boxes(grid, tile, h.tile);
+  const std::vector<Box> boxes = detail::cut_boxes(grid, want, h.tile);
+  std::uint32_t n[HJT_MAX_DIMS];
+  for (std::size_t k = 0; k < grid.ndim(); ++k) {
+    n[k] = static_cast<std::uint32_t>(grid.axis(k).n);
+    if (grid.axis(k).periodic) h.wrap_axes |= 1u << k;
+  }
   h.tile_count = static_cast<std::uint32_t>(boxes.size());
   h.step = quant_step(tol);
   std::vector<std::vector<unsigned char>> streams(boxes.size());
   for (std::size_t b = 0; b < boxes.size(); ++b) {
     const std::vector<double> orig = detail::gather(grid, boxes[b], v.data());
+    const std::uint32_t wrap = hjtab::detail::wrap_mask(h.ndim, boxes[b].ext, n, h.wrap_axes);
     // Every predictor and step scheme; the smallest stream wins (the tile byte records which).
-    for (int mode = 0; mode < 2 * hjtab::detail::kStepSchemes; ++mode) {
-      auto s = encode_tile(grid.ndim(), boxes[b], orig, tol, h.step, (mode & 1) != 0, mode >> 1);
+    for (int mode = 0; mode < hjtab::detail::kPredictors * hjtab::detail::kStepSchemes; ++mode) {
+      auto s = encode_tile(grid.ndim(), boxes[b], wrap, orig, tol, h.step,
+                           mode % hjtab::detail::kPredictors, mode / hjtab::detail::kPredictors);
       if (mode == 0 || s.size() < streams[b].size()) streams[b] = std::move(s);
     }
   }
