@@ -156,6 +156,8 @@ void load(Ar& ar, hjtab::TableSet& set, unsigned version) {
   hjtab::TableSet out(grid, names);
   ar >> make_nvp("situation_count", nsit);
   check_count(nsit, std::uint64_t{1} << 24, "situation_count");
+  // The writer refuses empty sets, so a reader that returned one would hand on a corrupt file.
+  if (nsit == 0) hjtab::detail::corrupt("field 'situation_count' = 0, expected at least 1");
   for (std::uint64_t k = 0; k < nsit; ++k) {
     std::vector<double> params(names.size());
     ar >> make_nvp("parameters", make_array(params.data(), params.size()));

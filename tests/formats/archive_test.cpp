@@ -52,6 +52,11 @@ TEST_CASE("a newer class version and corrupt counts are refused by name", "[form
   std::string many = xml;
   many.replace(many.find("<situation_count>1<"), 19, "<situation_count>999999<");
   CHECK_THROWS_WITH(load(many, formats::ArchiveKind::kXml), Catch::Contains("situation_count"));
+  // No situations: the writer never makes such a file (found by fuzz_archive).
+  std::string none = xml;
+  none.replace(none.find("<situation_count>1<"), 19, "<situation_count>0<");
+  CHECK_THROWS_WITH(load(none, formats::ArchiveKind::kXml),
+                    Catch::Contains("'situation_count' = 0"));
   std::string big = xml;
   big.replace(big.find("<n>5</n>"), 8, "<n>4000000000</n>");
   CHECK_THROWS_WITH(load(big, formats::ArchiveKind::kXml), Catch::Contains("field 'n'"));
