@@ -2,6 +2,8 @@
 // dispatch of each situation to its solver.
 #include "hjtab/hjb/spec.hpp"
 
+#include <algorithm>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <toml++/toml.h>
 
