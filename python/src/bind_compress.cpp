@@ -13,7 +13,7 @@ namespace hjtab::python {
 namespace {
 
 py::tuple compress_obj(py::handle obj, double tol, const std::string& codec_name, bool relative,
-                       std::uint32_t tile, std::uint32_t block) {
+                       const std::vector<std::uint32_t>& tile, std::uint32_t block) {
   const Target t = target_of(obj, "compress");
   const compress::Codec codec = compress::parse_codec(codec_name);
   if (codec != compress::Codec::kLossless && !(tol > 0))
@@ -35,7 +35,7 @@ py::tuple compress_obj(py::handle obj, double tol, const std::string& codec_name
       compress::EncodeOptions o;
       o.codec = codec;
       o.tolerance = relative ? tol * (*hi - *lo) : tol;
-      o.tile = tile;
+      o.tile_shape = tile;  // empty: the codec's own shape, as `hjtab compress` without --tile
       o.block = block;
       if (codec != compress::Codec::kLossless && !(o.tolerance > 0))
         throw Error(
@@ -57,13 +57,14 @@ py::tuple compress_obj(py::handle obj, double tol, const std::string& codec_name
 void register_compress(py::module_& m) {
   m.def(
       "compress", &compress_obj, py::arg("table"), py::arg("tol"), py::arg("codec") = "auto",
-      py::arg("relative") = false, py::kw_only(), py::arg("tile") = 32, py::arg("block") = 4,
+      py::arg("relative") = false, py::kw_only(), py::arg("tile") = std::vector<std::uint32_t>{}, py::arg("block") = 4,
       "Compresses a Table or TableSet so that max |V - V'| <= tol at every node (tol a fraction "
       "of\n"
       "each situation's value range with relative=True); codec auto|tiled|blockq|zfp|tt|lossless.\n"
       "Returns (compressed, max_error): the decoded, read-only table(s), which hjtab.save writes "
       "to\n"
-      ".hjt with the verified payload, and the largest error measured over every node.");
+      ".hjt with the verified payload, and the largest error measured over every node.\n"
+      "tile: TILED edges, [] for the codec's default shape, [e] for all axes or one per axis.");
   m.def("codecs", [] {
     return std::vector<std::string>{"auto", "tiled", "blockq", "zfp", "tt", "lossless"};
   });

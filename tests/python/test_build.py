@@ -105,8 +105,8 @@ def test_gil_released_while_solving():
     spec["solver_options"]["tolerance"] = 1e-13
     spec["solver_options"]["scheme"] = "value_iteration"
     spec["solver_options"]["sweeps"] = "jacobi"  # Gauss-Seidel converges too fast to watch
-    spec["grid"]["axes"][0]["n"] = 121
-    spec["grid"]["axes"][1]["n"] = 121
+    spec["grid"]["axes"][0]["n"] = 161
+    spec["grid"]["axes"][1]["n"] = 161
     done = threading.Event()
     ticks = 0
 

@@ -234,7 +234,8 @@ class SlabEngine {
   }
 
   template <bool kLocal, bool kTube>
-  void line(std::size_t l, const R* in, const R* base, R* out, R wa, R wb, R h) const {
+  [[gnu::always_inline]] inline void line_body(std::size_t l, const R* in, const R* base, R* out,
+                                               R wa, R wb, R h) const {
     const std::size_t n = n_[D - 1], f0 = l * n;
     std::array<std::size_t, D> idx{};
     std::array<R, D> x{}, p{}, a = alpha_;
@@ -259,6 +260,29 @@ class SlabEngine {
       if constexpr (kTube) rate = std::min(rate, R(0));
       const std::size_t q = off_ + f0 + i;
       out[q] = wa * base[q] + wb * (in[q] + h * rate);
+    }
+  }
+
+  // The same vector-level variants as detail::Engine, so slab and one-process solves agree to the bit.
+  template <bool kLocal, bool kTube>
+  HJTAB_TARGET_AVX512 void line_avx512(std::size_t l, const R* in, const R* base, R* out, R wa,
+                                       R wb, R h) const {
+    line_body<kLocal, kTube>(l, in, base, out, wa, wb, h);
+  }
+  template <bool kLocal, bool kTube>
+  HJTAB_TARGET_AVX2 void line_avx2(std::size_t l, const R* in, const R* base, R* out, R wa, R wb,
+                                   R h) const {
+    line_body<kLocal, kTube>(l, in, base, out, wa, wb, h);
+  }
+  template <bool kLocal, bool kTube>
+  void line(std::size_t l, const R* in, const R* base, R* out, R wa, R wb, R h) const {
+    switch (simd_level()) {
+      case SimdLevel::kAvx512:
+        return line_avx512<kLocal, kTube>(l, in, base, out, wa, wb, h);
+      case SimdLevel::kAvx2:
+        return line_avx2<kLocal, kTube>(l, in, base, out, wa, wb, h);
+      default:
+        return line_body<kLocal, kTube>(l, in, base, out, wa, wb, h);
     }
   }
 
