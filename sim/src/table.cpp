@@ -34,7 +34,7 @@ std::filesystem::path prepare_table(const Scenario& sc, const std::filesystem::p
     set.add(plan.situations[k].parameters, hjb::solve_situation(plan, k));
   }
   set.metadata_json = plan.metadata_json;
-  set.outside_slope = plan.outside_slope;
+  set.outside_slope = hjb::set_outside_slope(plan, set);
   hjb::CloudOptions co;
   co.horizon = sc.horizon;
   co.levels = sc.levels;

@@ -263,7 +263,7 @@ class SlabEngine {
     }
   }
 
-  // The same vector-level variants as detail::Engine, so slab and one-process solves agree to the bit.
+  // The vector-level variants of detail::Engine: slab and one-process solves agree to the bit.
   template <bool kLocal, bool kTube>
   HJTAB_TARGET_AVX512 void line_avx512(std::size_t l, const R* in, const R* base, R* out, R wa,
                                        R wb, R h) const {
