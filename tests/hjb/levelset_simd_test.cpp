@@ -57,8 +57,9 @@ TEST_CASE("SIMD levels of the level-set kernels agree", "[hjb][levelset][simd]")
     INFO(to_string(scheme) << " at " << hjtab::detail::to_string(level) << ": max |diff| " << worst
                            << ", ENO2-ENO3 gap " << order_gap);
     // Only fused multiply-adds and the order of rounding differ, so WENO5 (smooth weights)
-    // agrees to round-off. ENO3 picks a stencil by comparing differences: where two are equal up to round-off
-    // (the cone's straight flanks) the pick can flip, which moves V by a truncation-error amount:
+    // agrees to round-off. ENO3 picks a stencil by comparing differences: where two are equal
+    // up to round-off (the cone's straight flanks) the pick can flip, which moves V by a
+    // truncation-error amount:
     // a small share of the ENO2-ENO3 gap (measured 3.5e-7 at -O3 and 8.3e-5 at -O2; the gap is
     // 0.56 on this grid).
     if (scheme == Scheme::kEno3)
