@@ -133,7 +133,7 @@ void run_demo(const DemoArgs& a) {
               since());
   std::fflush(stdout);
   self_run("report " + quote((out / "auv.hjt").string()) + " -o " + quote((out / "report").string()) +
-               " -q --points 1000 --reference-sequences 5000",
+               " -q --points 1000 --reference-sequences 5000 --max-refined-nodes 600000",
            out / "report.log");
   std::printf("      %.1f s\n[3/5] hjtab cloud (AS-MPC cloud, Delta 0.5 s) and step timing\n",
               since());
