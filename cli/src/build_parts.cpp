@@ -62,12 +62,7 @@ bool load_part(const fs::path& path, const hjb::BuildPlan& plan, std::size_t k, 
 }
 
 void store_part(const BuildArgs& a, const hjb::BuildPlan& plan, std::size_t k, Table& table) {
-  auto meta = nlohmann::json::parse(table.metadata_json);
-  meta["spec_hash"] = std::to_string(plan.situations[k].hash);
-  meta["parameters"] = nlohmann::json::object();
-  for (std::size_t j = 0; j < plan.parameter_names.size(); ++j)
-    meta["parameters"][plan.parameter_names[j]] = plan.situations[k].parameters[j];
-  table.metadata_json = meta.dump();
+  hjb::stamp_situation(plan, k, table);
   formats::write_hjt(part_path(parts_dir(a), k), table,
                      {formats::ValueType::kFloat64, command_line()});
 }

@@ -153,13 +153,7 @@ PySet build(const std::string& text, const std::string& source,
     }
     if (progress.error) throw std::move(*progress.error);
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C between situations
-    // The per-situation metadata `hjtab build` records (cli/src/cmd_build.cpp).
-    auto meta = nlohmann::json::parse(table.metadata_json);
-    meta["spec_hash"] = std::to_string(plan.situations[k].hash);
-    meta["parameters"] = nlohmann::json::object();
-    for (std::size_t j = 0; j < plan.parameter_names.size(); ++j)
-      meta["parameters"][plan.parameter_names[j]] = plan.situations[k].parameters[j];
-    table.metadata_json = meta.dump();
+    hjb::stamp_situation(plan, k, table);  // the metadata `hjtab build` records
     if (!on_done.is_none()) on_done(k, plan.situations.size(), table.metadata_json);
     set.add(plan.situations[k].parameters, std::move(table));
   }

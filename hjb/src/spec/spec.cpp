@@ -238,4 +238,13 @@ double set_outside_slope(const BuildPlan& plan, const TableSet& set) {
   return slope;
 }
 
+void stamp_situation(const BuildPlan& plan, std::size_t k, Table& table) {
+  auto meta = nlohmann::json::parse(table.metadata_json);
+  meta["spec_hash"] = std::to_string(plan.situations.at(k).hash);
+  meta["parameters"] = nlohmann::json::object();
+  for (std::size_t j = 0; j < plan.parameter_names.size(); ++j)
+    meta["parameters"][plan.parameter_names[j]] = plan.situations[k].parameters[j];
+  table.metadata_json = meta.dump();
+}
+
 }  // namespace hjtab::hjb

@@ -42,6 +42,10 @@ Table solve_situation(const BuildPlan& plan, std::size_t k, const SolveObserver&
 // constant for costs).
 double set_outside_slope(const BuildPlan& plan, const TableSet& set);
 
+// Adds to a solved situation's metadata what every builder records: the spec hash (for --resume)
+// and the situation's parameters by name.
+void stamp_situation(const BuildPlan& plan, std::size_t k, Table& table);
+
 // Solver registry for `solver = "NAME"`. A solver validates and solves one situation's TOML text.
 // The built-in list (src/spec/solvers.cpp) is the hook a new solver adds its line to.
 struct SolverEntry {
