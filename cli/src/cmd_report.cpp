@@ -257,6 +257,30 @@ json interpolation_section(const TableSet& set, const ReportArgs& a, const Progr
                           {"coarse_nodes", set.grid().size()},
                           {"fine_nodes", fine.grid.size()},
                           {"node_max_difference", node_max}});
+    // A second refinement where it fits: successive differences at the coarse nodes give the
+    // observed order p = log2(|V_h - V_h/r| / |V_h/r - V_h/2r|) of the scheme on this problem.
+    const std::size_t factor2 = 2 * a.refine;
+    if (rep::refined_grid(set.grid(), factor2).size() > a.max_refined_nodes) continue;
+    progress("convergence: refined solve x" + std::to_string(factor2) + " of situation " +
+             std::to_string(k) + " (" +
+             std::to_string(rep::refined_grid(set.grid(), factor2).size()) + " nodes)");
+    const Table finer = rep::solve_refined(set, k, factor2);
+    double node_max2 = 0, successive = 0;
+    for (std::size_t i = 0; i < set.grid().size(); ++i) {
+      set.grid().node_coordinates(i, xn);
+      const double v2 = finer.grid.interpolate(finer.values, xn);
+      node_max2 = std::max(node_max2, std::abs(set.table(k).values[i] - v2));
+      successive = std::max(successive, std::abs(ref(xn) - v2));
+    }
+    json row = {{"situation", k},
+                {"factor", factor2},
+                {"coarse_nodes", set.grid().size()},
+                {"fine_nodes", finer.grid.size()},
+                {"node_max_difference", node_max2},
+                {"successive_difference", successive}};
+    if (node_max > 0 && successive > 0)
+      row["observed_order"] = std::log(node_max / successive) / std::log(2.0);
+    refinement.push_back(row);
   }
   return out;
 }

@@ -225,9 +225,12 @@ void write_report(const std::string& out, const json& r) {
   std::vector<std::vector<std::string>> frows;
   for (const auto& q : r["convergence"]["refinement"])
     frows.push_back({num(q["situation"]), num(q["factor"]), num(q["coarse_nodes"]),
-                     num(q["fine_nodes"]), num(q["node_max_difference"])});
+                     num(q["fine_nodes"]), num(q["node_max_difference"]),
+                     q.contains("observed_order") ? num(q["observed_order"]) : "-"});
   if (!frows.empty())
-    d.table({"situation", "refinement", "nodes", "fine nodes", "max |V - V_fine| at nodes"}, frows);
+    d.table({"situation", "refinement", "nodes", "fine nodes", "max |V - V_fine| at nodes",
+             "observed order"},
+            frows);
   d.figure("fig_convergence.png", "Residual history (sup-norm change per sweep)");
   write_file(dir / "report.md", d.md());
   write_file(dir / "report.html", d.html("hjtab report"));

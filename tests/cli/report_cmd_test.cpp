@@ -117,6 +117,27 @@ TEST_CASE("hjtab report: every section, report.json equals recomputed numbers", 
   CHECK(in["bound_violations"].get<std::size_t>() == is.bound_violations);
   CHECK(is.multilinear.max > 0.0);
   CHECK(j["convergence"]["refinement"][0]["fine_nodes"] == 9 * 21 * 16);
+  // The second refinement (x4 fits under --max-refined-nodes) and the observed order from the
+  // successive differences at the coarse nodes, as recomputed here.
+  REQUIRE(j["convergence"]["refinement"].size() == 2);
+  const json& r4 = j["convergence"]["refinement"][1];
+  CHECK(r4["factor"] == 4);
+  CHECK(r4["fine_nodes"] == 17 * 41 * 32);  // the periodic heading axis: 8 -> 32 nodes
+  const hjtab::Table finer = rep::solve_refined(set, 0, 4);
+  double d12 = 0, d24 = 0;
+  std::vector<double> xn(3);
+  for (std::size_t i = 0; i < set.grid().size(); ++i) {
+    set.grid().node_coordinates(i, xn);
+    const double v2 = fine.grid.interpolate(fine.values, xn);
+    const double v4 = finer.grid.interpolate(finer.values, xn);
+    d12 = std::max(d12, std::abs(set.table(0).values[i] - v2));
+    d24 = std::max(d24, std::abs(v2 - v4));
+  }
+  CHECK(r4["successive_difference"].get<double>() == d24);
+  CHECK(r4["observed_order"].get<double>() == Approx(std::log2(d12 / d24)).epsilon(1e-12));
+  // No sign is asserted: on this 5 x 11 x 8 grid the sequence is pre-asymptotic (order -0.14);
+  // on 11 x 21 x 16 the same study gives +0.34 (docs/report.md).
+  CHECK(md.find("observed order") != std::string::npos);
 
   // 3. compression: tiled at 1e-3 of the range, node max within the tolerance, as recomputed.
   REQUIRE(j["compression"]["situations"].size() == 2);
