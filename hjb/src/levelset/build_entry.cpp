@@ -3,14 +3,14 @@
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
+#include "build_entry.hpp"
 #include "hjtab/error.hpp"
-#include "hjtab/hjb/levelset/spec.hpp"
 #include "hjtab/hjb/spec.hpp"
 
 namespace hjtab::hjb::detail {
-namespace {
 
-levelset::LevelSetSpec read(const std::string& situation_toml, const std::string& source, const Grid* grid) {
+levelset::LevelSetSpec read_levelset_situation(const std::string& situation_toml,
+                                               const std::string& source, const Grid* grid) {
   toml::table root;
   try {
     root = toml::parse(situation_toml, source);
@@ -34,18 +34,7 @@ levelset::LevelSetSpec read(const std::string& situation_toml, const std::string
   return spec;
 }
 
-}  // namespace
-
-void validate_levelset(const std::string& situation_toml, const std::string& source) {
-  read(situation_toml, source, nullptr);
-}
-
-// One table a situation: V at the final time, or the time to reach (not reached within
-// final_time reads final_time) when the section asks for time_to_reach.
-Table solve_levelset_spec(const std::string& situation_toml, const std::string& source, const Grid& grid,
-                          const SolveObserver& /*observer: one solve, no sweeps to report*/) {
-  const levelset::LevelSetSpec spec = read(situation_toml, source, &grid);
-  const levelset::LevelSetResult r = levelset::run_levelset_spec(spec);
+Table levelset_table(const levelset::LevelSetSpec& spec, const levelset::LevelSetResult& r) {
   nlohmann::json meta = nlohmann::json::parse(r.summary.to_json());
   meta["solver"] = "levelset";
   if (spec.options.time_to_reach) {
@@ -57,6 +46,18 @@ Table solve_levelset_spec(const std::string& situation_toml, const std::string& 
   meta["stored"] = "value";
   meta["time"] = r.times.back();
   return Table(r.grid, r.values.back(), meta.dump());
+}
+
+void validate_levelset(const std::string& situation_toml, const std::string& source) {
+  read_levelset_situation(situation_toml, source, nullptr);
+}
+
+// One table a situation: V at the final time, or the time to reach (not reached within
+// final_time reads final_time) when the section asks for time_to_reach.
+Table solve_levelset_spec(const std::string& situation_toml, const std::string& source, const Grid& grid,
+                          const SolveObserver& /*observer: one solve, no sweeps to report*/) {
+  const levelset::LevelSetSpec spec = read_levelset_situation(situation_toml, source, &grid);
+  return levelset_table(spec, levelset::run_levelset_spec(spec));
 }
 
 }  // namespace hjtab::hjb::detail

@@ -1,0 +1,19 @@
+// The pieces of the level-set build entry that the decomposed (slab) build shares: reading a
+// situation's [levelset] section on the spec's [grid], and the table stored for a solve.
+#pragma once
+#include <string>
+
+#include "hjtab/hjb/levelset/spec.hpp"
+#include "hjtab/tables/table.hpp"
+
+namespace hjtab::hjb::detail {
+
+// The [levelset] section of one situation's TOML; its axes default to [grid]'s and, with `grid`
+// given, must equal it.
+levelset::LevelSetSpec read_levelset_situation(const std::string& situation_toml,
+                                               const std::string& source, const Grid* grid);
+
+// V at the final time, or the time to reach when the section asks for it, with the summary.
+Table levelset_table(const levelset::LevelSetSpec& spec, const levelset::LevelSetResult& r);
+
+}  // namespace hjtab::hjb::detail
