@@ -207,6 +207,81 @@ Step1000 latency_study() {
   return ref;
 }
 
+// Where the tail comes from: the 1000-point step on the raw table and a calibrated loop of pure
+// arithmetic (no memory traffic, no branches that depend on data) of the same median length, timed
+// the same way. Steps over 3x the median are listed by arrival: if they come at the 4 ms period of
+// the kernel's 250 Hz tick (or with I/O interrupts), the tail is the machine's, not the step's.
+double busy_loop(std::uint64_t n) {
+  double a = 1.0;
+  for (std::uint64_t i = 0; i < n; ++i) a = a * 0.9999999 + 1e-9;
+  return a;
+}
+
+void tail_study() {
+  const auto walk = walk_states(1 << 16);
+  Fixture f = make_fixture(40, 25, kRawF64);
+  constexpr std::size_t kSteps = 100000;
+  std::vector<double> t(kSteps), at(kSteps);
+  double sink = 0;
+  auto run = [&](auto&& body) {
+    for (std::size_t i = 0; i < 2000; ++i) body(i);
+    const auto start = std::chrono::steady_clock::now();
+    for (std::size_t i = 0; i < kSteps; ++i) {
+      const auto t0 = std::chrono::steady_clock::now();
+      body(i);
+      const auto t1 = std::chrono::steady_clock::now();
+      t[i] = std::chrono::duration<double, std::micro>(t1 - t0).count();
+      at[i] = std::chrono::duration<double, std::milli>(t0 - start).count();
+    }
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  auto report = [&](const char* what, double seconds) {
+    const Percentiles p = percentiles(t);
+    std::vector<double> s = t;
+    std::sort(s.begin(), s.end());
+    const double p9995 = s[static_cast<std::size_t>(0.9995 * kSteps)];
+    std::size_t slow = 0;
+    std::vector<double> gaps;
+    double last = -1;
+    for (std::size_t i = 0; i < kSteps; ++i)
+      if (t[i] > 3 * p.median) {
+        ++slow;
+        if (last >= 0) gaps.push_back(at[i] - last);
+        last = at[i];
+      }
+    std::sort(gaps.begin(), gaps.end());
+    std::size_t near_tick = 0;  // gaps within 0.3 ms of a multiple of the 4 ms tick
+    for (double g : gaps) near_tick += std::abs(g - 4.0 * std::round(g / 4.0)) < 0.3 && g > 3.0;
+    std::printf("| %s | %.3f | %.3f | %.3f | %.3f | %.1f | %zu | %.0f | %s%.2f ms | %zu of %zu |\n", what,
+                p.median, p.p99, p.p999, p9995, p.max, slow, slow / seconds,
+                gaps.empty() ? "" : "", gaps.empty() ? 0.0 : gaps[gaps.size() / 2], near_tick,
+                gaps.size());
+  };
+  std::printf("| workload | median [us] | p99 [us] | p99.9 [us] | p99.95 [us] | max [us] | steps > 3x median | per second | median gap | gaps at n x 4 ms |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  double seconds = run([&](std::size_t i) {
+    hjt_asmpc_out out;
+    hjt_asmpc_step(f.ctrl, &walk[3 * (i & 0xffff)], &out);
+    sink += out.value;
+  });
+  const double median = percentiles(t).median;
+  report("AS-MPC 1000 points, raw f64", seconds);
+  // Calibrate the loop to the step's median, then time it the same way.
+  std::uint64_t n = 1000;
+  for (;;) {
+    const auto t0 = std::chrono::steady_clock::now();
+    sink += busy_loop(n);
+    const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    if (us >= median) break;
+    n = static_cast<std::uint64_t>(n * std::max(1.05, 0.9 * median / std::max(us, 1e-3)));
+  }
+  seconds = run([&](std::size_t) { sink += busy_loop(n); });
+  report("arithmetic loop, same median", seconds);
+  benchmark::DoNotOptimize(sink);
+  hjt_controller_destroy(f.ctrl);
+  hjt_close(f.table);
+}
+
 #ifdef HJTAB_HAVE_IPOPT
 void ipopt_study(double asmpc_median_us, double asmpc_cpu_us) {
   bench::NmpcSettings s;
@@ -252,6 +327,10 @@ void ipopt_study(double asmpc_median_us, double asmpc_cpu_us) {
 
 int main(int argc, char** argv) {
   if (const char* level = std::getenv("HJTAB_BENCH_SIMD_LEVEL")) hjtab::detail::fast3_simd_level(std::atoi(level));
+  if (std::getenv("HJTAB_BENCH_TAIL")) {  // only the tail attribution study
+    tail_study();
+    return 0;
+  }
   if (!std::getenv("HJTAB_BENCH_SKIP_LATENCY")) {
     const Step1000 m = latency_study();
 #ifdef HJTAB_HAVE_IPOPT

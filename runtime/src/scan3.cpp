@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "scan3_groups.h"
 #include "scan3_kernel.h"
 
 namespace hjtab::detail {
@@ -39,6 +40,8 @@ struct Fast3 {
   std::uint32_t max_ext[3];
   bool patch;
   PatchSlot slots[kSlots];
+  HeadingGroups* groups;  // cloud_count, SE(2) clouds only (count 0: no shared headings)
+  std::uint32_t psi_dim;  // the cloud's heading state
 };
 
 namespace {
@@ -198,6 +201,13 @@ hjt_status fast3_create(hjt_controller* c) {
       rmax = F->rxy[q] > rmax ? F->rxy[q] : rmax;
     }
   }
+  if (se2 && n == 3) {  // heading groups: turn-rate levels shared by many points
+    F->psi_dim = 3 - v.h.se2_axes[0] - v.h.se2_axes[1];
+    F->groups = static_cast<HeadingGroups*>(std::calloc(C, sizeof(HeadingGroups)));
+    if (!F->groups) return HJT_ERR_NO_MEMORY;
+    for (std::uint32_t q = 0; q < C; ++q)
+      if (!heading_groups_build(v, q, F->psi_dim, F->groups[q])) return HJT_ERR_NO_MEMORY;
+  }
   // Patch extents bound every step's box: planar axes by the rotated radius, others by ranges.
   std::uint64_t capacity = 1;
   for (std::uint32_t k = 0; k < 3; ++k) {
@@ -257,6 +267,9 @@ void fast3_destroy(hjt_controller* c) {
       std::free(p.map[k]), std::free(p.blk[k]), std::free(p.loc[k]), std::free(p.bext[k]);
     cache_destroy(p.cache);
   }
+  if (F->groups)
+    for (std::uint32_t q = 0; q < c->cloud.h.cloud_count; ++q) heading_groups_free(F->groups[q]);
+  std::free(F->groups);
   std::free(F->emin);
   std::free(F->emax);
   std::free(F->rxy);
@@ -265,6 +278,10 @@ void fast3_destroy(hjt_controller* c) {
 }
 
 int fast3_simd_level(int level) { return scan3_simd_level(level); }
+
+bool fast3_grouped(const hjt_controller* c) {
+  return c->fast3 && c->fast3->groups && c->fast3->groups[0].count > 0;
+}
 
 int fast3_scan(const hjt_controller* c, std::uint32_t cloud, const Frame& f, Best& best,
                double* scores) {
@@ -320,6 +337,16 @@ int fast3_scan(const hjt_controller* c, std::uint32_t cloud, const Frame& f, Bes
   k.vw = c->options.value_weight;
   k.slope = t->outside_slope;
   k.P = v.h.point_count;
+  if (F->groups && F->groups[cloud].count && kernel_shape(k) == kShapeSe2 &&
+      k.ax[2].e1 == v.endpoints(cloud, F->psi_dim) && k.ax[0].e1 != k.ax[0].e2) {
+    const HeadingGroups& g = F->groups[cloud];
+    const auto dim = [&](const double* e) {
+      return static_cast<std::uint64_t>(e - ends0) / v.h.point_count;
+    };
+    k.grp = &g;
+    k.gx = g.dims + dim(k.ax[0].e1) * g.padded;
+    k.gy = g.dims + dim(k.ax[0].e2) * g.padded;
+  }
   if (c->raw && c->blend_count == 1 && !seam) {
     const ValueArray& va = t->values[c->blend_situation[0]];
     best = va.codec == HJT_CODEC_RAW_F64

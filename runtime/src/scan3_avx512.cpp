@@ -159,13 +159,7 @@ HJT_AVX512 Best kernel8(const hjt_controller* c, const KArgs& k, const T* v, con
   alignas(64) double bv[8], bj[8];
   _mm512_store_pd(bv, best_v);
   _mm512_store_pd(bj, best_j);
-  Best best;
-  for (int l = 0; l < 8; ++l) {
-    const auto jj = static_cast<std::uint32_t>(bj[l]);
-    if (bv[l] < best.value || (bv[l] == best.value && jj < best.index))
-      best.value = bv[l], best.index = jj;
-  }
-  return best;
+  return best_of_lanes(bv, bj);
 }
 
 template <typename T, int S>

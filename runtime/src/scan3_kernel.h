@@ -15,6 +15,8 @@ struct KAxis {
   double glo, ghi, h;    // the grid's box in the same units (outside distance), spacing
 };
 
+struct HeadingGroups;
+
 struct KArgs {
   KAxis ax[3];
   std::int64_t s0, s1;  // strides of axes 0 and 1 (axis 2 is contiguous)
@@ -22,6 +24,11 @@ struct KArgs {
   const double* cost;
   double cw, vw, slope;
   std::uint32_t P;
+  // SE(2) clouds with shared headings: the groups and their planar inputs (ax[0].e1, .e2 in group
+  // order); null where the step scans point by point.
+  const HeadingGroups* grp = nullptr;
+  const double* gx = nullptr;
+  const double* gy = nullptr;
 };
 
 // Scores every point (argmin, lowest index on ties; each score into `scores` when non-null) and
@@ -34,6 +41,17 @@ Best scan3_run(const hjt_controller* c, const KArgs& k, const float* v, const Fr
 // Selects the kernel: 0 portable, 1 AVX2, 2 AVX-512F, capped at what the CPU has; returns the
 // previous level.
 int scan3_simd_level(int level);
+
+// The argmin over 8 lanes' best values and point indices (lowest index on ties).
+inline Best best_of_lanes(const double* bv, const double* bj) {
+  Best best;
+  for (int l = 0; l < 8; ++l) {
+    const auto jj = static_cast<std::uint32_t>(bj[l]);
+    if (bv[l] < best.value || (bv[l] == best.value && jj < best.index))
+      best.value = bv[l], best.index = jj;
+  }
+  return best;
+}
 
 // Shapes of the three forms: generic; SE(2) (axes 0, 1 rotate the same pair, axis 2 has one
 // input and c = 0); one input each with c = 0 (translation clouds). A dropped term c e2 is
@@ -48,6 +66,12 @@ inline int kernel_shape(const KArgs& k) {
     return kShapeSe2;
   return kShapeGeneric;
 }
+
+// The AVX-512F heading-group kernel (scan3_grouped_avx512.cpp) for k.grp != null, inside the grid.
+Best scan3_grouped_avx512(const hjt_controller* c, const KArgs& k, const double* v, const Frame& f,
+                          double* scores);
+Best scan3_grouped_avx512(const hjt_controller* c, const KArgs& k, const float* v, const Frame& f,
+                          double* scores);
 
 // The AVX-512F kernel (scan3_avx512.cpp) and whether this CPU runs it.
 bool scan3_avx512_available();

@@ -327,7 +327,9 @@ template <typename T>
 Best run_kernel(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f, bool out,
                 double* scores) {
 #ifdef HJT_SCAN_AVX2
-  if (g_level >= 2) return scan3_avx512(c, k, v, f, out, scores);
+  if (g_level >= 2)
+    return k.grp && !out ? scan3_grouped_avx512(c, k, v, f, scores)
+                         : scan3_avx512(c, k, v, f, out, scores);
   if (g_level == 1) {
     switch (kernel_shape(k)) {
       case kShapeSingle:

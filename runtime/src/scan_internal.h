@@ -91,6 +91,8 @@ int fast3_scan(const hjt_controller* c, std::uint32_t cloud, const Frame& f, Bes
 // Selects the scan kernel: 0 portable, 1 AVX2, 2 AVX-512F (capped at what the CPU has; tests
 // check each); returns the previous level.
 int fast3_simd_level(int level);
+// Whether the controller's clouds have heading groups (the AVX-512F kernel scans by group).
+bool fast3_grouped(const hjt_controller* c);
 // The fast path's per-point scores at `state` (tests compare them with a reference evaluation).
 int asmpc_fast_scores(const hjt_controller* c, const double* state, double* scores);
 

@@ -28,16 +28,21 @@ double field(const double* x, double shift) {
 
 // Two situations (parameter c = 0 and 1) and a cloud of 7 x 5 controls (35 points: a tail).
 // translate: an integrator3d cloud (TRANSLATE: z moves along the periodic axis) instead.
+// levels / horizon: another unicycle cloud (21 x 5: heading groups of 21 points, which the
+// AVX-512F kernel scans group by group; 16 x 5 over 3 s makes groups, and some runs of 8
+// points, too wide for a window).
 std::filesystem::path write_table(const test::TempDir& dir, const std::string& name, int codec,
-                                  bool translate = false) {
+                                  bool translate = false, std::vector<std::size_t> levels = {},
+                                  double horizon = 1.0) {
   const Grid g = grid();
   TableSet set(g, {"c"});
   set.add({0.0}, test::table_of(g, [](const double* x) { return field(x, 0.0); }));
   set.add({1.0}, test::table_of(g, [](const double* x) { return field(x, 0.8); }));
   set.outside_slope = 2.0;
   hjb::CloudOptions co;
-  co.horizon = 1.0;
+  co.horizon = horizon;
   co.levels = translate ? std::vector<std::size_t>{3, 5, 3} : std::vector<std::size_t>{7, 5};
+  if (!levels.empty()) co.levels = levels;
   co.max_step = 0.05;
   co.control_weights =
       translate ? std::vector<double>{0.1, 0.05, 0.05} : std::vector<double>{0.1, 0.05};
@@ -126,13 +131,15 @@ void check_states(bool translate, const Handle& h, const double* weights,
   }
 }
 
-void check_table(const std::filesystem::path& path, bool raw, bool translate = false) {
+void check_table(const std::filesystem::path& path, bool raw, bool translate = false,
+                 bool grouped = false) {
   for (const int level : {2, 1, 0}) {  // AVX-512F, AVX2, portable (capped at this CPU's)
     const int was = detail::fast3_simd_level(level);
     hjt_controller_options o;
     hjt_controller_default_options(&o);
     o.situation_mode = HJT_SITUATION_INTERPOLATED;
     Handle h = open_controller(path, &o);
+    CHECK(detail::fast3_grouped(h.ctrl) == grouped);
     Counts n;
     const double one[2] = {1.0, 0.0};
     check_states(translate, h, one, {}, n);
@@ -161,6 +168,9 @@ TEST_CASE("fast AS-MPC scan equals a point-by-point reference on raw tables",
   check_table(write_table(dir, "f64.hjt", 0), true);
   check_table(write_table(dir, "f32.hjt", 1), true);
   check_table(write_table(dir, "translate.hjt", 0, true), true, true);
+  check_table(write_table(dir, "groups.hjt", 0, false, {21, 5}), true, false, true);
+  check_table(write_table(dir, "groups32.hjt", 1, false, {21, 5}), true, false, true);
+  check_table(write_table(dir, "wide.hjt", 0, false, {16, 5}, 3.0), true, false, true);
 }
 
 TEST_CASE("fast AS-MPC scan equals a point-by-point reference on compressed tables",
@@ -168,4 +178,5 @@ TEST_CASE("fast AS-MPC scan equals a point-by-point reference on compressed tabl
   test::TempDir dir;
   check_table(write_table(dir, "tiled.hjt", 2), false);
   check_table(write_table(dir, "blockq.hjt", 3), false);
+  check_table(write_table(dir, "tiled_groups.hjt", 2, false, {21, 5}), false, false, true);
 }

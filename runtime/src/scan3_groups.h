@@ -1,0 +1,28 @@
+// Heading groups of an SE(2) cloud: the points that share a heading offset (one per turn-rate
+// level), stored in group order so the scan interpolates heading once per group, not per point.
+#pragma once
+#include <cstdint>
+
+#include "cloud_internal.h"
+
+namespace hjtab::detail {
+
+struct HeadingGroups {
+  std::uint32_t count = 0;           // groups; 0: the cloud has too few shared headings
+  std::uint32_t padded = 0;          // points with each group padded to a multiple of 8
+  std::uint32_t* start = nullptr;    // count + 1 offsets into the padded arrays
+  std::uint32_t* size = nullptr;     // real points of each group
+  double* heading = nullptr;         // the group's heading offset (the heading axis' input)
+  double* dims = nullptr;            // state_dim x padded endpoints (pads repeat the last point)
+  double* cost = nullptr;            // padded running costs
+  double* index = nullptr;           // padded: each point's index in the cloud (for ties)
+};
+
+// Groups member `cloud` by exact equality of its `psi_dim` endpoints, each group sorted by
+// planar radius (compact runs of 8). Leaves count = 0 where groups would average under 16
+// points. False only when out of memory.
+bool heading_groups_build(const CloudView& v, std::uint32_t cloud, std::uint32_t psi_dim,
+                          HeadingGroups& g);
+void heading_groups_free(HeadingGroups& g);
+
+}  // namespace hjtab::detail
