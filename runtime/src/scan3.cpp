@@ -346,6 +346,9 @@ int fast3_scan(const hjt_controller* c, std::uint32_t cloud, const Frame& f, Bes
     k.grp = &g;
     k.gx = g.dims + dim(k.ax[0].e1) * g.padded;
     k.gy = g.dims + dim(k.ax[0].e2) * g.padded;
+    const bool swapped = dim(k.ax[0].e1) != static_cast<std::uint64_t>(v.h.se2_axes[0]);
+    k.hx = swapped ? g.hull_y : g.hull_x;
+    k.hy = swapped ? g.hull_x : g.hull_y;
   }
   if (c->raw && c->blend_count == 1 && !seam) {
     const ValueArray& va = t->values[c->blend_situation[0]];

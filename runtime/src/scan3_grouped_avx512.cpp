@@ -155,6 +155,28 @@ HJT_AVX512 inline void bounds(const KArgs& k, const Axes2& A, std::uint32_t b, s
   lo[1] = _mm512_reduce_min_pd(l1), hi[1] = _mm512_reduce_max_pd(h1);
 }
 
+// Cells bounding group q from its hull vertices: a point's t is a convex combination of theirs
+// up to rounding, which the margin covers; the kernel's cell function is monotone in t.
+inline void hull_bounds(const KArgs& k, const HeadingGroups& g, std::uint32_t q, double lo[2],
+                        double hi[2]) {
+  constexpr double kSlack = 1e-9;  // cells; rounding of t is ~1e-16 of |t| < 1e6
+  for (int a = 0; a < 2; ++a) {
+    const KAxis& x = k.ax[a];
+    const double* ux = k.hx;
+    const double* uy = k.hy;
+    double tl = INFINITY, th = -INFINITY;
+    for (std::uint32_t i = g.hull_start[q]; i < g.hull_start[q + 1]; ++i) {
+      const double t = x.a + x.b * ux[i] + x.c * uy[i];
+      tl = t < tl ? t : tl, th = t > th ? t : th;
+    }
+    auto cell = [&](double t) {
+      const double cd = static_cast<double>(static_cast<std::int64_t>(t));
+      return cd > x.cell_max ? x.cell_max : cd;
+    };
+    lo[a] = cell(tl - kSlack), hi[a] = cell(th + kSlack);
+  }
+}
+
 // The points [from, to) of a group whose cells [lo, hi] fit one window (real points end at `end`).
 template <typename T, bool Store>
 HJT_AVX512 inline void windowed(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f,
@@ -189,7 +211,7 @@ HJT_AVX512 Best grouped(const hjt_controller* c, const KArgs& k, const T* v, con
     c2 = c2 > H.cell_max ? H.cell_max : c2;
     const double w2 = t2 - c2;
     double lo[2], hi[2];
-    bounds(k, A, b, e, lo, hi);
+    hull_bounds(k, g, q, lo, hi);
     auto fits = [](const double* l, const double* h) {
       return (h[0] - l[0] + 2) * (h[1] - l[1] + 2) <= kWindow;
     };

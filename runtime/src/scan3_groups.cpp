@@ -21,6 +21,41 @@ int by_heading(const void* a, const void* b) {
   return x.j < y.j ? -1 : (x.j > y.j ? 1 : 0);
 }
 
+struct Planar {
+  double x, y;
+};
+
+int by_xy(const void* a, const void* b) {
+  const Planar& p = *static_cast<const Planar*>(a);
+  const Planar& q = *static_cast<const Planar*>(b);
+  if (p.x != q.x) return p.x < q.x ? -1 : 1;
+  return p.y < q.y ? -1 : (p.y > q.y ? 1 : 0);
+}
+
+double cross(const Planar& o, const Planar& a, const Planar& b) {
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
+
+// Andrew's monotone chain: the hull of p[0..n) into h (room for 2n + 1), its vertex count. Only
+// points strictly turning stay, so a run of collinear points keeps its two ends.
+std::uint32_t hull(Planar* p, std::uint32_t n, Planar* h) {
+  std::qsort(p, n, sizeof(Planar), by_xy);
+  if (n < 3) {
+    for (std::uint32_t i = 0; i < n; ++i) h[i] = p[i];
+    return n;
+  }
+  std::uint32_t m = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {  // lower chain
+    while (m >= 2 && cross(h[m - 2], h[m - 1], p[i]) <= 0) --m;
+    h[m++] = p[i];
+  }
+  for (std::uint32_t i = n - 1, lower = m + 1; i-- > 0;) {  // upper chain
+    while (m >= lower && cross(h[m - 2], h[m - 1], p[i]) <= 0) --m;
+    h[m++] = p[i];
+  }
+  return m - 1;  // the last vertex repeats the first
+}
+
 }  // namespace
 
 bool heading_groups_build(const CloudView& v, std::uint32_t cloud, std::uint32_t psi_dim,
@@ -74,13 +109,34 @@ bool heading_groups_build(const CloudView& v, std::uint32_t cloud, std::uint32_t
   }
   g.start[groups] = at;
   g.count = groups, g.padded = padded;
-  std::free(e);
+  // Hulls: at most all points plus one repeat per group.
+  g.hull_start = static_cast<std::uint32_t*>(std::malloc((groups + 1) * sizeof(std::uint32_t)));
+  g.hull_x = static_cast<double*>(std::malloc((P + groups) * sizeof(double)));
+  g.hull_y = static_cast<double*>(std::malloc((P + groups) * sizeof(double)));
+  auto* pts = static_cast<Planar*>(std::malloc(P * sizeof(Planar)));
+  auto* h = static_cast<Planar*>(std::malloc((2 * P + 1) * sizeof(Planar)));
+  if (!g.hull_start || !g.hull_x || !g.hull_y || !pts || !h) {
+    std::free(e), std::free(pts), std::free(h), heading_groups_free(g);
+    return false;
+  }
+  std::uint32_t hv = 0;
+  for (std::uint32_t q2 = 0, i = 0; q2 < groups; ++q2) {
+    const std::uint32_t m = g.size[q2];
+    for (std::uint32_t s = 0; s < m; ++s) pts[s] = {ex[e[i + s].j], ey[e[i + s].j]};
+    const std::uint32_t nh = hull(pts, m, h);
+    g.hull_start[q2] = hv;
+    for (std::uint32_t s = 0; s < nh; ++s, ++hv) g.hull_x[hv] = h[s].x, g.hull_y[hv] = h[s].y;
+    i += m;
+  }
+  g.hull_start[groups] = hv;
+  std::free(e), std::free(pts), std::free(h);
   return true;
 }
 
 void heading_groups_free(HeadingGroups& g) {
   std::free(g.start), std::free(g.size), std::free(g.heading);
   std::free(g.dims), std::free(g.cost), std::free(g.index);
+  std::free(g.hull_start), std::free(g.hull_x), std::free(g.hull_y);
   g = HeadingGroups{};
 }
 

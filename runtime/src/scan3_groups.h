@@ -16,6 +16,11 @@ struct HeadingGroups {
   double* dims = nullptr;            // state_dim x padded endpoints (pads repeat the last point)
   double* cost = nullptr;            // padded running costs
   double* index = nullptr;           // padded: each point's index in the cloud (for ties)
+  // The convex hull of each group's planar endpoints (its extreme points under any rotation):
+  // group q's vertices are hull_x / hull_y [hull_start[q], hull_start[q + 1]).
+  std::uint32_t* hull_start = nullptr;
+  double* hull_x = nullptr;
+  double* hull_y = nullptr;
 };
 
 // Groups member `cloud` by exact equality of its `psi_dim` endpoints, each group sorted by

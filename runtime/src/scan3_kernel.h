@@ -29,6 +29,8 @@ struct KArgs {
   const HeadingGroups* grp = nullptr;
   const double* gx = nullptr;
   const double* gy = nullptr;
+  const double* hx = nullptr;  // the groups' hull vertices in the same two inputs
+  const double* hy = nullptr;
 };
 
 // Scores every point (argmin, lowest index on ties; each score into `scores` when non-null) and
