@@ -42,6 +42,32 @@ template <typename T>
 HJT_AVX512 inline void fill(Window& win, const KArgs& k, const T* v, std::int64_t x0,
                             std::int64_t y0, std::int64_t w, std::int64_t h, std::int64_t c2,
                             double w2) {
+  win.x0 = static_cast<double>(x0), win.y0 = static_cast<double>(y0);
+  win.w = static_cast<double>(w);
+  win.wide = w * h > 16;
+  if constexpr (sizeof(T) == 8) {  // gathers: entry i = dy w + dx sits at dx s0 + dy s1
+    const double* base = reinterpret_cast<const double*>(v) + x0 * k.s0 + y0 * k.s1 + c2;
+    const __m512d wd = _mm512_set1_pd(static_cast<double>(w)), iw = _mm512_set1_pd(1.0 / static_cast<double>(w));
+    const __m512d ds0 = _mm512_set1_pd(k.ds0), ds1 = _mm512_set1_pd(k.ds1), t = _mm512_set1_pd(w2);
+    const int rounds = static_cast<int>((w * h + 7) / 8);
+    for (int r = 0; r < 4; ++r) {
+      if (r >= rounds) {
+        win.z[r] = _mm512_setzero_pd();
+        continue;
+      }
+      const __m512d i = _mm512_add_pd(_mm512_set1_pd(8.0 * r), _mm512_set_pd(7, 6, 5, 4, 3, 2, 1, 0));
+      // dy = floor((i + 0.5) / w) is exact for these small integers.
+      const __m512d dy = _mm512_roundscale_pd(_mm512_mul_pd(_mm512_add_pd(i, _mm512_set1_pd(0.5)), iw),
+                                              _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);
+      const __m512d dx = _mm512_sub_pd(i, _mm512_mul_pd(dy, wd));
+      const __m256i off = _mm512_cvttpd_epi32(_mm512_add_pd(_mm512_mul_pd(dx, ds0), _mm512_mul_pd(dy, ds1)));
+      const __mmask8 live = static_cast<__mmask8>(w * h - 8 * r >= 8 ? 0xff : (1u << (w * h - 8 * r)) - 1);
+      const __m512d lo = _mm512_mask_i32gather_pd(_mm512_setzero_pd(), live, off, base, 8);
+      const __m512d hi = _mm512_mask_i32gather_pd(_mm512_setzero_pd(), live, off, base + 1, 8);
+      win.z[r] = lerp(lo, hi, t);
+    }
+    return;
+  }
   alignas(64) double s[kWindow] = {};
   for (std::int64_t dy = 0; dy < h; ++dy) {
     const T* row = v + x0 * k.s0 + (y0 + dy) * k.s1 + c2;
@@ -51,9 +77,6 @@ HJT_AVX512 inline void fill(Window& win, const KArgs& k, const T* v, std::int64_
     }
   }
   for (int r = 0; r < 4; ++r) win.z[r] = _mm512_load_pd(s + 8 * r);
-  win.x0 = static_cast<double>(x0), win.y0 = static_cast<double>(y0);
-  win.w = static_cast<double>(w);
-  win.wide = w * h > 16;
 }
 
 struct Axes2 {
