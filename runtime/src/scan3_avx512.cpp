@@ -6,17 +6,11 @@
 #include "scan3_kernel.h"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#include <immintrin.h>
-
-// GCC 12's own AVX-512 headers start casts from _mm512_undefined_*(): not our variables.
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include "scan3_avx512_common.h"
 
 namespace hjtab::detail {
 
 namespace {
-
-#define HJT_AVX512 __attribute__((target("avx512f")))
 
 template <typename T>
 HJT_AVX512 inline __m128d pair(const T* p) {
@@ -51,9 +45,7 @@ HJT_AVX512 inline void corners(const T* const* p, std::int64_t o, __m512d& lo, _
   hi = _mm512_unpackhi_pd(x, y);
 }
 
-HJT_AVX512 inline __m512d lerp(__m512d p, __m512d q, __m512d t) {
-  return _mm512_add_pd(p, _mm512_mul_pd(t, _mm512_sub_pd(q, p)));
-}
+HJT_AVX512 inline __m512d lerp(__m512d p, __m512d q, __m512d t) { return lerp512(p, q, t); }
 
 template <int S>
 HJT_AVX512 inline __m512d coordinate(const KArgs& k, int a, const double* const* in,
@@ -118,14 +110,8 @@ HJT_AVX512 inline void lanes8(const hjt_controller* c, const KArgs& k, const T* 
   if (obstacles || valid < 8 || Store) {
     alignas(64) double sc[8];
     _mm512_store_pd(sc, s);
-    for (std::uint32_t l = 0; l < valid; ++l) {
-      const std::uint32_t j = j0 + l;
-      if (obstacles)
-        sc[l] += penalties(c, f.ox.a + f.ox.b * f.ox.e1[j] + f.ox.c * f.ox.e2[j],
-                           f.oy.a + f.oy.b * f.oy.e1[j] + f.oy.c * f.oy.e2[j]);
-      if (Store) scores[j] = sc[l];
-    }
-    for (std::uint32_t l = valid; l < 8; ++l) sc[l] = INFINITY;
+    finish_lanes<Store, 8>(c, f, obstacles, sc, valid, [&](std::uint32_t l) { return j0 + l; },
+                           scores);
     s = _mm512_load_pd(sc);
   }
   const __m512d j =
@@ -212,6 +198,14 @@ Best scan3_avx512(const hjt_controller*, const KArgs&, const double*, const Fram
   return {};
 }
 Best scan3_avx512(const hjt_controller*, const KArgs&, const float*, const Frame&, bool, double*) {
+  return {};
+}
+Best scan3_grouped_avx512(const hjt_controller*, const KArgs&, const double*, const Frame&,
+                          double*) {
+  return {};
+}
+Best scan3_grouped_avx512(const hjt_controller*, const KArgs&, const float*, const Frame&,
+                          double*) {
   return {};
 }
 }  // namespace hjtab::detail

@@ -5,18 +5,12 @@
 #include "scan3_groups.h"
 #include "scan3_kernel.h"
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#include <immintrin.h>
-
-// GCC 12's own AVX-512 headers start casts from _mm512_undefined_*(): not our variables.
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))  // else: scan3_avx512.cpp
+#include "scan3_avx512_common.h"
 
 namespace hjtab::detail {
 
 namespace {
-
-#define HJT_AVX512 __attribute__((target("avx512f")))
 
 constexpr int kWindow = 32;  // planar nodes a window holds (four 8-lane registers)
 
@@ -26,9 +20,7 @@ struct Window {
   bool wide;         // more than 16 nodes: two permute tables
 };
 
-HJT_AVX512 inline __m512d lerp(__m512d p, __m512d q, __m512d t) {
-  return _mm512_add_pd(p, _mm512_mul_pd(t, _mm512_sub_pd(q, p)));
-}
+HJT_AVX512 inline __m512d lerp(__m512d p, __m512d q, __m512d t) { return lerp512(p, q, t); }
 
 HJT_AVX512 inline __m512d look(const Window& win, __m512i i) {
   const __m512d lo = _mm512_permutex2var_pd(win.z[0], i, win.z[1]);
@@ -107,14 +99,8 @@ HJT_AVX512 inline void fold(const hjt_controller* c, const KArgs& k, const Frame
     alignas(64) double sc[8], ji[8];
     _mm512_store_pd(sc, s);
     _mm512_store_pd(ji, jv);
-    for (std::uint32_t l = 0; l < valid; ++l) {
-      const auto jj = static_cast<std::uint32_t>(ji[l]);
-      if (obstacles)
-        sc[l] += penalties(c, f.ox.a + f.ox.b * f.ox.e1[jj] + f.ox.c * f.ox.e2[jj],
-                           f.oy.a + f.oy.b * f.oy.e1[jj] + f.oy.c * f.oy.e2[jj]);
-      if (Store) scores[jj] = sc[l];
-    }
-    for (std::uint32_t l = valid; l < 8; ++l) sc[l] = INFINITY;
+    finish_lanes<Store, 8>(c, f, obstacles, sc, valid,
+                           [&](std::uint32_t l) { return static_cast<std::uint32_t>(ji[l]); }, scores);
     s = _mm512_load_pd(sc);
   }
   const __mmask8 better =
@@ -272,17 +258,6 @@ Best scan3_grouped_avx512(const hjt_controller* c, const KArgs& k, const float* 
   return scores ? grouped<float, true>(c, k, v, f, scores) : grouped<float, false>(c, k, v, f, scores);
 }
 
-}  // namespace hjtab::detail
-
-#else
-
-namespace hjtab::detail {
-Best scan3_grouped_avx512(const hjt_controller*, const KArgs&, const double*, const Frame&, double*) {
-  return {};
-}
-Best scan3_grouped_avx512(const hjt_controller*, const KArgs&, const float*, const Frame&, double*) {
-  return {};
-}
 }  // namespace hjtab::detail
 
 #endif

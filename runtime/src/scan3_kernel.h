@@ -44,10 +44,26 @@ Best scan3_run(const hjt_controller* c, const KArgs& k, const float* v, const Fr
 // previous level.
 int scan3_simd_level(int level);
 
-// The argmin over 8 lanes' best values and point indices (lowest index on ties).
+// The scalar tail of a lane block: lane l (point index(l)) gets its obstacle penalties and is
+// stored when Store; lanes from `valid` on score +inf.
+template <bool Store, int N, typename Index>
+inline void finish_lanes(const hjt_controller* c, const Frame& f, bool obstacles, double* sc,
+                         std::uint32_t valid, Index index, double* scores) {
+  for (std::uint32_t l = 0; l < valid; ++l) {
+    const std::uint32_t j = index(l);
+    if (obstacles)
+      sc[l] += penalties(c, f.ox.a + f.ox.b * f.ox.e1[j] + f.ox.c * f.ox.e2[j],
+                         f.oy.a + f.oy.b * f.oy.e1[j] + f.oy.c * f.oy.e2[j]);
+    if (Store) scores[j] = sc[l];
+  }
+  for (std::uint32_t l = valid; l < N; ++l) sc[l] = INFINITY;
+}
+
+// The argmin over N lanes' best values and point indices (lowest index on ties).
+template <int N = 8>
 inline Best best_of_lanes(const double* bv, const double* bj) {
   Best best;
-  for (int l = 0; l < 8; ++l) {
+  for (int l = 0; l < N; ++l) {
     const auto jj = static_cast<std::uint32_t>(bj[l]);
     if (bv[l] < best.value || (bv[l] == best.value && jj < best.index))
       best.value = bv[l], best.index = jj;

@@ -106,13 +106,9 @@ Best kernel(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f,
     }
     lanes<T, Out, Store>(c, k, v, f, obstacles, in, j0, valid, best_v, best_j, scores);
   }
-  Best best;
-  for (int l = 0; l < kW; ++l) {
-    const auto j = static_cast<std::uint32_t>(best_j[l]);
-    if (best_v[l] < best.value || (best_v[l] == best.value && j < best.index))
-      best.value = best_v[l], best.index = j;
-  }
-  return best;
+  double bv[kW], bj[kW];
+  for (int l = 0; l < kW; ++l) bv[l] = best_v[l], bj[l] = static_cast<double>(best_j[l]);
+  return best_of_lanes<kW>(bv, bj);
 }
 
 #ifdef HJT_SCAN_AVX2
@@ -210,14 +206,8 @@ __attribute__((target("avx2"))) inline void lanes4(const hjt_controller* c, cons
   if (obstacles || valid < 4 || Store) {
     alignas(32) double sc[4];
     _mm256_store_pd(sc, s);
-    for (std::uint32_t l = 0; l < valid; ++l) {
-      const std::uint32_t j = j0 + l;
-      if (obstacles)
-        sc[l] += penalties(c, f.ox.a + f.ox.b * f.ox.e1[j] + f.ox.c * f.ox.e2[j],
-                           f.oy.a + f.oy.b * f.oy.e1[j] + f.oy.c * f.oy.e2[j]);
-      if (Store) scores[j] = sc[l];
-    }
-    for (std::uint32_t l = valid; l < 4; ++l) sc[l] = INFINITY;
+    finish_lanes<Store, 4>(c, f, obstacles, sc, valid, [&](std::uint32_t l) { return j0 + l; },
+                           scores);
     s = _mm256_load_pd(sc);
   }
   const __m256d j =
@@ -251,13 +241,7 @@ __attribute__((target("avx2"))) Best kernel4(const hjt_controller* c, const KArg
   alignas(32) double bv[4], bj[4];
   _mm256_store_pd(bv, best_v);
   _mm256_store_pd(bj, best_j);
-  Best best;
-  for (int l = 0; l < 4; ++l) {
-    const auto j = static_cast<std::uint32_t>(bj[l]);
-    if (bv[l] < best.value || (bv[l] == best.value && j < best.index))
-      best.value = bv[l], best.index = j;
-  }
-  return best;
+  return best_of_lanes<4>(bv, bj);
 }
 
 template <typename T, int S>
