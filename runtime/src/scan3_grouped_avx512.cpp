@@ -2,8 +2,7 @@
 // of at most 32 planar nodes held in four registers, and each point's bilinear corners are register
 // permutes instead of eight loads. Same scores as the point-by-point kernel up to rounding (the
 // heading is blended first), same argmin rule (lowest index on ties).
-#include "scan3_groups.h"
-#include "scan3_kernel.h"
+#include "scan3_group_scan.h"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))  // else: scan3_avx512.cpp
 #include "scan3_avx512_common.h"
@@ -130,23 +129,8 @@ HJT_AVX512 inline __m512d window_values(const KArgs& k, const Axes2& A, const Wi
 template <typename T>
 HJT_AVX512 inline __m512d direct_values(const KArgs& k, const T* v, std::uint32_t j,
                                         std::int64_t c2, double w2) {
-  auto mix = [](double a, double b, double t) { return a + t * (b - a); };
   alignas(64) double out[8];
-  for (int l = 0; l < 8; ++l) {
-    double w[2], cd[2];
-    for (int a = 0; a < 2; ++a) {
-      const KAxis& x = k.ax[a];
-      const double t = x.a + x.b * k.gx[j + l] + x.c * k.gy[j + l];
-      cd[a] = static_cast<double>(static_cast<std::int64_t>(t));
-      cd[a] = cd[a] > x.cell_max ? x.cell_max : cd[a];
-      w[a] = t - cd[a];
-    }
-    const T* p = v + static_cast<std::int64_t>(cd[0]) * k.s0 + static_cast<std::int64_t>(cd[1]) * k.s1 + c2;
-    auto node = [&](std::int64_t o) {
-      return mix(static_cast<double>(p[o]), static_cast<double>(p[o + 1]), w2);
-    };
-    out[l] = mix(mix(node(0), node(k.s0), w[0]), mix(node(k.s1), node(k.s0 + k.s1), w[0]), w[1]);
-  }
+  for (std::uint32_t l = 0; l < 8; ++l) out[l] = group_direct_value(k, v, j + l, c2, w2);
   return _mm512_load_pd(out);
 }
 
@@ -162,28 +146,6 @@ HJT_AVX512 inline void bounds(const KArgs& k, const Axes2& A, std::uint32_t b, s
   }
   lo[0] = _mm512_reduce_min_pd(l0), hi[0] = _mm512_reduce_max_pd(h0);
   lo[1] = _mm512_reduce_min_pd(l1), hi[1] = _mm512_reduce_max_pd(h1);
-}
-
-// Cells bounding group q from its hull vertices: a point's t is a convex combination of theirs
-// up to rounding, which the margin covers; the kernel's cell function is monotone in t.
-inline void hull_bounds(const KArgs& k, const HeadingGroups& g, std::uint32_t q, double lo[2],
-                        double hi[2]) {
-  constexpr double kSlack = 1e-9;  // cells; rounding of t is ~1e-16 of |t| < 1e6
-  for (int a = 0; a < 2; ++a) {
-    const KAxis& x = k.ax[a];
-    const double* ux = k.hx;
-    const double* uy = k.hy;
-    double tl = INFINITY, th = -INFINITY;
-    for (std::uint32_t i = g.hull_start[q]; i < g.hull_start[q + 1]; ++i) {
-      const double t = x.a + x.b * ux[i] + x.c * uy[i];
-      tl = t < tl ? t : tl, th = t > th ? t : th;
-    }
-    auto cell = [&](double t) {
-      const double cd = static_cast<double>(static_cast<std::int64_t>(t));
-      return cd > x.cell_max ? x.cell_max : cd;
-    };
-    lo[a] = cell(tl - kSlack), hi[a] = cell(th + kSlack);
-  }
 }
 
 // The points [from, to) of a group whose cells [lo, hi] fit one window (real points end at `end`).
@@ -206,7 +168,7 @@ HJT_AVX512 Best grouped(const hjt_controller* c, const KArgs& k, const T* v, con
                         double* scores) {
   const HeadingGroups& g = *k.grp;
   const bool obstacles = c->obstacle_count > 0 && f.planar;
-  const KAxis &X = k.ax[0], &Y = k.ax[1], &H = k.ax[2];
+  const KAxis &X = k.ax[0], &Y = k.ax[1];
   const Axes2 A{_mm512_set1_pd(X.a), _mm512_set1_pd(X.b),        _mm512_set1_pd(X.c),
                 _mm512_set1_pd(Y.a), _mm512_set1_pd(Y.b),        _mm512_set1_pd(Y.c),
                 _mm512_set1_pd(X.cell_max), _mm512_set1_pd(Y.cell_max)};
@@ -214,12 +176,8 @@ HJT_AVX512 Best grouped(const hjt_controller* c, const KArgs& k, const T* v, con
   Window win;
   for (std::uint32_t q = 0; q < g.count; ++q) {
     const std::uint32_t b = g.start[q], e = g.start[q + 1], end = b + g.size[q];
-    // The group's heading cell and weight (the point kernel's sums for axis 2, one input, c = 0).
-    const double t2 = H.a + H.b * g.heading[q];
-    double c2 = static_cast<double>(static_cast<std::int64_t>(t2));
-    c2 = c2 > H.cell_max ? H.cell_max : c2;
-    const double w2 = t2 - c2;
-    double lo[2], hi[2];
+    double c2, w2, lo[2], hi[2];
+    group_heading(k, g, q, c2, w2);
     hull_bounds(k, g, q, lo, hi);
     auto fits = [](const double* l, const double* h) {
       return (h[0] - l[0] + 2) * (h[1] - l[1] + 2) <= kWindow;
@@ -246,16 +204,20 @@ HJT_AVX512 Best grouped(const hjt_controller* c, const KArgs& k, const T* v, con
   return best_of_lanes(bv, bj);
 }
 
+template <typename T>
+HJT_AVX512 Best pick(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f, double* scores) {
+  return scores ? grouped<T, true>(c, k, v, f, scores) : grouped<T, false>(c, k, v, f, scores);
+}
+
 }  // namespace
 
 Best scan3_grouped_avx512(const hjt_controller* c, const KArgs& k, const double* v, const Frame& f,
                           double* scores) {
-  return scores ? grouped<double, true>(c, k, v, f, scores) : grouped<double, false>(c, k, v, f, scores);
+  return pick(c, k, v, f, scores);
 }
-
 Best scan3_grouped_avx512(const hjt_controller* c, const KArgs& k, const float* v, const Frame& f,
                           double* scores) {
-  return scores ? grouped<float, true>(c, k, v, f, scores) : grouped<float, false>(c, k, v, f, scores);
+  return pick(c, k, v, f, scores);
 }
 
 }  // namespace hjtab::detail

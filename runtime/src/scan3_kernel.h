@@ -85,6 +85,12 @@ inline int kernel_shape(const KArgs& k) {
   return kShapeGeneric;
 }
 
+// The portable heading-group kernel (scan3_grouped.cpp), for k.grp != null, inside the grid.
+Best scan3_grouped(const hjt_controller* c, const KArgs& k, const double* v, const Frame& f,
+                   double* scores);
+Best scan3_grouped(const hjt_controller* c, const KArgs& k, const float* v, const Frame& f,
+                   double* scores);
+
 // The AVX-512F heading-group kernel (scan3_grouped_avx512.cpp) for k.grp != null, inside the grid.
 Best scan3_grouped_avx512(const hjt_controller* c, const KArgs& k, const double* v, const Frame& f,
                           double* scores);

@@ -325,6 +325,9 @@ Best run_kernel(const hjt_controller* c, const KArgs& k, const T* v, const Frame
     }
   }
 #endif
+  // Without SIMD the group scan beats the 2-lane point kernel (8.1 against 11.0 us at 1000
+  // points here); AVX2's point kernel is faster than both (4.4 us), so it stays at level 1.
+  if (k.grp && !out) return scan3_grouped(c, k, v, f, scores);
   if (scores)
     return out ? kernel<T, true, true>(c, k, v, f, scores)
                : kernel<T, false, true>(c, k, v, f, scores);
