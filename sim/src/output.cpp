@@ -30,12 +30,13 @@ std::string fmt(const char* f, double a) {
 void write_outputs(const Scenario& sc, const Result& r, const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
   std::ostringstream tr;
-  tr << "time,vehicle,x,y,psi,u,r,mode,ref_x,ref_y\n";
+  tr << "time,vehicle,x,y,psi,u,r,mode,ref_x,ref_y,aim_x,aim_y\n";
   for (const auto& s : r.samples)
     tr << fmt("%.4f", s.t) << ',' << r.vehicles[s.vehicle].name << ',' << fmt("%.5f", s.pose[0])
        << ',' << fmt("%.5f", s.pose[1]) << ',' << fmt("%.5f", s.pose[2]) << ',' << fmt("%.4f", s.u)
        << ',' << fmt("%.4f", s.r) << ',' << hjt_mode_name(s.mode) << ',' << fmt("%.5f", s.ref_x)
-       << ',' << fmt("%.5f", s.ref_y) << '\n';
+       << ',' << fmt("%.5f", s.ref_y) << ',' << fmt("%.5f", s.aim_x) << ','
+       << fmt("%.5f", s.aim_y) << '\n';
   write_text(dir / "trajectory.csv", tr.str());
   std::ostringstream ev;
   ev << "time,vehicle,from,to,cause,obstacle,other,margin,gap\n";

@@ -88,6 +88,11 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& so
   get(sim, "goal_radius", sc.goal_radius, source, "simulation.");
   get(sim, "vehicle_radius", sc.vehicle_radius, source, "simulation.");
   get(sim, "formation_bound", sc.formation_bound, source, "simulation.");
+  get(sim, "formation_min_speed", sc.formation_min_speed, source, "simulation.");
+  get(sim, "formation_turn_rate", sc.formation_turn_rate, source, "simulation.");
+  if (!(sc.formation_min_speed >= 0 && sc.formation_turn_rate > 0))
+    fail(source, "simulation.formation_turn_rate",
+         "expected formation_min_speed >= 0 and formation_turn_rate > 0");
   get(sim, "lookahead", sc.lookahead, source, "simulation.");
   get(sim, "detour_clearance", sc.detour_clearance, source, "simulation.");
   if (!(sc.dt > 0 && sc.duration > sc.dt))

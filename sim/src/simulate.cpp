@@ -12,9 +12,12 @@
 #include "hjtab/error.hpp"
 #include "hjtab/hjt_automaton.h"
 #include "hjtab/hjt_controller.h"
+#include "hjtab/sim/formation.hpp"
 
 namespace hjtab::sim {
 namespace {
+
+constexpr uint32_t kMaxCircles = 32;  // per source: the leader's penalties, the follower's own
 
 struct Vehicle {
   VehicleSpec spec;
@@ -25,6 +28,8 @@ struct Vehicle {
   double u = 0, r = 0;
   std::array<double, 2> ref{0, 0};   // what the controller steers to now
   std::array<double, 2> slot{0, 0};  // followers: the formation reference from the leader's pose
+  std::array<double, 2> aim{0, 0};   // followers: the slot, moved out of the known circles
+  std::vector<hjt_circle> known;     // followers: the leader's penalties and their own
   bool done = false;
   double err_sum2 = 0;
   std::size_t err_n = 0;
@@ -107,20 +112,20 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
     res.vehicles.push_back(vr);
     vs.push_back(std::move(v));
   }
-  // The leader's course over ground, from its pose history (what followers receive).
-  std::vector<std::array<double, 2>> leader_track;
-  double leader_course = leader >= 0 ? vs[leader]->pose[2] : 0;
-  const std::size_t course_window = std::max<std::size_t>(1, static_cast<std::size_t>(1.0 / sc.dt));
+  // The formation frame followers receive, from the leader's positions.
+  FormationFrame frame(leader >= 0 ? vs[leader]->pose[2] : 0, sc.dt, 1.0, sc.formation_min_speed,
+                       sc.formation_turn_rate);
+  double leader_course = frame.heading();
 
   const std::size_t per_control =
       std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(sc.horizon / sc.dt)));
   const std::size_t total = static_cast<std::size_t>(std::ceil(sc.duration / sc.dt));
   std::vector<double> latencies;
-  std::vector<hjt_circle> circles(128);
-  std::vector<hjt_obstacle> shifted(128);
+  std::vector<hjt_obstacle> shifted;
   const double end_x = leader >= 0 ? path_reference(sc.path, 1e300)[0] : 0;
   const double end_y = leader >= 0 ? path_reference(sc.path, 1e300)[1] : 0;
   bool leader_at_end = false;
+  std::array<double, 2> path_xy{0, 0};  // the leader's path point now
 
   for (std::size_t step = 0; step <= total; ++step) {
     const double t = static_cast<double>(step) * sc.dt;
@@ -128,18 +133,24 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
     if (leader >= 0) {
       Vehicle& l = *vs[leader];
       const auto pr = path_reference(sc.path, t);
-      l.ref = {pr[0], pr[1]};
-      leader_track.push_back({l.pose[0], l.pose[1]});
-      if (leader_track.size() > course_window) {
-        const auto& a = leader_track[leader_track.size() - 1 - course_window];
-        const double dx = l.pose[0] - a[0], dy = l.pose[1] - a[1];
-        if (std::hypot(dx, dy) > 0.05) leader_course = std::atan2(dy, dx);
-      }
+      l.ref = path_xy = {pr[0], pr[1]};
+      leader_course = frame.update({l.pose[0], l.pose[1]});
     }
     for (auto& v : vs)
-      if (v->spec.role == "follower")
-        v->ref = v->slot = follower_reference({vs[leader]->pose[0], vs[leader]->pose[1]},
-                                              leader_course, v->spec.offset);
+      if (v->spec.role == "follower") {
+        v->slot = follower_reference({vs[leader]->pose[0], vs[leader]->pose[1]}, leader_course,
+                                     v->spec.offset);
+        // The leader tells each follower what it has found; the follower adds its own circles.
+        v->known.resize(2 * kMaxCircles);
+        uint32_t n = std::min(hjt_automaton_penalties(vs[leader]->automaton, v->known.data(),
+                                                      kMaxCircles),
+                              kMaxCircles);
+        n += std::min(hjt_automaton_penalties(v->automaton, v->known.data() + n, kMaxCircles),
+                      kMaxCircles);
+        v->known.resize(n);
+        v->ref = v->aim = slot_reference(v->slot, {v->pose[0], v->pose[1]}, leader_course,
+                                         v->known.data(), n, sc.penalty_distance);
+      }
     // Sensing and the automata (every dt).
     for (std::size_t k = 0; k < vs.size(); ++k) {
       Vehicle& v = *vs[k];
@@ -152,7 +163,7 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
       const auto ahead = path_reference(sc.path, t + sc.lookahead / sc.path.speed);
       double goal[2] = {v.spec.role == "leader" ? ahead[0] : v.spec.goal[0],
                         v.spec.role == "leader" ? ahead[1] : v.spec.goal[1]};
-      if (v.spec.role == "follower") goal[0] = v.slot[0], goal[1] = v.slot[1];
+      if (v.spec.role == "follower") goal[0] = v.aim[0], goal[1] = v.aim[1];
       hjt_automaton_set_goal(v.automaton, goal);
       const double range = v.finder->measure(v.pose, sc.obstacles);
       const int hit = std::isfinite(range);
@@ -181,7 +192,7 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
           // Goal, path point or formation slot, or the automaton's detour point; then at most
           // `lookahead` away.
           std::array<double, 2> target = v.spec.role == "single"     ? v.spec.goal
-                                         : v.spec.role == "follower" ? v.slot
+                                         : v.spec.role == "follower" ? v.aim
                                                                      : v.ref;
           double w[2];
           // A detour point about to be reached gives way to the goal (the table's target disk
@@ -192,19 +203,17 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
             target = {w[0], w[1]};
           const double dx = target[0] - v.pose[0], dy = target[1] - v.pose[1],
                        d = std::hypot(dx, dy);
-          const double k = relative && d > sc.lookahead ? sc.lookahead / d : 1.0;
-          v.ref = {v.pose[0] + k * dx, v.pose[1] + k * dy};
+          const double scale = relative && d > sc.lookahead ? sc.lookahead / d : 1.0;
+          v.ref = {v.pose[0] + scale * dx, v.pose[1] + scale * dy};
         }
         const double origin[2] = {relative ? v.ref[0] : 0.0, relative ? v.ref[1] : 0.0};
         if (v.automaton) hjt_automaton_set_origin(v.automaton, origin);
-        if (v.spec.role == "follower") {  // the leader tells each follower what it has found
-          uint32_t n = std::min<uint32_t>(
-              hjt_automaton_penalties(vs[leader]->automaton, circles.data(), 64), 64);
-          n += std::min<uint32_t>(hjt_automaton_penalties(v.automaton, circles.data() + n, 64 - n),
-                                  64 - n);
-          for (uint32_t i = 0; i < n; ++i)
-            shifted[i] = {circles[i].x - origin[0], circles[i].y - origin[1], circles[i].r};
-          hjt_controller_set_obstacles(v.ctrl, shifted.data(), n);
+        if (v.spec.role == "follower") {
+          shifted.resize(v.known.size());
+          for (std::size_t i = 0; i < v.known.size(); ++i)
+            shifted[i] = {v.known[i].x - origin[0], v.known[i].y - origin[1], v.known[i].r};
+          hjt_controller_set_obstacles(v.ctrl, shifted.data(),
+                                       static_cast<uint32_t>(shifted.size()));
         }
         double state[3] = {v.pose[0] + sc.position_noise * gauss(rng) - origin[0],
                            v.pose[1] + sc.position_noise * gauss(rng) - origin[1],
@@ -228,9 +237,11 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
       Vehicle& v = *vs[k];
       VehicleResult& vr = res.vehicles[k];
       const uint32_t mode = hjt_automaton_mode(v.automaton);
-      const auto& shown = v.spec.role == "follower" ? v.slot : v.ref;
-      res.samples.push_back(
-          {t, static_cast<std::uint32_t>(k), v.pose, v.u, v.r, mode, shown[0], shown[1]});
+      const auto mission = v.spec.role == "follower" ? v.slot
+                           : v.spec.role == "leader" ? path_xy
+                                                     : v.spec.goal;
+      res.samples.push_back({t, static_cast<std::uint32_t>(k), v.pose, v.u, v.r, mode, mission[0],
+                             mission[1], v.ref[0], v.ref[1]});
       for (const auto& o : sc.obstacles)
         vr.min_clearance =
             std::min(vr.min_clearance, std::hypot(v.pose[0] - o.x, v.pose[1] - o.y) - o.r);

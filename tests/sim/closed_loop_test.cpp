@@ -101,23 +101,27 @@ TEST_CASE("sim: Fig. 5 variant, the O2-O3 passage is unsafe and the vehicle goes
   CHECK(passages(r, sc, 1, 2) == 0);  // never between O2 and O3
 }
 
+// Every noise seed: before the formation frame was rate limited and blocked slots projected,
+// seeds 4, 6 and 7 broke the 3 m bound (3.08-3.13 m, docs/simulation.md).
 TEST_CASE("sim: Fig. 6, the triangle formation avoids the obstacle and reaches the end",
           "[sim][closed_loop]") {
-  Scenario sc;
-  const Result r = fly("fig6_formation.toml", &sc);
-  INFO(r.transitions(0) << "\nmin vehicle distance " << r.min_vehicle_distance);
-  for (const auto& v : r.vehicles) {
-    INFO(v.name << ": reached " << v.reached << " at " << v.reach_time << " s, clearance "
-                << v.min_clearance << ", formation error max " << v.max_formation_error << " rms "
-                << v.rms_formation_error);
-    CHECK(v.reached);
-    CHECK(v.min_clearance > 0);
-    CHECK(v.controller_errors == 0);
-    if (v.role == "follower") CHECK(v.max_formation_error <= sc.formation_bound);
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    Scenario sc;
+    const Result r = fly("fig6_formation.toml", &sc, seed);
+    INFO("seed " << seed << ": " << r.transitions(0) << "\nmin vehicle distance "
+                 << r.min_vehicle_distance);
+    for (const auto& v : r.vehicles) {
+      INFO(v.name << ": reached " << v.reached << " at " << v.reach_time << " s, clearance "
+                  << v.min_clearance << ", formation error max " << v.max_formation_error
+                  << " rms " << v.rms_formation_error);
+      CHECK(v.reached);
+      CHECK(v.min_clearance >= sc.safety_distance);
+      CHECK(v.controller_errors == 0);
+      if (v.role == "follower") CHECK(v.max_formation_error <= sc.formation_bound);
+    }
+    CHECK(!r.any_collision(sc.vehicle_radius));
+    CHECK(r.transitions(0).find("-sweep_done-> avoiding") != std::string::npos);
   }
-  CHECK(!r.any_collision(sc.vehicle_radius));
-  CHECK(r.vehicles[0].min_clearance >= sc.safety_distance);
-  CHECK(r.transitions(0).find("-sweep_done-> avoiding") != std::string::npos);
 }
 
 // The decisions must not hang on one noise draw: the third obstacle pairs with its neighbour

@@ -1,5 +1,6 @@
 // Plant, range finder and references against closed forms.
 #include "hjtab/sim/plant.hpp"
+#include "hjtab/sim/formation.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -59,4 +60,50 @@ TEST_CASE("sim: sinusoid reference and the triangle offsets", "[sim][plant]") {
   const auto f = follower_reference({0, 0}, M_PI / 2, {-1.2, 1.0});  // leader heading +y
   CHECK(f[0] == Approx(-1.0));
   CHECK(f[1] == Approx(-1.2));
+}
+
+TEST_CASE("sim: formation frame holds a stalled leader's course and turns at a bounded rate",
+          "[sim][formation]") {
+  const double dt = 0.02;
+  FormationFrame f(M_PI / 2, dt, 1.0, 0.2, 0.2);
+  std::array<double, 2> p{0, 0};
+  for (int k = 0; k <= 50; ++k) f.update(p = {0.0, 0.4 * dt * k});  // 0.4 m/s along +y
+  CHECK(f.heading() == Approx(M_PI / 2).margin(1e-12));
+  // Now along +x: the course jumps by pi/2, the frame follows at 0.2 rad/s.
+  for (int k = 1; k <= 100; ++k) f.update({p[0] + 0.4 * dt * k, p[1]});  // 2 s
+  // The course (over the last second) falls faster than 0.2 rad/s, so the frame turns at the
+  // limit from the first step: 0.4 rad in 2 s.
+  CHECK(f.heading() == Approx(M_PI / 2 - 0.4).margin(1e-9));
+  // A leader creeping sideways at 0.1 m/s (below min_speed): once the last second holds only the
+  // creep, the heading no longer moves.
+  int k = 1;
+  for (; k <= 60; ++k) f.update({p[0] + 0.8, p[1] - 0.1 * dt * k});
+  const double held = f.heading();
+  for (; k <= 200; ++k) f.update({p[0] + 0.8, p[1] - 0.1 * dt * k});
+  CHECK(f.heading() == Approx(held).margin(1e-12));
+}
+
+TEST_CASE("sim: a blocked slot is moved to the safe circle on the follower's side",
+          "[sim][formation]") {
+  const hjt_circle c{0.0, 10.0, 0.5};
+  const double clear = 0.5, heading = M_PI / 2;  // formation along +y; left is -x
+  // Free slot: unchanged.
+  auto r = slot_reference({2.0, 10.0}, {2.0, 8.0}, heading, &c, 1, clear);
+  CHECK(r[0] == Approx(2.0));
+  CHECK(r[1] == Approx(10.0));
+  // Slot inside, on the follower's (right, +x) side: radial projection to radius 1.
+  r = slot_reference({0.3, 10.4}, {1.0, 8.0}, heading, &c, 1, clear);
+  CHECK(std::hypot(r[0], r[1] - 10.0) == Approx(1.0));
+  CHECK(r[0] == Approx(0.6));
+  CHECK(r[1] == Approx(10.8));
+  // Slot inside on the far side (-x) while the follower is on +x: mirrored, then projected.
+  r = slot_reference({-0.3, 10.4}, {1.0, 8.0}, heading, &c, 1, clear);
+  CHECK(r[0] == Approx(0.6));
+  CHECK(r[1] == Approx(10.8));
+  // Two overlapping circles: outside both.
+  const hjt_circle two[2] = {c, {0.2, 10.1, 0.5}};
+  r = slot_reference({0.3, 10.0}, {1.0, 8.0}, heading, two, 2, clear);
+  CHECK(std::hypot(r[0] - two[0].x, r[1] - two[0].y) >= 1.0 - 1e-9);
+  CHECK(std::hypot(r[0] - two[1].x, r[1] - two[1].y) >= 1.0 - 1e-9);
+  CHECK(r[0] > 0.3);
 }

@@ -55,6 +55,9 @@ struct Scenario {
   double duration = 60, dt = 0.02, goal_radius = 0.4;
   double vehicle_radius = 0.15;   // vehicles closer than twice this collide
   double formation_bound = 1.5;   // stated bound on follower reference error [m]
+  // The formation frame: the leader's course, held below this mean speed over 1 s [m/s] and
+  // turned at most at this rate [rad/s] (sim/include/hjtab/sim/formation.hpp).
+  double formation_min_speed = 0.2, formation_turn_rate = 0.2;
   double lookahead = 3.0;         // relative frame: references at most this far ahead [m]
   double detour_clearance = 0.9;  // half-width of the corridor the automaton keeps free [m]
   SinusoidPath path;

@@ -18,8 +18,10 @@ struct Sample {
   std::uint32_t vehicle;
   Pose pose;
   double u, r;
-  std::uint32_t mode;  // hjt_mode (followers: the leader's)
-  double ref_x, ref_y;
+  std::uint32_t mode;  // hjt_mode of the vehicle's own automaton
+  double ref_x, ref_y;  // mission reference: goal, path point or formation slot
+  double aim_x, aim_y;  // what the controller steers to: the reference after slot projection,
+                        // detour and lookahead
 };
 
 struct EventRecord {
