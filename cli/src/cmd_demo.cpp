@@ -150,8 +150,10 @@ void run_demo(const DemoArgs& a) {
   };
   const Run runs[] = {{"fig5", "fig5_obstacles.toml"},
                       {"fig5_unsafe", "fig5_unsafe.toml"},
-                      {"fig6", "fig6_formation.toml"}};
-  std::printf("      %.1f s\n[4/5] hjtab simulate: fig5, fig5_unsafe, fig6\n", since());
+                      {"fig6", "fig6_formation.toml"},
+                      {"fig5_auv3dof", "fig5_auv3dof.toml"}};
+  std::printf("      %.1f s\n[4/5] hjtab simulate: fig5, fig5_unsafe, fig6, fig5_auv3dof\n",
+              since());
   std::fflush(stdout);
   std::vector<nlohmann::json> sums;
   for (const auto& r : runs) {
@@ -186,6 +188,9 @@ void run_demo(const DemoArgs& a) {
                   clear ? "no" : "YES", v["min_clearance"].get<double>());
       if (v.contains("max_formation_error"))
         std::printf("  formation error max %.2f m", v["max_formation_error"].get<double>());
+      if (v.contains("inner_loop"))
+        std::printf("  inner loop rms |u - u_c| %.3f m/s",
+                    v["inner_loop"]["surge_error_rms"].get<double>());
       std::printf("\n");
     }
     if (s["collision"].get<bool>()) ok = false;

@@ -30,13 +30,14 @@ std::string fmt(const char* f, double a) {
 void write_outputs(const Scenario& sc, const Result& r, const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
   std::ostringstream tr;
-  tr << "time,vehicle,x,y,psi,u,r,mode,ref_x,ref_y,aim_x,aim_y\n";
+  tr << "time,vehicle,x,y,psi,u,r,mode,ref_x,ref_y,aim_x,aim_y,nu_u,nu_v,nu_r\n";
   for (const auto& s : r.samples)
     tr << fmt("%.4f", s.t) << ',' << r.vehicles[s.vehicle].name << ',' << fmt("%.5f", s.pose[0])
        << ',' << fmt("%.5f", s.pose[1]) << ',' << fmt("%.5f", s.pose[2]) << ',' << fmt("%.4f", s.u)
        << ',' << fmt("%.4f", s.r) << ',' << hjt_mode_name(s.mode) << ',' << fmt("%.5f", s.ref_x)
        << ',' << fmt("%.5f", s.ref_y) << ',' << fmt("%.5f", s.aim_x) << ','
-       << fmt("%.5f", s.aim_y) << '\n';
+       << fmt("%.5f", s.aim_y) << ',' << fmt("%.5f", s.nu[0]) << ',' << fmt("%.5f", s.nu[1])
+       << ',' << fmt("%.5f", s.nu[2]) << '\n';
   write_text(dir / "trajectory.csv", tr.str());
   std::ostringstream ev;
   ev << "time,vehicle,from,to,cause,obstacle,other,margin,gap\n";
@@ -71,6 +72,7 @@ void write_outputs(const Scenario& sc, const Result& r, const std::filesystem::p
   j["table"] = r.table_path.string();
   j["table_seconds"] = r.table_seconds;
   j["safety_distance"] = sc.safety_distance;
+  j["plant"] = sc.plant;
   j["all_reached"] = r.all_reached();
   j["collision"] = r.any_collision(sc.vehicle_radius);
   j["step_us"] = {{"median", r.step_median_us},
@@ -92,6 +94,11 @@ void write_outputs(const Scenario& sc, const Result& r, const std::filesystem::p
       x["rms_formation_error"] = v.rms_formation_error;
       x["formation_bound"] = sc.formation_bound;
     }
+    if (v.plant_samples)
+      x["inner_loop"] = {{"surge_error_rms", v.surge_error_rms},
+                         {"surge_error_max", v.surge_error_max},
+                         {"yaw_rate_error_rms", v.yaw_rate_error_rms},
+                         {"yaw_rate_error_max", v.yaw_rate_error_max}};
     j["vehicles"].push_back(x);
   }
   write_text(dir / "summary.json", j.dump(2) + "\n");

@@ -5,9 +5,11 @@
 #include <toml++/toml.h>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "hjtab/error.hpp"
+#include "hjtab/hjb/model_params.hpp"
 
 namespace hjtab::sim {
 namespace {
@@ -98,6 +100,27 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& so
   if (!(sc.dt > 0 && sc.duration > sc.dt))
     fail(source, "simulation.dt", "expected 0 < dt < duration");
 
+  sc.plant = sim["plant"].value_or(std::string("kinematic"));
+  if (sc.plant != "kinematic" && sc.plant != "auv3dof")
+    fail(source, "simulation.plant", "'" + sc.plant + "' (expected kinematic or auv3dof)");
+  if (const toml::table* p = root["plant"].as_table()) {
+    if (sc.plant != "auv3dof")
+      fail(source, "[plant]", "coefficients for simulation.plant = \"auv3dof\" only");
+    toml::table coeffs = *p;
+    get(*p, "surge_gain", sc.inner.surge_gain, source, "plant.");
+    get(*p, "yaw_gain", sc.inner.yaw_gain, source, "plant.");
+    if (!(sc.inner.surge_gain > 0 && sc.inner.yaw_gain > 0))
+      fail(source, "plant.surge_gain", "expected surge_gain and yaw_gain > 0");
+    if (p->contains("current"))
+      fail(source, "plant.current", "the current is set in [disturbance]");
+    coeffs.erase("surge_gain");
+    coeffs.erase("yaw_gain");
+    std::ostringstream js;
+    js << toml::json_formatter{coeffs};
+    nlohmann::json j = nlohmann::json::parse(js.str());
+    j["name"] = "auv3dof";
+    sc.auv = std::get<hjb::Auv3dof>(hjb::model_from_json(j, source.string() + " [plant]"));
+  }
   const toml::table& c = sub(root, "controller");
   get(c, "horizon", sc.horizon, source, "controller.");
   get(c, "penalty_weight", sc.penalty_weight, source, "controller.");
@@ -123,6 +146,7 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& so
     fail(source, "automaton.delta_max_deg", "expected in (0, 180]");
   const toml::table& d = sub(root, "disturbance");
   get_array(d, "current", sc.current, source, "disturbance.");
+  sc.auv.current = sc.current;
   get(d, "position_noise", sc.position_noise, source, "disturbance.");
   get(d, "heading_noise", sc.heading_noise, source, "disturbance.");
   sc.seed = static_cast<std::uint64_t>(d["seed"].value_or(1));

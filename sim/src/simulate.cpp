@@ -33,6 +33,8 @@ struct Vehicle {
   bool done = false;
   double err_sum2 = 0;
   std::size_t err_n = 0;
+  std::array<double, 3> nu{0, 0, 0};  // auv3dof plant: body velocities u, v, r (starts at rest)
+  double du2 = 0, dr2 = 0;            // auv3dof: sums of squared inner-loop errors
   ~Vehicle() {
     hjt_automaton_destroy(automaton);
     hjt_controller_destroy(ctrl);
@@ -240,8 +242,17 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
       const auto mission = v.spec.role == "follower" ? v.slot
                            : v.spec.role == "leader" ? path_xy
                                                      : v.spec.goal;
+      const bool dyn = sc.plant == "auv3dof";
+      const std::array<double, 3> nu = dyn ? v.nu : std::array<double, 3>{v.u, 0.0, v.r};
       res.samples.push_back({t, static_cast<std::uint32_t>(k), v.pose, v.u, v.r, mode, mission[0],
-                             mission[1], v.ref[0], v.ref[1]});
+                             mission[1], v.ref[0], v.ref[1], nu});
+      if (dyn && !v.done) {  // the inner loop's tracking of the command
+        const double eu = nu[0] - v.u, er = nu[2] - v.r;
+        v.du2 += eu * eu, v.dr2 += er * er;
+        vr.surge_error_max = std::max(vr.surge_error_max, std::abs(eu));
+        vr.yaw_rate_error_max = std::max(vr.yaw_rate_error_max, std::abs(er));
+        ++vr.plant_samples;
+      }
       for (const auto& o : sc.obstacles)
         vr.min_clearance =
             std::min(vr.min_clearance, std::hypot(v.pose[0] - o.x, v.pose[1] - o.y) - o.r);
@@ -271,7 +282,16 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
           if (v.spec.role == "leader") leader_at_end = true;
         }
       }
-      if (!v.done) v.pose = rk4_step(v.pose, v.u, v.r, sc.current, sc.dt);
+      if (v.done) continue;
+      if (sc.plant == "auv3dof") {
+        const Auv3dofState x = auv3dof_step(
+            sc.auv, sc.inner, {v.pose[0], v.pose[1], v.pose[2], v.nu[0], v.nu[1], v.nu[2]}, v.u,
+            v.r, sc.dt);
+        v.pose = {x[0], x[1], x[2]};
+        v.nu = {x[3], x[4], x[5]};
+      } else {
+        v.pose = rk4_step(v.pose, v.u, v.r, sc.current, sc.dt);
+      }
     }
     if (res.all_reached()) break;
   }
@@ -279,6 +299,10 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
     Vehicle& v = *vs[k];
     VehicleResult& vr = res.vehicles[k];
     if (v.err_n) vr.rms_formation_error = std::sqrt(v.err_sum2 / static_cast<double>(v.err_n));
+    if (vr.plant_samples) {
+      vr.surge_error_rms = std::sqrt(v.du2 / static_cast<double>(vr.plant_samples));
+      vr.yaw_rate_error_rms = std::sqrt(v.dr2 / static_cast<double>(vr.plant_samples));
+    }
     if (!v.automaton) continue;
     vr.estimated.resize(hjt_automaton_obstacles(v.automaton, nullptr, nullptr, 0));
     hjt_automaton_obstacles(v.automaton, vr.estimated.data(), nullptr,

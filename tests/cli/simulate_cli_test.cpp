@@ -33,7 +33,7 @@ TEST_CASE("cli: hjtab simulate fig5 writes its outputs and reaches B", "[cli][si
   CHECK(rows == 1 + 12);
   std::ifstream tr(out / "trajectory.csv");
   std::getline(tr, line);
-  CHECK(line == "time,vehicle,x,y,psi,u,r,mode,ref_x,ref_y,aim_x,aim_y");
+  CHECK(line == "time,vehicle,x,y,psi,u,r,mode,ref_x,ref_y,aim_x,aim_y,nu_u,nu_v,nu_r");
 }
 
 TEST_CASE("cli: hjtab simulate names a bad scenario field", "[cli][simulate]") {

@@ -148,3 +148,28 @@ TEST_CASE("sim: Fig. 5 and its variant decide the same passages for other noise 
     CHECK(passages(unsafe, sc, 1, 2) == 0);
   }
 }
+
+// The full 3-DOF REMUS dynamics under the AS-MPC command (surge speed, yaw rate) through the
+// inner loop: Fig. 5 scaled x2.5 for a table at the vehicle's 0.2 rad/s.
+TEST_CASE("sim: Fig. 5 on the auv3dof plant, both passages taken, B reached with clearance",
+          "[sim][closed_loop][auv3dof]") {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    Scenario sc;
+    const Result r = fly("fig5_auv3dof.toml", &sc, seed);
+    const auto& v = r.vehicles[0];
+    INFO("seed " << seed << ": " << r.transitions(0) << "\nreach " << v.reach_time
+                 << " s, min clearance " << v.min_clearance << ", inner loop rms |u - u_c| "
+                 << v.surge_error_rms << " |r - r_c| " << v.yaw_rate_error_rms);
+    CHECK(sc.plant == "auv3dof");
+    CHECK(v.reached);
+    CHECK(v.controller_errors == 0);
+    CHECK(v.min_clearance >= sc.safety_distance);
+    CHECK(passages(r, sc, 0, 1) == 1);
+    CHECK(passages(r, sc, 1, 2) == 1);
+    // Measured 0.107-0.114 m/s and 0.031-0.038 rad/s for seeds 1-8 (docs/simulation.md); the
+    // command steps every 2.5 s and the thrust is limited, so the error is mostly transients.
+    CHECK(v.plant_samples > 0);
+    CHECK(v.surge_error_rms < 0.15);
+    CHECK(v.yaw_rate_error_rms < 0.05);
+  }
+}

@@ -20,6 +20,14 @@ TEST_CASE("sim: shipped scenarios parse", "[sim][scenario]") {
   CHECK(f.frame == "relative");
   CHECK(f.path.enabled);
   CHECK(f.path.length == Approx(20.0));
+  CHECK(f.formation_turn_rate == Approx(0.2));
+  CHECK(f.plant == "kinematic");
+  const Scenario d = load_scenario(std::string(HJTAB_SOURCE_DIR) + "/examples/fig5_auv3dof.toml");
+  CHECK(d.plant == "auv3dof");
+  CHECK(d.rmax == Approx(0.2));
+  CHECK(d.auv.tau_u[0] == Approx(-10.0));  // overridden in [plant]
+  CHECK(d.auv.n_rr == Approx(-94.0));      // REMUS default kept
+  CHECK(d.inner.yaw_gain == Approx(4.0));
 }
 
 TEST_CASE("sim: scenario errors name the field", "[sim][scenario]") {
@@ -37,6 +45,14 @@ TEST_CASE("sim: scenario errors name the field", "[sim][scenario]") {
   CHECK(msg(t + "[[vehicles]]\nrole='boss'\n").find("vehicles[0].role") != std::string::npos);
   CHECK(msg(t + "[[vehicles]]\nrole='follower'\n").find("exactly one leader") != std::string::npos);
   CHECK(msg(t + "[[vehicles]]\nstart=[1,2]\n").find("vehicles[0].start") != std::string::npos);
+  CHECK(msg(t + "[simulation]\nplant='boat'\n[[vehicles]]\n").find("simulation.plant") !=
+        std::string::npos);
+  CHECK(msg(t + "[plant]\nyaw_gain=1\n[[vehicles]]\n").find("[plant]") != std::string::npos);
+  const std::string dyn = t + "[simulation]\nplant='auv3dof'\n";
+  CHECK(msg(dyn + "[plant]\nx_uu=1.0\n[[vehicles]]\n").find("x_uu") != std::string::npos);
+  CHECK(msg(dyn + "[plant]\nfins=2\n[[vehicles]]\n").find("fins") != std::string::npos);
+  CHECK(msg(dyn + "[plant]\nyaw_gain=0\n[[vehicles]]\n").find("plant.surge_gain") !=
+        std::string::npos);
   CHECK(msg("[table.model]\nname='air3d'\n[[vehicles]]\n").find("table.model.name") !=
         std::string::npos);
   CHECK(msg(t + "[simulation]\ndt=-1\n[[vehicles]]\n").find("simulation.dt") != std::string::npos);

@@ -7,6 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "hjtab/hjb/models/auv3dof.hpp"
+#include "hjtab/sim/auv3dof_plant.hpp"
+
 namespace hjtab::sim {
 
 struct TrueObstacle {
@@ -39,6 +42,11 @@ struct Scenario {
   std::string table_toml;          // [table]: a complete build spec (docs/spec.md), as TOML text
   std::string model = "unicycle";  // from [table.model]
   double umin = 0, umax = 1, rmax = 1;
+  // Plant: "kinematic" (the table's model, x' = u cos psi + c_x, ..., psi' = r) or "auv3dof" (the
+  // full 3-DOF dynamics; the controller's (u, r) is a command the inner loop tracks by thrust).
+  std::string plant = "kinematic";
+  hjb::Auv3dof auv;  // [plant]: coefficients (REMUS-100 defaults); current from [disturbance]
+  InnerLoop inner;   // [plant]: surge_gain, yaw_gain
   std::string frame = "absolute";  // "relative": the table's target is the vehicle's reference
   // Controller: AS-MPC every `horizon` seconds over a cloud of `levels` per control.
   double horizon = 0.5;

@@ -22,6 +22,7 @@ struct Sample {
   double ref_x, ref_y;  // mission reference: goal, path point or formation slot
   double aim_x, aim_y;  // what the controller steers to: the reference after slot projection,
                         // detour and lookahead
+  std::array<double, 3> nu;  // body velocities (u, v, r): the plant's (auv3dof) or the command
 };
 
 struct EventRecord {
@@ -40,6 +41,10 @@ struct VehicleResult {
   double max_formation_error = 0;  // followers: |position - reference|
   double rms_formation_error = 0;
   std::size_t controller_errors = 0;
+  // auv3dof plant: the inner loop's error |actual - commanded| in surge [m/s] and yaw rate
+  // [rad/s] over every plant step (the command changes stepwise each horizon).
+  double surge_error_rms = 0, surge_error_max = 0, yaw_rate_error_rms = 0, yaw_rate_error_max = 0;
+  std::size_t plant_samples = 0;
   std::vector<hjt_circle> estimated;  // automaton's circles at the end
   std::vector<hjt_circle> penalties;  // circles penalised at the end (bridges included)
   std::vector<std::array<double, 2>> detections;
