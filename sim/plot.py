@@ -24,6 +24,7 @@ def main(d):
     summary = json.load(open(f"{d}/summary.json"))
     fig, ax = plt.subplots(figsize=(6, 9))
     colors = ["tab:blue", "tab:orange", "tab:green", "tab:purple"]
+    roles = {v["name"]: v.get("role") for v in summary.get("vehicles", [])}
     names = []
     for r in traj:
         if r["vehicle"] not in names:
@@ -32,6 +33,10 @@ def main(d):
         pts = [r for r in traj if r["vehicle"] == n]
         ax.plot([float(r["x"]) for r in pts], [float(r["y"]) for r in pts], color=colors[k % 4], lw=1.5, label=n)
         ax.plot(float(pts[0]["x"]), float(pts[0]["y"]), "o", color=colors[k % 4])
+        if "aim_x" in pts[0] and roles.get(n) == "follower":
+            # Followers: the reference actually steered to (slot moved out of known circles).
+            ax.plot([float(r["aim_x"]) for r in pts], [float(r["aim_y"]) for r in pts], ":",
+                    color=colors[k % 4], lw=0.6)
         for e in events:
             if e["vehicle"] != n:
                 continue
