@@ -101,11 +101,11 @@ TEST_CASE("sim: Fig. 5 variant, the O2-O3 passage is unsafe and the vehicle goes
   CHECK(passages(r, sc, 1, 2) == 0);  // never between O2 and O3
 }
 
-// Every noise seed: before the formation frame was rate limited and blocked slots projected,
+// Noise seeds 1-12: before the formation frame was rate limited and blocked slots projected,
 // seeds 4, 6 and 7 broke the 3 m bound (3.08-3.13 m, docs/simulation.md).
 TEST_CASE("sim: Fig. 6, the triangle formation avoids the obstacle and reaches the end",
           "[sim][closed_loop]") {
-  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
     Scenario sc;
     const Result r = fly("fig6_formation.toml", &sc, seed);
     INFO("seed " << seed << ": " << r.transitions(0) << "\nmin vehicle distance "
@@ -153,7 +153,7 @@ TEST_CASE("sim: Fig. 5 and its variant decide the same passages for other noise 
 // inner loop: Fig. 5 scaled x2.5 for a table at the vehicle's 0.2 rad/s.
 TEST_CASE("sim: Fig. 5 on the auv3dof plant, both passages taken, B reached with clearance",
           "[sim][closed_loop][auv3dof]") {
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     Scenario sc;
     const Result r = fly("fig5_auv3dof.toml", &sc, seed);
     const auto& v = r.vehicles[0];
