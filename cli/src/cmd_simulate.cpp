@@ -31,8 +31,8 @@ void print_result(const sim::Scenario& sc, const sim::Result& r) {
       std::printf("  formation error max %.3f m rms %.3f m (bound %.2f)", v.max_formation_error,
                   v.rms_formation_error, sc.formation_bound);
     if (v.plant_samples)
-      std::printf("  inner loop |u - u_c| rms %.3f m/s, |r - r_c| rms %.3f rad/s", v.surge_error_rms,
-                  v.yaw_rate_error_rms);
+      std::printf("  inner loop |u - u_c| rms %.3f m/s, |r - r_c| rms %.3f rad/s",
+                  v.surge_error_rms, v.yaw_rate_error_rms);
     std::printf("\n");
     if (v.role != "follower")
       std::printf("    %s\n", r.transitions(static_cast<std::uint32_t>(k)).c_str());

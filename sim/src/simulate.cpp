@@ -144,9 +144,9 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
                                      v->spec.offset);
         // The leader tells each follower what it has found; the follower adds its own circles.
         v->known.resize(2 * kMaxCircles);
-        uint32_t n = std::min(hjt_automaton_penalties(vs[leader]->automaton, v->known.data(),
-                                                      kMaxCircles),
-                              kMaxCircles);
+        uint32_t n =
+            std::min(hjt_automaton_penalties(vs[leader]->automaton, v->known.data(), kMaxCircles),
+                     kMaxCircles);
         n += std::min(hjt_automaton_penalties(v->automaton, v->known.data() + n, kMaxCircles),
                       kMaxCircles);
         v->known.resize(n);

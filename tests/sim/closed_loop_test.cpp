@@ -112,8 +112,8 @@ TEST_CASE("sim: Fig. 6, the triangle formation avoids the obstacle and reaches t
                  << r.min_vehicle_distance);
     for (const auto& v : r.vehicles) {
       INFO(v.name << ": reached " << v.reached << " at " << v.reach_time << " s, clearance "
-                  << v.min_clearance << ", formation error max " << v.max_formation_error
-                  << " rms " << v.rms_formation_error);
+                  << v.min_clearance << ", formation error max " << v.max_formation_error << " rms "
+                  << v.rms_formation_error);
       CHECK(v.reached);
       CHECK(v.min_clearance >= sc.safety_distance);
       CHECK(v.controller_errors == 0);

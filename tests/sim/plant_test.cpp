@@ -1,9 +1,10 @@
 // Plant, range finder and references against closed forms.
 #include "hjtab/sim/plant.hpp"
-#include "hjtab/sim/formation.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>
+
+#include "hjtab/sim/formation.hpp"
 
 using namespace hjtab::sim;
 

@@ -1,5 +1,5 @@
-// The full 3-DOF AUV plant of the closed loop (hjb's auv3dof: surge, sway, yaw with added mass
-// and quadratic drag) with an inner loop that turns a commanded (surge speed, yaw rate) into thrust.
+// The full 3-DOF AUV plant of the closed loop (hjb's auv3dof: surge, sway, yaw, added mass and
+// quadratic drag) with an inner loop turning a commanded (surge speed, yaw rate) into thrust.
 #pragma once
 #include <array>
 
