@@ -1,6 +1,6 @@
-// The closed loop: per vehicle a controller (and, for single vehicles and the leader, an automaton
-// fed by its range finder), the leader's reference on its path, followers' references from the
-// leader's pose; RK4 plant steps with the current, noisy sensing, clearances and latencies.
+// The closed loop: per vehicle a controller and an automaton fed by its range finder, the leader's
+// reference on its path, followers' slots from the leader's poses (formation.hpp); kinematic or
+// auv3dof plant steps with the current, noisy sensing, clearances and latencies.
 #include "hjtab/sim/simulate.hpp"
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 // The closed loop of docs/simulation.md: each vehicle runs its own AS-MPC controller on a solved
-// table; single vehicles and the leader run the obstacle automaton on their range finder.
+// table and the obstacle automaton on its range finder (a follower's only adds to its penalties).
 #pragma once
 #include <array>
 #include <cstdint>
