@@ -101,23 +101,27 @@ TEST_CASE("sim: Fig. 5 variant, the O2-O3 passage is unsafe and the vehicle goes
   CHECK(passages(r, sc, 1, 2) == 0);  // never between O2 and O3
 }
 
+// Noise seeds 1-12: before the formation frame was rate limited and blocked slots projected,
+// seeds 4, 6 and 7 broke the 3 m bound (3.08-3.13 m, docs/simulation.md).
 TEST_CASE("sim: Fig. 6, the triangle formation avoids the obstacle and reaches the end",
           "[sim][closed_loop]") {
-  Scenario sc;
-  const Result r = fly("fig6_formation.toml", &sc);
-  INFO(r.transitions(0) << "\nmin vehicle distance " << r.min_vehicle_distance);
-  for (const auto& v : r.vehicles) {
-    INFO(v.name << ": reached " << v.reached << " at " << v.reach_time << " s, clearance "
-                << v.min_clearance << ", formation error max " << v.max_formation_error << " rms "
-                << v.rms_formation_error);
-    CHECK(v.reached);
-    CHECK(v.min_clearance > 0);
-    CHECK(v.controller_errors == 0);
-    if (v.role == "follower") CHECK(v.max_formation_error <= sc.formation_bound);
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    Scenario sc;
+    const Result r = fly("fig6_formation.toml", &sc, seed);
+    INFO("seed " << seed << ": " << r.transitions(0) << "\nmin vehicle distance "
+                 << r.min_vehicle_distance);
+    for (const auto& v : r.vehicles) {
+      INFO(v.name << ": reached " << v.reached << " at " << v.reach_time << " s, clearance "
+                  << v.min_clearance << ", formation error max " << v.max_formation_error << " rms "
+                  << v.rms_formation_error);
+      CHECK(v.reached);
+      CHECK(v.min_clearance >= sc.safety_distance);
+      CHECK(v.controller_errors == 0);
+      if (v.role == "follower") CHECK(v.max_formation_error <= sc.formation_bound);
+    }
+    CHECK(!r.any_collision(sc.vehicle_radius));
+    CHECK(r.transitions(0).find("-sweep_done-> avoiding") != std::string::npos);
   }
-  CHECK(!r.any_collision(sc.vehicle_radius));
-  CHECK(r.vehicles[0].min_clearance >= sc.safety_distance);
-  CHECK(r.transitions(0).find("-sweep_done-> avoiding") != std::string::npos);
 }
 
 // The decisions must not hang on one noise draw: the third obstacle pairs with its neighbour
@@ -142,5 +146,30 @@ TEST_CASE("sim: Fig. 5 and its variant decide the same passages for other noise 
     CHECK(unsafe.vehicles[0].min_clearance >= sc.safety_distance);
     CHECK(unsafe.transitions(0).find("-passage_unsafe-> going_around") != std::string::npos);
     CHECK(passages(unsafe, sc, 1, 2) == 0);
+  }
+}
+
+// The full 3-DOF REMUS dynamics under the AS-MPC command (surge speed, yaw rate) through the
+// inner loop: Fig. 5 scaled x2.5 for a table at the vehicle's 0.2 rad/s.
+TEST_CASE("sim: Fig. 5 on the auv3dof plant, both passages taken, B reached with clearance",
+          "[sim][closed_loop][auv3dof]") {
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    Scenario sc;
+    const Result r = fly("fig5_auv3dof.toml", &sc, seed);
+    const auto& v = r.vehicles[0];
+    INFO("seed " << seed << ": " << r.transitions(0) << "\nreach " << v.reach_time
+                 << " s, min clearance " << v.min_clearance << ", inner loop rms |u - u_c| "
+                 << v.surge_error_rms << " |r - r_c| " << v.yaw_rate_error_rms);
+    CHECK(sc.plant == "auv3dof");
+    CHECK(v.reached);
+    CHECK(v.controller_errors == 0);
+    CHECK(v.min_clearance >= sc.safety_distance);
+    CHECK(passages(r, sc, 0, 1) == 1);
+    CHECK(passages(r, sc, 1, 2) == 1);
+    // Measured 0.107-0.114 m/s and 0.031-0.038 rad/s for seeds 1-8 (docs/simulation.md); the
+    // command steps every 2.5 s and the thrust is limited, so the error is mostly transients.
+    CHECK(v.plant_samples > 0);
+    CHECK(v.surge_error_rms < 0.15);
+    CHECK(v.yaw_rate_error_rms < 0.05);
   }
 }

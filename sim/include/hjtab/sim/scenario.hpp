@@ -7,6 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "hjtab/hjb/models/auv3dof.hpp"
+#include "hjtab/sim/auv3dof_plant.hpp"
+
 namespace hjtab::sim {
 
 struct TrueObstacle {
@@ -39,6 +42,11 @@ struct Scenario {
   std::string table_toml;          // [table]: a complete build spec (docs/spec.md), as TOML text
   std::string model = "unicycle";  // from [table.model]
   double umin = 0, umax = 1, rmax = 1;
+  // Plant: "kinematic" (the table's model, x' = u cos psi + c_x, ..., psi' = r) or "auv3dof" (the
+  // full 3-DOF dynamics; the controller's (u, r) is a command the inner loop tracks by thrust).
+  std::string plant = "kinematic";
+  hjb::Auv3dof auv;  // [plant]: coefficients (REMUS-100 defaults); current from [disturbance]
+  InnerLoop inner;   // [plant]: surge_gain, yaw_gain
   std::string frame = "absolute";  // "relative": the table's target is the vehicle's reference
   // Controller: AS-MPC every `horizon` seconds over a cloud of `levels` per control.
   double horizon = 0.5;
@@ -55,6 +63,9 @@ struct Scenario {
   double duration = 60, dt = 0.02, goal_radius = 0.4;
   double vehicle_radius = 0.15;   // vehicles closer than twice this collide
   double formation_bound = 1.5;   // stated bound on follower reference error [m]
+  // The formation frame: the leader's course, held below this mean speed over 1 s [m/s] and
+  // turned at most at this rate [rad/s] (sim/include/hjtab/sim/formation.hpp).
+  double formation_min_speed = 0.2, formation_turn_rate = 0.2;
   double lookahead = 3.0;         // relative frame: references at most this far ahead [m]
   double detour_clearance = 0.9;  // half-width of the corridor the automaton keeps free [m]
   SinusoidPath path;
