@@ -38,3 +38,9 @@ endif()
 
 # hjtab report: Hausdorff distances (k-d tree vs all pairs) and an attainable-set study row.
 hjtab_benchmark(report_benchmark LIBS hjtab::hjb benchmark::benchmark)
+
+# Closed-loop AS-MPC on compressed tables (tile decodes included) versus raw (issue 6).
+hjtab_benchmark(compress_closed_loop_benchmark LIBS benchmark::benchmark hjtab::runtime hjtab::formats hjtab::hjb hjtab::compress)
+if(TARGET compress_closed_loop_benchmark)
+  target_include_directories(compress_closed_loop_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
+endif()

@@ -320,6 +320,12 @@ bool tiled_cell(const hjt_table* t, hjt_cache* cache, std::uint32_t situation,
   return true;
 }
 
+namespace {
+std::uint64_t g_tile_decodes = 0;  // every cache's misses, for benchmarks (tile_decode_count)
+}  // namespace
+
+std::uint64_t tile_decode_count() { return __atomic_load_n(&g_tile_decodes, __ATOMIC_RELAXED); }
+
 const double* tile_data(const hjt_table* t, hjt_cache* cache, std::uint32_t situation,
                         std::uint64_t b) {
   const ValueArray& va = t->values[situation];
@@ -346,6 +352,7 @@ const double* tile_data(const hjt_table* t, hjt_cache* cache, std::uint32_t situ
   }
   double* slot = cache->data + victim * cache->slot_values;
   decode_tile(t, va, b, slot, str);
+  __atomic_fetch_add(&g_tile_decodes, 1, __ATOMIC_RELAXED);
   cache->keys[victim] = key;
   cache->stamps[victim] = ++cache->clock;
   cache->last = victim;

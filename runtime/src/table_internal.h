@@ -90,6 +90,9 @@ const double* tile_data(const hjt_table* t, hjt_cache* cache, std::uint32_t situ
 // Multilinear interpolation of a TT situation at cell i0/i1 with weights w (no decompression).
 double tt_interpolate(const hjt_table* t, const ValueArray& va, const std::uint32_t* i0,
                       const std::uint32_t* i1, const double* w);
+// Tiles decoded into any cache of this process so far (the controller's private caches
+// included): benchmarks count the decodes of a closed loop with it.
+std::uint64_t tile_decode_count();
 hjt_cache* cache_create(const hjt_table* t, std::uint32_t slots);
 void cache_destroy(hjt_cache* c);
 
