@@ -162,14 +162,19 @@ void decode_tile(const hjt_table* t, const ValueArray& va, std::uint64_t b, doub
   std::uint32_t n[HJT_MAX_DIMS];
   for (std::uint32_t k = 0; k < t->ndim; ++k) n[k] = t->axes[k].n;
   const std::uint32_t wrap = wrap_mask(t->ndim, ext, n, va.wrap);
+  // The zero flag (nearly every node) inline; the rest of a nonzero residual out of line.
   interp_order(t->ndim, ext, ostr, predictor, wrap, out,
                [&](std::int64_t, double pred, int level, double diff, bool has) {
-                 ctx.level = level;
-                 ctx.cls = context_class(diff, has, inv[level]);
-                 ctx.convex = diff > 0;
+                 const int cls = context_class(diff, has, inv[level]);
+                 const int lm = level >= kModelLevels ? kModelLevels - 1 : level;
+                 if (rd.bit(model.zero[lm][cls][ctx.prev_nz]) == 0) {
+                   ctx.prev_nz = 0;
+                   return pred + 0.0;  // = pred + steps[level] * 0, as the encoder computes it
+                 }
+                 ctx = {level, cls, diff > 0, 1};
                  std::int64_t q;
                  double raw;
-                 if (!decode_residual(rd, model, ctx, q, raw)) return raw;
+                 if (!decode_nonzero(rd, model, ctx, q, raw)) return raw;
                  return pred + steps[level] * static_cast<double>(q);
                });
 }

@@ -40,15 +40,51 @@ inline std::uint32_t wrap_mask(std::uint32_t ndim, const std::uint32_t* ext, con
   return m;
 }
 
+// The prediction of one node from its neighbours a, b (at -h, +h along the axis) and a3, b3
+// (at -3h, +3h), as far as they exist (hasb, left: a3, right: b3); sets diff (cubic or quadratic
+// minus linear) and has (diff is defined). The encoder and decoder call this same code.
+template <int Predictor>
+inline double predict(double a, double b, double a3, double b3, bool hasb, bool left, bool right,
+                      double& diff, bool& has) {
+  double pred;
+  diff = 0.0;
+  has = false;
+  if (hasb) {
+    pred = 0.5 * (a + b);
+    if (left && right) {
+      const double dl = a3 - 2.0 * a + b, dr = a - 2.0 * b + b3;  // second differences per side
+      diff = -(dl + dr) * 0.0625;                                 // cubic - linear
+      has = true;
+      if (Predictor == kPredCubic) {
+        pred += diff;
+      } else if (Predictor == kPredEno) {  // selects without branches: the choice is data-dependent
+        const double adl = std::fabs(dl), adr = std::fabs(dr);
+        const bool smooth = (adl + adr <= 0.0) | ((adl < 2.0 * adr) & (adr < 2.0 * adl));
+        pred += smooth ? diff : -0.125 * (adl < adr ? dl : dr);  // one-sided quadratic
+      }
+    } else if (left || right) {
+      const double q = left ? (6.0 * a + 3.0 * b - a3) * 0.125 : (3.0 * a + 6.0 * b - b3) * 0.125;
+      diff = q - pred;
+      has = true;
+      if (Predictor != kPredLinear) pred = q;
+    }
+  } else if (left) {
+    pred = 1.5 * a - 0.5 * a3;
+  } else {
+    pred = a;
+  }
+  return pred;
+}
+
 // Visits every node of a box with extents e[0..ndim) whose values live at v[sum idx_k * str_k].
 // For each node in coding order it computes the prediction from already visited nodes and stores
 // v[off] = code(off, prediction, level, diff, has_diff). Level 0 is the finest half-stride;
 // anchors get the top level. diff (cubic or quadratic minus linear, when has_diff) measures the
 // local curvature change, a kink detector both coder sides can compute: it selects contexts.
 // Along the axes of `wrap` neighbours are taken modulo the extent.
-template <class Code>
-void interp_order(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t* str,
-                  int predictor, std::uint32_t wrap, double* v, Code&& code) {
+template <int Predictor, class Code>
+void interp_order_p(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t* str,
+                    std::uint32_t wrap, double* v, Code&& code) {
   std::uint32_t need = 1;
   for (std::uint32_t k = 0; k < ndim; ++k) {
     const std::uint32_t nk = (wrap >> k) & 1u ? e[k] : e[k] - 1;
@@ -58,21 +94,18 @@ void interp_order(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t
   int top = 0;
   while (s < need) s <<= 1, ++top;  // the coarsest lattice spans the box (and its wrap node)
   std::uint32_t start[HJT_MAX_DIMS], step[HJT_MAX_DIMS], idx[HJT_MAX_DIMS];
-  // Rows along the last axis are walked in a tight loop; the odometer runs over the others.
-  auto sweep = [&](auto&& visit) {
+  const std::uint32_t last = ndim - 1;
+  // Rows along the last axis: row(off of the row's first node) for each row, the odometer over
+  // the other axes in row-major order (idx holds their indices).
+  auto rows = [&](auto&& row) {
     for (std::uint32_t k = 0; k < ndim; ++k) {
       if (start[k] >= e[k]) return;
       idx[k] = start[k];
     }
-    const std::uint32_t last = ndim - 1;
-    const std::int64_t inner = std::int64_t{step[last]} * str[last];
     for (;;) {
       std::int64_t off = 0;
       for (std::uint32_t k = 0; k < last; ++k) off += idx[k] * str[k];
-      off += idx[last] * str[last];
-      for (idx[last] = start[last]; idx[last] < e[last]; idx[last] += step[last], off += inner)
-        visit(off);
-      idx[last] = start[last];
+      row(off + std::int64_t{start[last]} * str[last]);
       std::uint32_t k = last;
       while (k-- > 0) {
         idx[k] += step[k];
@@ -85,8 +118,13 @@ void interp_order(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t
   // Anchors: the nodes on the coarsest lattice, each predicted by the previous one.
   for (std::uint32_t k = 0; k < ndim; ++k) start[k] = 0, step[k] = s;
   double prev = 0.0;
-  sweep([&](std::int64_t off) { prev = v[off] = code(off, prev, top + 1, 0.0, false); });
+  const std::int64_t anchor_inner = std::int64_t{s} * str[last];
+  rows([&](std::int64_t off) {
+    for (std::uint32_t i = 0; i < e[last]; i += s, off += anchor_inner)
+      prev = v[off] = code(off, prev, top + 1, 0.0, false);
+  });
   for (std::uint32_t h = s / 2, level = top - 1; h >= 1; h /= 2, --level) {
+    const int lev = static_cast<int>(level);
     for (std::uint32_t k = 0; k < ndim; ++k) {
       for (std::uint32_t j = 0; j < ndim; ++j) {
         start[j] = j == k ? h : 0;
@@ -94,62 +132,82 @@ void interp_order(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t
       }
       const std::int64_t d = std::int64_t{h} * str[k];
       const bool wk = (wrap >> k) & 1u;
-      const std::uint32_t mask = e[k] - 1;
-      sweep([&](std::int64_t off) {
-        const std::uint32_t i = idx[k];
-        double a, b = 0.0, a3 = 0.0, b3 = 0.0;
+      const std::uint32_t ek = e[k], mask = ek - 1;
+      const std::int64_t inner = std::int64_t{step[last]} * str[last];
+      // The stencil of a node at index i along axis k: offsets of a, b, a3, b3 and which exist.
+      struct Stencil {
+        std::int64_t oa, ob, oa3, ob3;
         bool hasb, left, right;
-        if (wk &&
-            (i < 3 * h || i + 3 * h >= e[k])) {  // near the seam: indices modulo the 2^j extent
-          auto at = [&](std::uint32_t m) {
-            return v[off +
-                     (static_cast<std::int64_t>((i + m * h) & mask) - std::int64_t{i}) * str[k]];
+      };
+      auto stencil = [&](std::uint32_t i) {
+        Stencil t;
+        if (wk && (i < 3 * h || i + 3 * h >= ek)) {  // near the seam: indices modulo the 2^j extent
+          auto rel = [&](std::uint32_t m) {
+            return (static_cast<std::int64_t>((i + m * h) & mask) - std::int64_t{i}) * str[k];
           };
-          a = at(static_cast<std::uint32_t>(-1)), b = at(1u);
-          a3 = at(static_cast<std::uint32_t>(-3)), b3 = at(3u);
-          hasb = left = right = true;
+          t = {rel(static_cast<std::uint32_t>(-1)), rel(1u), rel(static_cast<std::uint32_t>(-3)),
+               rel(3u), true, true, true};
         } else {
-          a = v[off - d];
-          hasb = i + h < e[k];
-          left = i >= 3 * h;
-          right = i + 3 * h < e[k];
-          if (hasb) b = v[off + d];
-          if (left) a3 = v[off - 3 * d];
-          if (hasb && right) b3 = v[off + 3 * d];
+          t = {-d, d, -3 * d, 3 * d, i + h < ek, i >= 3 * h, i + 3 * h < ek};
         }
-        double pred, diff = 0.0;
-        bool has = false;
-        if (hasb) {
-          pred = 0.5 * (a + b);
-          if (left && right) {
-            const double dl = a3 - 2.0 * a + b,
-                         dr = a - 2.0 * b + b3;  // second differences per side
-            diff = -(dl + dr) * 0.0625;          // cubic - linear
-            has = true;
-            if (predictor == kPredCubic) {
-              pred += diff;
-            } else if (predictor ==
-                       kPredEno) {  // selects without branches: the choice is data-dependent
-              const double adl = std::fabs(dl), adr = std::fabs(dr);
-              const bool smooth = (adl + adr <= 0.0) | ((adl < 2.0 * adr) & (adr < 2.0 * adl));
-              pred += smooth ? diff : -0.125 * (adl < adr ? dl : dr);  // one-sided quadratic
+        return t;
+      };
+      auto node = [&](std::int64_t off, const Stencil& t) {
+        const double a = v[off + t.oa];
+        const double b = t.hasb ? v[off + t.ob] : 0.0;
+        const double a3 = t.left ? v[off + t.oa3] : 0.0;
+        const double b3 = t.hasb && t.right ? v[off + t.ob3] : 0.0;
+        double diff;
+        bool has;
+        const double pred = predict<Predictor>(a, b, a3, b3, t.hasb, t.left, t.right, diff, has);
+        v[off] = code(off, pred, lev, diff, has);
+      };
+      if (k != last) {  // i is fixed along a row: one stencil per row
+        rows([&](std::int64_t off) {
+          const Stencil t = stencil(idx[k]);
+          if (t.oa == -d && t.ob == d && t.oa3 == -3 * d && t.ob3 == 3 * d && t.hasb && t.left &&
+              t.right) {
+            for (std::uint32_t i = 0; i < e[last]; i += step[last], off += inner) {
+              const double a = v[off - d], b = v[off + d], a3 = v[off - 3 * d],
+                           b3 = v[off + 3 * d];
+              double diff;
+              bool has;
+              const double pred = predict<Predictor>(a, b, a3, b3, true, true, true, diff, has);
+              v[off] = code(off, pred, lev, diff, has);
             }
-          } else if (left || right) {
-            const double q =
-                left ? (6.0 * a + 3.0 * b - a3) * 0.125 : (3.0 * a + 6.0 * b - b3) * 0.125;
-            diff = q - pred;
-            has = true;
-            if (predictor != kPredLinear) pred = q;
+          } else {
+            for (std::uint32_t i = 0; i < e[last]; i += step[last], off += inner) node(off, t);
           }
-        } else if (left) {
-          pred = 1.5 * a - 0.5 * a3;
-        } else {
-          pred = a;
-        }
-        v[off] = code(off, pred, static_cast<int>(level), diff, has);
-      });
+        });
+      } else {  // the row runs along k: edge nodes take their stencil, interior ones the full one
+        rows([&](std::int64_t off) {
+          std::uint32_t i = h;
+          for (; i < ek && i < 3 * h; i += 2 * h, off += d * 2) node(off, stencil(i));
+          for (; i + 3 * h < ek; i += 2 * h, off += d * 2) {
+            const double a = v[off - d], b = v[off + d], a3 = v[off - 3 * d], b3 = v[off + 3 * d];
+            double diff;
+            bool has;
+            const double pred = predict<Predictor>(a, b, a3, b3, true, true, true, diff, has);
+            v[off] = code(off, pred, lev, diff, has);
+          }
+          for (; i < ek; i += 2 * h, off += d * 2) node(off, stencil(i));
+        });
+      }
     }
     if (h == 1) break;
+  }
+}
+
+template <class Code>
+void interp_order(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t* str,
+                  int predictor, std::uint32_t wrap, double* v, Code&& code) {
+  switch (predictor) {
+    case kPredCubic:
+      return interp_order_p<kPredCubic>(ndim, e, str, wrap, v, code);
+    case kPredEno:
+      return interp_order_p<kPredEno>(ndim, e, str, wrap, v, code);
+    default:
+      return interp_order_p<kPredLinear>(ndim, e, str, wrap, v, code);
   }
 }
 

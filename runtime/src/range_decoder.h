@@ -100,16 +100,11 @@ struct ResidualModel {
   }
 };
 
-// One residual: returns false and sets `raw` for an escaped (verbatim float64) node, else sets q.
-inline bool decode_residual(RangeDecoder& rd, ResidualModel& m, ResidualContext& c, std::int64_t& q,
-                            double& raw) {
+// The rest of a residual whose zero flag was 1 (c.prev_nz already set to 1): returns false and
+// sets `raw` for an escaped (verbatim float64) node, else sets q.
+inline bool decode_nonzero(RangeDecoder& rd, ResidualModel& m, const ResidualContext& c,
+                           std::int64_t& q, double& raw) {
   const int level = c.level >= kModelLevels ? kModelLevels - 1 : c.level;
-  if (rd.bit(m.zero[level][c.cls][c.prev_nz]) == 0) {
-    c.prev_nz = 0;
-    q = 0;
-    return true;
-  }
-  c.prev_nz = 1;
   const std::uint32_t negative = rd.bit(m.sign[c.cls][c.convex]);
   std::uint16_t* mag = m.mag[level][c.cls];
   int k = 0;
@@ -122,6 +117,19 @@ inline bool decode_residual(RangeDecoder& rd, ResidualModel& m, ResidualContext&
   const std::int64_t v = static_cast<std::int64_t>((std::uint64_t{1} << k) | rd.direct(k));
   q = negative ? -v : v;
   return true;
+}
+
+// One residual: returns false and sets `raw` for an escaped (verbatim float64) node, else sets q.
+inline bool decode_residual(RangeDecoder& rd, ResidualModel& m, ResidualContext& c, std::int64_t& q,
+                            double& raw) {
+  const int level = c.level >= kModelLevels ? kModelLevels - 1 : c.level;
+  if (rd.bit(m.zero[level][c.cls][c.prev_nz]) == 0) {
+    c.prev_nz = 0;
+    q = 0;
+    return true;
+  }
+  c.prev_nz = 1;
+  return decode_nonzero(rd, m, c, q, raw);
 }
 
 }  // namespace hjtab::detail
