@@ -1,4 +1,11 @@
 # hjtab::runtime — the onboard library: C API, no dependency beyond libc/libm, no exceptions, no RTTI.
+# Optional: hjt_value on ZFP-coded tables through libzfp (docs/compression.md). OFF keeps the
+# runtime dependency-free; ZFP tables then open but answer HJT_ERR_CODEC.
+option(HJTAB_RUNTIME_ZFP "runtime decodes ZFP-coded tables through libzfp" OFF)
+if(HJTAB_RUNTIME_ZFP)
+  find_package(zfp CONFIG REQUIRED)
+endif()
+
 file(GLOB HJTAB_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 
 function(hjtab_runtime_target name kind)
@@ -7,6 +14,10 @@ function(hjtab_runtime_target name kind)
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_compile_options(${name} PRIVATE -fno-exceptions -fno-rtti)
   target_link_libraries(${name} PRIVATE m)
+  if(HJTAB_RUNTIME_ZFP)
+    target_link_libraries(${name} PRIVATE zfp::zfp)
+    target_compile_definitions(${name} PUBLIC HJTAB_RUNTIME_ZFP=1)
+  endif()
   set_target_properties(${name} PROPERTIES OUTPUT_NAME hjtab_runtime VISIBILITY_INLINES_HIDDEN ON)
   hjtab_warnings(${name})
 endfunction()

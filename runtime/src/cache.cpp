@@ -9,7 +9,7 @@ hjt_cache* cache_create(const hjt_table* t, std::uint32_t slots) {
   if (!t || slots == 0) return nullptr;
   std::uint64_t slot_values = 0;
   for (std::uint32_t s = 0; s < t->situation_count; ++s)
-    if (t->values[s].codec == HJT_CODEC_TILED && t->values[s].block_values > slot_values)
+    if (cached_codec(t->values[s].codec) && t->values[s].block_values > slot_values)
       slot_values = t->values[s].block_values;
   if (slot_values == 0) slot_values = 1;  // no TILED situation: a valid, unused cache
   auto* c = static_cast<hjt_cache*>(std::calloc(1, sizeof(hjt_cache)));
@@ -20,7 +20,11 @@ hjt_cache* cache_create(const hjt_table* t, std::uint32_t slots) {
   c->data = static_cast<double*>(std::malloc(slots * slot_values * sizeof(double)));
   c->keys = static_cast<std::uint64_t*>(std::calloc(slots, sizeof(std::uint64_t)));
   c->stamps = static_cast<std::uint64_t*>(std::calloc(slots, sizeof(std::uint64_t)));
-  if (!c->data || !c->keys || !c->stamps) {
+  bool zfp = false;
+  for (std::uint32_t s = 0; s < t->situation_count; ++s)
+    zfp = zfp || (kRuntimeZfp && t->values[s].codec == HJT_CODEC_ZFP);
+  if (zfp) c->zfp = zfp_context_create(t);
+  if (!c->data || !c->keys || !c->stamps || (zfp && !c->zfp)) {
     cache_destroy(c);
     return nullptr;
   }
@@ -32,6 +36,7 @@ void cache_destroy(hjt_cache* c) {
   std::free(c->data);
   std::free(c->keys);
   std::free(c->stamps);
+  zfp_context_destroy(c->zfp);
   std::free(c);
 }
 

@@ -65,6 +65,8 @@ const char* check_offsets64(const ValueArray& va, std::uint64_t count) {
   return nullptr;
 }
 
+}  // namespace
+
 // Nodes of block b: origin and extents (edge blocks clipped to the grid).
 void block_box(const hjt_table* t, const ValueArray& va, std::uint64_t b, std::uint32_t* origin,
                std::uint32_t* ext) {
@@ -76,8 +78,6 @@ void block_box(const hjt_table* t, const ValueArray& va, std::uint64_t b, std::u
     ext[k] = left < va.block[k] ? left : va.block[k];
   }
 }
-
-}  // namespace
 
 const char* parse_compressed(const hjt_table* t, ValueArray& va) {
   const auto* p = static_cast<const unsigned char*>(va.data);
@@ -356,7 +356,11 @@ const double* tile_data(const hjt_table* t, hjt_cache* cache, std::uint32_t situ
     stride *= va.block[k];
   }
   double* slot = cache->data + victim * cache->slot_values;
-  decode_tile(t, va, b, slot, str);
+  if (va.codec == HJT_CODEC_TILED) {
+    decode_tile(t, va, b, slot, str);
+  } else if (!decode_zfp_block(t, va, b, cache->zfp, slot, str)) {
+    for (std::uint64_t i = 0; i < cache->slot_values; ++i) slot[i] = NAN;  // never on a valid file
+  }
   __atomic_fetch_add(&g_tile_decodes, 1, __ATOMIC_RELAXED);
   cache->keys[victim] = key;
   cache->stamps[victim] = ++cache->clock;
@@ -385,6 +389,21 @@ hjt_status decode_all(const hjt_table* t, const ValueArray& va, double* out) {
         decode_tile(t, va, b, out + o, gstr);
       }
       return HJT_OK;
+    case HJT_CODEC_ZFP: {  // with HJTAB_RUNTIME_ZFP; a tool call, so it may allocate
+      if (!kRuntimeZfp) return HJT_ERR_CODEC;
+      ZfpContext* z = zfp_context_create(t);
+      if (!z) return HJT_ERR_NO_MEMORY;
+      bool ok = true;
+      for (std::uint64_t b = 0; b < va.block_count && ok; ++b) {
+        std::uint32_t origin[HJT_MAX_DIMS], ext[HJT_MAX_DIMS];
+        block_box(t, va, b, origin, ext);
+        std::uint64_t o = 0;
+        for (std::uint32_t k = 0; k < t->ndim; ++k) o += origin[k] * t->strides[k];
+        ok = decode_zfp_block(t, va, b, z, out + o, gstr);
+      }
+      zfp_context_destroy(z);
+      return ok ? HJT_OK : HJT_ERR_CODEC;
+    }
     case HJT_CODEC_BLOCKQ:
     case HJT_CODEC_TT: {
       std::uint32_t g[HJT_MAX_DIMS] = {};

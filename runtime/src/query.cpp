@@ -112,7 +112,7 @@ __attribute__((noinline)) double compressed_blend(const hjt_table* t, hjt_cache*
   const hjtab::detail::ValueArray& va = t->values[situation];
   if (va.codec == HJT_CODEC_TT) return hjtab::detail::tt_interpolate(t, va, i0, i1, w);
   const std::uint32_t corners = 1u << t->ndim;
-  if (va.codec == HJT_CODEC_TILED) {  // one cache lookup per tile the cell touches (codecs.cpp)
+  if (hjtab::detail::cached_codec(va.codec)) {  // one cache lookup per tile the cell touches
     double v;
     if (hjtab::detail::tiled_cell(t, cache, situation, i0, i1, w, &v)) return v;
   }
@@ -148,7 +148,7 @@ hjt_status value_impl(const hjt_table* t, hjt_cache* cache, uint32_t situation, 
     v = blend(static_cast<const double*>(va.data), lo, hi, w, t->ndim);
   } else if (va.codec == HJT_CODEC_RAW_F32) {
     v = blend(static_cast<const float*>(va.data), lo, hi, w, t->ndim);
-  } else if (va.codec == HJT_CODEC_TILED) {
+  } else if (hjtab::detail::cached_codec(va.codec)) {  // TILED, ZFP with HJTAB_RUNTIME_ZFP
     if (cache) {
       if (cache->table != t) return HJT_ERR_ARGUMENT;
       v = compressed_blend(t, cache, situation, l0, l1, w);

@@ -33,6 +33,18 @@ struct ValueArray {
   const unsigned char* cores[HJT_MAX_DIMS];  // TT cores (8-aligned float64)
 };
 
+// libzfp's decompression state for ZFP blocks (runtime built with HJTAB_RUNTIME_ZFP).
+struct ZfpContext;
+#ifdef HJTAB_RUNTIME_ZFP
+inline constexpr bool kRuntimeZfp = true;
+#else
+inline constexpr bool kRuntimeZfp = false;
+#endif
+// Codecs whose blocks are decoded into a cache: TILED, and ZFP when the runtime decodes it.
+inline bool cached_codec(std::uint32_t codec) {
+  return codec == HJT_CODEC_TILED || (kRuntimeZfp && codec == HJT_CODEC_ZFP);
+}
+
 }  // namespace hjtab::detail
 
 // A decoded-tile cache: `slots` tiles of `slot_values` doubles, least-recently-used replacement.
@@ -46,6 +58,7 @@ struct hjt_cache {
   double* data;                // slots * slot_values
   std::uint64_t* keys;         // 0 = empty, else (situation << 40 | tile) + 1
   std::uint64_t* stamps;
+  hjtab::detail::ZfpContext* zfp;  // libzfp state for ZFP blocks (HJTAB_RUNTIME_ZFP), else null
 };
 
 struct hjt_table {
@@ -94,6 +107,15 @@ double tt_interpolate(const hjt_table* t, const ValueArray& va, const std::uint3
 // included): benchmarks count the decodes of a closed loop with it.
 std::uint64_t tile_decode_count();
 hjt_cache* cache_create(const hjt_table* t, std::uint32_t slots);
+// Nodes of block b of a blocked codec: origin and extents (edge blocks clipped to the grid).
+void block_box(const hjt_table* t, const ValueArray& va, std::uint64_t b, std::uint32_t* origin,
+               std::uint32_t* ext);
+// ZFP (HJTAB_RUNTIME_ZFP; without it these return null / false): libzfp objects and a scratch
+// buffer sized for every ZFP situation of t, and the decode of block b into out (strides ostr).
+ZfpContext* zfp_context_create(const hjt_table* t);
+void zfp_context_destroy(ZfpContext* z);
+bool decode_zfp_block(const hjt_table* t, const ValueArray& va, std::uint64_t b, ZfpContext* z,
+                      double* out, const std::int64_t* ostr);
 void cache_destroy(hjt_cache* c);
 
 }  // namespace hjtab::detail

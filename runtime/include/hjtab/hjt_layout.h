@@ -55,7 +55,8 @@ enum {
   HJT_CODEC_RAW_F64 = 1, /* grid-sized array of float64, row-major, last axis fastest */
   HJT_CODEC_RAW_F32 = 2, /* grid-sized array of float32, row-major, last axis fastest */
   /* Compressed VALUES codecs (docs/format.md, "Compressed codecs"). The runtime decodes TILED,
-   * BLOCKQ and TT; ZFP and ZSTD are archival: they open, but hjt_value answers HJT_ERR_CODEC. */
+   * BLOCKQ and TT, and ZFP when built with HJTAB_RUNTIME_ZFP; otherwise ZFP and ZSTD are
+   * archival: they open, but hjt_value answers HJT_ERR_CODEC. */
   HJT_CODEC_TILED = 16,  /* hjt_tiled_header, tile index, range-coded interpolation residuals */
   HJT_CODEC_BLOCKQ = 17, /* hjt_blockq_header, block index, bit-packed quantised blocks */
   HJT_CODEC_TT = 18,     /* hjt_tt_header, tensor-train cores (float64) */
