@@ -2,7 +2,8 @@
 // AS-MPC-like clouds around a moving vehicle (tile decodes included), and full-decode speed.
 // HJTAB_BENCH_TABLE=FILE.hjt picks the table (situation 0, e.g. from `hjtab build
 // benchmarks/compare/unicycle_101.toml`); without it the closed-form 101x101x64 min-time field.
-// HJTAB_BENCH_EPS sets the tolerance (fraction of the value range, default 1e-3).
+// HJTAB_BENCH_EPS sets the tolerance (fraction of the value range, default 1e-3). The zfp
+// variant runs in a build with -DHJTAB_RUNTIME_ZFP=ON (otherwise it reports "not built").
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -56,6 +57,9 @@ struct Fixture {
                                 {"tiled17", compress::Codec::kTiled, {17, 17, 64}},
                                 {"tiled33", compress::Codec::kTiled, {33}},
                                 {"blockq", compress::Codec::kBlockq, {}},
+#ifdef HJTAB_RUNTIME_ZFP  // the runtime answers ZFP tables only when built with it
+                                {"zfp", compress::Codec::kZfp, {}},
+#endif
                                 {"tt", compress::Codec::kTt, {}}};
     for (const Variant& v : variants) {
       if (!v.tile.empty() && v.tile.size() != 1 && v.tile.size() != table.grid.ndim()) continue;
@@ -159,6 +163,7 @@ void BM_decode_all(benchmark::State& state, const char* codec) {
   BENCHMARK_CAPTURE(BM, tiled17, "tiled17"); \
   BENCHMARK_CAPTURE(BM, tiled33, "tiled33"); \
   BENCHMARK_CAPTURE(BM, blockq, "blockq");   \
+  BENCHMARK_CAPTURE(BM, zfp, "zfp");         \
   BENCHMARK_CAPTURE(BM, tt, "tt")
 
 HJTAB_VARIANTS(BM_query_random);
@@ -168,5 +173,6 @@ BENCHMARK_CAPTURE(BM_decode_all, tiled, "tiled");
 BENCHMARK_CAPTURE(BM_decode_all, tiled17, "tiled17");
 BENCHMARK_CAPTURE(BM_decode_all, tiled33, "tiled33");
 BENCHMARK_CAPTURE(BM_decode_all, blockq, "blockq");
+BENCHMARK_CAPTURE(BM_decode_all, zfp, "zfp");
 
 BENCHMARK_MAIN();

@@ -55,6 +55,8 @@ struct Fixture {
     const Variant variants[] = {{"raw", compress::Codec::kAuto, {}},
                                 {"tiled", compress::Codec::kTiled, {}},
                                 {"tiled33", compress::Codec::kTiled, {33, 33, 64}},
+                                {"tiled9", compress::Codec::kTiled, {9, 9, 64}},
+                                {"tiled17x16", compress::Codec::kTiled, {17, 17, 16}},
                                 {"blockq", compress::Codec::kBlockq, {}}};
     for (const Variant& v : variants) {
       TableSet set(table.grid, {});
@@ -154,17 +156,58 @@ void BM_closed_loop(benchmark::State& state, const char* name) {
   const double points = 1000.0 * static_cast<double>(steps);
   state.counters["steps_per_run"] =
       static_cast<double>(steps) / static_cast<double>(state.iterations());
-  state.counters["reached"] = static_cast<double>(reached) / static_cast<double>(state.iterations());
+  state.counters["reached"] =
+      static_cast<double>(reached) / static_cast<double>(state.iterations());
   state.counters["ns_per_point"] =
       benchmark::Counter(points, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["decodes_per_1k"] = 1000.0 * static_cast<double>(decodes) / points;
 }
 
+// The same runs with one controller for all of them: its fast path's tile caches (4x the tiles a
+// patch touches, up to 128) keep what earlier runs decoded, the steady state of a long mission in
+// one region. Memory: up to that many decoded tiles per patch slot, not the compressed size.
+void BM_closed_loop_warm(benchmark::State& state, const char* name) {
+  Fixture& f = fixture();
+  const hjt_table* t = f.tables.at(name);
+  const double cx = 0.5 * (f.table.grid.axis(0).lo + f.table.grid.axis(0).hi);
+  const double cy = 0.5 * (f.table.grid.axis(1).lo + f.table.grid.axis(1).hi);
+  hjt_status st;
+  hjt_controller* c = hjt_controller_create(t, nullptr, &st);
+  if (!c) return state.SkipWithError("controller_create failed");
+  std::size_t k = 0;
+  std::uint64_t steps = 0;
+  double sink = 0.0;
+  const std::uint64_t d0 = detail::tile_decode_count();
+  for (auto _ : state) {
+    double s[3] = {f.starts[k][0], f.starts[k][1], f.starts[k][2]};
+    k = (k + 1) % f.starts.size();
+    int n = 0;
+    for (; n < static_cast<int>(30.0 / f.dt) && std::hypot(s[0] - cx, s[1] - cy) > 0.6; ++n) {
+      hjt_asmpc_out out;
+      hjt_asmpc_step(c, s, &out);
+      sink += out.value;
+      pose_plant(s, out.control[0], out.control[1], f.dt);
+    }
+    steps += static_cast<std::uint64_t>(n);
+  }
+  benchmark::DoNotOptimize(sink);
+  hjt_controller_destroy(c);
+  const double points = 1000.0 * static_cast<double>(steps);
+  state.counters["ns_per_point"] =
+      benchmark::Counter(points, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["decodes_per_1k"] =
+      1000.0 * static_cast<double>(detail::tile_decode_count() - d0) / points;
+}
+
 }  // namespace
 
+BENCHMARK_CAPTURE(BM_closed_loop_warm, raw, "raw")->Iterations(40);
+BENCHMARK_CAPTURE(BM_closed_loop_warm, tiled, "tiled")->Iterations(40);
 BENCHMARK_CAPTURE(BM_closed_loop, raw, "raw")->Iterations(40);
 BENCHMARK_CAPTURE(BM_closed_loop, tiled, "tiled")->Iterations(40);
 BENCHMARK_CAPTURE(BM_closed_loop, tiled33, "tiled33")->Iterations(40);
+BENCHMARK_CAPTURE(BM_closed_loop, tiled9, "tiled9")->Iterations(40);
+BENCHMARK_CAPTURE(BM_closed_loop, tiled17x16, "tiled17x16")->Iterations(40);
 BENCHMARK_CAPTURE(BM_closed_loop, blockq, "blockq")->Iterations(40);
 
 BENCHMARK_MAIN();

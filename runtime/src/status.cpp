@@ -15,7 +15,9 @@ extern "C" const char* hjt_status_message(hjt_status status) {
     case HJT_ERR_HEADER_HASH: return "header or section table is corrupted (hash mismatch)";
     case HJT_ERR_CHECKSUM: return "a section payload is corrupted (checksum mismatch)";
     case HJT_ERR_LAYOUT: return "inconsistent or absurd size, offset, count or shape in the file";
-    case HJT_ERR_CODEC: return "a section uses a codec this runtime cannot decode (ZFP: build the runtime with HJTAB_RUNTIME_ZFP=ON)";
+    case HJT_ERR_CODEC:
+      return "a section uses a codec this runtime cannot decode"
+             " (ZFP: build the runtime with HJTAB_RUNTIME_ZFP=ON)";
     case HJT_ERR_MISSING: return "a required section is missing";
     case HJT_ERR_ALIGNMENT: return "buffer is not 8-byte aligned";
   }
