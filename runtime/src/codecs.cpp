@@ -91,6 +91,7 @@ const char* parse_compressed(const hjt_table* t, ValueArray& va) {
       if (!(std::isfinite(h.step) && h.step >= 0)) return "step/tolerance not finite and >= 0";
       va.step = h.step;
       va.wrap = va.codec == HJT_CODEC_TILED ? h.wrap_axes : 0u;
+      if (kRuntimeZfp && va.codec == HJT_CODEC_ZFP && h.ndim > 4) return "zfp handles 1 to 4 axes";
       if (va.wrap >> h.ndim) return "wrap axes beyond ndim";
       return check_offsets64(va, va.block_count);
     }
