@@ -44,3 +44,12 @@ hjtab_benchmark(compress_closed_loop_benchmark LIBS benchmark::benchmark hjtab::
 if(TARGET compress_closed_loop_benchmark)
   target_include_directories(compress_closed_loop_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
 endif()
+
+# Size study of per-heading-slab TILED streams (docs/compression.md, "Limits"); uses compress/ and
+# runtime/ internals.
+if(TARGET hjtab::compress AND TARGET hjtab::formats)
+  add_executable(tiled_slab_study compare/tiled_slab_study.cpp)
+  target_include_directories(tiled_slab_study PRIVATE ${PROJECT_SOURCE_DIR}/compress/src
+    ${PROJECT_SOURCE_DIR}/runtime/src)
+  target_link_libraries(tiled_slab_study PRIVATE hjtab::compress hjtab::formats)
+endif()
