@@ -66,23 +66,32 @@ TEST_CASE("steps, sub-steps and settings never allocate", "[runtime][alloc]") {
   test::write_with_clouds(dir / "a.hjt", set, {hjb::make_cloud_section(hjb::Unicycle{}, co)});
   std::vector<std::string> files = {"a.hjt"};
 #ifdef HJTAB_TEST_COMPRESS
-  // The same table TILED: the step fills its patches through private tile caches.
-  auto sections = formats::table_set_sections(set, {formats::ValueType::kFloat64, "test"});
-  for (auto& sec : sections) {
-    if (sec.type != HJT_SECTION_VALUES) continue;
-    compress::EncodeOptions eo;
-    eo.codec = compress::Codec::kTiled;
-    eo.tolerance = 1e-3;
-    eo.tile = 8;
-    const auto e = compress::encode(g, set.table(sec.situation).values, eo);
-    sec.codec = e.codec_id, sec.payload = e.payload, sec.decoded_length = g.size() * 8;
+  // The same table TILED: the step fills its patches through private tile caches; and ZFP when
+  // the runtime decodes it (blocks into the shared cache, libzfp's state allocated with it).
+  std::vector<compress::Codec> codecs = {compress::Codec::kTiled};
+#ifdef HJTAB_RUNTIME_ZFP
+  codecs.push_back(compress::Codec::kZfp);
+#endif
+  for (const compress::Codec codec : codecs) {
+    auto sections = formats::table_set_sections(set, {formats::ValueType::kFloat64, "test"});
+    for (auto& sec : sections) {
+      if (sec.type != HJT_SECTION_VALUES) continue;
+      compress::EncodeOptions eo;
+      eo.codec = codec;
+      eo.tolerance = 1e-3;
+      eo.tile = 8;
+      eo.zfp_block = 8;
+      const auto e = compress::encode(g, set.table(sec.situation).values, eo);
+      sec.codec = e.codec_id, sec.payload = e.payload, sec.decoded_length = g.size() * 8;
+    }
+    formats::HjtSection cloud;
+    cloud.type = HJT_SECTION_CLOUD;
+    cloud.payload = hjb::make_cloud_section(hjb::Unicycle{}, co);
+    sections.push_back(std::move(cloud));
+    const std::string name = std::string(compress::codec_name(codec)) + ".hjt";
+    formats::write_container(dir / name, sections);
+    files.push_back(name);
   }
-  formats::HjtSection cloud;
-  cloud.type = HJT_SECTION_CLOUD;
-  cloud.payload = hjb::make_cloud_section(hjb::Unicycle{}, co);
-  sections.push_back(std::move(cloud));
-  formats::write_container(dir / "tiled.hjt", sections);
-  files.push_back("tiled.hjt");
 #endif
   for (const auto& file : files) {
     INFO(file);
