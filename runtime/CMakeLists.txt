@@ -8,6 +8,11 @@ endif()
 
 file(GLOB HJTAB_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 
+# The TILED decoder must repeat the encoder's float64 operations exactly: no fused multiply-add
+# contraction (GCC contracts by default where the target has FMA: -march=native, ARM).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/codecs.cpp PROPERTIES
+  COMPILE_OPTIONS -ffp-contract=off)
+
 function(hjtab_runtime_target name kind)
   add_library(${name} ${kind} ${HJTAB_RUNTIME_SOURCES})
   target_include_directories(${name} PUBLIC
