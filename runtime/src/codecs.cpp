@@ -65,6 +65,8 @@ const char* check_offsets64(const ValueArray& va, std::uint64_t count) {
   return nullptr;
 }
 
+}  // namespace
+
 // Nodes of block b: origin and extents (edge blocks clipped to the grid).
 void block_box(const hjt_table* t, const ValueArray& va, std::uint64_t b, std::uint32_t* origin,
                std::uint32_t* ext) {
@@ -76,8 +78,6 @@ void block_box(const hjt_table* t, const ValueArray& va, std::uint64_t b, std::u
     ext[k] = left < va.block[k] ? left : va.block[k];
   }
 }
-
-}  // namespace
 
 const char* parse_compressed(const hjt_table* t, ValueArray& va) {
   const auto* p = static_cast<const unsigned char*>(va.data);
@@ -91,6 +91,7 @@ const char* parse_compressed(const hjt_table* t, ValueArray& va) {
       if (!(std::isfinite(h.step) && h.step >= 0)) return "step/tolerance not finite and >= 0";
       va.step = h.step;
       va.wrap = va.codec == HJT_CODEC_TILED ? h.wrap_axes : 0u;
+      if (kRuntimeZfp && va.codec == HJT_CODEC_ZFP && h.ndim > 4) return "zfp handles 1 to 4 axes";
       if (va.wrap >> h.ndim) return "wrap axes beyond ndim";
       return check_offsets64(va, va.block_count);
     }
@@ -162,14 +163,19 @@ void decode_tile(const hjt_table* t, const ValueArray& va, std::uint64_t b, doub
   std::uint32_t n[HJT_MAX_DIMS];
   for (std::uint32_t k = 0; k < t->ndim; ++k) n[k] = t->axes[k].n;
   const std::uint32_t wrap = wrap_mask(t->ndim, ext, n, va.wrap);
+  // The zero flag (nearly every node) inline; the rest of a nonzero residual out of line.
   interp_order(t->ndim, ext, ostr, predictor, wrap, out,
                [&](std::int64_t, double pred, int level, double diff, bool has) {
-                 ctx.level = level;
-                 ctx.cls = context_class(diff, has, inv[level]);
-                 ctx.convex = diff > 0;
+                 const int cls = context_class(diff, has, inv[level]);
+                 const int lm = level >= kModelLevels ? kModelLevels - 1 : level;
+                 if (rd.bit(model.zero[lm][cls][ctx.prev_nz]) == 0) {
+                   ctx.prev_nz = 0;
+                   return pred + 0.0;  // = pred + steps[level] * 0, as the encoder computes it
+                 }
+                 ctx = {level, cls, diff > 0, 1};
                  std::int64_t q;
                  double raw;
-                 if (!decode_residual(rd, model, ctx, q, raw)) return raw;
+                 if (!decode_nonzero(rd, model, ctx, q, raw)) return raw;
                  return pred + steps[level] * static_cast<double>(q);
                });
 }
@@ -320,6 +326,12 @@ bool tiled_cell(const hjt_table* t, hjt_cache* cache, std::uint32_t situation,
   return true;
 }
 
+namespace {
+std::uint64_t g_tile_decodes = 0;  // every cache's misses, for benchmarks (tile_decode_count)
+}  // namespace
+
+std::uint64_t tile_decode_count() { return __atomic_load_n(&g_tile_decodes, __ATOMIC_RELAXED); }
+
 const double* tile_data(const hjt_table* t, hjt_cache* cache, std::uint32_t situation,
                         std::uint64_t b) {
   const ValueArray& va = t->values[situation];
@@ -345,7 +357,12 @@ const double* tile_data(const hjt_table* t, hjt_cache* cache, std::uint32_t situ
     stride *= va.block[k];
   }
   double* slot = cache->data + victim * cache->slot_values;
-  decode_tile(t, va, b, slot, str);
+  if (va.codec == HJT_CODEC_TILED) {
+    decode_tile(t, va, b, slot, str);
+  } else if (!decode_zfp_block(t, va, b, cache->zfp, slot, str)) {
+    for (std::uint64_t i = 0; i < cache->slot_values; ++i) slot[i] = NAN;  // never on a valid file
+  }
+  __atomic_fetch_add(&g_tile_decodes, 1, __ATOMIC_RELAXED);
   cache->keys[victim] = key;
   cache->stamps[victim] = ++cache->clock;
   cache->last = victim;
@@ -373,6 +390,21 @@ hjt_status decode_all(const hjt_table* t, const ValueArray& va, double* out) {
         decode_tile(t, va, b, out + o, gstr);
       }
       return HJT_OK;
+    case HJT_CODEC_ZFP: {  // with HJTAB_RUNTIME_ZFP; a tool call, so it may allocate
+      if (!kRuntimeZfp) return HJT_ERR_CODEC;
+      ZfpContext* z = zfp_context_create(t);
+      if (!z) return HJT_ERR_NO_MEMORY;
+      bool ok = true;
+      for (std::uint64_t b = 0; b < va.block_count && ok; ++b) {
+        std::uint32_t origin[HJT_MAX_DIMS], ext[HJT_MAX_DIMS];
+        block_box(t, va, b, origin, ext);
+        std::uint64_t o = 0;
+        for (std::uint32_t k = 0; k < t->ndim; ++k) o += origin[k] * t->strides[k];
+        ok = decode_zfp_block(t, va, b, z, out + o, gstr);
+      }
+      zfp_context_destroy(z);
+      return ok ? HJT_OK : HJT_ERR_CODEC;
+    }
     case HJT_CODEC_BLOCKQ:
     case HJT_CODEC_TT: {
       std::uint32_t g[HJT_MAX_DIMS] = {};
