@@ -163,16 +163,20 @@ void BM_closed_loop(benchmark::State& state, const char* name) {
   state.counters["decodes_per_1k"] = 1000.0 * static_cast<double>(decodes) / points;
 }
 
-// The same runs with one controller for all of them: its fast path's tile caches (4x the tiles a
-// patch touches, up to 128) keep what earlier runs decoded, the steady state of a long mission in
-// one region. Memory: up to that many decoded tiles per patch slot, not the compressed size.
-void BM_closed_loop_warm(benchmark::State& state, const char* name) {
+// The same runs with one controller for all of them: its fast path's tile cache keeps what
+// earlier runs decoded, the steady state of a long mission in one region. `tiles`: the cache
+// size asked for (hjt_controller_options.tile_cache_tiles; 0: the default, within a quarter of
+// the raw table's bytes); memory is that many decoded tiles, not the compressed size.
+void BM_closed_loop_warm(benchmark::State& state, const char* name, std::uint32_t tiles) {
   Fixture& f = fixture();
   const hjt_table* t = f.tables.at(name);
   const double cx = 0.5 * (f.table.grid.axis(0).lo + f.table.grid.axis(0).hi);
   const double cy = 0.5 * (f.table.grid.axis(1).lo + f.table.grid.axis(1).hi);
   hjt_status st;
-  hjt_controller* c = hjt_controller_create(t, nullptr, &st);
+  hjt_controller_options o;
+  hjt_controller_default_options(&o);
+  o.tile_cache_tiles = tiles;
+  hjt_controller* c = hjt_controller_create(t, &o, &st);
   if (!c) return state.SkipWithError("controller_create failed");
   std::size_t k = 0;
   std::uint64_t steps = 0;
@@ -201,8 +205,9 @@ void BM_closed_loop_warm(benchmark::State& state, const char* name) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_closed_loop_warm, raw, "raw")->Iterations(40);
-BENCHMARK_CAPTURE(BM_closed_loop_warm, tiled, "tiled")->Iterations(40);
+BENCHMARK_CAPTURE(BM_closed_loop_warm, raw, "raw", 0)->Iterations(40);
+BENCHMARK_CAPTURE(BM_closed_loop_warm, tiled, "tiled", 0)->Iterations(40);
+BENCHMARK_CAPTURE(BM_closed_loop_warm, tiled_cache32, "tiled", 32)->Iterations(40);
 BENCHMARK_CAPTURE(BM_closed_loop, raw, "raw")->Iterations(40);
 BENCHMARK_CAPTURE(BM_closed_loop, tiled, "tiled")->Iterations(40);
 BENCHMARK_CAPTURE(BM_closed_loop, tiled33, "tiled33")->Iterations(40);

@@ -39,6 +39,7 @@ struct Fast3 {
   double* rxy;  // cloud_count: max planar radius (SE(2) clouds)
   std::uint32_t max_ext[3];
   bool patch;
+  std::uint32_t slot_count;  // slots in use: kSlots, or 1 for TILED tables (one tile cache)
   PatchSlot slots[kSlots];
   HeadingGroups* groups;  // cloud_count, SE(2) clouds only (count 0: no shared headings)
   std::uint32_t psi_dim;  // the cloud's heading state
@@ -228,20 +229,31 @@ hjt_status fast3_create(hjt_controller* c) {
                  codec == HJT_CODEC_TILED || codec == HJT_CODEC_BLOCKQ || codec == HJT_CODEC_TT);
   }
   if (capacity > kMaxPatch || !decodable) return HJT_OK;
-  // Tile cache per slot: four times the tiles a patch can touch, so a vehicle turning on the
-  // spot or drifting across tile borders keeps hitting.
-  std::uint64_t tiles = 1;
+  // TILED: one patch slot with its own tile cache (concurrent steps beyond it take the general
+  // path), holding up to four times the tiles a fill touches, so a vehicle turning on the spot
+  // or drifting across tile borders keeps hitting, but at most a quarter of the raw table's
+  // bytes (compressed tables are for small memories), and never fewer than one fill needs.
+  std::uint64_t tiles = 1, tile_bytes = sizeof(double);
   for (std::uint32_t s = 0; s < t->situation_count; ++s) {
     const ValueArray& va = t->values[s];
     if (va.codec != HJT_CODEC_TILED) continue;
-    std::uint64_t touch = 1;
-    for (std::uint32_t k = 0; k < 3; ++k)
+    std::uint64_t touch = 1, bytes = sizeof(double);
+    for (std::uint32_t k = 0; k < 3; ++k) {
       touch *= (F->max_ext[k] + va.block[k] - 2) / va.block[k] + 1;
+      bytes *= va.block[k];
+    }
     tiles = touch > tiles ? touch : tiles;
+    tile_bytes = bytes > tile_bytes ? bytes : tile_bytes;
   }
   const bool memo = tiles + 1 <= 64;  // wrapped rows may touch one block more
-  tiles = 4 * tiles < 128 ? 4 * tiles : 128;
-  for (PatchSlot& p : F->slots) {
+  const std::uint64_t budget = t->node_count * sizeof(double) / 4 / tile_bytes;
+  std::uint64_t want = 4 * tiles < 128 ? 4 * tiles : 128;
+  want = want < budget ? want : budget;
+  if (c->options.tile_cache_tiles) want = c->options.tile_cache_tiles;  // the caller's choice
+  tiles = want > tiles + 1 ? want : tiles + 1;
+  F->slot_count = tiled ? 1 : kSlots;
+  for (std::uint32_t i = 0; i < F->slot_count; ++i) {
+    PatchSlot& p = F->slots[i];
     p.values = static_cast<double*>(std::malloc(capacity * sizeof(double)));
     bool ok = true;
     for (std::uint32_t k = 0; k < 3; ++k) {
@@ -367,9 +379,9 @@ int fast3_scan(const hjt_controller* c, std::uint32_t cloud, const Frame& f, Bes
     ext[a] = static_cast<std::uint32_t>(e);
   }
   PatchSlot* p = nullptr;
-  for (PatchSlot& s : F->slots)
-    if (!__atomic_exchange_n(&s.busy, 1, __ATOMIC_ACQUIRE)) {
-      p = &s;
+  for (std::uint32_t i = 0; i < F->slot_count; ++i)
+    if (!__atomic_exchange_n(&F->slots[i].busy, 1, __ATOMIC_ACQUIRE)) {
+      p = &F->slots[i];
       break;
     }
   if (!p) return kFastNone;  // more concurrent steps than slots: the general scan

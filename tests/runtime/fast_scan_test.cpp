@@ -180,3 +180,27 @@ TEST_CASE("fast AS-MPC scan equals a point-by-point reference on compressed tabl
   check_table(write_table(dir, "blockq.hjt", 3), false);
   check_table(write_table(dir, "tiled_groups.hjt", 2, false, {21, 5}), false, false, true);
 }
+
+TEST_CASE("a larger tile cache for the fast path changes speed, not the step's result",
+          "[runtime][fast_scan]") {
+  test::TempDir dir;
+  const auto path = write_table(dir, "tiled.hjt", 2, false, {21, 5});
+  hjt_controller_options big;
+  hjt_controller_default_options(&big);
+  big.tile_cache_tiles = 200;
+  Handle a = open_controller(path), b = open_controller(path, &big);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-3.0, 3.0), p(-M_PI, M_PI);
+  for (int i = 0; i < 300; ++i) {  // a wandering walk: revisits hit in the big cache
+    const double s[3] = {u(rng), u(rng), p(rng)};
+    hjt_asmpc_out oa, ob;
+    REQUIRE(hjt_asmpc_step(a.ctrl, s, &oa) >= 0);
+    REQUIRE(hjt_asmpc_step(b.ctrl, s, &ob) >= 0);
+    CHECK(oa.point == ob.point);
+    CHECK(oa.value == ob.value);  // the same decoded nodes and kernel: bit-identical
+  }
+  big.tile_cache_tiles = (1u << 16) + 1;  // more than the create accepts
+  hjt_status st;
+  CHECK(hjt_controller_create(a.table, &big, &st) == nullptr);
+  CHECK(st == HJT_ERR_ARGUMENT);
+}
