@@ -2,7 +2,9 @@
 file(GLOB HJTAB_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_executable(hjtab ${HJTAB_CLI_SOURCES})
 target_include_directories(hjtab PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(hjtab PRIVATE hjtab::formats CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(hjtab PRIVATE hjtab::formats CLI11::CLI11 nlohmann_json::nlohmann_json
+  ${XXHASH_LIBRARY})
+target_include_directories(hjtab PRIVATE ${XXHASH_INCLUDE_DIR})  # slab checksums (slab_writer.cpp)
 foreach(module hjb compress sim distributed)
   if(TARGET hjtab_${module})
     target_link_libraries(hjtab PRIVATE hjtab::${module})

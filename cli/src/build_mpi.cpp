@@ -1,6 +1,8 @@
 // `mpirun -n N hjtab build`: situations handed to ranks by a dynamic work queue, or (with
 // --decompose) each situation's grid split into slabs across the ranks (docs/cluster.md).
 #if HJTAB_HAVE_MPI
+#include <omp.h>
+
 #include <cstdio>
 #include <exception>
 #include <nlohmann/json.hpp>
@@ -17,7 +19,8 @@ namespace hjtab::cli {
 
 namespace {
 
-// Situations across ranks: rank 0 keeps the checkpoints and assembles the table.
+// Situations across ranks (rank 0 solves too): rank 0 keeps the checkpoints and streams the
+// table from them, one situation at a time.
 void build_queue(const BuildArgs& a, const hjb::BuildPlan& plan, const distributed::Session& s) {
   std::vector<std::size_t> pending;
   std::size_t resumed = 0;
@@ -25,19 +28,19 @@ void build_queue(const BuildArgs& a, const hjb::BuildPlan& plan, const distribut
   const bool root = s.rank() == 0;
   if (root) {
     prepare_parts(a);
-    Table t;
     for (std::size_t k = 0; k < plan.situations.size(); ++k) {
-      if (a.resume && load_part(part_path(parts_dir(a), k), plan, k, t))
+      if (a.resume && part_matches(a, plan, k))
         ++resumed;
       else
         pending.push_back(k);
     }
     if (!a.quiet)
-      std::fprintf(stderr, "%zu situations to solve on %d worker ranks (%zu resumed)\n",
-                   pending.size(), s.size() - 1, resumed);
+      std::fprintf(stderr, "%zu situations to solve on %d ranks (%zu resumed)\n",
+                   pending.size(), s.size(), resumed);
   }
   distributed::QueueCallbacks cb;
   cb.solve = [&](std::size_t k) {
+    if (a.threads > 0) omp_set_num_threads(a.threads);  // rank 0's solver thread starts afresh
     maybe_inject_failure(k);
     return hjb::solve_situation(plan, k);
   };
@@ -76,7 +79,9 @@ void build_queue(const BuildArgs& a, const hjb::BuildPlan& plan, const distribut
                     ", run again with --resume to solve the rest");
   }
   const nlohmann::json extra = {{"ranks", s.size()}, {"distribution", "situations"}};
-  write_table_set(a, plan, load_all_parts(a, plan), resumed, extra.dump());
+  hjb::SerialSlabComm one;  // rank 0 alone, every node, one checkpoint in memory at a time
+  write_set_from_parts(a, plan, one, open_serial_slab_file, 0, plan.grid.size(), resumed,
+                       extra.dump());
 }
 
 }  // namespace
@@ -93,12 +98,15 @@ bool build_mpi(const BuildArgs& a) {
     }
     distributed::MpiSlabComm comm(session);
     const double t0 = MPI_Wtime();
-    build_decomposed(a, plan, comm, [&](std::vector<unsigned char>& b) { session.broadcast(b); });
+    build_decomposed(a, plan, comm, [](const std::filesystem::path& p) {
+      return distributed::open_slab_file(p.string());
+    });
     if (!a.quiet)  // per rank: what the weak-scaling model in docs/benchmarks.md is built from
       std::fprintf(stderr,
-                   "rank %d: %zu halo exchanges, %.1f MB sent, %.3f s exchanging of %.3f s\n",
+                   "rank %d: %zu halo exchanges, %.1f MB sent, %.3f s exchanging of %.3f s, "
+                   "peak memory %.1f MB\n",
                    session.rank(), comm.exchanges(), comm.bytes_exchanged() / 1e6,
-                   comm.seconds_exchanging(), MPI_Wtime() - t0);
+                   comm.seconds_exchanging(), MPI_Wtime() - t0, peak_resident_bytes() / 1e6);
   } catch (const Error&) {
     // hjtab::Error reaches every rank alike (plan, solver settings, rank 0's disk: build_decomposed
     // shares that verdict), so all ranks finalise; rank 0 alone reports it.

@@ -9,6 +9,7 @@
 
 #include "hjtab/hjb/distributed/slab.hpp"
 #include "hjtab/hjb/spec.hpp"
+#include "slab_writer.hpp"
 
 namespace hjtab::cli {
 
@@ -37,14 +38,20 @@ void maybe_inject_failure(std::size_t k);
 // The final .hjt from one table per situation; removes the checkpoints; prints the summary.
 void write_table_set(const BuildArgs& a, const hjb::BuildPlan& plan, std::vector<Table> tables,
                      std::size_t resumed, const std::string& extra_metadata_json);
-// Reads every part after a distributed run (all must be present and match the plan).
-std::vector<Table> load_all_parts(const BuildArgs& a, const hjb::BuildPlan& plan);
+// A checkpoint of situation k of this plan (head only: its spec hash and grid).
+bool part_matches(const BuildArgs& a, const hjb::BuildPlan& plan, std::size_t k);
+// The final .hjt from every checkpoint (all must be present and match the plan), collective over
+// `comm`: each rank copies nodes first .. first + count of every part into the output, so no
+// rank holds more than its slab of one situation; checksums of the parts are checked on the way.
+// Removes the checkpoints and prints the summary on rank 0.
+void write_set_from_parts(const BuildArgs& a, const hjb::BuildPlan& plan, hjb::SlabComm& comm,
+                          const SlabFileOpener& open, std::size_t first, std::size_t count,
+                          std::size_t resumed, const std::string& extra_metadata_json);
 
 // --decompose over `comm` (one process or MPI): every rank solves every pending situation
-// together; rank 0 keeps the checkpoints and writes the table. `broadcast` sends rank 0's
-// bytes to all ranks.
+// together and writes its slabs of the checkpoint and of the final table through `open`.
 void build_decomposed(const BuildArgs& a, const hjb::BuildPlan& plan, hjb::SlabComm& comm,
-                      const std::function<void(std::vector<unsigned char>&)>& broadcast);
+                      const SlabFileOpener& open);
 
 #if HJTAB_HAVE_MPI
 // `hjtab build` under mpirun with more than one rank; false when the job has one rank.

@@ -62,7 +62,7 @@ void build(const BuildArgs& a) {
   if (a.decompose) {  // one process: the slab drivers with the periodic halo wrapping onto itself
     const hjb::BuildPlan plan = hjb::plan_build(read_text(a.spec), a.spec, a.overrides);
     hjb::SerialSlabComm comm;
-    build_decomposed(a, plan, comm, [](std::vector<unsigned char>&) {});
+    build_decomposed(a, plan, comm, open_serial_slab_file);
     return;
   }
   const hjb::BuildPlan plan = hjb::plan_build(read_text(a.spec), a.spec, a.overrides);

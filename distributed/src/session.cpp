@@ -2,6 +2,7 @@
 // rank to the first), allreduce and a slab-typed gather to rank 0.
 #include <mpi.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <string>
 
@@ -27,12 +28,27 @@ Session::~Session() { MPI_Finalize(); }
 
 void Session::barrier() const { MPI_Barrier(MPI_COMM_WORLD); }
 
-void Session::broadcast(std::vector<unsigned char>& bytes) const {
+namespace {
+void bcast_bytes(std::vector<unsigned char>& bytes, int root) {
   unsigned long long n = bytes.size();
-  MPI_Bcast(&n, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+  MPI_Bcast(&n, 1, MPI_UNSIGNED_LONG_LONG, root, MPI_COMM_WORLD);
   bytes.resize(n);
-  if (n) MPI_Bcast(bytes.data(), static_cast<int>(n), MPI_UNSIGNED_CHAR, 0, MPI_COMM_WORLD);
+  if (n) MPI_Bcast(bytes.data(), static_cast<int>(n), MPI_UNSIGNED_CHAR, root, MPI_COMM_WORLD);
 }
+constexpr int kShift = 103, kRelay = 104;
+// A byte message whose length the receiver learns by probing.
+std::vector<unsigned char> receive_bytes(int from, int tag) {
+  MPI_Status st;
+  MPI_Probe(from, tag, MPI_COMM_WORLD, &st);
+  int n = 0;
+  MPI_Get_count(&st, MPI_UNSIGNED_CHAR, &n);
+  std::vector<unsigned char> out(static_cast<std::size_t>(n));
+  MPI_Recv(out.data(), n, MPI_UNSIGNED_CHAR, from, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return out;
+}
+}  // namespace
+
+void Session::broadcast(std::vector<unsigned char>& bytes) const { bcast_bytes(bytes, 0); }
 
 void Session::abort(int code) const {
   MPI_Abort(MPI_COMM_WORLD, code);
@@ -86,6 +102,34 @@ void MpiSlabComm::exchange(double* window, const hjb::SlabLayout& l) {
             static_cast<double>(s) * sizeof(double);
   seconds_ += MPI_Wtime() - t0;
   ++exchanges_;
+}
+
+void MpiSlabComm::broadcast(std::vector<unsigned char>& bytes, int root) {
+  bcast_bytes(bytes, root);
+}
+
+std::vector<unsigned char> MpiSlabComm::shift_right(const std::vector<unsigned char>& bytes) {
+  if (bytes.size() > static_cast<std::size_t>(INT32_MAX))
+    throw Error(ErrorCode::kUnsupported, "--decompose: a slab of " + std::to_string(bytes.size()) +
+                                             " bytes exceeds one MPI message");
+  MPI_Request req = MPI_REQUEST_NULL;
+  if (rank_ + 1 < size_)
+    MPI_Isend(bytes.data(), static_cast<int>(bytes.size()), MPI_UNSIGNED_CHAR, rank_ + 1, kShift,
+              MPI_COMM_WORLD, &req);
+  std::vector<unsigned char> out;
+  if (rank_ > 0) out = receive_bytes(rank_ - 1, kShift);
+  MPI_Wait(&req, MPI_STATUS_IGNORE);
+  return out;
+}
+
+void MpiSlabComm::receive_left(std::vector<unsigned char>& bytes) {
+  if (rank_ > 0) bytes = receive_bytes(rank_ - 1, kRelay);
+}
+
+void MpiSlabComm::send_right(const std::vector<unsigned char>& bytes) {
+  if (rank_ + 1 < size_)
+    MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_UNSIGNED_CHAR, rank_ + 1, kRelay,
+             MPI_COMM_WORLD);
 }
 
 std::vector<double> MpiSlabComm::gather(const double* owned, const hjb::SlabLayout& l) {

@@ -48,18 +48,20 @@ nlohmann::json parse_object(const std::string& text, const std::string& what) {
 
 }  // namespace
 
-void write_container(const std::filesystem::path& path, const std::vector<HjtSection>& sections) {
-  if (sections.size() > HJT_MAX_SECTIONS) throw Error(ErrorCode::kInvalidArgument, "too many sections");
+std::uint64_t place_sections(std::vector<hjt_section_entry>& entries) {
+  if (entries.size() > HJT_MAX_SECTIONS) throw Error(ErrorCode::kInvalidArgument, "too many sections");
   auto align = [](std::uint64_t x) { return (x + HJT_ALIGNMENT - 1) / HJT_ALIGNMENT * HJT_ALIGNMENT; };
-  std::vector<hjt_section_entry> entries(sections.size());
-  const std::uint64_t table_offset = sizeof(hjt_file_header);
-  std::uint64_t offset = align(table_offset + sections.size() * sizeof(hjt_section_entry));
-  for (std::size_t i = 0; i < sections.size(); ++i) {
-    const HjtSection& s = sections[i];
-    entries[i] = {s.type, s.codec, s.situation, 0, offset, s.payload.size(),
-                  s.decoded_length ? s.decoded_length : s.payload.size(), XXH64(s.payload.data(), s.payload.size(), 0)};
-    offset = align(offset + s.payload.size());
+  std::uint64_t offset = align(sizeof(hjt_file_header) + entries.size() * sizeof(hjt_section_entry));
+  for (hjt_section_entry& e : entries) {
+    e.offset = offset;
+    offset = align(offset + e.length);
   }
+  return offset;
+}
+
+std::vector<unsigned char> container_head(const std::vector<hjt_section_entry>& entries,
+                                          std::uint64_t file_size) {
+  const std::uint64_t table_offset = sizeof(hjt_file_header);
   hjt_file_header h{};
   std::memcpy(h.magic, HJT_MAGIC_BYTES, HJT_MAGIC_SIZE);
   h.format_major = HJT_FORMAT_MAJOR;
@@ -67,16 +69,29 @@ void write_container(const std::filesystem::path& path, const std::vector<HjtSec
   h.endian_tag = HJT_ENDIAN_TAG;
   h.header_size = sizeof(hjt_file_header);
   h.section_entry_size = sizeof(hjt_section_entry);
-  h.section_count = static_cast<std::uint32_t>(sections.size());
+  h.section_count = static_cast<std::uint32_t>(entries.size());
   h.section_table_offset = table_offset;
-  h.file_size = offset;
+  h.file_size = file_size;
   const auto* table_bytes = reinterpret_cast<const unsigned char*>(entries.data());
   const std::size_t table_size = entries.size() * sizeof(hjt_section_entry);
   h.header_hash = XXH64(&h, sizeof h, XXH64(table_bytes, table_size, 0));
-
-  Bytes head(static_cast<std::size_t>(entries.empty() ? align(table_offset) : entries[0].offset), 0);
+  const std::uint64_t first = entries.empty() ? (table_offset + HJT_ALIGNMENT - 1) / HJT_ALIGNMENT * HJT_ALIGNMENT
+                                              : entries[0].offset;
+  Bytes head(static_cast<std::size_t>(first), 0);
   std::memcpy(head.data(), &h, sizeof h);
-  std::memcpy(head.data() + table_offset, table_bytes, table_size);
+  if (table_size) std::memcpy(head.data() + table_offset, table_bytes, table_size);
+  return head;
+}
+
+void write_container(const std::filesystem::path& path, const std::vector<HjtSection>& sections) {
+  std::vector<hjt_section_entry> entries(sections.size());
+  for (std::size_t i = 0; i < sections.size(); ++i) {
+    const HjtSection& s = sections[i];
+    entries[i] = {s.type, s.codec, s.situation, 0, 0, s.payload.size(),
+                  s.decoded_length ? s.decoded_length : s.payload.size(), XXH64(s.payload.data(), s.payload.size(), 0)};
+  }
+  const std::uint64_t file_size = place_sections(entries);
+  const Bytes head = container_head(entries, file_size);
   AtomicFile out(path);
   out.write(head);
   std::uint64_t written = head.size();
@@ -84,16 +99,20 @@ void write_container(const std::filesystem::path& path, const std::vector<HjtSec
   for (std::size_t i = 0; i < sections.size(); ++i) {
     out.write(sections[i].payload);
     written += sections[i].payload.size();
-    const std::uint64_t next = i + 1 < sections.size() ? entries[i + 1].offset : h.file_size;
+    const std::uint64_t next = i + 1 < sections.size() ? entries[i + 1].offset : file_size;
     out.write({zeros, static_cast<std::size_t>(next - written)});
     written = next;
   }
   out.commit();
 }
 
-std::vector<HjtSection> table_set_sections(const TableSet& set, const HjtWriteOptions& options) {
-  if (set.size() == 0) throw Error(ErrorCode::kInvalidArgument, "cannot write an empty table set");
-  const Grid& grid = set.grid();
+std::vector<HjtSection> table_set_head_sections(const HjtSetHead& set, const HjtWriteOptions& options) {
+  const std::size_t count = set.parameters.size();
+  if (count == 0) throw Error(ErrorCode::kInvalidArgument, "cannot write an empty table set");
+  if (set.situation_metadata.size() != count)
+    throw Error(ErrorCode::kInvalidArgument, "table set head: " + std::to_string(set.situation_metadata.size()) +
+                                                 " situation metadata for " + std::to_string(count) + " situations");
+  const Grid& grid = set.grid;
   std::vector<HjtSection> sections;
 
   nlohmann::json meta;
@@ -104,13 +123,13 @@ std::vector<HjtSection> table_set_sections(const TableSet& set, const HjtWriteOp
                     {"unit", a.unit}, {"spacing", a.spacing()}});
   meta["grid"] = {{"axes", axes}, {"outside_slope", set.outside_slope}};
   meta["value_type"] = options.value_type == ValueType::kFloat64 ? "float64" : "float32";
-  meta["parameter_names"] = set.parameter_names();
+  meta["parameter_names"] = set.parameter_names;
   nlohmann::json situations = nlohmann::json::array();
-  for (std::size_t k = 0; k < set.size(); ++k) {
+  for (std::size_t k = 0; k < count; ++k) {
     nlohmann::json params = nlohmann::json::object();
-    for (std::size_t j = 0; j < set.parameter_names().size(); ++j) params[set.parameter_names()[j]] = set.parameters(k)[j];
+    for (std::size_t j = 0; j < set.parameter_names.size(); ++j) params[set.parameter_names[j]] = set.parameters[k][j];
     situations.push_back({{"index", k}, {"parameters", params},
-                          {"metadata", parse_object(set.table(k).metadata_json, "situation " + std::to_string(k))}});
+                          {"metadata", parse_object(set.situation_metadata[k], "situation " + std::to_string(k))}});
   }
   meta["situations"] = situations;
   meta["metadata"] = parse_object(set.metadata_json, "table set");
@@ -131,28 +150,41 @@ std::vector<HjtSection> table_set_sections(const TableSet& set, const HjtWriteOp
   sections.push_back({HJT_SECTION_GRID, HJT_CODEC_NONE, HJT_NO_SITUATION, std::move(g), 0});
 
   Bytes s;
-  append(s, hjt_situations_header{static_cast<std::uint32_t>(set.size()), static_cast<std::uint32_t>(set.parameter_names().size())});
-  for (const auto& name : set.parameter_names()) append_name(s, name, HJT_NAME_SIZE);
-  for (std::size_t k = 0; k < set.size(); ++k)
-    for (double p : set.parameters(k)) append(s, p);
+  append(s, hjt_situations_header{static_cast<std::uint32_t>(count), static_cast<std::uint32_t>(set.parameter_names.size())});
+  for (const auto& name : set.parameter_names) append_name(s, name, HJT_NAME_SIZE);
+  for (std::size_t k = 0; k < count; ++k)
+    for (double p : set.parameters[k]) append(s, p);
   sections.push_back({HJT_SECTION_SITUATIONS, HJT_CODEC_NONE, HJT_NO_SITUATION, std::move(s), 0});
 
+  for (std::size_t k = 0; k < count; ++k)
+    sections.push_back({HJT_SECTION_VALUES,
+                        options.value_type == ValueType::kFloat64 ? std::uint32_t{HJT_CODEC_RAW_F64}
+                                                                  : std::uint32_t{HJT_CODEC_RAW_F32},
+                        static_cast<std::uint32_t>(k), {}, 0});
+  return sections;
+}
+
+std::vector<HjtSection> table_set_sections(const TableSet& set, const HjtWriteOptions& options) {
+  HjtSetHead head{set.grid(), set.parameter_names(), {}, {}, set.metadata_json, set.outside_slope};
   for (std::size_t k = 0; k < set.size(); ++k) {
-    const auto& v = set.table(k).values;
-    HjtSection sec{HJT_SECTION_VALUES, 0, static_cast<std::uint32_t>(k), {}, 0};
+    head.parameters.push_back(set.parameters(k));
+    head.situation_metadata.push_back(set.table(k).metadata_json);
+  }
+  std::vector<HjtSection> sections = table_set_head_sections(head, options);
+  std::size_t k = 0;
+  for (HjtSection& sec : sections) {
+    if (sec.type != HJT_SECTION_VALUES) continue;
+    const auto& v = set.table(k++).values;
     if (options.value_type == ValueType::kFloat64) {
-      sec.codec = HJT_CODEC_RAW_F64;
       sec.payload.resize(v.size() * sizeof(double));
       std::memcpy(sec.payload.data(), v.data(), sec.payload.size());
     } else {
-      sec.codec = HJT_CODEC_RAW_F32;
       sec.payload.resize(v.size() * sizeof(float));
       for (std::size_t i = 0; i < v.size(); ++i) {
         const auto f = static_cast<float>(v[i]);
         std::memcpy(sec.payload.data() + i * sizeof f, &f, sizeof f);
       }
     }
-    sections.push_back(std::move(sec));
   }
   return sections;
 }

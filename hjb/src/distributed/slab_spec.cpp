@@ -1,7 +1,8 @@
 // Dispatch of a decomposed situation to the slab driver of its solver; the level-set [levelset]
-// section is read and its table built by build_entry.cpp's functions.
+// section is read and its metadata built by build_entry.cpp's functions.
 #include "hjtab/hjb/distributed/slab_spec.hpp"
 
+#include <cmath>
 #include <variant>
 
 #include "../levelset/build_entry.hpp"
@@ -11,29 +12,38 @@
 
 namespace hjtab::hjb {
 namespace detail {
-Table solve_semi_lagrangian_slab_spec(const std::string& text, const std::string& source,
-                                      const Grid& grid, SlabComm& comm, SlabLayout& layout,
-                                      const SolveObserver& observer);
+SlabTable solve_semi_lagrangian_slab_spec(const std::string& text, const std::string& source,
+                                          const Grid& grid, SlabComm& comm, SlabLayout& layout,
+                                          const SolveObserver& observer);
 }  // namespace detail
 
 namespace {
 
-Table solve_levelset_slab_spec(const std::string& text, const std::string& source,
-                               const Grid& grid, SlabComm& comm, SlabLayout& layout) {
-  const levelset::LevelSetSpec spec = detail::read_levelset_situation(text, source, &grid);
-  const levelset::LevelSetResult r = std::visit(
+SlabTable solve_levelset_slab_spec(const std::string& text, const std::string& source,
+                                   const Grid& grid, SlabComm& comm, SlabLayout& layout) {
+  const levelset::LevelSetSpec spec =
+      detail::read_levelset_situation(text, source, &grid, &comm);
+  levelset::LevelSetResult r = std::visit(
       [&](const auto& m) {
         return levelset::solve_levelset_slab(m, spec.problem, spec.options, comm, &layout);
       },
       spec.model);
-  if (comm.rank() != 0) return Table{};
-  return detail::levelset_table(spec, r);
+  SlabTable t;
+  t.metadata_json = detail::levelset_metadata(spec, r);
+  if (spec.options.time_to_reach) {  // as LevelSetResult::time_to_reach_table, node by node
+    t.owned = std::move(r.time_to_reach);
+    for (double& x : t.owned)
+      if (!std::isfinite(x)) x = spec.options.final_time;
+  } else {
+    t.owned = std::move(r.values.back());
+  }
+  return t;
 }
 
 }  // namespace
 
-Table solve_situation_slab(const BuildPlan& plan, std::size_t k, SlabComm& comm, SlabLayout& layout,
-                           const SolveObserver& observer) {
+SlabTable solve_situation_slab(const BuildPlan& plan, std::size_t k, SlabComm& comm,
+                               SlabLayout& layout, const SolveObserver& observer) {
   const std::string& text = plan.situations.at(k).toml;
   if (plan.solver == "semi_lagrangian")
     return detail::solve_semi_lagrangian_slab_spec(text, plan.source, plan.grid, comm, layout,

@@ -10,7 +10,8 @@
 namespace hjtab::hjb::detail {
 
 levelset::LevelSetSpec read_levelset_situation(const std::string& situation_toml,
-                                               const std::string& source, const Grid* grid) {
+                                               const std::string& source, const Grid* grid,
+                                               SlabComm* slab) {
   toml::table root;
   try {
     root = toml::parse(situation_toml, source);
@@ -27,25 +28,40 @@ levelset::LevelSetSpec read_levelset_situation(const std::string& situation_toml
       for (const auto& a : *g) axes.push_back(*a.as_table());
     section->insert("axes", axes);
   }
-  levelset::LevelSetSpec spec = levelset::parse_levelset_spec(*section, source);
+  std::size_t first = 0, nodes = 0;
+  if (slab && grid) {  // this rank's slabs, as the slab engine will partition them
+    const SlabLayout l = partition_slabs(grid->axis(0).n, grid->stride(0), slab->rank(),
+                                         slab->size(), grid->axis(0).periodic);
+    first = l.begin * l.slab;
+    nodes = l.owned() * l.slab;
+  }
+  levelset::LevelSetSpec spec = levelset::parse_levelset_spec(*section, source, first, nodes);
   if (grid && !(spec.problem.grid == *grid))
     throw Error(ErrorCode::kInvalidSpec, source + ": field 'levelset.axes': differs from [grid]; "
                                                   "leave it out to use the [grid] axes");
   return spec;
 }
 
-Table levelset_table(const levelset::LevelSetSpec& spec, const levelset::LevelSetResult& r) {
+std::string levelset_metadata(const levelset::LevelSetSpec& spec,
+                              const levelset::LevelSetResult& r) {
   nlohmann::json meta = nlohmann::json::parse(r.summary.to_json());
   meta["solver"] = "levelset";
   if (spec.options.time_to_reach) {
-    Table t = r.time_to_reach_table(spec.options.final_time);
     meta["stored"] = "time_to_reach";
-    t.metadata_json = meta.dump();
+  } else {
+    meta["stored"] = "value";
+    meta["time"] = r.times.back();
+  }
+  return meta.dump();
+}
+
+Table levelset_table(const levelset::LevelSetSpec& spec, const levelset::LevelSetResult& r) {
+  if (spec.options.time_to_reach) {
+    Table t = r.time_to_reach_table(spec.options.final_time);
+    t.metadata_json = levelset_metadata(spec, r);
     return t;
   }
-  meta["stored"] = "value";
-  meta["time"] = r.times.back();
-  return Table(r.grid, r.values.back(), meta.dump());
+  return Table(r.grid, r.values.back(), levelset_metadata(spec, r));
 }
 
 void validate_levelset(const std::string& situation_toml, const std::string& source) {

@@ -21,12 +21,16 @@ std::vector<Boundary> LevelSetProblem::resolved_boundary() const {
 void LevelSetProblem::validate() const {
   auto bad = [](const std::string& m) { throw Error(ErrorCode::kInvalidArgument, m); };
   if (grid.ndim() == 0) bad("levelset problem: the grid has no axes");
-  if (target.size() != grid.size())
+  const std::size_t nodes = slab_nodes ? slab_nodes : grid.size();
+  if (slab_first + nodes > grid.size())
+    bad("levelset slab: nodes " + std::to_string(slab_first) + " + " + std::to_string(nodes) +
+        " exceed the grid's " + std::to_string(grid.size()));
+  if (target.size() != nodes)
     bad("levelset target: found " + std::to_string(target.size()) + " values, expected " +
-        std::to_string(grid.size()) + " (one per node)");
-  if (!obstacle.empty() && obstacle.size() != grid.size())
+        std::to_string(nodes) + " (one per node)");
+  if (!obstacle.empty() && obstacle.size() != nodes)
     bad("levelset obstacle: found " + std::to_string(obstacle.size()) + " values, expected " +
-        std::to_string(grid.size()) + " or none");
+        std::to_string(nodes) + " or none");
   if (!boundary.empty() && boundary.size() != grid.ndim())
     bad("levelset boundary: found " + std::to_string(boundary.size()) + " entries, expected " +
         std::to_string(grid.ndim()) + " (one per axis)");

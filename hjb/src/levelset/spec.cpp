@@ -164,11 +164,13 @@ auto in_spec(F&& f) {
 
 }  // namespace
 
-std::vector<double> Shape::evaluate(const Grid& g) const {
-  std::vector<double> v(g.size());
+std::vector<double> Shape::evaluate(const Grid& g) const { return evaluate(g, 0, g.size()); }
+
+std::vector<double> Shape::evaluate(const Grid& g, std::size_t first, std::size_t count) const {
+  std::vector<double> v(count);
   std::vector<double> x(g.ndim());
-  for (std::size_t f = 0; f < g.size(); ++f) {
-    g.node_coordinates(f, x);
+  for (std::size_t f = 0; f < count; ++f) {
+    g.node_coordinates(first + f, x);
     if (kind == Kind::kBox) {
       // Rectangle by corners (ToolboxLS): max over axes of the distance outside each slab.
       double m = -std::numeric_limits<double>::infinity();
@@ -184,7 +186,8 @@ std::vector<double> Shape::evaluate(const Grid& g) const {
   return v;
 }
 
-LevelSetSpec parse_levelset_spec(const toml::table& t, const std::string& src) {
+LevelSetSpec parse_levelset_spec(const toml::table& t, const std::string& src,
+                                 std::size_t slab_first, std::size_t slab_nodes) {
   reject_unknown(t, src, "",
                  {"model", "model_params", "axes", "target", "obstacles", "scheme", "dissipation",
                   "integrator", "set", "precision", "cfl", "final_time", "output_times",
@@ -228,7 +231,11 @@ LevelSetSpec parse_levelset_spec(const toml::table& t, const std::string& src) {
                            t.get_as<toml::table>("model_params"), src);
   const toml::table* target = t.get_as<toml::table>("target");
   if (!target) bad(src, "target", "missing, expected a table with a shape");
-  spec.problem.target = parse_shape(*target, g, src, "target.").evaluate(g);
+  if (slab_first + slab_nodes > g.size()) bad(src, "axes", "the slab lies outside the grid");
+  const std::size_t first = slab_nodes ? slab_first : 0, count = slab_nodes ? slab_nodes : g.size();
+  spec.problem.slab_first = slab_first;
+  spec.problem.slab_nodes = slab_nodes;
+  spec.problem.target = parse_shape(*target, g, src, "target.").evaluate(g, first, count);
   if (const toml::node* obs = t.get("obstacles")) {
     const toml::array* list = obs->as_array();
     if (!list) bad(src, "obstacles", "expected an array of shape tables");
@@ -236,7 +243,7 @@ LevelSetSpec parse_levelset_spec(const toml::table& t, const std::string& src) {
       const toml::table* o = (*list)[k].as_table();
       const std::string path = "obstacles[" + std::to_string(k) + "].";
       if (!o) bad(src, "obstacles[" + std::to_string(k) + "]", "expected a table");
-      const std::vector<double> v = parse_shape(*o, g, src, path).evaluate(g);
+      const std::vector<double> v = parse_shape(*o, g, src, path).evaluate(g, first, count);
       // Several obstacles: their union, the pointwise minimum of the implicit functions.
       if (spec.problem.obstacle.empty())
         spec.problem.obstacle = v;

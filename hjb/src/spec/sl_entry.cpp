@@ -8,6 +8,7 @@
 
 #include "fields.hpp"
 #include "hjtab/hjb/distributed/sl_slab.hpp"
+#include "hjtab/hjb/distributed/slab_spec.hpp"
 #include "model_reader.hpp"
 #include "hjtab/hjb/models.hpp"
 #include "hjtab/hjb/semi_lagrangian.hpp"
@@ -217,16 +218,20 @@ void validate_semi_lagrangian(const std::string& text, const std::string& source
 
 namespace {
 
-// The table of a solved situation: values in the stored unit and the solve summary.
-template <class M>
-Table sl_table(const M& model, const Grid& grid, const Settings& s, const SolveSummary& sum,
-               std::vector<double> v) {
+// Values in the stored unit (minimum time from the Kruzkov transform, or as solved).
+void to_stored_unit(const Settings& s, std::vector<double>& v) {
   if (s.store == "time")
     for (double& x : v) x = kruzkov_to_time(x, s.time_cap);
+}
+
+// The metadata of a solved situation; `lipschitz` is the stored values' (cost tables only).
+template <class M>
+std::string sl_metadata(const M& model, const Grid& grid, const Settings& s,
+                        const SolveSummary& sum, double lipschitz) {
   // Out-of-domain slope (docs/format.md): a time needs at least d / K to cover a distance d
   // (|f| <= K); a cost table extends with its own Lipschitz constant.
   const double k_speed = model.speed_bound();
-  const double slope = s.store == "cost" ? lipschitz_estimate(grid, v)
+  const double slope = s.store == "cost" ? lipschitz
                        : k_speed > 0.0   ? 1.0 / k_speed
                                          : 0.0;
   nlohmann::json meta = {
@@ -256,7 +261,49 @@ Table sl_table(const M& model, const Grid& grid, const Settings& s, const SolveS
       {"outside_slope", slope},
   };
   if (s.store == "time") meta["time_cap"] = s.time_cap;
-  return Table(grid, std::move(v), meta.dump());
+  return meta.dump();
+}
+
+// The table of a solved situation: values in the stored unit and the solve summary.
+template <class M>
+Table sl_table(const M& model, const Grid& grid, const Settings& s, const SolveSummary& sum,
+               std::vector<double> v) {
+  to_stored_unit(s, v);
+  const double lip = s.store == "cost" ? lipschitz_estimate(grid, v) : 0.0;
+  return Table(grid, std::move(v), sl_metadata(model, grid, s, sum, lip));
+}
+
+// lipschitz_estimate over slabs: each rank's owned differences, the one across its lower slab
+// boundary from the left neighbour's last slab, combined by max-reductions (the same number).
+double lipschitz_estimate_slab(const Grid& grid, const std::vector<double>& v,
+                               const SlabLayout& l, SlabComm& comm) {
+  const Axis& a0 = grid.axis(0);
+  std::vector<unsigned char> last;
+  if (!a0.periodic && !v.empty()) {
+    const auto* p = reinterpret_cast<const unsigned char*>(v.data() + v.size() - l.slab);
+    last.assign(p, p + l.slab * sizeof(double));
+  }
+  const std::vector<unsigned char> left = a0.periodic ? std::vector<unsigned char>{}
+                                                      : comm.shift_right(last);
+  double sum = 0.0;
+  for (std::size_t k = 0; k < grid.ndim(); ++k) {
+    const Axis& a = grid.axis(k);
+    if (a.periodic) continue;
+    const std::size_t st = grid.stride(k);
+    const std::size_t first = l.begin * l.slab;
+    double lk = 0.0;
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (((first + i) / st) % a.n + 1 < a.n && i + st < v.size())
+        lk = std::max(lk, std::abs(v[i + st] - v[i]));
+    if (k == 0 && left.size() == l.slab * sizeof(double)) {
+      const auto* prev = reinterpret_cast<const double*>(left.data());
+      for (std::size_t i = 0; i < l.slab; ++i) lk = std::max(lk, std::abs(v[i] - prev[i]));
+    }
+    lk = comm.max(lk);
+    lk /= a.spacing();
+    sum += lk * lk;
+  }
+  return std::sqrt(sum);
 }
 
 }  // namespace
@@ -275,20 +322,23 @@ Table solve_semi_lagrangian_spec(const std::string& text, const std::string& sou
   return table;
 }
 
-// The decomposed solve (distributed/ calls it through solve_situation_slab): the table on rank 0,
-// an empty Table on the other ranks.
-Table solve_semi_lagrangian_slab_spec(const std::string& text, const std::string& source,
-                                      const Grid& grid, SlabComm& comm, SlabLayout& layout,
-                                      const SolveObserver& observer) {
+// The decomposed solve (distributed/ calls it through solve_situation_slab): this rank's owned
+// values in the stored unit and the situation's metadata (reduced over the ranks).
+SlabTable solve_semi_lagrangian_slab_spec(const std::string& text, const std::string& source,
+                                          const Grid& grid, SlabComm& comm, SlabLayout& layout,
+                                          const SolveObserver& observer) {
   const toml::table root = parse(text, source);
-  Table table;
+  SlabTable table;
   with_model(root, source, [&](const auto& model) {
     using M = std::decay_t<decltype(model)>;
     const Settings s = read_settings<M>(root, source, grid);
     SolveSummary sum;
-    std::vector<double> v = solve_semi_lagrangian_slab(model, grid, s.problem, s.options, comm,
-                                                       sum, &layout, observer);
-    if (comm.rank() == 0) table = sl_table(model, grid, s, sum, std::move(v));
+    table.owned = solve_semi_lagrangian_slab(model, grid, s.problem, s.options, comm, sum,
+                                             &layout, observer);
+    to_stored_unit(s, table.owned);
+    const double lip =
+        s.store == "cost" ? lipschitz_estimate_slab(grid, table.owned, layout, comm) : 0.0;
+    table.metadata_json = sl_metadata(model, grid, s, sum, lip);
   });
   return table;
 }

@@ -229,9 +229,15 @@ Table solve_situation(const BuildPlan& plan, std::size_t k, const SolveObserver&
 }
 
 double set_outside_slope(const BuildPlan& plan, const TableSet& set) {
+  std::vector<std::string> meta;
+  for (std::size_t k = 0; k < set.size(); ++k) meta.push_back(set.table(k).metadata_json);
+  return set_outside_slope(plan, meta);
+}
+
+double set_outside_slope(const BuildPlan& plan, const std::vector<std::string>& situation_metadata) {
   double slope = plan.outside_slope;
-  for (std::size_t k = 0; k < set.size(); ++k) {
-    const auto meta = nlohmann::json::parse(set.table(k).metadata_json, nullptr, false);
+  for (const std::string& text : situation_metadata) {
+    const auto meta = nlohmann::json::parse(text, nullptr, false);
     if (meta.is_object() && meta.contains("outside_slope") && meta["outside_slope"].is_number())
       slope = std::max(slope, meta["outside_slope"].get<double>());
   }

@@ -3,6 +3,7 @@
 #pragma once
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,10 @@ class MpiSlabComm final : public hjb::SlabComm {
   double sum(double value) override;
   void exchange(double* window, const hjb::SlabLayout& layout) override;
   std::vector<double> gather(const double* owned, const hjb::SlabLayout& layout) override;
+  void broadcast(std::vector<unsigned char>& bytes, int root) override;
+  std::vector<unsigned char> shift_right(const std::vector<unsigned char>& bytes) override;
+  void receive_left(std::vector<unsigned char>& bytes) override;
+  void send_right(const std::vector<unsigned char>& bytes) override;
   double bytes_exchanged() const { return bytes_; }        // halo bytes this rank sent
   double seconds_exchanging() const { return seconds_; }   // wall time in exchange()
   std::size_t exchanges() const { return exchanges_; }
@@ -54,8 +59,15 @@ class MpiSlabComm final : public hjb::SlabComm {
   std::size_t exchanges_ = 0;
 };
 
-// Callbacks of the situation queue. solve runs on worker ranks (it throws to report a failed
-// situation); store and failed run on rank 0 as results arrive.
+// A SlabFile over MPI-IO on MPI_COMM_WORLD (collective open of `target`.tmp<pid>-<tag>, writes
+// with MPI_File_write_at_all, sync and close, rank 0 renames). A failed call throws
+// std::runtime_error, not hjtab::Error: one rank's disk error must end the job, not hang it.
+// Without commit() the temporary is deleted and the target is untouched.
+std::unique_ptr<hjb::SlabFile> open_slab_file(const std::string& target);
+
+// Callbacks of the situation queue. solve runs on every rank (on rank 0 in a thread beside the
+// main one, so it must not call MPI; it throws to report a failed situation); store and failed
+// run on rank 0's main thread as results arrive.
 struct QueueCallbacks {
   std::function<Table(std::size_t k)> solve;
   std::function<void(std::size_t k, Table table, int rank)> store;
@@ -63,9 +75,9 @@ struct QueueCallbacks {
 };
 
 // Dynamic work queue: rank 0 hands the indices in `pending` (read on rank 0 only) one at a time
-// to whichever worker rank asks next, receives each solved table (values and metadata on
-// `grid`) or the reason it failed, and returns once every worker has been told to stop. Rank 0
-// solves nothing; needs at least 2 ranks.
+// to whichever rank asks next, itself included (a worker thread that takes from the same queue),
+// receives each solved table (values and metadata on `grid`) or the reason it failed, and
+// returns once every rank has been told to stop and its own last solve is stored.
 void run_situation_queue(const Session& session, const std::vector<std::size_t>& pending,
                          const Grid& grid, const QueueCallbacks& callbacks);
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "hjtab/hjt_layout.h"
 #include "hjtab/hjtab.h"
 #include "hjtab/tables/table.hpp"
 
@@ -30,9 +31,32 @@ struct HjtWriteOptions {
 // Writes sections into a container at `path` (temporary file, then rename). Offsets are 64-aligned.
 void write_container(const std::filesystem::path& path, const std::vector<HjtSection>& sections);
 
+// For writers that write payloads themselves (MPI-IO, one slab per rank): sets each entry's offset
+// (64-aligned, after the section table, in order) from its length and returns the file size.
+std::uint64_t place_sections(std::vector<hjt_section_entry>& entries);
+// The header (header_hash included) and section table of placed entries with their hashes,
+// zero-padded up to the first payload: the bytes write_container puts before the payloads.
+std::vector<unsigned char> container_head(const std::vector<hjt_section_entry>& entries,
+                                          std::uint64_t file_size);
+
 // The METADATA, GRID, SITUATIONS and VALUES sections of a TableSet, for writers that add or
 // replace sections (compressed VALUES, clouds) before write_container.
 std::vector<HjtSection> table_set_sections(const TableSet& set, const HjtWriteOptions& options = {});
+
+// What table_set_sections needs of a set besides its values, for writers that write the values
+// themselves by slabs (no process holds a whole table).
+struct HjtSetHead {
+  Grid grid;
+  std::vector<std::string> parameter_names;
+  std::vector<std::vector<double>> parameters;   // one per situation
+  std::vector<std::string> situation_metadata;  // one JSON object per situation
+  std::string metadata_json = "{}";
+  double outside_slope = 0.0;
+};
+// table_set_sections of such a set: the same METADATA, GRID and SITUATIONS, and its VALUES
+// sections with their codec and an empty payload.
+std::vector<HjtSection> table_set_head_sections(const HjtSetHead& head,
+                                                const HjtWriteOptions& options = {});
 
 void write_hjt(const std::filesystem::path& path, const TableSet& set, const HjtWriteOptions& options = {});
 void write_hjt(const std::filesystem::path& path, const Table& table, const HjtWriteOptions& options = {});

@@ -41,6 +41,8 @@ Table solve_situation(const BuildPlan& plan, std::size_t k, const SolveObserver&
 // situation's solver stored in its metadata ("outside_slope"; 1/K for times, the Lipschitz
 // constant for costs).
 double set_outside_slope(const BuildPlan& plan, const TableSet& set);
+// The same from the situations' metadata JSON alone (a set written by slabs).
+double set_outside_slope(const BuildPlan& plan, const std::vector<std::string>& situation_metadata);
 
 // Adds to a solved situation's metadata what every builder records: the spec hash (for --resume)
 // and the situation's parameters by name.

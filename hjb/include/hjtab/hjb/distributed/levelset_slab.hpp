@@ -19,8 +19,8 @@ namespace hjtab::levelset {
 
 // The decomposed counterpart of solve_levelset (double precision): the same derivative sweeps
 // (window_sweep), flux, Runge-Kutta stages and step lengths as detail::Engine, on the owned
-// slabs. Rank 0 gets the final values (and the time to reach) of the whole grid, gathered slab
-// by slab; the other ranks get a result with empty values.
+// slabs. Every rank gets its owned slabs' final values (and time to reach) and the summary
+// (whole-grid numbers reduced); no rank holds the whole grid.
 template <class Model>
 LevelSetResult solve_levelset_slab(const Model& model, const LevelSetProblem& prob,
                                    const LevelSetOptions& opt, hjb::SlabComm& comm,
@@ -63,10 +63,17 @@ class SlabEngine {
     scratch_.assign(scratch * static_cast<std::size_t>(threads_), R(0));
     phi_.assign(l_.window() * l_.slab, R(0));
     stage_.assign(phi_.size(), R(0));
-    for (std::size_t i = 0; i < own_; ++i) phi_[off_ + i] = prob.target[first_ + i];
+    // The problem holds the whole grid, or (slab_nodes > 0) exactly this rank's slabs.
+    const std::size_t from = prob.slab_nodes ? 0 : first_;
+    if (prob.slab_nodes && (prob.slab_first != first_ || prob.slab_nodes != own_))
+      throw Error(ErrorCode::kInvalidArgument,
+                  "levelset slab: the problem holds nodes " + std::to_string(prob.slab_first) +
+                      " + " + std::to_string(prob.slab_nodes) + ", this rank owns " +
+                      std::to_string(first_) + " + " + std::to_string(own_));
+    for (std::size_t i = 0; i < own_; ++i) phi_[off_ + i] = prob.target[from + i];
     if (!prob.obstacle.empty()) {
       neg_obstacle_.resize(own_);
-      for (std::size_t i = 0; i < own_; ++i) neg_obstacle_[i] = -prob.obstacle[first_ + i];
+      for (std::size_t i = 0; i < own_; ++i) neg_obstacle_[i] = -prob.obstacle[from + i];
       apply_obstacle();
     }
     compute_alpha();
@@ -380,7 +387,6 @@ LevelSetResult solve_levelset_slab(const Model& model, const LevelSetProblem& pr
   LevelSetResult res;
   res.grid = prob.grid;
   res.times = {times.back()};
-  const hjb::SlabLayout& l = engine.layout();
   const double* phi = engine.owned_phi();
   double lowest = std::numeric_limits<double>::infinity(), negative = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -401,13 +407,8 @@ LevelSetResult solve_levelset_slab(const Model& model, const LevelSetProblem& pr
   s.min_value = -comm.max(-lowest);
   s.negative_nodes = static_cast<std::size_t>(comm.sum(negative));
   for (std::size_t d = 0; d < D; ++d) s.alpha.push_back(engine.alpha()[d]);
-  // Gather needs owned slabs in a window-free buffer: phi already is (owned part contiguous).
-  std::vector<double> full = comm.gather(phi, l);
-  if (comm.rank() == 0) res.values.push_back(std::move(full));
-  if (ttr) {
-    std::vector<double> all = comm.gather(reach.data(), l);
-    if (comm.rank() == 0) res.time_to_reach = std::move(all);
-  }
+  res.values.emplace_back(phi, phi + n);
+  if (ttr) res.time_to_reach = std::move(reach);
   return res;
 }
 

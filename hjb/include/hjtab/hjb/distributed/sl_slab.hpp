@@ -21,8 +21,8 @@ namespace hjtab::hjb {
 
 // Same node update as detail::SlSolver (Euler/Heun foot, multilinear interpolation with the
 // arithmetic of GridKernel, the same costs), so the owned values equal a one-process solve.
-// Policy iteration needs a distributed sparse solve and is refused. Returns the whole grid on
-// rank 0 (gathered slab by slab) and an empty vector elsewhere.
+// Policy iteration needs a distributed sparse solve and is refused. Returns this rank's owned
+// slabs (layout begin .. end of the first axis); no rank ever holds the whole grid.
 template <Model M>
 std::vector<double> solve_semi_lagrangian_slab(const M& model, const Grid& grid,
                                                const Problem& problem, const SolverOptions& options,
@@ -377,10 +377,12 @@ std::vector<double> solve_semi_lagrangian_slab(const M& model, const Grid& grid,
                                  static_cast<double>(s.control_count()) *
                                  static_cast<double>(summary.iterations);
   const SlabLayout& l = s.layout();
-  std::vector<double> full = comm.gather(v.data() + l.halo * l.slab, l);
+  v.erase(v.begin() + static_cast<long>((l.halo + l.owned()) * l.slab), v.end());
+  v.erase(v.begin(), v.begin() + static_cast<long>(l.halo * l.slab));
+  v.shrink_to_fit();
   summary.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return full;
+      comm.max(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  return v;
 }
 
 }  // namespace hjtab::hjb

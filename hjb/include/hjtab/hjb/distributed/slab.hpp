@@ -1,7 +1,8 @@
 // Slab decomposition of a grid along its first (slowest) axis: which slabs a rank owns, its halo,
-// and the communication a decomposed solver needs (halo exchange, max/sum, gather), MPI-free.
+// and the communication a decomposed solver and its writer need (halo, reductions, relays).
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -41,8 +42,30 @@ class SlabComm {
   // Fills the halo slabs of `window` (layout.window() slabs) from the neighbours' owned slabs;
   // a periodic axis wraps from the last rank to the first. Non-periodic outer halos are untouched.
   virtual void exchange(double* window, const SlabLayout& layout) = 0;
-  // Every rank's owned slabs, in slab order, on rank 0 (empty elsewhere).
+  // Every rank's owned slabs, in slab order, on rank 0 (empty elsewhere). Holds the whole grid on
+  // rank 0: tests only; builds write slabs in parallel instead (cli/src/slab_writer.cpp).
   virtual std::vector<double> gather(const double* owned, const SlabLayout& layout) = 0;
+  // Rank `root`'s bytes on every rank (resized).
+  virtual void broadcast(std::vector<unsigned char>& bytes, int root) = 0;
+  // Sends `bytes` to rank + 1 and returns what rank - 1 sent (empty on rank 0; the last rank
+  // sends nothing): the one neighbour slab a whole-grid difference needs, no wrap.
+  virtual std::vector<unsigned char> shift_right(const std::vector<unsigned char>& bytes) = 0;
+  // A relay in rank order (a streaming checksum over slabs): rank r > 0 receives `bytes` from
+  // rank r - 1 (receive_left), updates them, and rank r < size - 1 passes them on (send_right).
+  virtual void receive_left(std::vector<unsigned char>& bytes) = 0;
+  virtual void send_right(const std::vector<unsigned char>& bytes) = 0;
+};
+
+// One file written by every rank at its own offsets (MPI-IO, or one process): a temporary beside
+// the target that commit() renames onto it, so a crash leaves no half-written target.
+class SlabFile {
+ public:
+  virtual ~SlabFile() = default;
+  // Collective: every rank calls it the same number of times (n may be 0).
+  virtual void write_all(std::uint64_t offset, const unsigned char* data, std::size_t n) = 0;
+  // This rank alone.
+  virtual void write(std::uint64_t offset, const unsigned char* data, std::size_t n) = 0;
+  virtual void commit() = 0;  // collective: flush to storage, close, rename onto the target
 };
 
 // One process: the periodic halo wraps onto the rank's own slabs.
@@ -54,6 +77,10 @@ class SerialSlabComm final : public SlabComm {
   double sum(double value) override { return value; }
   void exchange(double* window, const SlabLayout& layout) override;
   std::vector<double> gather(const double* owned, const SlabLayout& layout) override;
+  void broadcast(std::vector<unsigned char>&, int) override {}
+  std::vector<unsigned char> shift_right(const std::vector<unsigned char>&) override { return {}; }
+  void receive_left(std::vector<unsigned char>&) override {}
+  void send_right(const std::vector<unsigned char>&) override {}
 };
 
 }  // namespace hjtab::hjb

@@ -17,6 +17,9 @@ struct LevelSetProblem {
   std::vector<Boundary> boundary;
   std::vector<double> target;    // phi_0 at the nodes, negative inside the target set
   std::vector<double> obstacle;  // optional, negative inside obstacles: V = max(V, -obstacle)
+  // A decomposed solve's slab (slab_nodes > 0): target and obstacle hold only the nodes
+  // slab_first .. slab_first + slab_nodes, so no rank stores the whole grid.
+  std::size_t slab_first = 0, slab_nodes = 0;
   void validate() const;         // throws hjtab::Error(kInvalidArgument)
   std::vector<Boundary> resolved_boundary() const;
 };

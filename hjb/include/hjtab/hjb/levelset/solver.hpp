@@ -11,6 +11,7 @@
 #include <limits>
 #include <vector>
 
+#include "hjtab/error.hpp"
 #include "hjtab/hjb/levelset/problem.hpp"
 #include "hjtab/hjb/levelset/stencil.hpp"
 
@@ -298,6 +299,9 @@ template <class Model, class R>
 LevelSetResult solve(const Model& model, const LevelSetProblem& prob, const LevelSetOptions& opt) {
   opt.validate();
   prob.validate();
+  if (prob.slab_nodes)
+    throw Error(ErrorCode::kInvalidArgument,
+                "levelset: the problem holds one slab of the grid; solve it with solve_levelset_slab");
   constexpr std::size_t D = Model::kDim;
   using Kernel = decltype(model.template kernel<R>(prob.grid));
   Engine<Kernel, R, D> engine(model.template kernel<R>(prob.grid), prob, opt);

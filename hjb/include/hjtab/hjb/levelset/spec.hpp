@@ -23,6 +23,8 @@ struct Shape {
   std::vector<bool> ignore;                           // cylinder: axes left out of the distance
   std::vector<double> lo, hi;                         // box corners
   std::vector<double> evaluate(const Grid& g) const;  // one value per node
+  // Nodes first .. first + count only (a slab of a decomposed solve).
+  std::vector<double> evaluate(const Grid& g, std::size_t first, std::size_t count) const;
 };
 
 struct LevelSetSpec {
@@ -33,7 +35,9 @@ struct LevelSetSpec {
 };
 
 // `section` is the [levelset] table; `source` names the file in error messages (kInvalidSpec).
-LevelSetSpec parse_levelset_spec(const toml::table& section, const std::string& source = "spec");
+// slab_nodes > 0: target and obstacles are evaluated on nodes slab_first .. + slab_nodes only.
+LevelSetSpec parse_levelset_spec(const toml::table& section, const std::string& source = "spec",
+                                 std::size_t slab_first = 0, std::size_t slab_nodes = 0);
 // Parses a whole TOML document and reads its [levelset] section.
 LevelSetSpec parse_levelset_spec_text(std::string_view toml_text,
                                       const std::string& source = "spec");
