@@ -1,13 +1,15 @@
-// `mpiexec -n N hjtab build`: situations over ranks give the values of a one-process build bit
-// for bit, a failing situation is reported and --resume finishes it, and --decompose matches the
-// one-process SL and level-set solves (periodic first axis) to 1e-12 on 2 and 3 ranks.
+// `mpiexec -n N hjtab build`: situations over ranks (rank 0 solving too) give a one-process
+// build's sections byte for byte, a failing situation is reported and --resume finishes it, and
+// --decompose (each rank writing its slabs with MPI-IO) gives the one-process file's sections.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "hjtab/formats/hjt.hpp"
+#include "hjtab/hjt_layout.h"
 #include "support/run_command.hpp"
 #include "support/temp_dir.hpp"
 
@@ -98,6 +100,66 @@ double max_difference(const TableSet& a, const TableSet& b) {
   return d;
 }
 
+// A .hjt file's bytes and its sections (entries as stored).
+struct RawFile {
+  std::string bytes;
+  std::vector<hjt_section_entry> entries;
+  std::string payload(std::size_t i) const {
+    return bytes.substr(entries[i].offset, entries[i].length);
+  }
+};
+
+RawFile read_raw(const std::string& path) {
+  RawFile f;
+  std::ifstream in(path, std::ios::binary);
+  f.bytes.assign(std::istreambuf_iterator<char>(in), {});
+  REQUIRE(f.bytes.size() >= sizeof(hjt_file_header));
+  hjt_file_header h;
+  std::memcpy(&h, f.bytes.data(), sizeof h);
+  REQUIRE(h.file_size == f.bytes.size());
+  f.entries.resize(h.section_count);
+  std::memcpy(f.entries.data(), f.bytes.data() + h.section_table_offset,
+              f.entries.size() * sizeof(hjt_section_entry));
+  return f;
+}
+
+// What differs between two builds of one spec however they ran: when, how (command, ranks,
+// threads, distribution) and how long (times, rates).
+void drop_run_details(nlohmann::json& j) {
+  if (!j.is_object()) return;
+  for (const char* key : {"created", "command", "ranks", "threads", "distribution",
+                          "decomposition", "wall_seconds", "cpu_seconds", "node_steps_per_second"})
+    j.erase(key);
+  for (auto& [key, value] : j.items()) {
+    drop_run_details(value);
+    if (value.is_array())
+      for (auto& e : value) drop_run_details(e);
+  }
+}
+
+// Every section but METADATA byte for byte (payload and checksum), and the METADATA JSON equal
+// once the run details are dropped: the whole-grid numbers (outside slope, Lipschitz constant,
+// minimum, residuals) included.
+void check_same_file(const std::string& a_path, const std::string& b_path) {
+  const RawFile a = read_raw(a_path), b = read_raw(b_path);
+  REQUIRE(a.entries.size() == b.entries.size());
+  for (std::size_t i = 0; i < a.entries.size(); ++i) {
+    INFO("section " << i << " of type " << a.entries[i].type);
+    CHECK(a.entries[i].type == b.entries[i].type);
+    CHECK(a.entries[i].codec == b.entries[i].codec);
+    CHECK(a.entries[i].situation == b.entries[i].situation);
+    if (a.entries[i].type == HJT_SECTION_METADATA) {
+      auto ma = nlohmann::json::parse(a.payload(i)), mb = nlohmann::json::parse(b.payload(i));
+      drop_run_details(ma);
+      drop_run_details(mb);
+      CHECK(ma == mb);
+      continue;
+    }
+    CHECK(a.entries[i].hash == b.entries[i].hash);
+    CHECK(a.payload(i) == b.payload(i));
+  }
+}
+
 bool identical_values(const TableSet& a, const TableSet& b) {
   for (std::size_t k = 0; k < a.size(); ++k)
     if (a.table(k).values != b.table(k).values) return false;
@@ -114,7 +176,7 @@ TableSet build_single(const TempDir& dir, const std::string& spec, const std::st
 
 }  // namespace
 
-TEST_CASE("mpi build: 5 situations on 2 worker ranks equal a one-process build bit for bit",
+TEST_CASE("mpi build: 5 situations on 3 ranks, rank 0 solving too, equal a one-process build",
           "[distributed][queue]") {
   TempDir dir;
   const auto spec = write_spec(dir, kSlSpec, "sl.toml");
@@ -123,8 +185,10 @@ TEST_CASE("mpi build: 5 situations on 2 worker ranks equal a one-process build b
   const auto r = run_command(mpi(3) + " build " + spec + " -o " + out);
   INFO(r.out);
   REQUIRE(r.exit_code == 0);
-  CHECK_THAT(r.out, Catch::Contains("5 situations to solve on 2 worker ranks"));
-  CHECK_THAT(r.out, Catch::Contains("on rank 1") && Catch::Contains("on rank 2"));
+  CHECK_THAT(r.out, Catch::Contains("5 situations to solve on 3 ranks"));
+  CHECK_THAT(r.out, Catch::Contains("on rank 0") && Catch::Contains("on rank 1") &&
+                        Catch::Contains("on rank 2"));
+  check_same_file((dir / "single.hjt").string(), out);
   const TableSet set = formats::read_hjt(out);
   CHECK(identical_values(set, single));
   CHECK(max_difference(set, single) == 0.0);
@@ -155,9 +219,10 @@ TEST_CASE("mpi build: a failing situation is named, the others are kept, --resum
   r = run_command(mpi(2) + " build " + spec + " -o " + out + " --resume");
   INFO(r.out);
   REQUIRE(r.exit_code == 0);
-  CHECK_THAT(r.out, Catch::Contains("1 situations to solve on 1 worker ranks (4 resumed)"));
+  CHECK_THAT(r.out, Catch::Contains("1 situations to solve on 2 ranks (4 resumed)"));
   CHECK_THAT(r.out, Catch::Contains("(4 resumed)"));
   CHECK(identical_values(formats::read_hjt(out), single));
+  check_same_file((dir / "single.hjt").string(), out);
   CHECK_FALSE(std::filesystem::exists(out + ".parts"));
 }
 
@@ -168,12 +233,19 @@ TEST_CASE("mpi build --decompose: SL with a periodic first axis on 2 and 3 ranks
   text.replace(text.find("[0.8, 1.0, 1.2, 1.5, 2.0]"), 25, "[0.8, 2.0]");
   const auto spec = write_spec(dir, text, "sl.toml");
   const TableSet single = build_single(dir, spec, "single.hjt");
+  // The slab driver's arithmetic in one process (the plain solver's foot table sums corners in
+  // another order, a few ulps apart): the reference the ranks must equal byte for byte.
+  const auto one = (dir / "d1.hjt").string();
+  REQUIRE(run_command(cli() + " build -q " + spec + " -o " + one + " --decompose").exit_code == 0);
   for (int ranks : {2, 3}) {
     const auto out = (dir / ("d" + std::to_string(ranks) + ".hjt")).string();
     const auto r = run_command(mpi(ranks) + " build " + spec + " -o " + out + " --decompose");
     INFO(r.out);
     REQUIRE(r.exit_code == 0);
     CHECK_THAT(r.out, Catch::Contains(std::to_string(ranks) + " ranks, slabs of 81 nodes, halo 1"));
+    CHECK_THAT(r.out, Catch::Contains("rank " + std::to_string(ranks - 1) + ": ") &&
+                          Catch::Contains("peak memory"));
+    check_same_file(one, out);
     const TableSet set = formats::read_hjt(out);
     CHECK(max_difference(set, single) <= 1e-12);
     const auto meta = nlohmann::json::parse(set.metadata_json);
@@ -192,6 +264,9 @@ TEST_CASE("mpi build --decompose: SL with a bounded first axis and exit cost on 
   INFO(r.out);
   REQUIRE(r.exit_code == 0);
   CHECK(max_difference(formats::read_hjt(out), single) <= 1e-12);
+  const auto one = (dir / "d1.hjt").string();
+  REQUIRE(run_command(cli() + " build -q " + spec + " -o " + one + " --decompose").exit_code == 0);
+  check_same_file(one, out);
 }
 
 TEST_CASE("mpi build --decompose: WENO5 level set with a periodic first axis on 2 and 3 ranks",
@@ -207,7 +282,8 @@ TEST_CASE("mpi build --decompose: WENO5 level set with a periodic first axis on 
     INFO(r.out);
     REQUIRE(r.exit_code == 0);
     CHECK_THAT(r.out, Catch::Contains("halo 3"));
-    CHECK(max_difference(formats::read_hjt(out), single) <= 1e-12);
+    CHECK(max_difference(formats::read_hjt(out), single) == 0.0);
+    check_same_file((dir / "single.hjt").string(), out);
   }
 }
 
@@ -225,4 +301,54 @@ TEST_CASE("mpi build --decompose: policy iteration and too many ranks are refuse
   r = run_command(mpi(6) + " build " + ls + " -o " + (dir / "l.hjt").string() + " --decompose");
   CHECK(r.exit_code != 0);
   CHECK_THAT(r.out, Catch::Contains("the halo needs 3 slabs") && Catch::Contains("owns only 2"));
+}
+
+TEST_CASE("mpi slab writer: 2 and 3 ranks write the bytes of write_container (float64, float32)",
+          "[distributed][writer]") {
+  for (const char* type : {"float64", "float32"})
+    for (int ranks : {2, 3}) {
+      TempDir dir;
+      const auto r = run_command(std::string(HJTAB_MPIEXEC) + " -n " + std::to_string(ranks) +
+                                 " --oversubscribe --allow-run-as-root " + HJTAB_SLAB_PROBE + " " +
+                                 dir.path().string() + " " + type);
+      INFO(r.out);
+      REQUIRE(r.exit_code == 0);
+      const RawFile ref = read_raw((dir / "reference.hjt").string());
+      const RawFile got = read_raw((dir / "slabs.hjt").string());
+      CHECK(got.bytes.size() == ref.bytes.size());
+      CHECK(got.bytes == ref.bytes);  // cmp
+      CHECK(formats::read_hjt(dir / "slabs.hjt").table(2).values.size() == 7 * 5 * 4);
+      std::size_t others = 0;  // nothing left beside them (the temporary was renamed)
+      for (const auto& e : std::filesystem::directory_iterator(dir.path())) others += 1;
+      CHECK(others == 2);
+    }
+}
+
+TEST_CASE("mpi build --decompose: a failing situation leaves no output, --resume finishes",
+          "[distributed][decompose]") {
+  TempDir dir;
+  std::string text = kSlSpec;
+  text.replace(text.find("[0.8, 1.0, 1.2, 1.5, 2.0]"), 25, "[0.8, 2.0, 1.5]");
+  const auto sl = write_spec(dir, text, "sl.toml");
+  const auto one = (dir / "d1.hjt").string();
+  REQUIRE(run_command(cli() + " build -q " + sl + " -o " + one + " --decompose --float32")
+              .exit_code == 0);
+  const auto out = (dir / "d.hjt").string();
+  auto r = run_command("HJTAB_TEST_FAIL_SITUATION=1 " + mpi(2) + " build " + sl + " -o " + out +
+                       " --decompose --float32");
+  INFO(r.out);
+  CHECK(r.exit_code != 0);
+  CHECK_THAT(r.out, Catch::Contains("HJTAB_TEST_FAIL_SITUATION"));
+  CHECK_FALSE(std::filesystem::exists(out));
+  std::size_t stray = 0;  // no temporary beside the output
+  for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+    stray += e.path().filename().string().find(".tmp") != std::string::npos;
+  CHECK(stray == 0);
+  CHECK(std::filesystem::exists(out + ".parts/situation-00000.hjt"));
+  r = run_command(mpi(3) + " build " + sl + " -o " + out + " --decompose --float32 --resume");
+  INFO(r.out);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("(1 resumed)"));
+  check_same_file(one, out);
+  CHECK_FALSE(std::filesystem::exists(out + ".parts"));
 }
