@@ -16,9 +16,9 @@ module load openmpi 2>/dev/null || true   # site-specific; hjtab must be built a
 export OMP_NUM_THREADS=${SLURM_CPUS_PER_TASK}
 export OMP_PROC_BIND=close OMP_PLACES=cores
 HJTAB=${HJTAB:-$HOME/hjtab/build/cli/hjtab}
-WORK=${WORK:-$PWD}                     # a shared file system: rank 0 writes OUT.parts/ here
+WORK=${WORK:-$PWD}                     # a shared file system: OUT.parts/ and OUT.hjt go here
 
-# 1. Hundreds of typified situations: rank 0 hands them out, ranks 1.. solve them. Run again
+# 1. Hundreds of typified situations: rank 0 hands them out, every rank solves them. Run again
 #    with --resume after a time limit or a failure: finished situations are kept in OUT.parts/.
 srun --mpi=pmix "$HJTAB" build "$WORK/catalogue.toml" -o "$WORK/catalogue.hjt" --resume
 
