@@ -6,6 +6,7 @@
 #include <xxhash.h>
 
 #include <cstring>
+#include <stdexcept>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -91,11 +92,17 @@ void write_slab_container(hjb::SlabComm& comm, const SlabFileOpener& open, const
     const std::size_t size = value_size(e.codec);
     out.clear();
     source.clear();
-    fill(j, out, source);
+    // One rank's failure here (a checkpoint it cannot read) must end the job, not leave the
+    // others in the next collective: std::runtime_error, which build_mpi turns into MPI_Abort.
+    try {
+      fill(j, out, source);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(path.string() + ": rank " + std::to_string(comm.rank()) + ": " +
+                               e.what());
+    }
     if (out.size() != count * size)
-      throw Error(ErrorCode::kInvalidArgument, "slab writer: a slab of " + std::to_string(out.size()) +
-                                                   " bytes, expected " +
-                                                   std::to_string(count * size));
+      throw std::runtime_error("slab writer: a slab of " + std::to_string(out.size()) +
+                               " bytes, expected " + std::to_string(count * size));
     file->write_all(e.offset + first * size, out.data(), out.size());
     if (last) {  // the padding after the payload, so the file reaches its length without holes
       const std::uint64_t end = e.offset + e.length;

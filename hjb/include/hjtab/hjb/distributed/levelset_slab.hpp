@@ -85,6 +85,13 @@ class SlabEngine {
   int threads() const { return threads_; }
   const R* owned_phi() const { return phi_.data() + off_; }
   std::size_t owned_nodes() const { return own_; }
+  // Frees the derivative and stage arrays once the march is done (the owned copy then adds
+  // nothing to the peak memory).
+  void release_work() {
+    for (std::size_t a = 0; a < D; ++a) std::vector<R>().swap(dl_[a]), std::vector<R>().swap(dr_[a]);
+    std::vector<R>().swap(stage_);
+    std::vector<R>().swap(scratch_);
+  }
 
   void step(R h) {
     switch (opt_.integrator) {
@@ -407,6 +414,7 @@ LevelSetResult solve_levelset_slab(const Model& model, const LevelSetProblem& pr
   s.min_value = -comm.max(-lowest);
   s.negative_nodes = static_cast<std::size_t>(comm.sum(negative));
   for (std::size_t d = 0; d < D; ++d) s.alpha.push_back(engine.alpha()[d]);
+  engine.release_work();
   res.values.emplace_back(phi, phi + n);
   if (ttr) res.time_to_reach = std::move(reach);
   return res;

@@ -377,12 +377,12 @@ std::vector<double> solve_semi_lagrangian_slab(const M& model, const Grid& grid,
                                  static_cast<double>(s.control_count()) *
                                  static_cast<double>(summary.iterations);
   const SlabLayout& l = s.layout();
-  v.erase(v.begin() + static_cast<long>((l.halo + l.owned()) * l.slab), v.end());
-  v.erase(v.begin(), v.begin() + static_cast<long>(l.halo * l.slab));
-  v.shrink_to_fit();
+  std::vector<double>().swap(next);  // so the owned copy adds nothing to the peak memory
+  const auto owned = v.begin() + static_cast<long>(l.halo * l.slab);
+  std::vector<double> out(owned, owned + static_cast<long>(l.owned() * l.slab));
   summary.wall_seconds =
       comm.max(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  return v;
+  return out;
 }
 
 }  // namespace hjtab::hjb
