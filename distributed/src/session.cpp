@@ -1,5 +1,5 @@
 // MPI session and the slab communicator: neighbour halo exchange (periodic wrap from the last
-// rank to the first), allreduce and a slab-typed gather to rank 0.
+// rank to the first), allreduce, broadcast and the neighbour messages of the slab writer.
 #include <mpi.h>
 
 #include <cstdint>
@@ -130,28 +130,6 @@ void MpiSlabComm::send_right(const std::vector<unsigned char>& bytes) {
   if (rank_ + 1 < size_)
     MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_UNSIGNED_CHAR, rank_ + 1, kRelay,
              MPI_COMM_WORLD);
-}
-
-std::vector<double> MpiSlabComm::gather(const double* owned, const hjb::SlabLayout& l) {
-  SlabType t(l.slab);
-  std::vector<int> counts, displs;
-  std::vector<double> all;
-  if (rank_ == 0) {
-    counts.resize(static_cast<std::size_t>(size_));
-    displs.resize(counts.size());
-    const std::size_t base = l.n0 / static_cast<std::size_t>(size_),
-                      extra = l.n0 % static_cast<std::size_t>(size_);
-    int at = 0;
-    for (std::size_t q = 0; q < counts.size(); ++q) {
-      counts[q] = static_cast<int>(base + (q < extra ? 1 : 0));
-      displs[q] = at;
-      at += counts[q];
-    }
-    all.resize(l.n0 * l.slab);
-  }
-  MPI_Gatherv(owned, static_cast<int>(l.owned()), t.type, all.data(), counts.data(),
-              displs.data(), t.type, 0, MPI_COMM_WORLD);
-  return all;
 }
 
 }  // namespace hjtab::distributed

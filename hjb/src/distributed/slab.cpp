@@ -64,8 +64,4 @@ void SerialSlabComm::exchange(double* window, const SlabLayout& l) {
   }
 }
 
-std::vector<double> SerialSlabComm::gather(const double* owned, const SlabLayout& l) {
-  return std::vector<double>(owned, owned + l.owned() * l.slab);
-}
-
 }  // namespace hjtab::hjb

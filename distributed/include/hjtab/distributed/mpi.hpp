@@ -35,7 +35,8 @@ class Session {
   int rank_ = 0, size_ = 1;
 };
 
-// SlabComm over MPI_COMM_WORLD: halo exchange with the neighbour ranks, allreduce, gather.
+// SlabComm over MPI_COMM_WORLD: halo exchange with the neighbour ranks, allreduce, broadcast,
+// neighbour shift and the rank-order relay (no gather: no rank ever holds the whole grid).
 class MpiSlabComm final : public hjb::SlabComm {
  public:
   explicit MpiSlabComm(const Session& session) : rank_(session.rank()), size_(session.size()) {}
@@ -44,7 +45,6 @@ class MpiSlabComm final : public hjb::SlabComm {
   double max(double value) override;
   double sum(double value) override;
   void exchange(double* window, const hjb::SlabLayout& layout) override;
-  std::vector<double> gather(const double* owned, const hjb::SlabLayout& layout) override;
   void broadcast(std::vector<unsigned char>& bytes, int root) override;
   std::vector<unsigned char> shift_right(const std::vector<unsigned char>& bytes) override;
   void receive_left(std::vector<unsigned char>& bytes) override;

@@ -42,9 +42,6 @@ class SlabComm {
   // Fills the halo slabs of `window` (layout.window() slabs) from the neighbours' owned slabs;
   // a periodic axis wraps from the last rank to the first. Non-periodic outer halos are untouched.
   virtual void exchange(double* window, const SlabLayout& layout) = 0;
-  // Every rank's owned slabs, in slab order, on rank 0 (empty elsewhere). Holds the whole grid on
-  // rank 0: tests only; builds write slabs in parallel instead (cli/src/slab_writer.cpp).
-  virtual std::vector<double> gather(const double* owned, const SlabLayout& layout) = 0;
   // Rank `root`'s bytes on every rank (resized).
   virtual void broadcast(std::vector<unsigned char>& bytes, int root) = 0;
   // Sends `bytes` to rank + 1 and returns what rank - 1 sent (empty on rank 0; the last rank
@@ -76,7 +73,6 @@ class SerialSlabComm final : public SlabComm {
   double max(double value) override { return value; }
   double sum(double value) override { return value; }
   void exchange(double* window, const SlabLayout& layout) override;
-  std::vector<double> gather(const double* owned, const SlabLayout& layout) override;
   void broadcast(std::vector<unsigned char>&, int) override {}
   std::vector<unsigned char> shift_right(const std::vector<unsigned char>&) override { return {}; }
   void receive_left(std::vector<unsigned char>&) override {}
