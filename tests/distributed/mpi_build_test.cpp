@@ -352,3 +352,45 @@ TEST_CASE("mpi build --decompose: a failing situation leaves no output, --resume
   check_same_file(one, out);
   CHECK_FALSE(std::filesystem::exists(out + ".parts"));
 }
+
+TEST_CASE("mpi build --decompose: a cost table's Lipschitz constant across every slab boundary",
+          "[distributed][decompose]") {
+  // 6 ranks of one x-slab each: every axis-0 difference crosses ranks (shift_right), and the
+  // stored outside slope (the Lipschitz constant of a cost table) must still be the grid's.
+  TempDir dir;
+  std::string text = kDubinsSpec;
+  auto swap = [&](const std::string& from, const std::string& to) {
+    REQUIRE(text.find(from) != std::string::npos);
+    text.replace(text.find(from), from.size(), to);
+  };
+  swap("n = 12 }, { name = \"y\"", "n = 6 }, { name = \"y\"");
+  swap("kind = \"minimum_time\"", "kind = \"finite_horizon\"\nhorizon = 0.5");
+  swap("target = { center = [0.5, 0.0], radius = 0.5 }",
+       "q_terminal = [1.0, 2.0, 0.0]\nx_ref = [0.3, 0.0, 0.0]");
+  const auto spec = write_spec(dir, text, "fh.toml");
+  const auto one = (dir / "d1.hjt").string();
+  auto r = run_command(cli() + " build -q " + spec + " -o " + one + " --decompose");
+  INFO(text << r.out);
+  REQUIRE(r.exit_code == 0);
+  const auto out = (dir / "d6.hjt").string();
+  r = run_command(mpi(6) + " build " + spec + " -o " + out + " --decompose");
+  INFO(r.out);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("6 ranks, slabs of 132 nodes, halo 1"));
+  check_same_file(one, out);
+  // The constant from the values, as lipschitz_estimate defines it (non-periodic axes x, y).
+  const TableSet set = formats::read_hjt(out);
+  const auto& v = set.table(0).values;
+  const Grid& g = set.grid();
+  double sum = 0.0;
+  for (std::size_t k : {0u, 1u}) {
+    const std::size_t st = g.stride(k), n = g.axis(k).n;
+    double lk = 0.0;
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if ((i / st) % n + 1 < n) lk = std::max(lk, std::abs(v[i + st] - v[i]));
+    lk /= g.axis(k).spacing();
+    sum += lk * lk;
+  }
+  CHECK(set.outside_slope == Approx(std::sqrt(sum)).epsilon(1e-15));
+  CHECK(set.outside_slope > 1.0);
+}
