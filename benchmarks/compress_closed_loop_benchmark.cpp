@@ -19,6 +19,7 @@
 #include "hjtab/hjb/models.hpp"
 #include "hjtab/hjtab.h"
 #include "support/fields.hpp"
+#include "support/unicycle_arc.hpp"
 #include "table_internal.h"  // tile_decode_count: the controller's private caches included
 
 namespace {
@@ -109,14 +110,23 @@ Fixture& fixture() {
   return f;
 }
 
-// The exact unicycle arc over d seconds at speed u and turn rate r.
+// The exact unicycle arc over d seconds at speed u and turn rate r, heading wrapped.
 void pose_plant(double* s, double u, double r, double d) {
-  const double lx = std::abs(r) < 1e-12 ? u * d : u / r * std::sin(r * d);
-  const double ly = std::abs(r) < 1e-12 ? 0.0 : u / r * (1 - std::cos(r * d));
-  const double c = std::cos(s[2]), sn = std::sin(s[2]);
-  s[0] += c * lx - sn * ly;
-  s[1] += sn * lx + c * ly;
-  s[2] = std::remainder(s[2] + r * d, 2 * M_PI);
+  test::unicycle_arc(s, u, r, d);
+  s[2] = std::remainder(s[2], 2 * M_PI);
+}
+
+// One closed loop from s until within 0.1 m of the 0.5 m target disk at (cx, cy) or 30 s: the
+// steps taken.
+int fly(hjt_controller* c, const Fixture& f, double cx, double cy, double* s, double& sink) {
+  int n = 0;
+  for (; n < static_cast<int>(30.0 / f.dt) && std::hypot(s[0] - cx, s[1] - cy) > 0.6; ++n) {
+    hjt_asmpc_out out;
+    hjt_asmpc_step(c, s, &out);
+    sink += out.value;
+    pose_plant(s, out.control[0], out.control[1], f.dt);
+  }
+  return n;
 }
 
 // One iteration: one closed loop from the next start with a fresh controller (cold tile caches:
@@ -138,13 +148,7 @@ void BM_closed_loop(benchmark::State& state, const char* name) {
     k = (k + 1) % f.starts.size();
     const std::uint64_t d0 = detail::tile_decode_count();
     state.ResumeTiming();
-    int n = 0;
-    for (; n < static_cast<int>(30.0 / f.dt) && std::hypot(s[0] - cx, s[1] - cy) > 0.6; ++n) {
-      hjt_asmpc_out out;
-      hjt_asmpc_step(c, s, &out);
-      sink += out.value;
-      pose_plant(s, out.control[0], out.control[1], f.dt);
-    }
+    const int n = fly(c, f, cx, cy, s, sink);
     state.PauseTiming();
     decodes += detail::tile_decode_count() - d0;
     steps += static_cast<std::uint64_t>(n);
@@ -185,13 +189,7 @@ void BM_closed_loop_warm(benchmark::State& state, const char* name, std::uint32_
   for (auto _ : state) {
     double s[3] = {f.starts[k][0], f.starts[k][1], f.starts[k][2]};
     k = (k + 1) % f.starts.size();
-    int n = 0;
-    for (; n < static_cast<int>(30.0 / f.dt) && std::hypot(s[0] - cx, s[1] - cy) > 0.6; ++n) {
-      hjt_asmpc_out out;
-      hjt_asmpc_step(c, s, &out);
-      sink += out.value;
-      pose_plant(s, out.control[0], out.control[1], f.dt);
-    }
+    const int n = fly(c, f, cx, cy, s, sink);
     steps += static_cast<std::uint64_t>(n);
   }
   benchmark::DoNotOptimize(sink);

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "controller_support.hpp"
+#include "support/unicycle_arc.hpp"
 #include "hjtab/hjb/models.hpp"
 #include "hjtab/hjb/semi_lagrangian.hpp"
 
@@ -12,14 +13,7 @@ using namespace hjtab;
 
 namespace {
 
-void pose_plant(double* s, double u, double r, double d) {
-  const double lx = std::abs(r) < 1e-12 ? u * d : u / r * std::sin(r * d);
-  const double ly = std::abs(r) < 1e-12 ? 0.0 : u / r * (1 - std::cos(r * d));
-  const double c = std::cos(s[2]), sn = std::sin(s[2]);
-  s[0] += c * lx - sn * ly;
-  s[1] += sn * lx + c * ly;
-  s[2] += r * d;
-}
+void pose_plant(double* s, double u, double r, double d) { test::unicycle_arc(s, u, r, d); }
 
 template <class M>
 void solved_closed_loop(const M& model, double half, std::vector<std::size_t> samples, double delta,
