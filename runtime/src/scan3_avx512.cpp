@@ -127,19 +127,14 @@ HJT_AVX512 Best kernel8(const hjt_controller* c, const KArgs& k, const T* v, con
   const bool obstacles = c->obstacle_count > 0 && f.planar;
   __m512d best_v = _mm512_set1_pd(INFINITY), best_j = _mm512_setzero_pd();
   const double* in[7];
-  for (int a = 0; a < 3; ++a) in[2 * a] = k.ax[a].e1, in[2 * a + 1] = k.ax[a].e2;
-  in[6] = k.cost;
+  kernel_inputs(k, in);
   std::uint32_t j0 = 0;
   for (; j0 + 8 <= k.P; j0 += 8)
     lanes8<T, Out, Store, S>(c, k, v, f, obstacles, in, j0, j0, 8, best_v, best_j, scores);
-  if (j0 < k.P) {  // the tail, padded with copies of the last point
+  if (j0 < k.P) {
     double pad[7][8];
     const double* tail[7];
-    const std::uint32_t valid = k.P - j0;
-    for (int q = 0; q < 7; ++q) {
-      for (std::uint32_t l = 0; l < 8; ++l) pad[q][l] = in[q][j0 + (l < valid ? l : valid - 1)];
-      tail[q] = pad[q];
-    }
+    const std::uint32_t valid = pad_tail(in, j0, k.P, pad, tail);
     lanes8<T, Out, Store, S>(c, k, v, f, obstacles, tail, 0, j0, valid, best_v, best_j, scores);
   }
   alignas(64) double bv[8], bj[8];

@@ -44,6 +44,25 @@ Best scan3_run(const hjt_controller* c, const KArgs& k, const float* v, const Fr
 // previous level.
 int scan3_simd_level(int level);
 
+// The point kernels' per-point inputs: e1, e2 of each axis (in[0..5]) and the running cost (in[6]).
+inline void kernel_inputs(const KArgs& k, const double* in[7]) {
+  for (int a = 0; a < 3; ++a) in[2 * a] = k.ax[a].e1, in[2 * a + 1] = k.ax[a].e2;
+  in[6] = k.cost;
+}
+
+// The last, partial lane block: points [j0, P) of each input copied into pad, the last point
+// repeated to N lanes, tail pointed at them; returns how many lanes are real.
+template <int N>
+inline std::uint32_t pad_tail(const double* const* in, std::uint32_t j0, std::uint32_t P,
+                              double (&pad)[7][N], const double* tail[7]) {
+  const std::uint32_t valid = P - j0;
+  for (int q = 0; q < 7; ++q) {
+    for (std::uint32_t l = 0; l < N; ++l) pad[q][l] = in[q][j0 + (l < valid ? l : valid - 1)];
+    tail[q] = pad[q];
+  }
+  return valid;
+}
+
 // The scalar tail of a lane block: lane l (point index(l)) gets its obstacle penalties and is
 // stored when Store; lanes from `valid` on score +inf.
 template <bool Store, int N, typename Index>

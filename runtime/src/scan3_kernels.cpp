@@ -89,22 +89,17 @@ Best kernel(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f,
   VD best_v = VD{} + INFINITY;
   VL best_j = {};
   const double* in[7];
+  kernel_inputs(k, in);
+  const double* at[7];
   std::uint32_t j0 = 0;
   for (; j0 + kW <= k.P; j0 += kW) {
-    for (int a = 0; a < 3; ++a) in[2 * a] = k.ax[a].e1 + j0, in[2 * a + 1] = k.ax[a].e2 + j0;
-    in[6] = k.cost + j0;
-    lanes<T, Out, Store>(c, k, v, f, obstacles, in, j0, kW, best_v, best_j, scores);
+    for (int q = 0; q < 7; ++q) at[q] = in[q] + j0;
+    lanes<T, Out, Store>(c, k, v, f, obstacles, at, j0, kW, best_v, best_j, scores);
   }
-  if (j0 < k.P) {  // the tail, padded with copies of the last point
+  if (j0 < k.P) {
     double pad[7][kW];
-    const std::uint32_t valid = k.P - j0;
-    for (int q = 0; q < 7; ++q) {
-      const double* src = q < 6 ? (q % 2 ? k.ax[q / 2].e2 : k.ax[q / 2].e1) : k.cost;
-      for (int l = 0; l < kW; ++l)
-        pad[q][l] = src[j0 + (static_cast<std::uint32_t>(l) < valid ? l : valid - 1)];
-      in[q] = pad[q];
-    }
-    lanes<T, Out, Store>(c, k, v, f, obstacles, in, j0, valid, best_v, best_j, scores);
+    const std::uint32_t valid = pad_tail(in, j0, k.P, pad, at);
+    lanes<T, Out, Store>(c, k, v, f, obstacles, at, j0, valid, best_v, best_j, scores);
   }
   double bv[kW], bj[kW];
   for (int l = 0; l < kW; ++l) bv[l] = best_v[l], bj[l] = static_cast<double>(best_j[l]);
@@ -223,19 +218,14 @@ __attribute__((target("avx2"))) Best kernel4(const hjt_controller* c, const KArg
   const bool obstacles = c->obstacle_count > 0 && f.planar;
   __m256d best_v = _mm256_set1_pd(INFINITY), best_j = _mm256_setzero_pd();
   const double* in[7];
-  for (int a = 0; a < 3; ++a) in[2 * a] = k.ax[a].e1, in[2 * a + 1] = k.ax[a].e2;
-  in[6] = k.cost;
+  kernel_inputs(k, in);
   std::uint32_t j0 = 0;
   for (; j0 + 4 <= k.P; j0 += 4)
     lanes4<T, Out, Store, S>(c, k, v, f, obstacles, in, j0, j0, 4, best_v, best_j, scores);
-  if (j0 < k.P) {  // the tail, padded with copies of the last point
+  if (j0 < k.P) {
     double pad[7][4];
     const double* tail[7];
-    const std::uint32_t valid = k.P - j0;
-    for (int q = 0; q < 7; ++q) {
-      for (std::uint32_t l = 0; l < 4; ++l) pad[q][l] = in[q][j0 + (l < valid ? l : valid - 1)];
-      tail[q] = pad[q];
-    }
+    const std::uint32_t valid = pad_tail(in, j0, k.P, pad, tail);
     lanes4<T, Out, Store, S>(c, k, v, f, obstacles, tail, 0, j0, valid, best_v, best_j, scores);
   }
   alignas(32) double bv[4], bj[4];
