@@ -137,13 +137,13 @@ void BM_asmpc_step(benchmark::State& state) {
 BENCHMARK(BM_asmpc_step)->ArgsProduct({{0, 1, 2}, {kRawF64, kRawF32, kTiled, kBlockq}})->Unit(benchmark::kMicrosecond);
 
 struct Percentiles {
-  double median, p99, p999, max;
+  double median, p99, p999, p9995, max;
 };
 
 Percentiles percentiles(std::vector<double> t) {
   std::sort(t.begin(), t.end());
   auto at = [&](double q) { return t[std::min(t.size() - 1, static_cast<std::size_t>(q * t.size()))]; };
-  return {at(0.5), at(0.99), at(0.999), t.back()};
+  return {at(0.5), at(0.99), at(0.999), at(0.9995), t.back()};
 }
 
 double cpu_us(clockid_t clock) {
@@ -237,9 +237,6 @@ void tail_study() {
   };
   auto report = [&](const char* what, double seconds) {
     const Percentiles p = percentiles(t);
-    std::vector<double> s = t;
-    std::sort(s.begin(), s.end());
-    const double p9995 = s[static_cast<std::size_t>(0.9995 * kSteps)];
     std::size_t slow = 0;
     std::vector<double> gaps;
     double last = -1;
@@ -252,10 +249,9 @@ void tail_study() {
     std::sort(gaps.begin(), gaps.end());
     std::size_t near_tick = 0;  // gaps within 0.3 ms of a multiple of the 4 ms tick
     for (double g : gaps) near_tick += std::abs(g - 4.0 * std::round(g / 4.0)) < 0.3 && g > 3.0;
-    std::printf("| %s | %.3f | %.3f | %.3f | %.3f | %.1f | %zu | %.0f | %s%.2f ms | %zu of %zu |\n", what,
-                p.median, p.p99, p.p999, p9995, p.max, slow, slow / seconds,
-                gaps.empty() ? "" : "", gaps.empty() ? 0.0 : gaps[gaps.size() / 2], near_tick,
-                gaps.size());
+    std::printf("| %s | %.3f | %.3f | %.3f | %.3f | %.1f | %zu | %.0f | %.2f ms | %zu of %zu |\n", what,
+                p.median, p.p99, p.p999, p.p9995, p.max, slow, slow / seconds,
+                gaps.empty() ? 0.0 : gaps[gaps.size() / 2], near_tick, gaps.size());
   };
   std::printf("| workload | median [us] | p99 [us] | p99.9 [us] | p99.95 [us] | max [us] | steps > 3x median | per second | median gap | gaps at n x 4 ms |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
