@@ -30,3 +30,41 @@ const char* to_string(SimdLevel level);
 #define HJTAB_TARGET_AVX512
 #define HJTAB_TARGET_AVX2
 #endif
+
+#include <cstddef>
+
+namespace hjtab::detail {
+
+// The per-line dispatch the level-set engines share (one process and slabs): Derived's
+// always-inline line_body compiled once per vector level, the level picked per line at run time.
+// Derived befriends this class so line_body can stay private.
+template <class Derived, class R>
+class LineDispatch {
+ protected:
+  template <bool kLocal, bool kTube>
+  HJTAB_TARGET_AVX512 void line_avx512(std::size_t l, const R* in, const R* base, R* out, R wa,
+                                       R wb, R h) const {
+    self().template line_body<kLocal, kTube>(l, in, base, out, wa, wb, h);
+  }
+  template <bool kLocal, bool kTube>
+  HJTAB_TARGET_AVX2 void line_avx2(std::size_t l, const R* in, const R* base, R* out, R wa, R wb,
+                                   R h) const {
+    self().template line_body<kLocal, kTube>(l, in, base, out, wa, wb, h);
+  }
+  template <bool kLocal, bool kTube>
+  void line(std::size_t l, const R* in, const R* base, R* out, R wa, R wb, R h) const {
+    switch (simd_level()) {
+      case SimdLevel::kAvx512:
+        return line_avx512<kLocal, kTube>(l, in, base, out, wa, wb, h);
+      case SimdLevel::kAvx2:
+        return line_avx2<kLocal, kTube>(l, in, base, out, wa, wb, h);
+      default:
+        return self().template line_body<kLocal, kTube>(l, in, base, out, wa, wb, h);
+    }
+  }
+
+ private:
+  const Derived& self() const { return static_cast<const Derived&>(*this); }
+};
+
+}  // namespace hjtab::detail

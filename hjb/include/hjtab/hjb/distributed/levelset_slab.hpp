@@ -31,7 +31,9 @@ namespace detail {
 inline constexpr std::size_t kStencilHalo = 3;  // WENO5 reads nodes c-2..c+3 of a window c
 
 template <class Kernel, std::size_t D>
-class SlabEngine {
+class SlabEngine : private ::hjtab::detail::LineDispatch<SlabEngine<Kernel, D>, double> {
+  friend class ::hjtab::detail::LineDispatch<SlabEngine, double>;  // compiles line_body per level
+
  public:
   using R = double;
 
@@ -277,28 +279,6 @@ class SlabEngine {
     }
   }
 
-  // The vector-level variants of detail::Engine: slab and one-process solves agree to the bit.
-  template <bool kLocal, bool kTube>
-  HJTAB_TARGET_AVX512 void line_avx512(std::size_t l, const R* in, const R* base, R* out, R wa,
-                                       R wb, R h) const {
-    line_body<kLocal, kTube>(l, in, base, out, wa, wb, h);
-  }
-  template <bool kLocal, bool kTube>
-  HJTAB_TARGET_AVX2 void line_avx2(std::size_t l, const R* in, const R* base, R* out, R wa, R wb,
-                                   R h) const {
-    line_body<kLocal, kTube>(l, in, base, out, wa, wb, h);
-  }
-  template <bool kLocal, bool kTube>
-  void line(std::size_t l, const R* in, const R* base, R* out, R wa, R wb, R h) const {
-    switch (simd_level()) {
-      case SimdLevel::kAvx512:
-        return line_avx512<kLocal, kTube>(l, in, base, out, wa, wb, h);
-      case SimdLevel::kAvx2:
-        return line_avx2<kLocal, kTube>(l, in, base, out, wa, wb, h);
-      default:
-        return line_body<kLocal, kTube>(l, in, base, out, wa, wb, h);
-    }
-  }
 
   void stage(R* in, const R* base, R* out, R wa, R wb, R h) {
     comm_.exchange(in, l_);
@@ -313,14 +293,14 @@ class SlabEngine {
       for (std::size_t l = 0; l < lines; ++l) {
         if (local) {
           if (tube)
-            line<true, true>(l, in, base, out, wa, wb, h);
+            this->template line<true, true>(l, in, base, out, wa, wb, h);
           else
-            line<true, false>(l, in, base, out, wa, wb, h);
+            this->template line<true, false>(l, in, base, out, wa, wb, h);
         } else {
           if (tube)
-            line<false, true>(l, in, base, out, wa, wb, h);
+            this->template line<false, true>(l, in, base, out, wa, wb, h);
           else
-            line<false, false>(l, in, base, out, wa, wb, h);
+            this->template line<false, false>(l, in, base, out, wa, wb, h);
         }
       }
     }

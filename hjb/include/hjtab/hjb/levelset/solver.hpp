@@ -14,6 +14,7 @@
 #include "hjtab/error.hpp"
 #include "hjtab/hjb/levelset/problem.hpp"
 #include "hjtab/hjb/levelset/stencil.hpp"
+#include "hjtab/hjb/simd_dispatch.hpp"
 
 namespace hjtab::levelset {
 namespace detail {
@@ -26,7 +27,9 @@ inline constexpr std::size_t kParallelMinNodes = 16384;
 
 // All buffers are sized here, before the time loop; the loop itself allocates nothing.
 template <class Kernel, class R, std::size_t D>
-class Engine {
+class Engine : private ::hjtab::detail::LineDispatch<Engine<Kernel, R, D>, R> {
+  friend class ::hjtab::detail::LineDispatch<Engine, R>;  // it compiles line_body per vector level
+
  public:
   Engine(const Kernel& kernel, const LevelSetProblem& prob, const LevelSetOptions& opt)
       : k_(kernel), opt_(opt), bc_(prob.resolved_boundary()), threads_(opt.threads) {
@@ -234,28 +237,6 @@ class Engine {
     }
   }
 
-  // line_body compiled for each vector level (see simd_dispatch.hpp), picked per line.
-  template <bool kLocal, bool kTube>
-  HJTAB_TARGET_AVX512 void line_avx512(std::size_t l, const R* in, const R* base, R* out, R wa,
-                                       R wb, R h) const {
-    line_body<kLocal, kTube>(l, in, base, out, wa, wb, h);
-  }
-  template <bool kLocal, bool kTube>
-  HJTAB_TARGET_AVX2 void line_avx2(std::size_t l, const R* in, const R* base, R* out, R wa, R wb,
-                                   R h) const {
-    line_body<kLocal, kTube>(l, in, base, out, wa, wb, h);
-  }
-  template <bool kLocal, bool kTube>
-  void line(std::size_t l, const R* in, const R* base, R* out, R wa, R wb, R h) const {
-    switch (simd_level()) {
-      case SimdLevel::kAvx512:
-        return line_avx512<kLocal, kTube>(l, in, base, out, wa, wb, h);
-      case SimdLevel::kAvx2:
-        return line_avx2<kLocal, kTube>(l, in, base, out, wa, wb, h);
-      default:
-        return line_body<kLocal, kTube>(l, in, base, out, wa, wb, h);
-    }
-  }
 
   // out = wa * base + wb * (in + h * rate(in)); in == out or base == out is allowed.
   void stage(const R* in, const R* base, R* out, R wa, R wb, R h) {
@@ -270,14 +251,14 @@ class Engine {
       for (std::size_t l = 0; l < lines; ++l) {
         if (local) {
           if (tube)
-            line<true, true>(l, in, base, out, wa, wb, h);
+            this->template line<true, true>(l, in, base, out, wa, wb, h);
           else
-            line<true, false>(l, in, base, out, wa, wb, h);
+            this->template line<true, false>(l, in, base, out, wa, wb, h);
         } else {
           if (tube)
-            line<false, true>(l, in, base, out, wa, wb, h);
+            this->template line<false, true>(l, in, base, out, wa, wb, h);
           else
-            line<false, false>(l, in, base, out, wa, wb, h);
+            this->template line<false, false>(l, in, base, out, wa, wb, h);
         }
       }
     }
