@@ -37,6 +37,11 @@ struct Fast3 {
   double* emin;  // cloud_count * state_dim: endpoint ranges, for the per-step bounds
   double* emax;
   double* rxy;  // cloud_count: max planar radius (SE(2) clouds)
+  // SE(2) clouds: each member's planar convex hull, vertices [hull_start[q], hull_start[q + 1])
+  // of hull_x / hull_y, so a step's planar bounds are the rotated cloud's, not its radius'.
+  std::uint32_t* hull_start;
+  double* hull_x;
+  double* hull_y;
   std::uint32_t max_ext[3];
   bool patch;
   std::uint32_t slot_count;  // slots in use: kSlots, or 1 for TILED tables (one tile cache)
@@ -182,6 +187,22 @@ hjt_status fast3_create(hjt_controller* c) {
   F->rxy = static_cast<double*>(std::calloc(C, sizeof(double)));
   if (!F->emin || !F->emax || !F->rxy) return HJT_ERR_NO_MEMORY;
   const bool se2 = v.h.flags == HJT_CLOUD_SE2;
+  if (se2) {
+    F->hull_start = static_cast<std::uint32_t*>(std::malloc((C + 1) * sizeof(std::uint32_t)));
+    F->hull_x = static_cast<double*>(std::malloc(std::uint64_t{C} * P * sizeof(double)));
+    F->hull_y = static_cast<double*>(std::malloc(std::uint64_t{C} * P * sizeof(double)));
+    if (!F->hull_start || !F->hull_x || !F->hull_y) return HJT_ERR_NO_MEMORY;
+    std::uint32_t at = 0;
+    for (std::uint32_t q = 0; q < C; ++q) {
+      F->hull_start[q] = at;
+      const std::uint32_t m = planar_hull(v.endpoints(q, v.h.se2_axes[0]),
+                                          v.endpoints(q, v.h.se2_axes[1]), P, F->hull_x + at,
+                                          F->hull_y + at);
+      if (m == 0 && P > 0) return HJT_ERR_NO_MEMORY;
+      at += m;
+    }
+    F->hull_start[C] = at;
+  }
   double width_state[HJT_MAX_DIMS] = {}, rmax = 0.0;
   for (std::uint32_t q = 0; q < C; ++q) {
     for (std::uint32_t d = 0; d < n; ++d) {
@@ -285,6 +306,7 @@ void fast3_destroy(hjt_controller* c) {
   std::free(F->emin);
   std::free(F->emax);
   std::free(F->rxy);
+  std::free(F->hull_start), std::free(F->hull_x), std::free(F->hull_y);
   std::free(F);
   c->fast3 = nullptr;
 }
@@ -320,9 +342,13 @@ int fast3_scan(const hjt_controller* c, std::uint32_t cloud, const Frame& f, Bes
     const double nn = ra.n;
     if (ra.periodic) x.a -= nn * std::floor(x.a / nn);  // once per step: the base wraps to [0, n)
     double lo, hi;
-    if (fm.e1 != fm.e2) {  // rotated planar coordinate: |b e1 + c e2| <= |(b, c)| r
-      const double half = std::sqrt(x.b * x.b + x.c * x.c) * F->rxy[cloud];
-      lo = x.a - half, hi = x.a + half;
+    if (fm.e1 != fm.e2) {  // rotated planar coordinate (e1 = x, e2 = y): extremes on the hull
+      double plo = INFINITY, phi = -INFINITY;
+      for (std::uint32_t j = F->hull_start[cloud]; j < F->hull_start[cloud + 1]; ++j) {
+        const double s = x.b * F->hull_x[j] + x.c * F->hull_y[j];
+        plo = s < plo ? s : plo, phi = s > phi ? s : phi;
+      }
+      lo = x.a + plo, hi = x.a + phi;
     } else {
       const std::uint64_t d = static_cast<std::uint64_t>(fm.e1 - ends0) / v.h.point_count;
       const double s = x.b + x.c, p = s * F->emin[cloud * n + d], q = s * F->emax[cloud * n + d];

@@ -133,6 +133,20 @@ bool heading_groups_build(const CloudView& v, std::uint32_t cloud, std::uint32_t
   return true;
 }
 
+std::uint32_t planar_hull(const double* x, const double* y, std::uint32_t n, double* hx,
+                          double* hy) {
+  auto* pts = static_cast<Planar*>(std::malloc((n ? n : 1) * sizeof(Planar)));
+  auto* h = static_cast<Planar*>(std::malloc((2 * n + 1) * sizeof(Planar)));
+  std::uint32_t m = 0;
+  if (pts && h) {
+    for (std::uint32_t j = 0; j < n; ++j) pts[j] = {x[j], y[j]};
+    m = hull(pts, n, h);
+    for (std::uint32_t j = 0; j < m; ++j) hx[j] = h[j].x, hy[j] = h[j].y;
+  }
+  std::free(pts), std::free(h);
+  return m;
+}
+
 void heading_groups_free(HeadingGroups& g) {
   std::free(g.start), std::free(g.size), std::free(g.heading);
   std::free(g.dims), std::free(g.cost), std::free(g.index);

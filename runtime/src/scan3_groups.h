@@ -30,4 +30,10 @@ bool heading_groups_build(const CloudView& v, std::uint32_t cloud, std::uint32_t
                           HeadingGroups& g);
 void heading_groups_free(HeadingGroups& g);
 
+// The convex hull of the planar points (x[j], y[j]), j < n, into hx / hy (room for n): its vertex
+// count, or 0 when out of memory (n = 0 gives 0 too). Any linear function of the points takes
+// its extremes on these vertices, which bounds a rotated cloud tightly.
+std::uint32_t planar_hull(const double* x, const double* y, std::uint32_t n, double* hx,
+                          double* hy);
+
 }  // namespace hjtab::detail

@@ -204,3 +204,21 @@ TEST_CASE("a larger tile cache for the fast path changes speed, not the step's r
   CHECK(hjt_controller_create(a.table, &big, &st) == nullptr);
   CHECK(st == HJT_ERR_ARGUMENT);
 }
+
+TEST_CASE("a step's patch spans the rotated cloud, not a disc of its radius",
+          "[runtime][fast_scan]") {
+  // 8-node tiles of 0.25 m cells; the unicycle cloud (v in [0, 1], 1 s) lies ahead of the
+  // vehicle: up to 4 cells forward, 1.9 sideways, +-5.1 heading nodes. At node (8.5, 11.5, 16)
+  // facing +x its box is x 8..13, y 9..14, heading 10..22: tiles {1} x {1} x {1, 2}. A disc of
+  // the cloud's radius would also reach back to x 4.5 and out to y 7.5 (tile 0 of each): 8.
+  test::TempDir dir;
+  Handle h = open_controller(write_table(dir, "tiled.hjt", 2));
+  const double s[3] = {-5.0 + 8.5 * 0.25, -4.0 + 11.5 * 0.25, 0.0};
+  const std::uint64_t before = detail::tile_decode_count();
+  hjt_asmpc_out out;
+  REQUIRE(hjt_asmpc_step(h.ctrl, s, &out) >= 0);
+  CHECK(detail::tile_decode_count() - before == 2);
+  std::vector<double> fast(35);
+  CHECK(detail::asmpc_fast_scores(h.ctrl, s, fast.data()) == detail::kFastPatch);
+  CHECK(detail::tile_decode_count() - before == 2);  // the same box: the patch is reused
+}
