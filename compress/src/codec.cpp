@@ -63,12 +63,13 @@ Encoded encode_one(const Grid& grid, std::span<const double> v, const EncodeOpti
       case Codec::kTiled: {
         std::vector<std::uint32_t> shape = o.tile_shape;
         if (shape.empty() && o.tile > 0) shape = {o.tile};
-        e.payload = encode_tiled(grid, v, o.tolerance, shape);
+        e.payload = encode_tiled(grid, v, o.tolerance, shape, o.tiled_prior);
         hjt_tiled_header h;
         std::memcpy(&h, e.payload.data(), sizeof h);
         params = {{"tile", std::vector<std::uint32_t>(h.tile, h.tile + h.ndim)},
                   {"wrap_axes", h.wrap_axes},
-                  {"step", h.step}};
+                  {"step", h.step},
+                  {"prior", (h.flags & HJT_TILED_PRIOR) != 0}};
       } break;
       case Codec::kBlockq:
         e.payload = encode_blockq(grid, v, o.tolerance, o.block);

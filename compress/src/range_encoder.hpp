@@ -19,7 +19,12 @@ using hjtab::detail::ResidualModel;
 class RangeEncoder {
  public:
   explicit RangeEncoder(std::vector<unsigned char>& out) : out_(out) {}
+  // Counts each context's bits into counts[prob - base] (training a prior); null: no counting.
+  void count_into(const std::uint16_t* base, std::uint32_t (*counts)[2]) {
+    count_base_ = base, counts_ = counts;
+  }
   void bit(std::uint16_t& prob, std::uint32_t b) {
+    if (counts_) ++counts_[&prob - count_base_][b];
     const std::uint32_t bound = (range_ >> kProbBits) * prob;
     if (b == 0) {
       range_ = bound;
@@ -63,6 +68,8 @@ class RangeEncoder {
     low_ = (low_ & 0x00FFFFFFu) << 8;
   }
   std::vector<unsigned char>& out_;
+  const std::uint16_t* count_base_ = nullptr;
+  std::uint32_t (*counts_)[2] = nullptr;
   std::uint64_t low_ = 0;
   std::uint32_t range_ = 0xFFFFFFFFu;
   unsigned char cache_ = 0;

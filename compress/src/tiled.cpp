@@ -1,5 +1,7 @@
 // TILED encoder: independent tiles, multilevel interpolation predictor, quantisation with a step
 // of 2 eps, adaptive binary range coding of the residuals (layout in docs/format.md).
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 
@@ -17,9 +19,13 @@ using detail::Box;
 constexpr std::uint32_t kDefaultEdge = 17, kWholePeriodicMax = 64;
 constexpr double kEscapeBound = 1125899906842624.0;  // 2^50: larger residuals are sent verbatim
 
+using Counts = std::vector<std::array<std::uint32_t, 2>>;
+
 std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, std::uint32_t wrap,
                                        const std::vector<double>& orig, double tol, double step,
-                                       int predictor, int scheme) {
+                                       int predictor, int scheme,
+                                       const detail::ResidualModel* prior = nullptr,
+                                       Counts* counts = nullptr) {
   std::vector<unsigned char> out{static_cast<unsigned char>(predictor | (scheme << 2))};
   double steps[hjtab::detail::kMaxLevels], inv[hjtab::detail::kMaxLevels];
   hjtab::detail::level_steps(step, scheme, steps);
@@ -27,6 +33,10 @@ std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, std::uint3
   detail::RangeEncoder re(out);
   detail::ResidualModel model;
   model.reset();
+  if (prior) model = *prior;
+  if (counts)
+    re.count_into(&model.zero[0][0][0],
+                  reinterpret_cast<std::uint32_t(*)[2]>(counts->data()));
   hjtab::detail::ResidualContext ctx{0, 0, 0, 0};
   std::int64_t str[HJT_MAX_DIMS];
   std::int64_t s = 1;
@@ -58,6 +68,71 @@ std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, std::uint3
   return out;
 }
 
+// Codes the tiles of one TILED payload.
+struct TileCoder {
+  const Grid& grid;
+  std::span<const double> v;
+  const std::vector<Box>& boxes;
+  const std::uint32_t* n;
+  const hjt_tiled_header& h;
+  double tol;
+
+  std::vector<unsigned char> tile(std::size_t b, int mode, const detail::ResidualModel* prior,
+                                  Counts* counts = nullptr) const {
+    const std::vector<double> orig = detail::gather(grid, boxes[b], v.data());
+    const std::uint32_t wrap = hjtab::detail::wrap_mask(h.ndim, boxes[b].ext, n, h.wrap_axes);
+    return encode_tile(grid.ndim(), boxes[b], wrap, orig, tol, h.step,
+                       mode % hjtab::detail::kPredictors, mode / hjtab::detail::kPredictors, prior,
+                       counts);
+  }
+  // Every tile, each with every predictor and step scheme; the smallest stream wins (the tile's
+  // mode byte records which, `modes` too).
+  std::vector<std::vector<unsigned char>> all(const detail::ResidualModel* prior,
+                                              std::vector<int>& modes) const {
+    std::vector<std::vector<unsigned char>> streams(boxes.size());
+    for (std::size_t b = 0; b < boxes.size(); ++b)
+      for (int mode = 0; mode < hjtab::detail::kPredictors * hjtab::detail::kStepSchemes; ++mode) {
+        auto s = tile(b, mode, prior);
+        if (mode == 0 || s.size() < streams[b].size()) streams[b] = std::move(s), modes[b] = mode;
+      }
+    return streams;
+  }
+};
+
+std::size_t total(const std::vector<std::vector<unsigned char>>& streams) {
+  std::size_t t = 0;
+  for (const auto& s : streams) t += s.size();
+  return t;
+}
+
+// The prior block (docs/format.md, HJT_TILED_PRIOR) from counts of each probability's decisions,
+// and the model it decodes to. Probabilities decided fewer than kPriorMinCount times in the whole
+// table keep even odds: storing them would cost more than they save.
+constexpr std::uint32_t kPriorMinCount = 32;
+std::vector<unsigned char> make_prior(const Counts& counts, detail::ResidualModel& prior) {
+  prior.reset();
+  std::vector<unsigned char> out;
+  detail::RangeEncoder re(out);
+  std::uint16_t present[2] = {static_cast<std::uint16_t>(hjtab::detail::kProbInit),
+                              static_cast<std::uint16_t>(hjtab::detail::kProbInit)};
+  std::uint32_t prev = 0;
+  std::uint16_t* probs = &prior.zero[0][0][0];
+  for (std::size_t i = 0; i < hjtab::detail::kModelProbs; ++i) {
+    const double n0 = counts[i][0], n1 = counts[i][1];
+    const std::uint32_t has = n0 + n1 >= kPriorMinCount;
+    re.bit(present[prev], has);
+    prev = has;
+    if (!has) continue;
+    const double p0 = (n0 + 0.4) / (n0 + n1 + 0.8);  // probability of a 0 (the coder's `prob`)
+    const double top = (1u << hjtab::detail::kPriorBits) - 1;
+    const auto q = static_cast<std::uint64_t>(std::min(top, std::floor(p0 * (top + 1))));
+    re.direct(q, hjtab::detail::kPriorBits);
+    probs[i] = hjtab::detail::prior_probability(q);
+  }
+  re.finish();
+  return out;
+}
+
 // Default shape: 2^4 + 1 nodes (coarsest lattice at both tile faces, no extrapolation), and a
 // whole periodic axis of <= 64 nodes: no cell straddles tiles across the heading, and with 2^j
 // nodes predictions wrap around it.
@@ -72,7 +147,7 @@ std::uint32_t default_edge(const Axis& a) {
 double quant_step(double tol) { return 2.0 * tol * (1.0 - 1e-9); }
 
 std::vector<unsigned char> encode_tiled(const Grid& grid, std::span<const double> v, double tol,
-                                        std::span<const std::uint32_t> tile) {
+                                        std::span<const std::uint32_t> tile, bool prior_wanted) {
   if (!(tol > 0))
     throw Error(ErrorCode::kInvalidArgument,
                 "tiled codec: tolerance must be > 0, got " + std::to_string(tol));
@@ -97,25 +172,34 @@ std::vector<unsigned char> encode_tiled(const Grid& grid, std::span<const double
   }
   h.tile_count = static_cast<std::uint32_t>(boxes.size());
   h.step = quant_step(tol);
-  std::vector<std::vector<unsigned char>> streams(boxes.size());
-  for (std::size_t b = 0; b < boxes.size(); ++b) {
-    const std::vector<double> orig = detail::gather(grid, boxes[b], v.data());
-    const std::uint32_t wrap = hjtab::detail::wrap_mask(h.ndim, boxes[b].ext, n, h.wrap_axes);
-    // Every predictor and step scheme; the smallest stream wins (the tile byte records which).
-    for (int mode = 0; mode < hjtab::detail::kPredictors * hjtab::detail::kStepSchemes; ++mode) {
-      auto s = encode_tile(grid.ndim(), boxes[b], wrap, orig, tol, h.step,
-                           mode % hjtab::detail::kPredictors, mode / hjtab::detail::kPredictors);
-      if (mode == 0 || s.size() < streams[b].size()) streams[b] = std::move(s);
+  const TileCoder coder{grid, v, boxes, n, h, tol};
+  std::vector<int> modes(boxes.size());
+  std::vector<std::vector<unsigned char>> streams = coder.all(nullptr, modes);
+  // The same tiles again from a prior trained on the first encoding's decisions; kept when the
+  // prior pays for itself (tiles then skip most of learning their contexts).
+  std::vector<unsigned char> prior_bytes;
+  if (prior_wanted) {
+    Counts counts(hjtab::detail::kModelProbs, {0u, 0u});
+    for (std::size_t b = 0; b < boxes.size(); ++b) coder.tile(b, modes[b], nullptr, &counts);
+    detail::ResidualModel prior;
+    prior_bytes = make_prior(counts, prior);
+    std::vector<std::vector<unsigned char>> with_prior = coder.all(&prior, modes);
+    if (total(with_prior) + prior_bytes.size() < total(streams)) {
+      streams = std::move(with_prior);
+      h.flags = HJT_TILED_PRIOR;
     }
   }
-  std::vector<unsigned char> out;
-  detail::put(out, h);
   std::uint64_t offset = sizeof h + (boxes.size() + 1) * 8;
+  if (h.flags) offset += prior_bytes.size();
+  std::vector<unsigned char> out;
+  out.reserve(offset + total(streams));
+  detail::put(out, h);
   for (const auto& s : streams) {
     detail::put(out, offset);
     offset += s.size();
   }
   detail::put(out, offset);
+  if (h.flags) out.insert(out.end(), prior_bytes.begin(), prior_bytes.end());
   for (const auto& s : streams) out.insert(out.end(), s.begin(), s.end());
   return out;
 }

@@ -1,5 +1,6 @@
 // Runtime decoders of the compressed VALUES codecs: TILED (through the cache), BLOCKQ, TT.
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 
 #include "interp_order.h"
@@ -93,7 +94,15 @@ const char* parse_compressed(const hjt_table* t, ValueArray& va) {
       va.wrap = va.codec == HJT_CODEC_TILED ? h.wrap_axes : 0u;
       if (kRuntimeZfp && va.codec == HJT_CODEC_ZFP && h.ndim > 4) return "zfp handles 1 to 4 axes";
       if (va.wrap >> h.ndim) return "wrap axes beyond ndim";
-      return check_offsets64(va, va.block_count);
+      if (const char* e = check_offsets64(va, va.block_count)) return e;
+      if (va.codec != HJT_CODEC_TILED || h.flags == 0) return nullptr;
+      if (h.flags != HJT_TILED_PRIOR) return "unknown TILED flags";
+      const std::uint64_t beg = sizeof h + (va.block_count + 1) * 8, end = read_u64(p + sizeof h);
+      if (end <= beg) return "TILED prior flagged but no prior before the first tile";
+      va.prior = static_cast<ResidualModel*>(std::malloc(sizeof(ResidualModel)));
+      if (!va.prior) return "cannot allocate the TILED prior";
+      decode_prior(p + beg, p + end, *va.prior);
+      return nullptr;
     }
     case HJT_CODEC_BLOCKQ: {
       hjt_blockq_header h;
@@ -156,7 +165,10 @@ void decode_tile(const hjt_table* t, const ValueArray& va, std::uint64_t b, doub
   for (int l = 0; l < kMaxLevels; ++l) inv[l] = 1.0 / steps[l];
   RangeDecoder rd(p + beg + 1, p + end);
   ResidualModel model;
-  model.reset();
+  if (va.prior)
+    model = *va.prior;
+  else
+    model.reset();
   ResidualContext ctx{0, 0, 0, 0};
   const int predictor =
       static_cast<int>(mode & 3u) < kPredictors ? static_cast<int>(mode & 3u) : kPredLinear;

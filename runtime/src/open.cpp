@@ -59,6 +59,8 @@ void free_table(hjt_table* t) {
   if (!t) return;
   std::free(t->param_names);
   std::free(t->params);
+  if (t->values)
+    for (std::uint32_t k = 0; k < t->situation_count; ++k) std::free(t->values[k].prior);
   std::free(t->values);
   std::free(t->sections);
   hjtab::detail::cache_destroy(t->cache);

@@ -100,6 +100,25 @@ struct ResidualModel {
   }
 };
 
+// The TILED prior (HJT_TILED_PRIOR): for each of the model's kModelProbs probabilities in memory
+// order, a present flag (adaptive, context: the previous flag) and, when present, kPriorBits
+// direct bits q giving the probability (q << 3) | 4; absent ones keep even odds.
+inline constexpr std::size_t kModelProbs = sizeof(ResidualModel) / sizeof(std::uint16_t);
+inline constexpr int kPriorBits = 12;
+inline std::uint16_t prior_probability(std::uint64_t q) {
+  return static_cast<std::uint16_t>((q << (kProbBits - kPriorBits)) | 4u);
+}
+inline void decode_prior(const unsigned char* p, const unsigned char* end, ResidualModel& m) {
+  m.reset();
+  RangeDecoder rd(p, end);
+  std::uint16_t present[2] = {static_cast<std::uint16_t>(kProbInit),
+                              static_cast<std::uint16_t>(kProbInit)};
+  std::uint32_t prev = 0;
+  std::uint16_t* probs = &m.zero[0][0][0];
+  for (std::size_t i = 0; i < kModelProbs; ++i)
+    if ((prev = rd.bit(present[prev])) != 0) probs[i] = prior_probability(rd.direct(kPriorBits));
+}
+
 // The rest of a residual whose zero flag was 1 (c.prev_nz already set to 1): returns false and
 // sets `raw` for an escaped (verbatim float64) node, else sets q.
 inline bool decode_nonzero(RangeDecoder& rd, ResidualModel& m, const ResidualContext& c,

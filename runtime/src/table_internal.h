@@ -8,6 +8,8 @@
 
 namespace hjtab::detail {
 
+struct ResidualModel;  // range_decoder.h
+
 struct RuntimeAxis {
   double lo, hi, spacing, inv_spacing;
   std::uint32_t n;
@@ -29,6 +31,7 @@ struct ValueArray {
   std::uint64_t block_magic[HJT_MAX_DIMS];  // i / block[k] == (i * magic) >> 32 on this axis (0: divide)
   double step;
   std::uint32_t wrap;  // TILED: axes whose predictions wrap around (hjt_tiled_header.wrap_axes)
+  ResidualModel* prior;  // TILED with HJT_TILED_PRIOR: decoded at open, every tile starts from it
   std::uint32_t rank[HJT_MAX_DIMS + 1];  // TT
   const unsigned char* cores[HJT_MAX_DIMS];  // TT cores (8-aligned float64)
 };

@@ -172,3 +172,46 @@ TEST_CASE("tiled: a flat plateau (a saturated Kruzkov value) costs almost nothin
   CHECK(e.max_error <= o.tolerance);
   CHECK(e.payload.size() < full.payload.size());  // the plateau is cheaper than what it replaced
 }
+
+TEST_CASE("tiled: a model prior trained on the table shrinks it; open checks its flag and block",
+          "[compress][tiled]") {
+  // 49x49x32 kinked field, default tiles, 1e-3 of the range. Measured 2026-12-14: 7,183 bytes with the
+  // prior, 7,486 without (-4%; the 101x101x64 unicycle table: -8%, ratio 203 -> 220).
+  const Table t = min_time_field(49, 49, 32);
+  compress::EncodeOptions o;
+  o.codec = compress::Codec::kTiled;
+  o.tolerance = 1e-3 * range_of(t.values);
+  const auto with = compress::encode(t.grid, t.values, o);
+  o.tiled_prior = false;
+  const auto without = compress::encode(t.grid, t.values, o);
+  INFO("with prior " << with.payload.size() << " bytes, without " << without.payload.size());
+  CHECK(header_of(with).flags == HJT_TILED_PRIOR);
+  CHECK(header_of(without).flags == 0u);
+  CHECK(with.payload.size() < 0.98 * without.payload.size());
+  CHECK(with.max_error <= o.tolerance);
+  CHECK_THAT(with.parameters_json, Catch::Contains("\"prior\":true"));
+  // Through a file: the runtime decodes the prior at open and every tile from it.
+  TempDir dir;
+  write_compressed(dir / "p.hjt", t, with);
+  const auto table = formats::open_hjt(dir / "p.hjt");
+  std::vector<double> full(hjt_node_count(table.get()));
+  REQUIRE(hjt_decode_values(table.get(), 0, full.data(), full.size()) == HJT_OK);
+  CHECK(full == compress::decode(t.grid, with.codec_id, with.payload));
+  CHECK(max_abs_diff(full, t.values) <= o.tolerance);
+  // An unknown flag, and a prior flag with no prior block, are refused at open with a reason.
+  const auto refused = [&](compress::Encoded e, std::uint32_t flags, const char* why) {
+    hjt_tiled_header h = header_of(e);
+    h.flags = flags;
+    std::memcpy(e.payload.data(), &h, sizeof h);
+    write_compressed(dir / "bad.hjt", t, e);
+    hjt_status st = HJT_OK;
+    char detail[256] = {};
+    hjt_table* bad = hjt_open_ex((dir / "bad.hjt").c_str(), &st, detail, sizeof detail);
+    CHECK(bad == nullptr);
+    CHECK(st == HJT_ERR_LAYOUT);
+    CHECK_THAT(std::string(detail), Catch::Contains(why));
+    hjt_close(bad);
+  };
+  refused(with, HJT_TILED_PRIOR | 2u, "unknown TILED flags");
+  refused(without, HJT_TILED_PRIOR, "no prior before the first tile");
+}

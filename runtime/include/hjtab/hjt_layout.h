@@ -74,9 +74,12 @@ typedef struct hjt_tiled_header {
   double step;                 /* quantisation step, 2 eps (slightly less, see docs) */
   uint32_t wrap_axes;          /* bit k: axis k is periodic, predictions wrap around it where a
                                   tile covers all of its 2^j nodes (docs/format.md) */
-  uint32_t reserved32;
+  uint32_t flags;              /* HJT_TILED_PRIOR; 0 in hjt_zfp_header */
   uint64_t reserved;
 } hjt_tiled_header;
+/* TILED flag: a range-coded prior of the residual model lies between the tile index and the first
+ * tile; every tile's adaptive model starts from it instead of from even odds. */
+#define HJT_TILED_PRIOR 1u
 
 /* BLOCKQ payload: this header; block_count uint32 offsets (from the payload start); block records
  * (float32 base, uint8 bits, then node-count * bits packed LSB-first); 8 zero bytes of padding. */

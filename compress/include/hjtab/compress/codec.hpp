@@ -24,6 +24,7 @@ struct EncodeOptions {
   std::uint32_t tile =
       0;  // TILED tile edge on every axis; 0: the default shape (docs/compression.md)
   std::vector<std::uint32_t> tile_shape;  // TILED edges per axis (or one for all); overrides `tile`
+  bool tiled_prior = true;  // TILED: try a model prior trained on the table (kept when smaller)
   std::uint32_t block = 4;                // BLOCKQ block edge
   std::uint32_t zfp_block = 16;
 };
@@ -55,8 +56,9 @@ std::vector<double> decode(const Grid& grid, std::uint32_t codec_id,
 
 // The individual encoders (no verification; encode() calls them and verifies).
 // tile: one edge for every axis, one per axis, or empty for the default shape.
+// prior: also code the tiles from a trained model prior and keep that when smaller.
 std::vector<unsigned char> encode_tiled(const Grid& grid, std::span<const double> v, double tol,
-                                        std::span<const std::uint32_t> tile);
+                                        std::span<const std::uint32_t> tile, bool prior = true);
 std::vector<unsigned char> encode_blockq(const Grid& grid, std::span<const double> v, double tol,
                                          std::uint32_t block);
 std::vector<unsigned char> encode_tt(const Grid& grid, std::span<const double> v, double tol,
