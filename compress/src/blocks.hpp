@@ -1,6 +1,7 @@
 // Cutting a grid into boxes (tiles, blocks) in row-major box order, as the runtime indexes them.
 #pragma once
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "hjtab/hjt_layout.h"
@@ -72,10 +73,13 @@ inline std::vector<Box> cut_boxes(const Grid& grid, std::uint32_t edge, std::uin
   return cut_boxes(grid, want, edges);
 }
 
+// Appends v's bytes (resize + memcpy: GCC 12 misreads the range insert into an empty vector as
+// an overflow, -Wstringop-overflow).
 template <typename T>
 void put(std::vector<unsigned char>& out, const T& v) {
-  const auto* p = reinterpret_cast<const unsigned char*>(&v);
-  out.insert(out.end(), p, p + sizeof v);
+  const std::size_t at = out.size();
+  out.resize(at + sizeof v);
+  std::memcpy(out.data() + at, &v, sizeof v);
 }
 
 }  // namespace hjtab::compress::detail
