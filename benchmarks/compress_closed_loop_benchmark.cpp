@@ -56,6 +56,7 @@ struct Fixture {
     const Variant variants[] = {{"raw", compress::Codec::kAuto, {}},
                                 {"tiled", compress::Codec::kTiled, {}},
                                 {"tiled33", compress::Codec::kTiled, {33, 33, 64}},
+                                {"tiled15", compress::Codec::kTiled, {15, 15, 64}},
                                 {"tiled9", compress::Codec::kTiled, {9, 9, 64}},
                                 {"tiled17x16", compress::Codec::kTiled, {17, 17, 16}},
                                 {"blockq", compress::Codec::kBlockq, {}}};
@@ -209,6 +210,7 @@ BENCHMARK_CAPTURE(BM_closed_loop_warm, tiled_cache32, "tiled", 32)->Iterations(4
 BENCHMARK_CAPTURE(BM_closed_loop, raw, "raw")->Iterations(40);
 BENCHMARK_CAPTURE(BM_closed_loop, tiled, "tiled")->Iterations(40);
 BENCHMARK_CAPTURE(BM_closed_loop, tiled33, "tiled33")->Iterations(40);
+BENCHMARK_CAPTURE(BM_closed_loop, tiled15, "tiled15")->Iterations(40);
 BENCHMARK_CAPTURE(BM_closed_loop, tiled9, "tiled9")->Iterations(40);
 BENCHMARK_CAPTURE(BM_closed_loop, tiled17x16, "tiled17x16")->Iterations(40);
 BENCHMARK_CAPTURE(BM_closed_loop, blockq, "blockq")->Iterations(40);

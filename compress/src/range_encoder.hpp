@@ -18,7 +18,7 @@ using hjtab::detail::ResidualModel;
 
 class RangeEncoder {
  public:
-  explicit RangeEncoder(std::vector<unsigned char>& out) : out_(out) {}
+  explicit RangeEncoder(std::vector<unsigned char>& out) : out_(out), start_(out.size()) {}
   // Counts each context's bits into counts[prob - base] (training a prior); null: no counting.
   void count_into(const std::uint16_t* base, std::uint32_t (*counts)[2]) {
     count_base_ = base, counts_ = counts;
@@ -43,8 +43,20 @@ class RangeEncoder {
       normalize();
     }
   }
+  // Ends the stream on the value in [low, low + range) with the most trailing zero bits, then
+  // drops the zero bytes at the end: the decoder reads zeros past a stream's end anyway (saves
+  // ~3 bytes a stream against writing all of low).
   void finish() {
+    const std::uint64_t last = low_ + range_ - 1;
+    for (int bits = 32; bits > 0; --bits) {
+      const std::uint64_t v = last >> bits << bits;
+      if (v >= low_) {
+        low_ = v;
+        break;
+      }
+    }
     for (int i = 0; i < 5; ++i) shift_low();
+    while (out_.size() > start_ && out_.back() == 0) out_.pop_back();
   }
 
  private:
@@ -68,6 +80,7 @@ class RangeEncoder {
     low_ = (low_ & 0x00FFFFFFu) << 8;
   }
   std::vector<unsigned char>& out_;
+  std::size_t start_;  // where this stream begins in out_
   const std::uint16_t* count_base_ = nullptr;
   std::uint32_t (*counts_)[2] = nullptr;
   std::uint64_t low_ = 0;

@@ -183,6 +183,7 @@ std::vector<unsigned char> encode_tiled(const Grid& grid, std::span<const double
     for (std::size_t b = 0; b < boxes.size(); ++b) coder.tile(b, modes[b], nullptr, &counts);
     detail::ResidualModel prior;
     prior_bytes = make_prior(counts, prior);
+    if (prior_bytes.empty()) prior_bytes.push_back(0);  // all zeros: one byte says "present"
     std::vector<std::vector<unsigned char>> with_prior = coder.all(&prior, modes);
     if (total(with_prior) + prior_bytes.size() < total(streams)) {
       streams = std::move(with_prior);
