@@ -3,8 +3,8 @@
 #include <cstring>
 
 #include "interp_order.h"
-#include "range_decoder.h"
 #include "table_internal.h"
+#include "tiled_decode.h"
 
 namespace hjtab::detail {
 namespace {
@@ -148,36 +148,11 @@ void decode_tile(const hjt_table* t, const ValueArray& va, std::uint64_t b, doub
   const auto* p = static_cast<const unsigned char*>(va.data);
   const std::uint64_t beg = read_u64(p + sizeof(hjt_tiled_header) + b * 8);
   const std::uint64_t end = read_u64(p + sizeof(hjt_tiled_header) + (b + 1) * 8);
-  std::uint32_t origin[HJT_MAX_DIMS], ext[HJT_MAX_DIMS];
+  std::uint32_t origin[HJT_MAX_DIMS], ext[HJT_MAX_DIMS], n[HJT_MAX_DIMS];
   block_box(t, va, b, origin, ext);
-  const unsigned mode = end > beg ? p[beg] : 0u;
-  double steps[kMaxLevels], inv[kMaxLevels];
-  level_steps(va.step, static_cast<int>((mode >> 2) & 3u), steps);
-  for (int l = 0; l < kMaxLevels; ++l) inv[l] = 1.0 / steps[l];
-  RangeDecoder rd(p + beg + 1, p + end);
-  ResidualModel model;
-  model.reset();
-  ResidualContext ctx{0, 0, 0, 0};
-  const int predictor =
-      static_cast<int>(mode & 3u) < kPredictors ? static_cast<int>(mode & 3u) : kPredLinear;
-  std::uint32_t n[HJT_MAX_DIMS];
   for (std::uint32_t k = 0; k < t->ndim; ++k) n[k] = t->axes[k].n;
-  const std::uint32_t wrap = wrap_mask(t->ndim, ext, n, va.wrap);
-  // The zero flag (nearly every node) inline; the rest of a nonzero residual out of line.
-  interp_order(t->ndim, ext, ostr, predictor, wrap, out,
-               [&](std::int64_t, double pred, int level, double diff, bool has) {
-                 const int cls = context_class(diff, has, inv[level]);
-                 const int lm = level >= kModelLevels ? kModelLevels - 1 : level;
-                 if (rd.bit(model.zero[lm][cls][ctx.prev_nz]) == 0) {
-                   ctx.prev_nz = 0;
-                   return pred + 0.0;  // = pred + steps[level] * 0, as the encoder computes it
-                 }
-                 ctx = {level, cls, diff > 0, 1};
-                 std::int64_t q;
-                 double raw;
-                 if (!decode_nonzero(rd, model, ctx, q, raw)) return raw;
-                 return pred + steps[level] * static_cast<double>(q);
-               });
+  decode_tile_stream(p + beg, p + end, t->ndim, ext, wrap_mask(t->ndim, ext, n, va.wrap), va.step,
+                     out, ostr);
 }
 
 namespace {

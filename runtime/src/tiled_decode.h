@@ -1,0 +1,21 @@
+// Decoding of one TILED tile stream (mode byte + range-coded residuals) into a strided box:
+// the row-batched decoder the runtime uses and the node-by-node reference it must equal bit for bit.
+#pragma once
+#include <cstdint>
+
+namespace hjtab::detail {
+
+// Decodes the tile stream [p, end) (p at the mode byte; p == end: an empty stream) of a box with
+// extents ext[0..ndim) into out[sum idx_k * ostr_k]. wrap: the axes wrapping inside this tile
+// (wrap_mask); step: the header's quantisation step. The row-batched decoder (runtime path).
+void decode_tile_stream(const unsigned char* p, const unsigned char* end, std::uint32_t ndim,
+                        const std::uint32_t* ext, std::uint32_t wrap, double step, double* out,
+                        const std::int64_t* ostr);
+
+// The same through interp_order (one callback per node, the encoder's traversal): the reference
+// the batched decoder is tested against.
+void decode_tile_stream_reference(const unsigned char* p, const unsigned char* end,
+                                  std::uint32_t ndim, const std::uint32_t* ext, std::uint32_t wrap,
+                                  double step, double* out, const std::int64_t* ostr);
+
+}  // namespace hjtab::detail
