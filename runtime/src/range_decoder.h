@@ -36,6 +36,46 @@ class RangeDecoder {
     normalize();
     return b;
   }
+  // Zero flags of nodes j.. (< m), node i coded with probs[ctx[i]], with the coder's state in
+  // registers: returns the first node whose flag is 1 (that bit consumed) or m. The same
+  // arithmetic as bit().
+  std::uint32_t zero_run(std::uint16_t* probs, const std::int64_t* ctx, std::uint32_t j,
+                         std::uint32_t m) {
+    if (j >= m) return m;
+    std::uint32_t code = code_, range = range_;
+    const unsigned char* p = p_;
+    // The current context's probability stays in a register while the context repeats (no
+    // store-to-load round trip through memory per node).
+    std::int64_t cur = ctx[j];
+    std::uint32_t prob = probs[cur];
+    bool one = false;
+    for (; j < m; ++j) {
+      const std::int64_t c = ctx[j];
+      if (c != cur) {
+        probs[cur] = static_cast<std::uint16_t>(prob);
+        cur = c;
+        prob = probs[c];
+      }
+      const std::uint32_t bound = (range >> kProbBits) * prob;
+      one = code >= bound;
+      if (one) {
+        code -= bound;
+        range -= bound;
+        prob -= prob >> kAdaptShift;
+      } else {
+        range = bound;
+        prob += ((1u << kProbBits) - prob) >> kAdaptShift;
+      }
+      while (range < kTopValue) {
+        range <<= 8;
+        code = (code << 8) | (p < end_ ? *p++ : 0u);
+      }
+      if (one) break;
+    }
+    probs[cur] = static_cast<std::uint16_t>(prob);
+    code_ = code, range_ = range, p_ = p;
+    return j;
+  }
   std::uint64_t direct(int count) {
     std::uint64_t v = 0;
     for (int i = 0; i < count; ++i) {

@@ -14,48 +14,110 @@ namespace hjtab::detail {
 namespace {
 
 constexpr std::uint32_t kRowChunk = 128;  // nodes of a row predicted at once (stack buffers)
-constexpr unsigned kNoStencil = (kClasses - 1) << 1;  // class_bits of a node without a stencil
+constexpr std::int64_t kNoStencil = 2 * (kClasses - 1);  // zero-flag context of a stencil-less node
 
-// context_class and the sign of diff in one byte: class << 1 | (diff > 0) << 4. The classes
-// are the binary exponent's bins, so comparisons with the powers of 2 give the same class; a NaN
-// fails every comparison and lands in class 4 as its all-ones exponent does.
-inline unsigned class_bits(double diff, double inv) {
-  const double r = std::fabs(diff * inv);
-  const unsigned c = static_cast<unsigned>(!(r < 0.0625)) + static_cast<unsigned>(!(r < 0.25)) +
-                     static_cast<unsigned>(!(r < 1.0)) + static_cast<unsigned>(!(r < 4.0));
-  return (c << 1) | (diff > 0 ? 16u : 0u);
+// Lanes of float64 (GCC vector extensions, libc-free: SSE2 by default, AVX where enabled):
+// element-wise the very IEEE operations of the scalar code, in the same order.
+#ifdef __AVX__
+constexpr int kLanes = 4;
+#else
+constexpr int kLanes = 2;
+#endif
+typedef double V4 __attribute__((vector_size(8 * kLanes)));
+typedef std::int64_t M4 __attribute__((vector_size(8 * kLanes)));
+
+[[gnu::always_inline]] inline V4 splat(double x) {
+  V4 v;
+  for (int l = 0; l < kLanes; ++l) v[l] = x;
+  return v;
 }
+// The lanes x[l * inner + o].
+[[gnu::always_inline]] inline V4 lanes(const double* x, std::int64_t inner, std::int64_t o) {
+  V4 v;
+  for (int l = 0; l < kLanes; ++l) v[l] = x[l * inner + o];
+  return v;
+}
+[[gnu::always_inline]] inline V4 vabs(V4 x) {
+  return reinterpret_cast<V4>(reinterpret_cast<M4>(x) & 0x7fffffffffffffffLL);  // = std::fabs
+}
+[[gnu::always_inline]] inline V4 select(M4 m, V4 x, V4 y) {
+  return reinterpret_cast<V4>((reinterpret_cast<M4>(x) & m) | (reinterpret_cast<M4>(y) & ~m));
+}
+
+// predict<P>(a, b, a3, b3, true, true, true, diff, has) on kLanes nodes.
+template <int P>
+[[gnu::always_inline]] inline V4 predict_full(V4 a, V4 b, V4 a3, V4 b3, V4& diff) {
+  V4 pred = splat(0.5) * (a + b);
+  const V4 dl = a3 - splat(2.0) * a + b, dr = a - splat(2.0) * b + b3;
+  diff = -(dl + dr) * splat(0.0625);
+  if (P == kPredCubic) {
+    pred += diff;
+  } else if (P == kPredEno) {
+    const V4 adl = vabs(dl), adr = vabs(dr);
+    const M4 smooth = (adl + adr <= splat(0.0)) | ((adl < splat(2.0) * adr) & (adr < splat(2.0) * adl));
+    pred += select(smooth, diff, splat(-0.125) * select(adl < adr, dl, dr));
+  }
+  return pred;
+}
+
+// 2 * context_class(diff, true, inv) on kLanes nodes: the classes are the binary exponent's bins
+// [2^-4, 2^-2, 1, 4], so comparisons with those powers of 2 give the same class; a NaN fails
+// every comparison and lands in class 4 as its all-ones exponent does.
+[[gnu::always_inline]] inline M4 zero_context(V4 diff, double inv) {
+  const V4 r = vabs(diff * splat(inv));
+  const M4 s = ~(r < splat(0.0625)) + ~(r < splat(0.25)) + ~(r < splat(1.0)) + ~(r < splat(4.0));
+  return -(s + s);  // each true comparison is -1
+}
+
+// Row buffers: prediction, zero-flag context (2 * class), diff (its sign picks the sign context).
+struct RowBuffers {
+  double pred[kRowChunk];
+  std::int64_t zi[kRowChunk];
+  double diff[kRowChunk];
+};
 
 struct Stencil {
   std::int64_t oa, ob, oa3, ob3;
   bool hasb, left, right;
 };
 
-// interp_order's per-node stencil (edges, wrap seams), written to the row buffers.
+// interp_order's per-node stencil (edges, wrap seams), written to entry j of the row buffers.
 template <int P>
-inline void fill_node(const double* x, const Stencil& t, double inv, double& pred,
-                      std::uint8_t& cb) {
+inline void fill_node(const double* x, const Stencil& t, double inv, RowBuffers& r,
+                      std::uint32_t j) {
   const double a = x[t.oa];
   const double b = t.hasb ? x[t.ob] : 0.0;
   const double a3 = t.left ? x[t.oa3] : 0.0;
   const double b3 = t.hasb && t.right ? x[t.ob3] : 0.0;
-  double diff;
   bool has;
-  pred = predict<P>(a, b, a3, b3, t.hasb, t.left, t.right, diff, has);
-  cb = static_cast<std::uint8_t>(has ? class_bits(diff, inv) : kNoStencil);
+  r.pred[j] = predict<P>(a, b, a3, b3, t.hasb, t.left, t.right, r.diff[j], has);
+  r.zi[j] = 2 * context_class(r.diff[j], has, inv);
 }
 
-// m nodes x[j * inner] with the full stencil at +-d, +-3d; kInner > 0 fixes the row stride.
-template <int P, int kInner>
-void fill_full(const double* __restrict x, std::int64_t d, std::int64_t inner_rt, std::uint32_t m,
-               double inv, double* __restrict pred, std::uint8_t* __restrict cb) {
-  const std::int64_t inner = kInner > 0 ? kInner : inner_rt;
-  for (std::uint32_t j = 0; j < m; ++j) {
+// Entries j0.. j0+m of the row buffers for nodes x[j * inner] (j < m) with the full stencil at
+// +-d, +-3d; kInner / kD > 0 fix the row stride / the stencil offset at compile time.
+template <int P, int kInner, int kD>
+void fill_full(const double* __restrict x, std::int64_t d_rt, std::int64_t inner_rt,
+               std::uint32_t m, double inv, RowBuffers& __restrict r, std::uint32_t j0) {
+  const std::int64_t inner = kInner > 0 ? kInner : inner_rt, d = kD > 0 ? kD : d_rt;
+  std::uint32_t j = 0;
+  for (; j + kLanes <= m; j += kLanes) {
     const double* y = x + j * inner;
-    double diff;
+    const V4 a = lanes(y, inner, -d), b = lanes(y, inner, d);
+    const V4 a3 = lanes(y, inner, -3 * d), b3 = lanes(y, inner, 3 * d);
+    V4 diff;
+    const V4 pred = predict_full<P>(a, b, a3, b3, diff);
+    const M4 zi = zero_context(diff, inv);
+    std::memcpy(r.pred + j0 + j, &pred, sizeof pred);
+    std::memcpy(r.diff + j0 + j, &diff, sizeof diff);
+    std::memcpy(r.zi + j0 + j, &zi, sizeof zi);
+  }
+  for (; j < m; ++j) {
+    const double* y = x + j * inner;
     bool has;
-    pred[j] = predict<P>(y[-d], y[d], y[-3 * d], y[3 * d], true, true, true, diff, has);
-    cb[j] = static_cast<std::uint8_t>(class_bits(diff, inv));
+    double& diff = r.diff[j0 + j];
+    r.pred[j0 + j] = predict<P>(y[-d], y[d], y[-3 * d], y[3 * d], true, true, true, diff, has);
+    r.zi[j0 + j] = 2 * context_class(diff, true, inv);
   }
 }
 
@@ -71,35 +133,40 @@ class RowDecoder {
   void run(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t* str, std::uint32_t wrap);
 
  private:
-  // The zero flags (nearly every node) of m predicted nodes x[j * inner] in one serial loop
-  // with the coder's state in registers; a nonzero residual goes out of line.
-  void decode_row(const double* pred, const std::uint8_t* cb, std::uint32_t m, double* x,
-                  std::int64_t inner, int level) {
-    RangeDecoder r = rd_;
+  // The residuals of m predicted nodes x[j * inner]: runs of zero flags (nearly every node)
+  // in the coder's tight loop, a nonzero residual and the node after it (previous-nonzero
+  // context) one by one.
+  void decode_row(const RowBuffers& r, std::uint32_t m, double* x, std::int64_t inner,
+                  int level) {
     std::uint16_t* zl = &model_.zero[level >= kModelLevels ? kModelLevels - 1 : level][0][0];
-    std::uint32_t pnz = prev_nz_;
-    for (std::uint32_t j = 0; j < m; ++j, x += inner) {
-      const unsigned c = cb[j];
-      if (r.bit(zl[(c & 14u) | pnz]) == 0) {
-        pnz = 0;
-        *x = pred[j] + 0.0;  // = pred + steps[level] * 0, as the encoder computes it
+    std::uint32_t j = 0;
+    while (j < m) {
+      if (prev_nz_) {
+        if (rd_.bit(zl[r.zi[j] + 1]) == 0) {
+          prev_nz_ = 0;
+          x[j * inner] = r.pred[j] + 0.0;
+        } else {
+          x[j * inner] = nonzero(r, j, level);
+        }
+        ++j;
         continue;
       }
-      pnz = 1;
-      rd_ = r;
-      *x = nonzero(pred[j], level, c);
-      r = rd_;
+      const std::uint32_t z = rd_.zero_run(zl, r.zi, j, m);
+      for (; j < z; ++j) x[j * inner] = r.pred[j] + 0.0;  // = pred + steps[level] * 0
+      if (z == m) break;
+      x[j * inner] = nonzero(r, j, level);
+      prev_nz_ = 1;
+      ++j;
     }
-    rd_ = r;
-    prev_nz_ = pnz;
   }
 
-  [[gnu::noinline]] double nonzero(double pred, int level, unsigned c) {
-    const ResidualContext ctx{level, static_cast<int>((c >> 1) & 7u), static_cast<int>(c >> 4), 1};
+  // The rest of a residual whose zero flag was 1.
+  [[gnu::noinline]] double nonzero(const RowBuffers& r, std::uint32_t j, int level) {
+    const ResidualContext ctx{level, static_cast<int>(r.zi[j] >> 1), r.diff[j] > 0, 1};
     std::int64_t q;
     double raw;
     if (!decode_nonzero(rd_, model_, ctx, q, raw)) return raw;
-    return pred + steps_[level] * static_cast<double>(q);
+    return r.pred[j] + steps_[level] * static_cast<double>(q);
   }
 
   RangeDecoder rd_;
@@ -108,8 +175,7 @@ class RowDecoder {
   const double* steps_;
   const double* inv_;
   double* v_;
-  double pred_[kRowChunk];
-  std::uint8_t cb_[kRowChunk];
+  RowBuffers buf_;
 };
 
 // The traversal of interp_order_p (same rows, same order, same stencils), row by row.
@@ -147,10 +213,12 @@ void RowDecoder<P>::run(std::uint32_t ndim, const std::uint32_t* e, const std::i
   for (std::uint32_t k = 0; k < ndim; ++k) start[k] = 0, step[k] = s;
   double prev = 0.0;
   const std::int64_t anchor_inner = std::int64_t{s} * str[last];
-  const std::uint8_t no_stencil = kNoStencil;
+  buf_.zi[0] = kNoStencil;
+  buf_.diff[0] = 0.0;
   rows([&](std::int64_t off) {
     for (std::uint32_t i = 0; i < e[last]; i += s, off += anchor_inner) {
-      decode_row(&prev, &no_stencil, 1, v_ + off, 0, top + 1);
+      buf_.pred[0] = prev;
+      decode_row(buf_, 1, v_ + off, 0, top + 1);
       prev = v_[off];
     }
   });
@@ -179,12 +247,14 @@ void RowDecoder<P>::run(std::uint32_t ndim, const std::uint32_t* e, const std::i
         }
         return t;
       };
-      auto full = [&](double* x, std::int64_t dd, std::uint32_t m, double* pred,
-                      std::uint8_t* cb) {
-        if (inner == 2)
-          fill_full<P, 2>(x, dd, 2, m, inv, pred, cb);
+      // Entries j0.. of the buffers for m interior nodes from x (stencil offset dd).
+      auto full = [&](const double* x, std::int64_t dd, std::uint32_t m, std::uint32_t j0) {
+        if (inner == 2 && dd == 1)
+          fill_full<P, 2, 1>(x, dd, 2, m, inv, buf_, j0);
+        else if (inner == 2)
+          fill_full<P, 2, 0>(x, dd, 2, m, inv, buf_, j0);
         else
-          fill_full<P, 0>(x, dd, inner, m, inv, pred, cb);
+          fill_full<P, 0, 0>(x, dd, inner, m, inv, buf_, j0);
       };
       if (k != last) {  // i is fixed along a row: one stencil per row
         const std::uint32_t total = (e[last] + step[last] - 1) / step[last];
@@ -196,11 +266,11 @@ void RowDecoder<P>::run(std::uint32_t ndim, const std::uint32_t* e, const std::i
             const std::uint32_t m = total - j0 < kRowChunk ? total - j0 : kRowChunk;
             double* x = v_ + off + j0 * inner;
             if (interior) {
-              full(x, d, m, pred_, cb_);
+              full(x, d, m, 0);
             } else {
-              for (std::uint32_t j = 0; j < m; ++j) fill_node<P>(x + j * inner, t, inv, pred_[j], cb_[j]);
+              for (std::uint32_t j = 0; j < m; ++j) fill_node<P>(x + j * inner, t, inv, buf_, j);
             }
-            decode_row(pred_, cb_, m, x, inner, lev);
+            decode_row(buf_, m, x, inner, lev);
           }
         });
       } else {  // the row runs along k: nodes i = h + 2hj, edge ones take their own stencil
@@ -215,13 +285,11 @@ void RowDecoder<P>::run(std::uint32_t ndim, const std::uint32_t* e, const std::i
             const std::uint32_t a = ilo > j0 ? (ilo < j1 ? ilo : j1) : j0;
             const std::uint32_t b = ihi > a ? (ihi < j1 ? ihi : j1) : a;
             for (std::uint32_t j = j0; j < a; ++j)
-              fill_node<P>(x + (j - j0) * inner, stencil(h + 2 * h * j), inv, pred_[j - j0],
-                           cb_[j - j0]);
-            if (b > a) full(x + (a - j0) * inner, d, b - a, pred_ + (a - j0), cb_ + (a - j0));
+              fill_node<P>(x + (j - j0) * inner, stencil(h + 2 * h * j), inv, buf_, j - j0);
+            if (b > a) full(x + (a - j0) * inner, d, b - a, a - j0);
             for (std::uint32_t j = b; j < j1; ++j)
-              fill_node<P>(x + (j - j0) * inner, stencil(h + 2 * h * j), inv, pred_[j - j0],
-                           cb_[j - j0]);
-            decode_row(pred_, cb_, j1 - j0, x, inner, lev);
+              fill_node<P>(x + (j - j0) * inner, stencil(h + 2 * h * j), inv, buf_, j - j0);
+            decode_row(buf_, j1 - j0, x, inner, lev);
           }
         });
       }
