@@ -37,10 +37,11 @@ class RangeDecoder {
     return b;
   }
   // Zero flags of nodes j.. (< m), node i coded with probs[ctx[i]], with the coder's state in
-  // registers: returns the first node whose flag is 1 (that bit consumed) or m. The same
-  // arithmetic as bit().
+  // registers, calling zero(i) for each 0: returns the first node whose flag is 1 (that bit
+  // consumed) or m. The same arithmetic as bit().
+  template <class Zero>
   std::uint32_t zero_run(std::uint16_t* probs, const std::int64_t* ctx, std::uint32_t j,
-                         std::uint32_t m) {
+                         std::uint32_t m, Zero&& zero) {
     if (j >= m) return m;
     std::uint32_t code = code_, range = range_;
     const unsigned char* p = p_;
@@ -65,6 +66,7 @@ class RangeDecoder {
       } else {
         range = bound;
         prob += ((1u << kProbBits) - prob) >> kAdaptShift;
+        zero(j);
       }
       while (range < kTopValue) {
         range <<= 8;

@@ -16,56 +16,68 @@ namespace {
 constexpr std::uint32_t kRowChunk = 128;  // nodes of a row predicted at once (stack buffers)
 constexpr std::int64_t kNoStencil = 2 * (kClasses - 1);  // zero-flag context of a stencil-less node
 
-// Lanes of float64 (GCC vector extensions, libc-free: SSE2 by default, AVX where enabled):
-// element-wise the very IEEE operations of the scalar code, in the same order.
-#ifdef __AVX__
-constexpr int kLanes = 4;
-#else
-constexpr int kLanes = 2;
+// Lanes of float64 (GCC vector extensions, no library): two in SSE2 / NEON registers, four
+// in AVX2 ones (fill_full_avx2). Element-wise the very IEEE operations of the scalar code, in
+// the same order, so each lane equals predict<> bit for bit.
+typedef double V2 __attribute__((vector_size(16)));
+typedef std::int64_t M2 __attribute__((vector_size(16)));
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"  // V4 lives only inside always-inline code
 #endif
-typedef double V4 __attribute__((vector_size(8 * kLanes)));
-typedef std::int64_t M4 __attribute__((vector_size(8 * kLanes)));
+typedef double V4 __attribute__((vector_size(32)));
+typedef std::int64_t M4 __attribute__((vector_size(32)));
 
-[[gnu::always_inline]] inline V4 splat(double x) {
-  V4 v;
-  for (int l = 0; l < kLanes; ++l) v[l] = x;
+template <class V>
+constexpr int kLanes = static_cast<int>(sizeof(V) / sizeof(double));
+
+template <class V>
+[[gnu::always_inline]] inline V splat(double x) {
+  V v;
+  for (int l = 0; l < kLanes<V>; ++l) v[l] = x;
   return v;
 }
 // The lanes x[l * inner + o].
-[[gnu::always_inline]] inline V4 lanes(const double* x, std::int64_t inner, std::int64_t o) {
-  V4 v;
-  for (int l = 0; l < kLanes; ++l) v[l] = x[l * inner + o];
+template <class V>
+[[gnu::always_inline]] inline V lanes(const double* x, std::int64_t inner, std::int64_t o) {
+  V v;
+  for (int l = 0; l < kLanes<V>; ++l) v[l] = x[l * inner + o];
   return v;
 }
-[[gnu::always_inline]] inline V4 vabs(V4 x) {
-  return reinterpret_cast<V4>(reinterpret_cast<M4>(x) & 0x7fffffffffffffffLL);  // = std::fabs
+template <class V, class M>
+[[gnu::always_inline]] inline V vabs(V x) {
+  return reinterpret_cast<V>(reinterpret_cast<M>(x) & 0x7fffffffffffffffLL);  // = std::fabs
 }
-[[gnu::always_inline]] inline V4 select(M4 m, V4 x, V4 y) {
-  return reinterpret_cast<V4>((reinterpret_cast<M4>(x) & m) | (reinterpret_cast<M4>(y) & ~m));
+template <class V, class M>
+[[gnu::always_inline]] inline V select(M m, V x, V y) {
+  return reinterpret_cast<V>((reinterpret_cast<M>(x) & m) | (reinterpret_cast<M>(y) & ~m));
 }
 
-// predict<P>(a, b, a3, b3, true, true, true, diff, has) on kLanes nodes.
-template <int P>
-[[gnu::always_inline]] inline V4 predict_full(V4 a, V4 b, V4 a3, V4 b3, V4& diff) {
-  V4 pred = splat(0.5) * (a + b);
-  const V4 dl = a3 - splat(2.0) * a + b, dr = a - splat(2.0) * b + b3;
-  diff = -(dl + dr) * splat(0.0625);
+// predict<P>(a, b, a3, b3, true, true, true, diff, has) on the lanes.
+template <int P, class V, class M>
+[[gnu::always_inline]] inline V predict_full(V a, V b, V a3, V b3, V& diff) {
+  V pred = splat<V>(0.5) * (a + b);
+  const V dl = a3 - splat<V>(2.0) * a + b, dr = a - splat<V>(2.0) * b + b3;
+  diff = -(dl + dr) * splat<V>(0.0625);
   if (P == kPredCubic) {
     pred += diff;
   } else if (P == kPredEno) {
-    const V4 adl = vabs(dl), adr = vabs(dr);
-    const M4 smooth = (adl + adr <= splat(0.0)) | ((adl < splat(2.0) * adr) & (adr < splat(2.0) * adl));
-    pred += select(smooth, diff, splat(-0.125) * select(adl < adr, dl, dr));
+    const V adl = vabs<V, M>(dl), adr = vabs<V, M>(dr);
+    const M smooth = (adl + adr <= splat<V>(0.0)) |
+                     ((adl < splat<V>(2.0) * adr) & (adr < splat<V>(2.0) * adl));
+    pred += select<V, M>(smooth, diff, splat<V>(-0.125) * select<V, M>(adl < adr, dl, dr));
   }
   return pred;
 }
 
-// 2 * context_class(diff, true, inv) on kLanes nodes: the classes are the binary exponent's bins
+// 2 * context_class(diff, true, inv) on the lanes: the classes are the binary exponent's bins
 // [2^-4, 2^-2, 1, 4], so comparisons with those powers of 2 give the same class; a NaN fails
 // every comparison and lands in class 4 as its all-ones exponent does.
-[[gnu::always_inline]] inline M4 zero_context(V4 diff, double inv) {
-  const V4 r = vabs(diff * splat(inv));
-  const M4 s = ~(r < splat(0.0625)) + ~(r < splat(0.25)) + ~(r < splat(1.0)) + ~(r < splat(4.0));
+template <class V, class M>
+[[gnu::always_inline]] inline M zero_context(V diff, double inv) {
+  const V r = vabs<V, M>(diff * splat<V>(inv));
+  const M s = ~(r < splat<V>(0.0625)) + ~(r < splat<V>(0.25)) + ~(r < splat<V>(1.0)) +
+              ~(r < splat<V>(4.0));
   return -(s + s);  // each true comparison is -1
 }
 
@@ -96,18 +108,21 @@ inline void fill_node(const double* x, const Stencil& t, double inv, RowBuffers&
 
 // Entries j0.. j0+m of the row buffers for nodes x[j * inner] (j < m) with the full stencil at
 // +-d, +-3d; kInner / kD > 0 fix the row stride / the stencil offset at compile time.
-template <int P, int kInner, int kD>
-void fill_full(const double* __restrict x, std::int64_t d_rt, std::int64_t inner_rt,
-               std::uint32_t m, double inv, RowBuffers& __restrict r, std::uint32_t j0) {
+template <int P, int kInner, int kD, class V, class M>
+[[gnu::always_inline]] inline void fill_full_lanes(const double* __restrict x, std::int64_t d_rt,
+                                                   std::int64_t inner_rt, std::uint32_t m,
+                                                   double inv, RowBuffers& __restrict r,
+                                                   std::uint32_t j0) {
   const std::int64_t inner = kInner > 0 ? kInner : inner_rt, d = kD > 0 ? kD : d_rt;
+  constexpr std::uint32_t kL = kLanes<V>;
   std::uint32_t j = 0;
-  for (; j + kLanes <= m; j += kLanes) {
+  for (; j + kL <= m; j += kL) {
     const double* y = x + j * inner;
-    const V4 a = lanes(y, inner, -d), b = lanes(y, inner, d);
-    const V4 a3 = lanes(y, inner, -3 * d), b3 = lanes(y, inner, 3 * d);
-    V4 diff;
-    const V4 pred = predict_full<P>(a, b, a3, b3, diff);
-    const M4 zi = zero_context(diff, inv);
+    const V a = lanes<V>(y, inner, -d), b = lanes<V>(y, inner, d);
+    const V a3 = lanes<V>(y, inner, -3 * d), b3 = lanes<V>(y, inner, 3 * d);
+    V diff;
+    const V pred = predict_full<P, V, M>(a, b, a3, b3, diff);
+    const M zi = zero_context<V, M>(diff, inv);
     std::memcpy(r.pred + j0 + j, &pred, sizeof pred);
     std::memcpy(r.diff + j0 + j, &diff, sizeof diff);
     std::memcpy(r.zi + j0 + j, &zi, sizeof zi);
@@ -120,6 +135,41 @@ void fill_full(const double* __restrict x, std::int64_t d_rt, std::int64_t inner
     r.zi[j0 + j] = 2 * context_class(diff, true, inv);
   }
 }
+
+template <int P, int kInner, int kD>
+void fill_full_sse(const double* x, std::int64_t d, std::int64_t inner, std::uint32_t m,
+                   double inv, RowBuffers& r, std::uint32_t j0) {
+  fill_full_lanes<P, kInner, kD, V2, M2>(x, d, inner, m, inv, r, j0);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define HJT_TILED_AVX2 1
+template <int P, int kInner, int kD>
+__attribute__((target("avx2"))) void fill_full_avx2(const double* x, std::int64_t d,
+                                                    std::int64_t inner, std::uint32_t m,
+                                                    double inv, RowBuffers& r, std::uint32_t j0) {
+  fill_full_lanes<P, kInner, kD, V4, M4>(x, d, inner, m, inv, r, j0);
+}
+bool avx2_available() {
+  __builtin_cpu_init();  // this may run as a constructor: the CPU model may not be read yet
+  return __builtin_cpu_supports("avx2") != 0;
+}
+const bool g_avx2 = avx2_available();
+#else
+constexpr bool g_avx2 = false;
+#endif
+
+template <int P, int kInner, int kD>
+inline void fill_full(const double* x, std::int64_t d, std::int64_t inner, std::uint32_t m,
+                      double inv, RowBuffers& r, std::uint32_t j0) {
+#ifdef HJT_TILED_AVX2
+  if (g_avx2) return fill_full_avx2<P, kInner, kD>(x, d, inner, m, inv, r, j0);
+#endif
+  fill_full_sse<P, kInner, kD>(x, d, inner, m, inv, r, j0);
+}
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 template <int P>
 class RowDecoder {
@@ -151,9 +201,12 @@ class RowDecoder {
         ++j;
         continue;
       }
-      const std::uint32_t z = rd_.zero_run(zl, r.zi, j, m);
-      for (; j < z; ++j) x[j * inner] = r.pred[j] + 0.0;  // = pred + steps[level] * 0
-      if (z == m) break;
+      double* xj = x + j * inner;
+      j = rd_.zero_run(zl, r.zi, j, m, [&](std::uint32_t i) {
+        *xj = r.pred[i] + 0.0;  // = pred + steps[level] * 0, as the encoder computes it
+        xj += inner;
+      });
+      if (j == m) break;
       x[j * inner] = nonzero(r, j, level);
       prev_nz_ = 1;
       ++j;
