@@ -78,6 +78,31 @@ class RangeDecoder {
     code_ = code, range_ = range, p_ = p;
     return j;
   }
+  // bit() and direct() without data-dependent branches (the sign and the low bits of a residual
+  // are near-random, so branches on them mispredict half the time): the same arithmetic.
+  std::uint32_t bit_select(std::uint16_t& prob) {
+    const std::uint32_t p = prob;
+    const std::uint32_t bound = (range_ >> kProbBits) * p;
+    const std::uint32_t b = code_ >= bound ? 1u : 0u;
+    const std::uint32_t mask = 0u - b;
+    code_ -= bound & mask;
+    range_ = b ? range_ - bound : bound;
+    prob = static_cast<std::uint16_t>(b ? p - (p >> kAdaptShift)
+                                        : p + (((1u << kProbBits) - p) >> kAdaptShift));
+    normalize();
+    return b;
+  }
+  std::uint64_t direct_select(int count) {
+    std::uint64_t v = 0;
+    for (int i = 0; i < count; ++i) {
+      range_ >>= 1;
+      const std::uint32_t b = code_ >= range_ ? 1u : 0u;
+      code_ -= range_ & (0u - b);
+      v = (v << 1) | b;
+      normalize();
+    }
+    return v;
+  }
   std::uint64_t direct(int count) {
     std::uint64_t v = 0;
     for (int i = 0; i < count; ++i) {
@@ -157,6 +182,24 @@ inline bool decode_nonzero(RangeDecoder& rd, ResidualModel& m, const ResidualCon
     return false;
   }
   const std::int64_t v = static_cast<std::int64_t>((std::uint64_t{1} << k) | rd.direct(k));
+  q = negative ? -v : v;
+  return true;
+}
+
+// decode_nonzero with the branch-free bit_select / direct_select (the batched decoder's).
+inline bool decode_nonzero_select(RangeDecoder& rd, ResidualModel& m, const ResidualContext& c,
+                                  std::int64_t& q, double& raw) {
+  const int level = c.level >= kModelLevels ? kModelLevels - 1 : c.level;
+  const std::uint32_t negative = rd.bit_select(m.sign[c.cls][c.convex]);
+  std::uint16_t* mag = m.mag[level][c.cls];
+  int k = 0;
+  while (k < kEscapeExponent && rd.bit_select(mag[k < kMagSlots ? k : kMagSlots - 1])) ++k;
+  if (k == kEscapeExponent) {
+    const std::uint64_t bits = rd.direct_select(64);
+    std::memcpy(&raw, &bits, sizeof raw);
+    return false;
+  }
+  const std::int64_t v = static_cast<std::int64_t>((std::uint64_t{1} << k) | rd.direct_select(k));
   q = negative ? -v : v;
   return true;
 }

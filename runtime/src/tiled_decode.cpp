@@ -218,7 +218,7 @@ class RowDecoder {
     const ResidualContext ctx{level, static_cast<int>(r.zi[j] >> 1), r.diff[j] > 0, 1};
     std::int64_t q;
     double raw;
-    if (!decode_nonzero(rd_, model_, ctx, q, raw)) return raw;
+    if (!decode_nonzero_select(rd_, model_, ctx, q, raw)) return raw;
     return r.pred[j] + steps_[level] * static_cast<double>(q);
   }
 
