@@ -78,8 +78,10 @@ class RangeDecoder {
     code_ = code, range_ = range, p_ = p;
     return j;
   }
-  // bit() and direct() without data-dependent branches (the sign and the low bits of a residual
-  // are near-random, so branches on them mispredict half the time): the same arithmetic.
+  // bit() and direct() written with masks and selects, for the sign and the low bits of a
+  // residual, which are near-random (a branch on them mispredicts half the time): the same
+  // arithmetic. direct_select compiles without branches; in bit_select GCC keeps some (measured:
+  // still faster than bit() in the nonzero path).
   std::uint32_t bit_select(std::uint16_t& prob) {
     const std::uint32_t p = prob;
     const std::uint32_t bound = (range_ >> kProbBits) * p;
@@ -186,7 +188,7 @@ inline bool decode_nonzero(RangeDecoder& rd, ResidualModel& m, const ResidualCon
   return true;
 }
 
-// decode_nonzero with the branch-free bit_select / direct_select (the batched decoder's).
+// decode_nonzero through bit_select / direct_select (the batched decoder's).
 inline bool decode_nonzero_select(RangeDecoder& rd, ResidualModel& m, const ResidualContext& c,
                                   std::int64_t& q, double& raw) {
   const int level = c.level >= kModelLevels ? kModelLevels - 1 : c.level;

@@ -22,7 +22,6 @@ constexpr std::int64_t kNoStencil = 2 * (kClasses - 1);  // zero-flag context of
 typedef double V2 __attribute__((vector_size(16)));
 typedef std::int64_t M2 __attribute__((vector_size(16)));
 #if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"  // V4 lives only inside always-inline code
 #endif
 typedef double V4 __attribute__((vector_size(32)));
@@ -167,10 +166,6 @@ inline void fill_full(const double* x, std::int64_t d, std::int64_t inner, std::
 #endif
   fill_full_sse<P, kInner, kD>(x, d, inner, m, inv, r, j0);
 }
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
-
 template <int P>
 class RowDecoder {
  public:
