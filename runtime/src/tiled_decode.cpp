@@ -115,7 +115,11 @@ template <int P, int kInner, int kD, class V, class M>
   const std::int64_t inner = kInner > 0 ? kInner : inner_rt, d = kD > 0 ? kD : d_rt;
   constexpr std::uint32_t kL = kLanes<V>;
   std::uint32_t j = 0;
-  for (; j + kL <= m; j += kL) {
+  for (;; j += kL) {
+    if (j + kL > m) {
+      if (j == m || m < kL) break;
+      j = m - kL;  // the last group overlaps the previous one: same inputs, same results
+    }
     const double* y = x + j * inner;
     const V a = lanes<V>(y, inner, -d), b = lanes<V>(y, inner, d);
     const V a3 = lanes<V>(y, inner, -3 * d), b3 = lanes<V>(y, inner, 3 * d);
@@ -125,8 +129,9 @@ template <int P, int kInner, int kD, class V, class M>
     std::memcpy(r.pred + j0 + j, &pred, sizeof pred);
     std::memcpy(r.diff + j0 + j, &diff, sizeof diff);
     std::memcpy(r.zi + j0 + j, &zi, sizeof zi);
+    if (j + kL == m) return;
   }
-  for (; j < m; ++j) {
+  for (; j < m; ++j) {  // fewer nodes than lanes
     const double* y = x + j * inner;
     bool has;
     double& diff = r.diff[j0 + j];
