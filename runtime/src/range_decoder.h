@@ -36,29 +36,22 @@ class RangeDecoder {
     normalize();
     return b;
   }
-  // Zero flags of nodes j.. (< m), node i coded with probs[ctx[i]], with the coder's state in
-  // registers, calling zero(i) for each 0: returns the first node whose flag is 1 (that bit
-  // consumed) or m. The same arithmetic as bit().
+  // Zero flags of nodes j.. (j < m), node i coded with probs[ctx[i]] (node j with
+  // probs[ctx[j] + first]: the previous-nonzero context), with the coder's state in registers,
+  // calling zero(i) for each 0: returns the first node whose flag is 1 (that bit consumed) or m.
+  // The same arithmetic as bit().
   template <class Zero>
   std::uint32_t zero_run(std::uint16_t* probs, const std::int64_t* ctx, std::uint32_t j,
-                         std::uint32_t m, Zero&& zero) {
-    if (j >= m) return m;
+                         std::uint32_t m, std::uint32_t first, Zero&& zero) {
     std::uint32_t code = code_, range = range_;
     const unsigned char* p = p_;
     // The current context's probability stays in a register while the context repeats (no
     // store-to-load round trip through memory per node).
-    std::int64_t cur = ctx[j];
+    std::int64_t cur = ctx[j] + first;
     std::uint32_t prob = probs[cur];
-    bool one = false;
-    for (; j < m; ++j) {
-      const std::int64_t c = ctx[j];
-      if (c != cur) {
-        probs[cur] = static_cast<std::uint16_t>(prob);
-        cur = c;
-        prob = probs[c];
-      }
+    for (;;) {
       const std::uint32_t bound = (range >> kProbBits) * prob;
-      one = code >= bound;
+      const bool one = code >= bound;
       if (one) {
         code -= bound;
         range -= bound;
@@ -72,7 +65,13 @@ class RangeDecoder {
         range <<= 8;
         code = (code << 8) | (p < end_ ? *p++ : 0u);
       }
-      if (one) break;
+      if (one || ++j == m) break;
+      const std::int64_t c = ctx[j];
+      if (c != cur) {
+        probs[cur] = static_cast<std::uint16_t>(prob);
+        cur = c;
+        prob = probs[c];
+      }
     }
     probs[cur] = static_cast<std::uint16_t>(prob);
     code_ = code, range_ = range, p_ = p;
@@ -189,7 +188,7 @@ inline bool decode_nonzero(RangeDecoder& rd, ResidualModel& m, const ResidualCon
 }
 
 // decode_nonzero through bit_select / direct_select (the batched decoder's).
-inline bool decode_nonzero_select(RangeDecoder& rd, ResidualModel& m, const ResidualContext& c,
+[[gnu::always_inline]] inline bool decode_nonzero_select(RangeDecoder& rd, ResidualModel& m, const ResidualContext& c,
                                   std::int64_t& q, double& raw) {
   const int level = c.level >= kModelLevels ? kModelLevels - 1 : c.level;
   const std::uint32_t negative = rd.bit_select(m.sign[c.cls][c.convex]);

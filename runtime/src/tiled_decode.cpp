@@ -184,30 +184,22 @@ class RowDecoder {
 
  private:
   // The residuals of m predicted nodes x[j * inner]: runs of zero flags (nearly every node)
-  // in the coder's tight loop, a nonzero residual and the node after it (previous-nonzero
-  // context) one by one.
+  // in the coder's tight loop, a nonzero residual out of line.
   void decode_row(const RowBuffers& r, std::uint32_t m, double* x, std::int64_t inner,
                   int level) {
     std::uint16_t* zl = &model_.zero[level >= kModelLevels ? kModelLevels - 1 : level][0][0];
     std::uint32_t j = 0;
     while (j < m) {
-      if (prev_nz_) {
-        if (rd_.bit(zl[r.zi[j] + 1]) == 0) {
-          prev_nz_ = 0;
-          x[j * inner] = r.pred[j] + 0.0;
-        } else {
-          x[j * inner] = nonzero(r, j, level);
-        }
-        ++j;
-        continue;
-      }
       double* xj = x + j * inner;
-      j = rd_.zero_run(zl, r.zi, j, m, [&](std::uint32_t i) {
+      j = rd_.zero_run(zl, r.zi, j, m, prev_nz_, [&](std::uint32_t i) {
         *xj = r.pred[i] + 0.0;  // = pred + steps[level] * 0, as the encoder computes it
         xj += inner;
       });
-      if (j == m) break;
-      x[j * inner] = nonzero(r, j, level);
+      if (j == m) {
+        prev_nz_ = 0;
+        break;
+      }
+      *xj = nonzero(r, j, level);
       prev_nz_ = 1;
       ++j;
     }
