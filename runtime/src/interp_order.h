@@ -1,5 +1,5 @@
 // The TILED coding order and predictor (SZ3-style multilevel interpolation), shared by the
-// runtime decoder and the compress/ encoder so that both visit nodes identically.
+// compress/ encoder and the runtime's reference decoder (tiled_decode.cpp batches it by rows).
 #pragma once
 #include <cmath>
 #include <cstdint>

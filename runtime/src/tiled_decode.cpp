@@ -158,9 +158,9 @@ bool avx2_available() {
   __builtin_cpu_init();  // this may run as a constructor: the CPU model may not be read yet
   return __builtin_cpu_supports("avx2") != 0;
 }
-const bool g_avx2 = avx2_available();
+bool g_avx2 = avx2_available();
 #else
-constexpr bool g_avx2 = false;
+bool g_avx2 = false;
 #endif
 
 template <int P, int kInner, int kD>
@@ -367,6 +367,14 @@ void decode_batched(const unsigned char* p, const unsigned char* end, std::uint3
 }
 
 }  // namespace
+
+void tiled_decode_allow_avx2(bool allow) {
+#ifdef HJT_TILED_AVX2
+  g_avx2 = allow && avx2_available();
+#else
+  (void)allow;
+#endif
+}
 
 void decode_tile_stream(const unsigned char* p, const unsigned char* end, std::uint32_t ndim,
                         const std::uint32_t* ext, std::uint32_t wrap, double step, double* out,

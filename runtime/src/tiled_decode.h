@@ -18,4 +18,7 @@ void decode_tile_stream_reference(const unsigned char* p, const unsigned char* e
                                   std::uint32_t ndim, const std::uint32_t* ext, std::uint32_t wrap,
                                   double step, double* out, const std::int64_t* ostr);
 
+// Tests: false makes decode_tile_stream use the portable 2-lane path even where AVX2 exists.
+void tiled_decode_allow_avx2(bool allow);
+
 }  // namespace hjtab::detail

@@ -40,15 +40,20 @@ struct Counts {
   int modes_seen = 0;  // bit m: some tile chose mode byte m
 };
 
-// Decodes tile stream [p, end) of a box with both decoders into buffers with strides `str`
-// (padding between rows left at a NaN pattern) and requires equal bytes.
+// Decodes tile stream [p, end) of a box with both decoders (the batched one with AVX2 lanes
+// where the CPU has them and with 2 lanes) into buffers with strides `str` (padding between
+// rows left at a NaN pattern) and requires equal bytes.
 void require_same(const unsigned char* p, const unsigned char* end, std::uint32_t ndim,
                   const std::uint32_t* ext, std::uint32_t wrap, double step,
                   const std::int64_t* str, std::size_t span) {
   std::vector<double> ref(span, std::nan("7")), got(span, std::nan("7"));
   detail::decode_tile_stream_reference(p, end, ndim, ext, wrap, step, ref.data(), str);
-  detail::decode_tile_stream(p, end, ndim, ext, wrap, step, got.data(), str);
-  REQUIRE(std::memcmp(ref.data(), got.data(), span * sizeof(double)) == 0);
+  for (const bool avx2 : {true, false}) {  // the vector width this CPU runs, and 2 lanes
+    detail::tiled_decode_allow_avx2(avx2);
+    detail::decode_tile_stream(p, end, ndim, ext, wrap, step, got.data(), str);
+    REQUIRE(std::memcmp(ref.data(), got.data(), span * sizeof(double)) == 0);
+  }
+  detail::tiled_decode_allow_avx2(true);
 }
 
 // Every tile of a TILED payload, as written, with each of the 16 mode bytes (so every predictor
