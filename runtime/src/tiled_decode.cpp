@@ -1,6 +1,6 @@
 // TILED tile decoding. The batched decoder walks interp_order's rows in the same order, but
-// predicts a whole row (its nodes depend only on nodes of earlier rows or passes) in a loop the
-// compiler vectorises, then range-decodes the row's residuals in a tight serial loop.
+// predicts a whole row (its nodes depend only on nodes of earlier rows or passes) in vector
+// lanes, then range-decodes the row's residuals in one tight serial loop.
 #include "tiled_decode.h"
 
 #include <cmath>
