@@ -188,8 +188,9 @@ inline bool decode_nonzero(RangeDecoder& rd, ResidualModel& m, const ResidualCon
 }
 
 // decode_nonzero through bit_select / direct_select (the batched decoder's).
-[[gnu::always_inline]] inline bool decode_nonzero_select(RangeDecoder& rd, ResidualModel& m, const ResidualContext& c,
-                                  std::int64_t& q, double& raw) {
+[[gnu::always_inline]] inline bool decode_nonzero_select(RangeDecoder& rd, ResidualModel& m,
+                                                         const ResidualContext& c, std::int64_t& q,
+                                                         double& raw) {
   const int level = c.level >= kModelLevels ? kModelLevels - 1 : c.level;
   const std::uint32_t negative = rd.bit_select(m.sign[c.cls][c.convex]);
   std::uint16_t* mag = m.mag[level][c.cls];

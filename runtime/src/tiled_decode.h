@@ -1,5 +1,5 @@
 // Decoding of one TILED tile stream (mode byte + range-coded residuals) into a strided box:
-// the row-batched decoder the runtime uses and the node-by-node reference it must equal bit for bit.
+// the row-batched decoder the runtime uses and the node-by-node reference it equals bit for bit.
 #pragma once
 #include <cstdint>
 
