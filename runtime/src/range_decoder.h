@@ -36,6 +36,74 @@ class RangeDecoder {
     normalize();
     return b;
   }
+  // Zero flags of nodes j.. (j < m), node i coded with probs[ctx[i]] (node j with
+  // probs[ctx[j] + first]: the previous-nonzero context), with the coder's state in registers,
+  // calling zero(i) for each 0: returns the first node whose flag is 1 (that bit consumed) or m.
+  // The same arithmetic as bit().
+  template <class Zero>
+  std::uint32_t zero_run(std::uint16_t* probs, const std::int64_t* ctx, std::uint32_t j,
+                         std::uint32_t m, std::uint32_t first, Zero&& zero) {
+    std::uint32_t code = code_, range = range_;
+    const unsigned char* p = p_;
+    // The current context's probability stays in a register while the context repeats (no
+    // store-to-load round trip through memory per node).
+    std::int64_t cur = ctx[j] + first;
+    std::uint32_t prob = probs[cur];
+    for (;;) {
+      const std::uint32_t bound = (range >> kProbBits) * prob;
+      const bool one = code >= bound;
+      if (one) {
+        code -= bound;
+        range -= bound;
+        prob -= prob >> kAdaptShift;
+      } else {
+        range = bound;
+        prob += ((1u << kProbBits) - prob) >> kAdaptShift;
+        zero(j);
+      }
+      while (range < kTopValue) {
+        range <<= 8;
+        code = (code << 8) | (p < end_ ? *p++ : 0u);
+      }
+      if (one || ++j == m) break;
+      const std::int64_t c = ctx[j];
+      if (c != cur) {
+        probs[cur] = static_cast<std::uint16_t>(prob);
+        cur = c;
+        prob = probs[c];
+      }
+    }
+    probs[cur] = static_cast<std::uint16_t>(prob);
+    code_ = code, range_ = range, p_ = p;
+    return j;
+  }
+  // bit() and direct() written with masks and selects, for the sign and the low bits of a
+  // residual, which are near-random (a branch on them mispredicts half the time): the same
+  // arithmetic. direct_select compiles without branches; in bit_select GCC keeps some (measured:
+  // still faster than bit() in the nonzero path).
+  std::uint32_t bit_select(std::uint16_t& prob) {
+    const std::uint32_t p = prob;
+    const std::uint32_t bound = (range_ >> kProbBits) * p;
+    const std::uint32_t b = code_ >= bound ? 1u : 0u;
+    const std::uint32_t mask = 0u - b;
+    code_ -= bound & mask;
+    range_ = b ? range_ - bound : bound;
+    prob = static_cast<std::uint16_t>(b ? p - (p >> kAdaptShift)
+                                        : p + (((1u << kProbBits) - p) >> kAdaptShift));
+    normalize();
+    return b;
+  }
+  std::uint64_t direct_select(int count) {
+    std::uint64_t v = 0;
+    for (int i = 0; i < count; ++i) {
+      range_ >>= 1;
+      const std::uint32_t b = code_ >= range_ ? 1u : 0u;
+      code_ -= range_ & (0u - b);
+      v = (v << 1) | b;
+      normalize();
+    }
+    return v;
+  }
   std::uint64_t direct(int count) {
     std::uint64_t v = 0;
     for (int i = 0; i < count; ++i) {
@@ -134,6 +202,25 @@ inline bool decode_nonzero(RangeDecoder& rd, ResidualModel& m, const ResidualCon
     return false;
   }
   const std::int64_t v = static_cast<std::int64_t>((std::uint64_t{1} << k) | rd.direct(k));
+  q = negative ? -v : v;
+  return true;
+}
+
+// decode_nonzero through bit_select / direct_select (the batched decoder's).
+[[gnu::always_inline]] inline bool decode_nonzero_select(RangeDecoder& rd, ResidualModel& m,
+                                                         const ResidualContext& c, std::int64_t& q,
+                                                         double& raw) {
+  const int level = c.level >= kModelLevels ? kModelLevels - 1 : c.level;
+  const std::uint32_t negative = rd.bit_select(m.sign[c.cls][c.convex]);
+  std::uint16_t* mag = m.mag[level][c.cls];
+  int k = 0;
+  while (k < kEscapeExponent && rd.bit_select(mag[k < kMagSlots ? k : kMagSlots - 1])) ++k;
+  if (k == kEscapeExponent) {
+    const std::uint64_t bits = rd.direct_select(64);
+    std::memcpy(&raw, &bits, sizeof raw);
+    return false;
+  }
+  const std::int64_t v = static_cast<std::int64_t>((std::uint64_t{1} << k) | rd.direct_select(k));
   q = negative ? -v : v;
   return true;
 }
