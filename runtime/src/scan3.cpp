@@ -29,6 +29,7 @@ struct PatchSlot {
   std::uint32_t* blk[3];   // its block along the axis (TILED / BLOCKQ fills), scratch
   std::uint32_t* loc[3];   // its index inside that block
   std::uint32_t* bext[3];  // that block's extent (edge blocks are clipped in BLOCKQ)
+  std::uint32_t* seg;      // TILED fills: run starts along the last axis, scratch
   hjt_cache* cache;        // private tile cache for TILED situations
   bool memo;               // the cache outnumbers the tiles one fill touches: pointers stay valid
 };
@@ -67,13 +68,22 @@ void fill_member(const hjt_controller* c, PatchSlot& p, std::uint32_t sit, doubl
   constexpr std::uint32_t kMemo = 64;
   const double* memo[kMemo] = {};
   std::uint32_t runs[3] = {1, 1, 1};
-  if (va.codec == HJT_CODEC_TILED)
+  // seg: the last axis cut where the block changes or the index wraps, so each run is
+  // consecutive nodes of one tile, copied at once.
+  std::uint32_t* seg = p.seg;
+  std::uint32_t segments = 0;
+  if (va.codec == HJT_CODEC_TILED) {
     for (int k = 0; k < 3; ++k) {
       p.bext[k][0] = 0;
       for (std::uint32_t i = 1; i < p.ext[k]; ++i)
         p.bext[k][i] = p.bext[k][i - 1] + (p.blk[k][i] != p.blk[k][i - 1]);
       runs[k] = p.bext[k][p.ext[k] - 1] + 1;
     }
+    seg[segments++] = 0;
+    for (std::uint32_t i = 1; i < e2; ++i)
+      if (p.blk[2][i] != p.blk[2][i - 1] || p.loc[2][i] != p.loc[2][i - 1] + 1) seg[segments++] = i;
+    seg[segments] = e2;
+  }
   for (std::uint32_t i0 = 0; i0 < p.ext[0]; ++i0)
     for (std::uint32_t i1 = 0; i1 < p.ext[1]; ++i1, out += e2) {
       const std::uint64_t row = m0[i0] * t->strides[0] + m1[i1] * t->strides[1];
@@ -89,19 +99,19 @@ void fill_member(const hjt_controller* c, PatchSlot& p, std::uint32_t sit, doubl
             p.blk[0][i0] * va.block_stride[0] + p.blk[1][i1] * va.block_stride[1];
         const std::uint64_t local01 = (std::uint64_t{p.loc[0][i0]} * B1 + p.loc[1][i1]) * B2;
         const std::uint32_t key01 = (p.bext[0][i0] * runs[1] + p.bext[1][i1]) * runs[2];
-        std::uint32_t last = ~0u;
-        const double* tile = nullptr;
-        for (std::uint32_t i = 0; i < e2; ++i) {
-          const std::uint32_t b2 = p.blk[2][i];
-          if (b2 != last) {
-            const std::uint32_t key = key01 + p.bext[2][i];
-            if (key >= kMemo || !p.memo)
-              tile = tile_data(t, p.cache, sit, tile01 + b2 * va.block_stride[2]);
-            else if (!(tile = memo[key]))
-              tile = memo[key] = tile_data(t, p.cache, sit, tile01 + b2 * va.block_stride[2]);
-            last = b2;
-          }
-          put(i, tile[local01 + p.loc[2][i]]);
+        for (std::uint32_t g = 0; g < segments; ++g) {  // contiguous runs inside one tile
+          const std::uint32_t i = seg[g], end = seg[g + 1], b2 = p.blk[2][i];
+          const std::uint32_t key = key01 + p.bext[2][i];
+          const double* tile;
+          if (key >= kMemo || !p.memo)
+            tile = tile_data(t, p.cache, sit, tile01 + b2 * va.block_stride[2]);
+          else if (!(tile = memo[key]))
+            tile = memo[key] = tile_data(t, p.cache, sit, tile01 + b2 * va.block_stride[2]);
+          const double* src = tile + local01 + p.loc[2][i];
+          if (first && w == 1.0)
+            std::memcpy(out + i, src, (end - i) * sizeof(double));
+          else
+            for (std::uint32_t j = i; j < end; ++j) put(j, src[j - i]);
         }
       } else if (va.codec == HJT_CODEC_BLOCKQ) {  // blockq_node with the divisions done per axis
         const auto* base = static_cast<const unsigned char*>(va.data);
@@ -283,9 +293,10 @@ hjt_status fast3_create(hjt_controller* c) {
         *a = static_cast<std::uint32_t*>(std::malloc(F->max_ext[k] * sizeof(std::uint32_t)));
       ok = ok && p.map[k] && p.blk[k] && p.loc[k] && p.bext[k];
     }
+    p.seg = static_cast<std::uint32_t*>(std::malloc((F->max_ext[2] + 1) * sizeof(std::uint32_t)));
     if (tiled) p.cache = cache_create(t, static_cast<std::uint32_t>(tiles));
     p.memo = memo;
-    if (!p.values || !ok || (tiled && !p.cache)) return HJT_ERR_NO_MEMORY;
+    if (!p.values || !ok || !p.seg || (tiled && !p.cache)) return HJT_ERR_NO_MEMORY;
   }
   F->patch = true;
   return HJT_OK;
@@ -298,6 +309,7 @@ void fast3_destroy(hjt_controller* c) {
     std::free(p.values);
     for (int k = 0; k < 3; ++k)
       std::free(p.map[k]), std::free(p.blk[k]), std::free(p.loc[k]), std::free(p.bext[k]);
+    std::free(p.seg);
     cache_destroy(p.cache);
   }
   if (F->groups)
