@@ -13,6 +13,7 @@ namespace {
 constexpr std::uint32_t kSlots = 4;            // concurrent steps served by patches
 constexpr std::uint64_t kMaxPatch = 1u << 16;  // nodes per patch (512 KiB)
 constexpr double kMargin = 1e-7;               // cells of slack on the per-step bounds
+constexpr std::uint32_t kReuse = 2;            // nodes a patch may extend past its step's box
 
 }  // namespace
 
@@ -43,7 +44,10 @@ struct Fast3 {
   std::uint32_t* hull_start;
   double* hull_x;
   double* hull_y;
-  std::uint32_t max_ext[3];
+  std::uint32_t max_ext[3];    // the largest step box
+  std::uint32_t patch_ext[3];  // the largest patch: max_ext + 2 kReuse (or max_ext)
+  std::uint32_t reuse;         // kReuse, or 0 when patches that large would not fit
+  std::uint32_t tile[3];       // the TILED situations' common tile edges (0: not tiled)
   bool patch;
   std::uint32_t slot_count;  // slots in use: kSlots, or 1 for TILED tables (one tile cache)
   PatchSlot slots[kSlots];
@@ -150,6 +154,17 @@ void fill_member(const hjt_controller* c, PatchSlot& p, std::uint32_t sit, doubl
     }
 }
 
+// How far a patch may reach from box node g (a patch index: periodic axes unwrapped, others
+// possibly past the edge) without leaving g's tile of edge B: its first node (high: its last).
+// Nodes past a non-periodic edge repeat the edge node, in the edge tile: no limit there.
+std::int64_t patch_limit(const RuntimeAxis& a, std::uint32_t B, std::int64_t g, bool high) {
+  const std::int64_t n = a.n;
+  if (!a.periodic && (high ? g >= n - 1 : g <= 0)) return high ? INT64_MAX / 4 : INT64_MIN / 4;
+  const std::int64_t w = a.periodic ? ((g % n) + n) % n : g;  // g's node
+  const std::int64_t first = w / B * B, last = first + B - 1 < n - 1 ? first + B - 1 : n - 1;
+  return high ? g + (last - w) : g - (w - first);
+}
+
 // The patch's nodes: the blend of the controller's situations at the clamped / wrapped indices.
 void fill_patch(const hjt_controller* c, PatchSlot& p) {
   const hjt_table* t = c->table;
@@ -249,8 +264,14 @@ hjt_status fast3_create(hjt_controller* c) {
         (planar ? 2.0 * rmax : width_state[d]) * t->axes[k].inv_spacing + 2 * kMargin;
     if (!(width < 1e6)) return HJT_OK;
     F->max_ext[k] = static_cast<std::uint32_t>(width) + 3;
-    capacity *= F->max_ext[k];
+    capacity *= F->max_ext[k] + 2 * kReuse;
   }
+  F->reuse = capacity <= kMaxPatch ? kReuse : 0;
+  if (!F->reuse) {
+    capacity = 1;
+    for (std::uint32_t k = 0; k < 3; ++k) capacity *= F->max_ext[k];
+  }
+  for (std::uint32_t k = 0; k < 3; ++k) F->patch_ext[k] = F->max_ext[k] + 2 * F->reuse;
   bool tiled = false, decodable = true;
   for (std::uint32_t s = 0; s < t->situation_count; ++s) {
     const std::uint32_t codec = t->values[s].codec;
@@ -268,6 +289,10 @@ hjt_status fast3_create(hjt_controller* c) {
   for (std::uint32_t s = 0; s < t->situation_count; ++s) {
     const ValueArray& va = t->values[s];
     if (va.codec != HJT_CODEC_TILED) continue;
+    for (std::uint32_t k = 0; k < 3; ++k) {  // patches stay inside the tiles their box touches
+      if (F->tile[k] && F->tile[k] != va.block[k]) F->reuse = 0;  // unequal tilings: no reuse
+      F->tile[k] = va.block[k];
+    }
     std::uint64_t touch = 1, bytes = sizeof(double);
     for (std::uint32_t k = 0; k < 3; ++k) {
       touch *= (F->max_ext[k] + va.block[k] - 2) / va.block[k] + 1;
@@ -290,10 +315,10 @@ hjt_status fast3_create(hjt_controller* c) {
     for (std::uint32_t k = 0; k < 3; ++k) {
       std::uint32_t** arrays[4] = {&p.map[k], &p.blk[k], &p.loc[k], &p.bext[k]};
       for (std::uint32_t** a : arrays)
-        *a = static_cast<std::uint32_t*>(std::malloc(F->max_ext[k] * sizeof(std::uint32_t)));
+        *a = static_cast<std::uint32_t*>(std::malloc(F->patch_ext[k] * sizeof(std::uint32_t)));
       ok = ok && p.map[k] && p.blk[k] && p.loc[k] && p.bext[k];
     }
-    p.seg = static_cast<std::uint32_t*>(std::malloc((F->max_ext[2] + 1) * sizeof(std::uint32_t)));
+    p.seg = static_cast<std::uint32_t*>(std::malloc((F->patch_ext[2] + 1) * sizeof(std::uint32_t)));
     if (tiled) p.cache = cache_create(t, static_cast<std::uint32_t>(tiles));
     p.memo = memo;
     if (!p.values || !ok || !p.seg || (tiled && !p.cache)) return HJT_ERR_NO_MEMORY;
@@ -423,24 +448,32 @@ int fast3_scan(const hjt_controller* c, std::uint32_t cloud, const Frame& f, Bes
       break;
     }
   if (!p) return kFastNone;  // more concurrent steps than slots: the general scan
-  const bool same = p->valid && p->generation == c->blend_generation &&
-                    std::memcmp(p->origin, origin, sizeof origin) == 0 &&
-                    std::memcmp(p->ext, ext, sizeof ext) == 0;
-  if (!same) {
-    std::memcpy(p->origin, origin, sizeof origin);
-    std::memcpy(p->ext, ext, sizeof ext);
+  bool inside = p->valid && p->generation == c->blend_generation;
+  for (int a = 0; a < 3; ++a)
+    inside = inside && origin[a] >= p->origin[a] && origin[a] + ext[a] <= p->origin[a] + p->ext[a];
+  if (!inside) {  // a new patch: the box plus F->reuse nodes a side, within the box's tiles
+    for (int a = 0; a < 3; ++a) {
+      std::int64_t lo = origin[a] - F->reuse, hi = origin[a] + ext[a] - 1 + F->reuse;
+      if (F->tile[a]) {
+        const std::int64_t g0 = origin[a], g1 = origin[a] + ext[a] - 1;
+        const std::int64_t lim0 = patch_limit(t->axes[a], F->tile[a], g0, false);
+        const std::int64_t lim1 = patch_limit(t->axes[a], F->tile[a], g1, true);
+        lo = lo > lim0 ? lo : lim0, hi = hi < lim1 ? hi : lim1;
+      }
+      p->origin[a] = lo, p->ext[a] = static_cast<std::uint32_t>(hi - lo + 1);
+    }
     p->generation = c->blend_generation;
     fill_patch(c, *p);
     p->valid = true;
   }
   for (int a = 0; a < 3; ++a) {
     KAxis& x = k.ax[a];
-    const double o = static_cast<double>(origin[a]);
+    const double o = static_cast<double>(p->origin[a]);
     x.a -= o, x.glo -= o, x.ghi -= o;
-    x.top = ext[a] - 1.0, x.cell_max = ext[a] - 2.0;
+    x.top = p->ext[a] - 1.0, x.cell_max = p->ext[a] - 2.0;
   }
-  k.s0 = std::int64_t{ext[1]} * ext[2];
-  k.s1 = ext[2];
+  k.s0 = std::int64_t{p->ext[1]} * p->ext[2];
+  k.s1 = p->ext[2];
   k.ds0 = static_cast<double>(k.s0), k.ds1 = static_cast<double>(k.s1);
   best = scan3_run(c, k, static_cast<const double*>(p->values), f, out, scores);
   __atomic_store_n(&p->busy, 0, __ATOMIC_RELEASE);
