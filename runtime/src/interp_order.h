@@ -76,6 +76,79 @@ inline double predict(double a, double b, double a3, double b3, bool hasb, bool 
   return pred;
 }
 
+// The traversal's pieces, shared by interp_order_p and the runtime's row-batched decoder
+// (tiled_decode.cpp), which must visit the very same nodes in the very same order.
+
+// The coarsest lattice's stride S = 2^top: the smallest power of two spanning the box (and, along
+// a wrapping axis, its wrap node).
+inline std::uint32_t coarsest_stride(std::uint32_t ndim, const std::uint32_t* e, std::uint32_t wrap,
+                                     int& top) {
+  std::uint32_t need = 1;
+  for (std::uint32_t k = 0; k < ndim; ++k) {
+    const std::uint32_t nk = (wrap >> k) & 1u ? e[k] : e[k] - 1;
+    need = nk > need ? nk : need;
+  }
+  std::uint32_t s = 1;
+  top = 0;
+  while (s < need) s <<= 1, ++top;
+  return s;
+}
+
+// The nodes of pass (h, k): index along axes < k a multiple of h, along k an odd multiple of h,
+// along axes > k a multiple of 2h.
+inline void pass_lattice(std::uint32_t ndim, std::uint32_t h, std::uint32_t k, std::uint32_t* start,
+                         std::uint32_t* step) {
+  for (std::uint32_t j = 0; j < ndim; ++j) {
+    start[j] = j == k ? h : 0;
+    step[j] = j < k ? h : 2 * h;
+  }
+}
+
+// Rows along the last axis of the lattice start + step * j: row(off of the row's first node)
+// for each row, the odometer over the other axes in row-major order (idx holds their indices).
+template <class Row>
+inline void for_each_row(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t* str,
+                         const std::uint32_t* start, const std::uint32_t* step, std::uint32_t* idx,
+                         Row&& row) {
+  const std::uint32_t last = ndim - 1;
+  for (std::uint32_t k = 0; k < ndim; ++k) {
+    if (start[k] >= e[k]) return;
+    idx[k] = start[k];
+  }
+  for (;;) {
+    std::int64_t off = 0;
+    for (std::uint32_t k = 0; k < last; ++k) off += idx[k] * str[k];
+    row(off + std::int64_t{start[last]} * str[last]);
+    std::uint32_t k = last;
+    while (k-- > 0) {
+      idx[k] += step[k];
+      if (idx[k] < e[k]) break;
+      idx[k] = start[k];
+    }
+    if (k == static_cast<std::uint32_t>(-1)) return;
+  }
+}
+
+// The stencil of a node at index i along axis k (half-stride h, extent ek, stride sk, wrapping
+// when wk): offsets of a, b, a3, b3 and which exist.
+struct Stencil {
+  std::int64_t oa, ob, oa3, ob3;
+  bool hasb, left, right;
+};
+inline Stencil node_stencil(std::uint32_t i, std::uint32_t h, std::uint32_t ek, bool wk,
+                            std::int64_t sk) {
+  const std::int64_t d = std::int64_t{h} * sk;
+  if (wk && (i < 3 * h || i + 3 * h >= ek)) {  // near the seam: indices modulo the 2^j extent
+    const std::uint32_t mask = ek - 1;
+    auto rel = [&](std::uint32_t m) {
+      return (static_cast<std::int64_t>((i + m * h) & mask) - std::int64_t{i}) * sk;
+    };
+    return {rel(static_cast<std::uint32_t>(-1)), rel(1u), rel(static_cast<std::uint32_t>(-3)),
+            rel(3u), true, true, true};
+  }
+  return {-d, d, -3 * d, 3 * d, i + h < ek, i >= 3 * h, i + 3 * h < ek};
+}
+
 // Visits every node of a box with extents e[0..ndim) whose values live at v[sum idx_k * str_k].
 // For each node in coding order it computes the prediction from already visited nodes and stores
 // v[off] = code(off, prediction, level, diff, has_diff). Level 0 is the finest half-stride;
@@ -85,36 +158,11 @@ inline double predict(double a, double b, double a3, double b3, bool hasb, bool 
 template <int Predictor, class Code>
 void interp_order_p(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t* str,
                     std::uint32_t wrap, double* v, Code&& code) {
-  std::uint32_t need = 1;
-  for (std::uint32_t k = 0; k < ndim; ++k) {
-    const std::uint32_t nk = (wrap >> k) & 1u ? e[k] : e[k] - 1;
-    need = nk > need ? nk : need;
-  }
-  std::uint32_t s = 1;
-  int top = 0;
-  while (s < need) s <<= 1, ++top;  // the coarsest lattice spans the box (and its wrap node)
+  int top;
+  const std::uint32_t s = coarsest_stride(ndim, e, wrap, top);
   std::uint32_t start[HJT_MAX_DIMS], step[HJT_MAX_DIMS], idx[HJT_MAX_DIMS];
   const std::uint32_t last = ndim - 1;
-  // Rows along the last axis: row(off of the row's first node) for each row, the odometer over
-  // the other axes in row-major order (idx holds their indices).
-  auto rows = [&](auto&& row) {
-    for (std::uint32_t k = 0; k < ndim; ++k) {
-      if (start[k] >= e[k]) return;
-      idx[k] = start[k];
-    }
-    for (;;) {
-      std::int64_t off = 0;
-      for (std::uint32_t k = 0; k < last; ++k) off += idx[k] * str[k];
-      row(off + std::int64_t{start[last]} * str[last]);
-      std::uint32_t k = last;
-      while (k-- > 0) {
-        idx[k] += step[k];
-        if (idx[k] < e[k]) break;
-        idx[k] = start[k];
-      }
-      if (k == static_cast<std::uint32_t>(-1)) return;
-    }
-  };
+  auto rows = [&](auto&& row) { for_each_row(ndim, e, str, start, step, idx, row); };
   // Anchors: the nodes on the coarsest lattice, each predicted by the previous one.
   for (std::uint32_t k = 0; k < ndim; ++k) start[k] = 0, step[k] = s;
   double prev = 0.0;
@@ -126,32 +174,12 @@ void interp_order_p(std::uint32_t ndim, const std::uint32_t* e, const std::int64
   for (std::uint32_t h = s / 2, level = top - 1; h >= 1; h /= 2, --level) {
     const int lev = static_cast<int>(level);
     for (std::uint32_t k = 0; k < ndim; ++k) {
-      for (std::uint32_t j = 0; j < ndim; ++j) {
-        start[j] = j == k ? h : 0;
-        step[j] = j < k ? h : 2 * h;
-      }
+      pass_lattice(ndim, h, k, start, step);
       const std::int64_t d = std::int64_t{h} * str[k];
       const bool wk = (wrap >> k) & 1u;
-      const std::uint32_t ek = e[k], mask = ek - 1;
+      const std::uint32_t ek = e[k];
       const std::int64_t inner = std::int64_t{step[last]} * str[last];
-      // The stencil of a node at index i along axis k: offsets of a, b, a3, b3 and which exist.
-      struct Stencil {
-        std::int64_t oa, ob, oa3, ob3;
-        bool hasb, left, right;
-      };
-      auto stencil = [&](std::uint32_t i) {
-        Stencil t;
-        if (wk && (i < 3 * h || i + 3 * h >= ek)) {  // near the seam: indices modulo the 2^j extent
-          auto rel = [&](std::uint32_t m) {
-            return (static_cast<std::int64_t>((i + m * h) & mask) - std::int64_t{i}) * str[k];
-          };
-          t = {rel(static_cast<std::uint32_t>(-1)), rel(1u), rel(static_cast<std::uint32_t>(-3)),
-               rel(3u), true, true, true};
-        } else {
-          t = {-d, d, -3 * d, 3 * d, i + h < ek, i >= 3 * h, i + 3 * h < ek};
-        }
-        return t;
-      };
+      auto stencil = [&](std::uint32_t i) { return node_stencil(i, h, ek, wk, str[k]); };
       auto node = [&](std::int64_t off, const Stencil& t) {
         const double a = v[off + t.oa];
         const double b = t.hasb ? v[off + t.ob] : 0.0;

@@ -87,11 +87,6 @@ struct RowBuffers {
   double diff[kRowChunk];
 };
 
-struct Stencil {
-  std::int64_t oa, ob, oa3, ob3;
-  bool hasb, left, right;
-};
-
 // interp_order's per-node stencil (edges, wrap seams), written to entry j of the row buffers.
 template <int P>
 inline void fill_node(const double* x, const Stencil& t, double inv, RowBuffers& r,
@@ -230,34 +225,11 @@ class RowDecoder {
 template <int P>
 void RowDecoder<P>::run(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t* str,
                         std::uint32_t wrap) {
-  std::uint32_t need = 1;
-  for (std::uint32_t k = 0; k < ndim; ++k) {
-    const std::uint32_t nk = (wrap >> k) & 1u ? e[k] : e[k] - 1;
-    need = nk > need ? nk : need;
-  }
-  std::uint32_t s = 1;
-  int top = 0;
-  while (s < need) s <<= 1, ++top;
+  int top;
+  const std::uint32_t s = coarsest_stride(ndim, e, wrap, top);
   std::uint32_t start[HJT_MAX_DIMS], step[HJT_MAX_DIMS], idx[HJT_MAX_DIMS];
   const std::uint32_t last = ndim - 1;
-  auto rows = [&](auto&& row) {
-    for (std::uint32_t k = 0; k < ndim; ++k) {
-      if (start[k] >= e[k]) return;
-      idx[k] = start[k];
-    }
-    for (;;) {
-      std::int64_t off = 0;
-      for (std::uint32_t k = 0; k < last; ++k) off += idx[k] * str[k];
-      row(off + std::int64_t{start[last]} * str[last]);
-      std::uint32_t k = last;
-      while (k-- > 0) {
-        idx[k] += step[k];
-        if (idx[k] < e[k]) break;
-        idx[k] = start[k];
-      }
-      if (k == static_cast<std::uint32_t>(-1)) return;
-    }
-  };
+  auto rows = [&](auto&& row) { for_each_row(ndim, e, str, start, step, idx, row); };
   for (std::uint32_t k = 0; k < ndim; ++k) start[k] = 0, step[k] = s;
   double prev = 0.0;
   const std::int64_t anchor_inner = std::int64_t{s} * str[last];
@@ -274,27 +246,12 @@ void RowDecoder<P>::run(std::uint32_t ndim, const std::uint32_t* e, const std::i
     const int lev = static_cast<int>(level);
     const double inv = inv_[lev];
     for (std::uint32_t k = 0; k < ndim; ++k) {
-      for (std::uint32_t j = 0; j < ndim; ++j) {
-        start[j] = j == k ? h : 0;
-        step[j] = j < k ? h : 2 * h;
-      }
+      pass_lattice(ndim, h, k, start, step);
       const std::int64_t d = std::int64_t{h} * str[k];
       const bool wk = (wrap >> k) & 1u;
-      const std::uint32_t ek = e[k], mask = ek - 1;
+      const std::uint32_t ek = e[k];
       const std::int64_t inner = std::int64_t{step[last]} * str[last];
-      auto stencil = [&](std::uint32_t i) {
-        Stencil t;
-        if (wk && (i < 3 * h || i + 3 * h >= ek)) {
-          auto rel = [&](std::uint32_t m) {
-            return (static_cast<std::int64_t>((i + m * h) & mask) - std::int64_t{i}) * str[k];
-          };
-          t = {rel(static_cast<std::uint32_t>(-1)), rel(1u), rel(static_cast<std::uint32_t>(-3)),
-               rel(3u), true, true, true};
-        } else {
-          t = {-d, d, -3 * d, 3 * d, i + h < ek, i >= 3 * h, i + 3 * h < ek};
-        }
-        return t;
-      };
+      auto stencil = [&](std::uint32_t i) { return node_stencil(i, h, ek, wk, str[k]); };
       // Entries j0.. of the buffers for m interior nodes from x (stencil offset dd).
       auto full = [&](const double* x, std::int64_t dd, std::uint32_t m, std::uint32_t j0) {
         if (inner == 2 && dd == 1)
