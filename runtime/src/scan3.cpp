@@ -38,7 +38,6 @@ struct PatchSlot {
 struct Fast3 {
   double* emin;  // cloud_count * state_dim: endpoint ranges, for the per-step bounds
   double* emax;
-  double* rxy;  // cloud_count: max planar radius (SE(2) clouds)
   // SE(2) clouds: each member's planar convex hull, vertices [hull_start[q], hull_start[q + 1])
   // of hull_x / hull_y, so a step's planar bounds are the rotated cloud's, not its radius'.
   std::uint32_t* hull_start;
@@ -209,8 +208,7 @@ hjt_status fast3_create(hjt_controller* c) {
   c->fast3 = F;
   F->emin = static_cast<double*>(std::malloc(std::uint64_t{C} * n * sizeof(double)));
   F->emax = static_cast<double*>(std::malloc(std::uint64_t{C} * n * sizeof(double)));
-  F->rxy = static_cast<double*>(std::calloc(C, sizeof(double)));
-  if (!F->emin || !F->emax || !F->rxy) return HJT_ERR_NO_MEMORY;
+  if (!F->emin || !F->emax) return HJT_ERR_NO_MEMORY;
   const bool se2 = v.h.flags == HJT_CLOUD_SE2;
   if (se2) {
     F->hull_start = static_cast<std::uint32_t*>(std::malloc((C + 1) * sizeof(std::uint32_t)));
@@ -228,7 +226,7 @@ hjt_status fast3_create(hjt_controller* c) {
     }
     F->hull_start[C] = at;
   }
-  double width_state[HJT_MAX_DIMS] = {}, rmax = 0.0;
+  double width_state[HJT_MAX_DIMS] = {}, rmax = 0.0;  // rmax: planar reach, bounds any rotation
   for (std::uint32_t q = 0; q < C; ++q) {
     for (std::uint32_t d = 0; d < n; ++d) {
       const double* e = v.endpoints(q, d);
@@ -241,11 +239,10 @@ hjt_status fast3_create(hjt_controller* c) {
     if (se2) {
       const double* ex = v.endpoints(q, v.h.se2_axes[0]);
       const double* ey = v.endpoints(q, v.h.se2_axes[1]);
-      double r2 = 0.0;
-      for (std::uint32_t j = 0; j < P; ++j)
-        r2 = ex[j] * ex[j] + ey[j] * ey[j] > r2 ? ex[j] * ex[j] + ey[j] * ey[j] : r2;
-      F->rxy[q] = std::sqrt(r2);
-      rmax = F->rxy[q] > rmax ? F->rxy[q] : rmax;
+      for (std::uint32_t j = 0; j < P; ++j) {
+        const double r = std::sqrt(ex[j] * ex[j] + ey[j] * ey[j]);
+        rmax = r > rmax ? r : rmax;
+      }
     }
   }
   if (se2 && n == 3) {  // heading groups: turn-rate levels shared by many points
@@ -342,7 +339,6 @@ void fast3_destroy(hjt_controller* c) {
   std::free(F->groups);
   std::free(F->emin);
   std::free(F->emax);
-  std::free(F->rxy);
   std::free(F->hull_start), std::free(F->hull_x), std::free(F->hull_y);
   std::free(F);
   c->fast3 = nullptr;
