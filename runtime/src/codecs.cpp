@@ -152,6 +152,11 @@ const char* parse_compressed(const hjt_table* t, ValueArray& va) {
   return "unknown codec";
 }
 
+void free_compressed(ValueArray& va) {
+  std::free(va.prior);
+  va.prior = nullptr;
+}
+
 // Decodes tile b of a TILED situation into out (strides ostr, in doubles).
 void decode_tile(const hjt_table* t, const ValueArray& va, std::uint64_t b, double* out,
                  const std::int64_t* ostr) {

@@ -60,7 +60,7 @@ void free_table(hjt_table* t) {
   std::free(t->param_names);
   std::free(t->params);
   if (t->values)
-    for (std::uint32_t k = 0; k < t->situation_count; ++k) std::free(t->values[k].prior);
+    for (std::uint32_t k = 0; k < t->situation_count; ++k) hjtab::detail::free_compressed(t->values[k]);
   std::free(t->values);
   std::free(t->sections);
   hjtab::detail::cache_destroy(t->cache);

@@ -2,7 +2,6 @@
 #include <sched.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
 
 #include "table_internal.h"
@@ -213,7 +212,7 @@ hjt_status hjt_decode_payload(uint32_t codec, const void* payload, uint64_t leng
   if (codec != HJT_CODEC_RAW_F64 && codec != HJT_CODEC_RAW_F32 && hjtab::detail::parse_compressed(&t, va))
     return HJT_ERR_LAYOUT;
   const hjt_status st = hjtab::detail::decode_all(&t, va, out);
-  std::free(va.prior);  // a TILED prior, decoded by parse_compressed
+  hjtab::detail::free_compressed(va);
   return st;
 }
 

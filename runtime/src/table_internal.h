@@ -92,6 +92,8 @@ namespace hjtab::detail {
 // Checks a compressed VALUES payload against the grid and fills the parsed fields of `va`;
 // returns nullptr when it is consistent, else a static message for the open report.
 const char* parse_compressed(const hjt_table* t, ValueArray& va);
+// Frees what parse_compressed allocated for `va` (the TILED prior); safe on any ValueArray.
+void free_compressed(ValueArray& va);
 // Decodes every node of a situation into out (row-major, node_count doubles).
 hjt_status decode_all(const hjt_table* t, const ValueArray& va, double* out);
 // Value of node (multi-index g) through the codec; `cache` serves TILED situations.
