@@ -77,9 +77,13 @@ struct TileCoder {
   const hjt_tiled_header& h;
   double tol;
 
-  std::vector<unsigned char> tile(std::size_t b, int mode, const detail::ResidualModel* prior,
+  // Tile b's values (gathered once per tile, not per trial).
+  std::vector<double> values(std::size_t b) const {
+    return detail::gather(grid, boxes[b], v.data());
+  }
+  std::vector<unsigned char> tile(std::size_t b, const std::vector<double>& orig, int mode,
+                                  const detail::ResidualModel* prior,
                                   Counts* counts = nullptr) const {
-    const std::vector<double> orig = detail::gather(grid, boxes[b], v.data());
     const std::uint32_t wrap = hjtab::detail::wrap_mask(h.ndim, boxes[b].ext, n, h.wrap_axes);
     return encode_tile(grid.ndim(), boxes[b], wrap, orig, tol, h.step,
                        mode % hjtab::detail::kPredictors, mode / hjtab::detail::kPredictors, prior,
@@ -90,11 +94,13 @@ struct TileCoder {
   std::vector<std::vector<unsigned char>> all(const detail::ResidualModel* prior,
                                               std::vector<int>& modes) const {
     std::vector<std::vector<unsigned char>> streams(boxes.size());
-    for (std::size_t b = 0; b < boxes.size(); ++b)
+    for (std::size_t b = 0; b < boxes.size(); ++b) {
+      const std::vector<double> orig = values(b);
       for (int mode = 0; mode < hjtab::detail::kPredictors * hjtab::detail::kStepSchemes; ++mode) {
-        auto s = tile(b, mode, prior);
+        auto s = tile(b, orig, mode, prior);
         if (mode == 0 || s.size() < streams[b].size()) streams[b] = std::move(s), modes[b] = mode;
       }
+    }
     return streams;
   }
 };
@@ -180,7 +186,8 @@ std::vector<unsigned char> encode_tiled(const Grid& grid, std::span<const double
   std::vector<unsigned char> prior_bytes;
   if (prior_wanted) {
     Counts counts(hjtab::detail::kModelProbs, {0u, 0u});
-    for (std::size_t b = 0; b < boxes.size(); ++b) coder.tile(b, modes[b], nullptr, &counts);
+    for (std::size_t b = 0; b < boxes.size(); ++b)
+      coder.tile(b, coder.values(b), modes[b], nullptr, &counts);
     detail::ResidualModel prior;
     prior_bytes = make_prior(counts, prior);
     if (prior_bytes.empty()) prior_bytes.push_back(0);  // all zeros: one byte says "present"
