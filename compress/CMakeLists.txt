@@ -5,7 +5,8 @@ if(HJTAB_COMPRESS_SOURCES)
   find_package(zfp CONFIG REQUIRED)
   find_package(zstd CONFIG REQUIRED)
   # The TILED encoder's predictions must equal the runtime decoder's bit for bit (no FMA).
-  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/tiled.cpp PROPERTIES
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/tiled.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/tiled_layered.cpp PROPERTIES
     COMPILE_OPTIONS -ffp-contract=off)
   add_library(hjtab_compress ${HJTAB_COMPRESS_SOURCES})
   target_include_directories(hjtab_compress PUBLIC

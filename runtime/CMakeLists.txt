@@ -11,7 +11,8 @@ file(GLOB HJTAB_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sr
 # The TILED decoder must repeat the encoder's float64 operations exactly: no fused multiply-add
 # contraction (GCC contracts by default where the target has FMA: -march=native, ARM).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/codecs.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/tiled_decode.cpp PROPERTIES
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/tiled_decode.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/brick_decode.cpp
+  PROPERTIES
   COMPILE_OPTIONS -ffp-contract=off)
 
 function(hjtab_runtime_target name kind)

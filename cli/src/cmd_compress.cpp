@@ -21,6 +21,7 @@ struct CompressArgs {
   bool relative = false;
   std::vector<std::uint32_t> tile;  // empty: the codec's default shape
   std::uint32_t block = 4;
+  std::string layout = "auto";
 };
 
 void run_compress(const CompressArgs& a) {
@@ -42,6 +43,9 @@ void run_compress(const CompressArgs& a) {
     o.tolerance = a.relative ? a.tol * (*hi - *lo) : a.tol;
     o.tile_shape = a.tile;
     o.block = a.block;
+    o.tiled_layout = a.layout == "plain"     ? compress::EncodeOptions::Layout::kPlain
+                     : a.layout == "layered" ? compress::EncodeOptions::Layout::kLayered
+                                             : compress::EncodeOptions::Layout::kAuto;
     if (codec != compress::Codec::kLossless && !(o.tolerance > 0))
       throw Error(ErrorCode::kInvalidArgument, "situation " + std::to_string(sec.situation) + ": constant values make the relative tolerance 0");
     const compress::Encoded e = compress::encode(set.grid(), v, o);
@@ -85,9 +89,14 @@ void register_compress(CLI::App& app, Action& action) {
   cmd->add_flag("--relative", a->relative, "--tol is a fraction of each situation's value range");
   cmd->add_option("--codec", a->codec, "auto|tiled|blockq|zfp|tt|lossless (auto: smallest the runtime decodes)");
   cmd->add_option("--tile", a->tile,
-                  "tiled: tile edge in nodes, one for all axes or one per axis (e.g. 33,33,64); "
-                  "default 17, a periodic axis of <= 64 nodes whole")
+                  "tiled: tile (layered: brick) edge in nodes, one for all axes or one per axis "
+                  "(e.g. 8,8,32); default layered 8, a periodic axis whole up to 32 nodes, else "
+                  "32; plain 17, a periodic axis of <= 64 nodes whole")
       ->delimiter(',');
+  cmd->add_option("--tiled-layout", a->layout,
+                  "tiled: layered (coarse layer + bricks, even edges), plain (independent tiles) "
+                  "or auto (layered when the edges allow)")
+      ->check(CLI::IsMember({"auto", "plain", "layered"}));
   cmd->add_option("--block", a->block, "blockq: block edge in nodes (default 4)");
   cmd->callback([&action, a] { action = [a] { run_compress(*a); }; });
 }

@@ -63,13 +63,24 @@ Encoded encode_one(const Grid& grid, std::span<const double> v, const EncodeOpti
       case Codec::kTiled: {
         std::vector<std::uint32_t> shape = o.tile_shape;
         if (shape.empty() && o.tile > 0) shape = {o.tile};
-        e.payload = encode_tiled(grid, v, o.tolerance, shape, o.tiled_prior);
+        using L = EncodeOptions::Layout;
+        std::uint32_t edges[HJT_MAX_DIMS];
+        const bool layered = o.tiled_layout == L::kLayered ||
+                             (o.tiled_layout == L::kAuto && layered_bricks(grid, shape, edges));
+        e.payload = layered ? encode_tiled_layered(grid, v, o.tolerance, shape, o.tiled_prior)
+                            : encode_tiled(grid, v, o.tolerance, shape, o.tiled_prior);
         hjt_tiled_header h;
         std::memcpy(&h, e.payload.data(), sizeof h);
         params = {{"tile", std::vector<std::uint32_t>(h.tile, h.tile + h.ndim)},
+                  {"layout", layered ? "layered" : "plain"},
                   {"wrap_axes", h.wrap_axes},
                   {"step", h.step},
                   {"prior", (h.flags & HJT_TILED_PRIOR) != 0}};
+        if (layered) {
+          hjt_tiled_layers l;
+          std::memcpy(&l, e.payload.data() + sizeof h, sizeof l);
+          params["coarse_bytes"] = l.coarse_length;
+        }
       } break;
       case Codec::kBlockq:
         e.payload = encode_blockq(grid, v, o.tolerance, o.block);

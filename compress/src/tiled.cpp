@@ -10,6 +10,7 @@
 #include "hjtab/error.hpp"
 #include "interp_order.h"
 #include "range_encoder.hpp"
+#include "tiled_coder.hpp"
 
 namespace hjtab::compress {
 namespace {
@@ -17,56 +18,10 @@ namespace {
 using detail::Box;
 
 constexpr std::uint32_t kDefaultEdge = 17, kWholePeriodicMax = 64;
-constexpr double kEscapeBound = 1125899906842624.0;  // 2^50: larger residuals are sent verbatim
 
-using Counts = std::vector<std::array<std::uint32_t, 2>>;
-
-std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, std::uint32_t wrap,
-                                       const std::vector<double>& orig, double tol, double step,
-                                       int predictor, int scheme,
-                                       const detail::ResidualModel* prior = nullptr,
-                                       Counts* counts = nullptr) {
-  std::vector<unsigned char> out{static_cast<unsigned char>(predictor | (scheme << 2))};
-  double steps[hjtab::detail::kMaxLevels], inv[hjtab::detail::kMaxLevels];
-  hjtab::detail::level_steps(step, scheme, steps);
-  for (int l = 0; l < hjtab::detail::kMaxLevels; ++l) inv[l] = 1.0 / steps[l];
-  detail::RangeEncoder re(out);
-  detail::ResidualModel model;
-  model.reset();
-  if (prior) model = *prior;
-  if (counts)
-    re.count_into(&model.zero[0][0][0],
-                  reinterpret_cast<std::uint32_t(*)[2]>(counts->data()));
-  hjtab::detail::ResidualContext ctx{0, 0, 0, 0};
-  std::int64_t str[HJT_MAX_DIMS];
-  std::int64_t s = 1;
-  for (std::size_t k = d; k-- > 0;) {
-    str[k] = s;
-    s *= box.ext[k];
-  }
-  std::vector<double> rec(box.nodes);
-  hjtab::detail::interp_order(
-      static_cast<std::uint32_t>(d), box.ext, str, predictor, wrap, rec.data(),
-      [&](std::int64_t off, double pred, int level, double diff, bool has) {
-        ctx.level = level;
-        ctx.cls = hjtab::detail::context_class(diff, has, inv[level]);
-        ctx.convex = diff > 0;
-        const double x = orig[static_cast<std::size_t>(off)];
-        const double dq = (x - pred) * inv[level];
-        if (std::fabs(dq) < kEscapeBound) {
-          const auto q = static_cast<std::int64_t>(std::llround(dq));
-          const double r = pred + steps[level] * static_cast<double>(q);
-          if (std::fabs(r - x) <= tol) {
-            detail::encode_residual(re, model, ctx, false, q, 0.0);
-            return r;
-          }
-        }
-        detail::encode_residual(re, model, ctx, true, 0, x);  // keeps the bound whatever happens
-        return x;
-      });
-  re.finish();
-  return out;
-}
+using detail::Counts;
+using detail::encode_tile;
+using detail::make_prior;
 
 // Codes the tiles of one TILED payload.
 struct TileCoder {
@@ -105,20 +60,60 @@ struct TileCoder {
   }
 };
 
-std::size_t total(const std::vector<std::vector<unsigned char>>& streams) {
-  std::size_t t = 0;
-  for (const auto& s : streams) t += s.size();
-  return t;
+// Default shape: 2^4 + 1 nodes (coarsest lattice at both tile faces, no extrapolation), and a
+// whole periodic axis of <= 64 nodes: no cell straddles tiles across the heading, and with 2^j
+// nodes predictions wrap around it.
+std::uint32_t default_edge(const Axis& a) {
+  const auto n = static_cast<std::uint32_t>(a.n);
+  if (a.periodic && n <= kWholePeriodicMax) return n;
+  return kDefaultEdge;
 }
 
-// The prior block (docs/format.md, HJT_TILED_PRIOR) from counts of each probability's decisions,
-// and the model it decodes to. Probabilities decided fewer than kPriorMinCount times in the whole
-// table keep even odds: storing them would cost more than they save.
+}  // namespace
+
+namespace detail {
+
+std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, std::uint32_t wrap,
+                                       const std::vector<double>& orig, double tol, double step,
+                                       int predictor, int scheme, const ResidualModel* prior,
+                                       Counts* counts, std::vector<double>* rec_out) {
+  std::vector<unsigned char> out{static_cast<unsigned char>(predictor | (scheme << 2))};
+  double steps[hjtab::detail::kMaxLevels], inv[hjtab::detail::kMaxLevels];
+  hjtab::detail::level_steps(step, scheme, steps);
+  for (int l = 0; l < hjtab::detail::kMaxLevels; ++l) inv[l] = 1.0 / steps[l];
+  RangeEncoder re(out);
+  ResidualModel model;
+  model.reset();
+  if (prior) model = *prior;
+  if (counts)
+    re.count_into(&model.zero[0][0][0], reinterpret_cast<std::uint32_t(*)[2]>(counts->data()));
+  hjtab::detail::ResidualContext ctx{0, 0, 0, 0};
+  std::int64_t str[HJT_MAX_DIMS];
+  std::int64_t s = 1;
+  for (std::size_t k = d; k-- > 0;) {
+    str[k] = s;
+    s *= box.ext[k];
+  }
+  std::vector<double> rec(box.nodes);
+  hjtab::detail::interp_order(
+      static_cast<std::uint32_t>(d), box.ext, str, predictor, wrap, rec.data(),
+      [&](std::int64_t off, double pred, int level, double diff, bool has) {
+        ctx.level = level;
+        return code_node(re, model, ctx, orig[static_cast<std::size_t>(off)], pred, diff, has,
+                         steps[level], inv[level], tol);
+      });
+  re.finish();
+  if (rec_out) *rec_out = std::move(rec);
+  return out;
+}
+
+// Probabilities decided fewer than kPriorMinCount times in the whole table keep even odds:
+// storing them would cost more than they save.
 constexpr std::uint32_t kPriorMinCount = 32;
-std::vector<unsigned char> make_prior(const Counts& counts, detail::ResidualModel& prior) {
+std::vector<unsigned char> make_prior(const Counts& counts, ResidualModel& prior) {
   prior.reset();
   std::vector<unsigned char> out;
-  detail::RangeEncoder re(out);
+  RangeEncoder re(out);
   std::uint16_t present[2] = {static_cast<std::uint16_t>(hjtab::detail::kProbInit),
                               static_cast<std::uint16_t>(hjtab::detail::kProbInit)};
   std::uint32_t prev = 0;
@@ -139,16 +134,7 @@ std::vector<unsigned char> make_prior(const Counts& counts, detail::ResidualMode
   return out;
 }
 
-// Default shape: 2^4 + 1 nodes (coarsest lattice at both tile faces, no extrapolation), and a
-// whole periodic axis of <= 64 nodes: no cell straddles tiles across the heading, and with 2^j
-// nodes predictions wrap around it.
-std::uint32_t default_edge(const Axis& a) {
-  const auto n = static_cast<std::uint32_t>(a.n);
-  if (a.periodic && n <= kWholePeriodicMax) return n;
-  return kDefaultEdge;
-}
-
-}  // namespace
+}  // namespace detail
 
 double quant_step(double tol) { return 2.0 * tol * (1.0 - 1e-9); }
 
@@ -192,7 +178,7 @@ std::vector<unsigned char> encode_tiled(const Grid& grid, std::span<const double
     prior_bytes = make_prior(counts, prior);
     if (prior_bytes.empty()) prior_bytes.push_back(0);  // all zeros: one byte says "present"
     std::vector<std::vector<unsigned char>> with_prior = coder.all(&prior, modes);
-    if (total(with_prior) + prior_bytes.size() < total(streams)) {
+    if (detail::total_size(with_prior) + prior_bytes.size() < detail::total_size(streams)) {
       streams = std::move(with_prior);
       h.flags = HJT_TILED_PRIOR;
     }
@@ -200,7 +186,7 @@ std::vector<unsigned char> encode_tiled(const Grid& grid, std::span<const double
   std::uint64_t offset = sizeof h + (boxes.size() + 1) * 8;
   if (h.flags) offset += prior_bytes.size();
   std::vector<unsigned char> out;
-  out.reserve(offset + total(streams));
+  out.reserve(offset + detail::total_size(streams));
   detail::put(out, h);
   for (const auto& s : streams) {
     detail::put(out, offset);

@@ -6,6 +6,7 @@
 #include "interp_order.h"
 #include "range_decoder.h"
 #include "table_internal.h"
+#include "brick_decode.h"
 #include "tiled_decode.h"
 
 namespace hjtab::detail {
@@ -67,6 +68,83 @@ const char* check_offsets64(const ValueArray& va, std::uint64_t count) {
   return nullptr;
 }
 
+// A LEB128 varint from [p, end): false when it runs past end or past 64 bits.
+bool read_leb128(const unsigned char*& p, const unsigned char* end, std::uint64_t& v) {
+  v = 0;
+  for (int shift = 0; shift < 64 && p < end; shift += 7) {
+    const unsigned char b = *p++;
+    v |= std::uint64_t{b & 0x7fu} << shift;
+    if (!(b & 0x80u)) return shift < 63 || (b & 0x7fu) <= 1u;
+  }
+  return false;
+}
+
+// HJT_TILED_LAYERED: checks the layer lengths, decodes the coarse layer and the brick index.
+const char* parse_layered_parts(const hjt_table* t, ValueArray& va, const hjt_tiled_header& h) {
+  const auto* p = static_cast<const unsigned char*>(va.data);
+  if (h.flags & ~(HJT_TILED_PRIOR | HJT_TILED_LAYERED)) return "unknown TILED flags";
+  for (std::uint32_t k = 0; k < t->ndim; ++k)
+    if (va.block[k] % 2 != 0 && va.block[k] != t->axes[k].n)
+      return "layered brick edge odd and not a whole axis";
+  hjt_tiled_layers l;
+  if (va.length < sizeof h + sizeof l) return "payload shorter than its layer header";
+  std::memcpy(&l, p + sizeof h, sizeof l);
+  std::uint64_t at = sizeof h + sizeof l;
+  const std::uint64_t lengths[3] = {l.coarse_length, l.index_length, l.prior_length};
+  std::uint64_t begin[3];
+  for (int i = 0; i < 3; ++i) {
+    if (lengths[i] > va.length - at) return "layer lengths run past the payload";
+    begin[i] = at;
+    at += lengths[i];
+  }
+  if ((l.prior_length != 0) != ((h.flags & HJT_TILED_PRIOR) != 0))
+    return "TILED prior flag and prior length disagree";
+  std::uint64_t coarse_nodes = 1;
+  std::uint32_t periodic = 0;
+  for (std::uint32_t k = 0; k < t->ndim; ++k) {
+    const bool per = (h.wrap_axes >> k) & 1u;
+    va.coarse_ext[k] = coarse_extent(t->axes[k].n, per);
+    if (layered_wraps(t->axes[k].n, per)) periodic |= 1u << k;
+    coarse_nodes *= va.coarse_ext[k];
+  }
+  if (coarse_nodes > kMaxTileValues) return "coarse layer larger than 2^24 nodes";
+  std::int64_t stride = 1;
+  for (std::uint32_t k = t->ndim; k-- > 0;) va.coarse_str[k] = stride, stride *= va.coarse_ext[k];
+  va.wrap = periodic;  // a layered brick wraps along these axes (brick_order)
+  va.coarse = static_cast<double*>(std::malloc(coarse_nodes * sizeof(double)));
+  va.brick_offsets =
+      static_cast<std::uint64_t*>(std::malloc((va.block_count + 1) * sizeof(std::uint64_t)));
+  if (!va.coarse || !va.brick_offsets) return "cannot allocate the coarse layer";
+  decode_tile_stream(p + begin[0], p + begin[0] + l.coarse_length, t->ndim, va.coarse_ext,
+                     wrap_mask(t->ndim, va.coarse_ext, va.coarse_ext, periodic), va.step,
+                     va.coarse, va.coarse_str);
+  const unsigned char* q = p + begin[1];
+  const unsigned char* qend = q + l.index_length;
+  std::uint64_t off = at;  // the first brick follows the prior
+  for (std::uint64_t b = 0; b < va.block_count; ++b) {
+    std::uint64_t len;
+    if (!read_leb128(q, qend, len)) return "brick index truncated or malformed";
+    if (len > va.length - off) return "brick streams run past the payload";
+    va.brick_offsets[b] = off;
+    off += len;
+  }
+  va.brick_offsets[va.block_count] = off;
+  if (q != qend) return "brick index longer than its bricks";
+  if (off != va.length) return "brick streams do not end at the payload's end";
+  if (l.prior_length) {
+    va.prior = static_cast<ResidualModel*>(std::malloc(sizeof(ResidualModel)));
+    if (!va.prior) return "cannot allocate the TILED prior";
+    decode_prior(p + begin[2], p + begin[2] + l.prior_length, *va.prior);
+  }
+  return nullptr;
+}
+
+const char* parse_layered(const hjt_table* t, ValueArray& va, const hjt_tiled_header& h) {
+  const char* e = parse_layered_parts(t, va, h);
+  if (e) free_compressed(va);  // the caller drops va on failure
+  return e;
+}
+
 }  // namespace
 
 // Nodes of block b: origin and extents (edge blocks clipped to the grid).
@@ -95,6 +173,7 @@ const char* parse_compressed(const hjt_table* t, ValueArray& va) {
       va.wrap = va.codec == HJT_CODEC_TILED ? h.wrap_axes : 0u;
       if (kRuntimeZfp && va.codec == HJT_CODEC_ZFP && h.ndim > 4) return "zfp handles 1 to 4 axes";
       if (va.wrap >> h.ndim) return "wrap axes beyond ndim";
+      if (va.codec == HJT_CODEC_TILED && (h.flags & HJT_TILED_LAYERED)) return parse_layered(t, va, h);
       if (const char* e = check_offsets64(va, va.block_count)) return e;
       if (va.codec != HJT_CODEC_TILED || h.flags == 0) return nullptr;
       if (h.flags != HJT_TILED_PRIOR) return "unknown TILED flags";
@@ -154,13 +233,28 @@ const char* parse_compressed(const hjt_table* t, ValueArray& va) {
 
 void free_compressed(ValueArray& va) {
   std::free(va.prior);
+  std::free(va.coarse);
+  std::free(va.brick_offsets);
   va.prior = nullptr;
+  va.coarse = nullptr;
+  va.brick_offsets = nullptr;
 }
 
 // Decodes tile b of a TILED situation into out (strides ostr, in doubles).
 void decode_tile(const hjt_table* t, const ValueArray& va, std::uint64_t b, double* out,
                  const std::int64_t* ostr) {
   const auto* p = static_cast<const unsigned char*>(va.data);
+  if (va.coarse) {  // layered: a brick
+    BrickGeometry g;
+    g.ndim = t->ndim;
+    block_box(t, va, b, g.origin, g.ext);
+    for (std::uint32_t k = 0; k < t->ndim; ++k) g.n[k] = t->axes[k].n, g.cstr[k] = va.coarse_str[k];
+    g.wrap = va.wrap;
+    g.coarse = va.coarse;
+    decode_brick_stream(p + va.brick_offsets[b], p + va.brick_offsets[b + 1], g, va.step, out,
+                        ostr, va.prior);
+    return;
+  }
   const std::uint64_t beg = read_u64(p + sizeof(hjt_tiled_header) + b * 8);
   const std::uint64_t end = read_u64(p + sizeof(hjt_tiled_header) + (b + 1) * 8);
   std::uint32_t origin[HJT_MAX_DIMS], ext[HJT_MAX_DIMS], n[HJT_MAX_DIMS];

@@ -32,6 +32,12 @@ struct ValueArray {
   double step;
   std::uint32_t wrap;  // TILED: axes whose predictions wrap around (hjt_tiled_header.wrap_axes)
   ResidualModel* prior;  // TILED with HJT_TILED_PRIOR: decoded at open, every tile starts from it
+  // TILED with HJT_TILED_LAYERED (decoded / parsed at open): the coarse layer, its extents and
+  // strides, and each brick's stream offset (block_count + 1, from the payload start).
+  double* coarse;
+  std::uint32_t coarse_ext[HJT_MAX_DIMS];
+  std::int64_t coarse_str[HJT_MAX_DIMS];
+  std::uint64_t* brick_offsets;
   std::uint32_t rank[HJT_MAX_DIMS + 1];  // TT
   const unsigned char* cores[HJT_MAX_DIMS];  // TT cores (8-aligned float64)
 };
@@ -92,7 +98,8 @@ namespace hjtab::detail {
 // Checks a compressed VALUES payload against the grid and fills the parsed fields of `va`;
 // returns nullptr when it is consistent, else a static message for the open report.
 const char* parse_compressed(const hjt_table* t, ValueArray& va);
-// Frees what parse_compressed allocated for `va` (the TILED prior); safe on any ValueArray.
+// Frees what parse_compressed allocated for `va` (TILED prior, coarse layer, brick index); safe on
+// any ValueArray.
 void free_compressed(ValueArray& va);
 // Decodes every node of a situation into out (row-major, node_count doubles).
 hjt_status decode_all(const hjt_table* t, const ValueArray& va, double* out);

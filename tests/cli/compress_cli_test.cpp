@@ -63,7 +63,8 @@ TEST_CASE("compress: measured errors and tolerances are in the metadata", "[cli]
   CHECK(c["tolerance"].get<double>() == 0.002);
   CHECK(c["measured_max_error"].get<double>() <= 0.002);
   CHECK(c["measured_max_error"].get<double>() > 0.0);
-  CHECK(c["parameters"]["tile"] == nlohmann::json::array({17, 17}));  // the default shape, per axis
+  CHECK(c["parameters"]["tile"] == nlohmann::json::array({8, 8}));  // the default bricks, per axis
+  CHECK(c["parameters"]["layout"] == "layered");
   REQUIRE(run_command(cli() + " compress " + raw + " -o " + out + " --tol 0.002 --codec tiled --tile 8,16").exit_code == 0);
   std::ifstream g(out, std::ios::binary);
   const std::string bytes2{std::istreambuf_iterator<char>(g), {}};

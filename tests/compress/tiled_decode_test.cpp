@@ -129,6 +129,7 @@ compress::Encoded encode(const Grid& g, const std::vector<double>& v, double rel
   o.codec = compress::Codec::kTiled;
   o.tolerance = rel * std::min(*hi - *lo, 100.0);  // spiked fields: eps from the smooth part
   o.tile_shape = std::move(tile);
+  o.tiled_layout = compress::EncodeOptions::Layout::kPlain;  // these tests read plain tiles
   return compress::encode(g, v, o);
 }
 

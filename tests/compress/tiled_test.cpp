@@ -47,18 +47,24 @@ TEST_CASE("tiled: per-axis and wrap-around tile shapes keep the bound, random ac
   const auto shape = GENERATE(std::vector<std::uint32_t>{}, std::vector<std::uint32_t>{8, 8, 16},
                               std::vector<std::uint32_t>{9, 5, 3}, std::vector<std::uint32_t>{64});
   const double rel = GENERATE(1e-2, 1e-3, 1e-4);
+  using Layout = compress::EncodeOptions::Layout;
+  const Layout layout = GENERATE(Layout::kPlain, Layout::kAuto);
   compress::EncodeOptions o;
   o.codec = compress::Codec::kTiled;
   o.tolerance = rel * range_of(t.values);
   o.tile_shape = shape;
+  o.tiled_layout = layout;
   const auto e = compress::encode(t.grid, t.values, o);
   const hjt_tiled_header h = header_of(e);
-  INFO("nth " << nth << " shape size " << shape.size() << " rel " << rel << " bytes "
-              << e.payload.size());
+  INFO("nth " << nth << " shape size " << shape.size() << " rel " << rel << " layout "
+              << (layout == Layout::kPlain ? "plain" : "auto") << " bytes " << e.payload.size());
   CHECK(h.wrap_axes == 4u);  // the heading is periodic
-  if (shape.empty()) {       // default: 17 per planar axis, the whole heading axis
-    CHECK(h.tile[0] == 17u);
-    CHECK(h.tile[1] == 17u);
+  // auto is layered wherever the edges are even or whole axes (not 9 x 5 x 3)
+  const bool layered = layout == Layout::kAuto && !(shape.size() == 3 && shape[0] == 9);
+  CHECK(((h.flags & HJT_TILED_LAYERED) != 0) == layered);
+  if (shape.empty()) {  // default: 17 (plain) or 8 (layered) per planar axis, the whole heading
+    CHECK(h.tile[0] == (layered ? 8u : 17u));
+    CHECK(h.tile[1] == (layered ? 8u : 17u));
     CHECK(h.tile[2] == nth);
   }
   const auto back = compress::decode(t.grid, e.codec_id, e.payload);
@@ -102,6 +108,7 @@ TEST_CASE("tiled: the default shape compresses the kinked field over twice as we
   compress::EncodeOptions o;
   o.codec = compress::Codec::kTiled;
   o.tolerance = 1e-3 * range_of(t.values);
+  o.tiled_layout = compress::EncodeOptions::Layout::kPlain;
   const auto def = compress::encode(t.grid, t.values, o);
   o.tile = 8;
   const auto small = compress::encode(t.grid, t.values, o);
@@ -159,6 +166,7 @@ TEST_CASE("tiled: a flat plateau (a saturated Kruzkov value) costs almost nothin
   compress::EncodeOptions o;
   o.codec = compress::Codec::kTiled;
   o.tolerance = 1e-3 * 3.0;
+  o.tiled_layout = compress::EncodeOptions::Layout::kPlain;  // the layered one: tiled_layered_test
   const auto e_flat = compress::encode(flat.grid, flat.values, o);
   const std::size_t tiles = header_of(e_flat).tile_count;
   const std::size_t index = sizeof(hjt_tiled_header) + (tiles + 1) * 8;
@@ -181,6 +189,7 @@ TEST_CASE("tiled: a model prior trained on the table shrinks it; open checks its
   compress::EncodeOptions o;
   o.codec = compress::Codec::kTiled;
   o.tolerance = 1e-3 * range_of(t.values);
+  o.tiled_layout = compress::EncodeOptions::Layout::kPlain;  // the layered one: tiled_layered_test
   const auto with = compress::encode(t.grid, t.values, o);
   o.tiled_prior = false;
   const auto without = compress::encode(t.grid, t.values, o);

@@ -80,6 +80,18 @@ typedef struct hjt_tiled_header {
 /* TILED flag: a range-coded prior of the residual model lies between the tile index and the first
  * tile; every tile's adaptive model starts from it instead of from even odds. */
 #define HJT_TILED_PRIOR 1u
+/* TILED flag: a two-layer payload (docs/format.md, "Layered"). The nodes whose indices are all even
+ * (the coarse layer) are coded once, as one stream, and decoded at open; each tile ("brick", even
+ * edges) then codes only its other nodes, predicted from the coarse layer beyond its faces too.
+ * After the header: hjt_tiled_layers, the coarse stream, the brick index (one LEB128 byte length
+ * per brick), the prior (HJT_TILED_PRIOR) and the brick streams in row-major brick order. */
+#define HJT_TILED_LAYERED 2u
+typedef struct hjt_tiled_layers {
+  uint64_t coarse_length; /* bytes of the coarse stream (mode byte + range-coded residuals) */
+  uint64_t index_length;  /* bytes of the brick index */
+  uint64_t prior_length;  /* bytes of the prior; 0 without HJT_TILED_PRIOR */
+  uint64_t reserved;
+} hjt_tiled_layers;
 
 /* BLOCKQ payload: this header; block_count uint32 offsets (from the payload start); block records
  * (float32 base, uint8 bits, then node-count * bits packed LSB-first); 8 zero bytes of padding. */
@@ -199,6 +211,7 @@ static_assert(sizeof(hjt_grid_header) == 16, "hjt_grid_header must be 16 bytes")
 static_assert(sizeof(hjt_axis_record) == 72, "hjt_axis_record must be 72 bytes");
 static_assert(sizeof(hjt_situations_header) == 8, "hjt_situations_header must be 8 bytes");
 static_assert(sizeof(hjt_tiled_header) == 64, "hjt_tiled_header must be 64 bytes");
+static_assert(sizeof(hjt_tiled_layers) == 32, "hjt_tiled_layers must be 32 bytes");
 static_assert(sizeof(hjt_blockq_header) == 64, "hjt_blockq_header must be 64 bytes");
 static_assert(sizeof(hjt_tt_header) == 48, "hjt_tt_header must be 48 bytes");
 static_assert(sizeof(hjt_zfp_header) == 64, "hjt_zfp_header must be 64 bytes");

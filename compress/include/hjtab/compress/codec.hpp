@@ -25,6 +25,10 @@ struct EncodeOptions {
       0;  // TILED tile edge on every axis; 0: the default shape (docs/compression.md)
   std::vector<std::uint32_t> tile_shape;  // TILED edges per axis (or one for all); overrides `tile`
   bool tiled_prior = true;  // TILED: try a model prior trained on the table (kept when smaller)
+  // TILED layout: kLayered codes the coarse layer (all indices even) once and bricks of the rest
+  // (HJT_TILED_LAYERED), kPlain independent tiles; kAuto is layered when the edges allow it
+  // (even, or a whole axis).
+  enum class Layout { kAuto, kPlain, kLayered } tiled_layout = Layout::kAuto;
   std::uint32_t block = 4;                // BLOCKQ block edge
   std::uint32_t zfp_block = 16;
 };
@@ -59,6 +63,12 @@ std::vector<double> decode(const Grid& grid, std::uint32_t codec_id,
 // prior: also code the tiles from a trained model prior and keep that when smaller.
 std::vector<unsigned char> encode_tiled(const Grid& grid, std::span<const double> v, double tol,
                                         std::span<const std::uint32_t> tile, bool prior = true);
+// The layered layout (HJT_TILED_LAYERED); brick as tile above. layered_bricks: whether the layout
+// takes these edges (even or whole axes, sizes within the runtime's), edges[k] the brick edges.
+std::vector<unsigned char> encode_tiled_layered(const Grid& grid, std::span<const double> v,
+                                                double tol, std::span<const std::uint32_t> brick,
+                                                bool prior = true);
+bool layered_bricks(const Grid& grid, std::span<const std::uint32_t> brick, std::uint32_t* edges);
 std::vector<unsigned char> encode_blockq(const Grid& grid, std::span<const double> v, double tol,
                                          std::uint32_t block);
 std::vector<unsigned char> encode_tt(const Grid& grid, std::span<const double> v, double tol,

@@ -1,0 +1,207 @@
+// Layered TILED brick decoding (docs/format.md, "Layered"). The batched decoder walks
+// brick_order's rows in the same order; a row's nodes depend only on earlier passes, so their
+// predictions fill vector lanes first and the residuals follow in one serial loop.
+#include "brick_decode.h"
+
+#include "range_decoder.h"
+#include "tiled_rows.h"
+
+namespace hjtab::detail {
+namespace {
+
+using namespace rows;
+
+// Entries 0..m of the row buffers from a stencil whose four neighbours all exist, in lanes.
+template <int P, class V, class M>
+[[gnu::always_inline]] inline void fill_sources_lanes(const BrickStencil& s, std::uint32_t m,
+                                                      double inv, RowBuffers& __restrict r) {
+  constexpr std::uint32_t kL = kLanes<V>;
+  std::uint32_t j = 0;
+  for (;; j += kL) {
+    if (j + kL > m) {
+      if (j == m || m < kL) break;
+      j = m - kL;  // the last group overlaps the previous one: same inputs, same results
+    }
+    const V a = lanes<V>(s.p[0] + j * s.step[0], s.step[0], 0);
+    const V b = lanes<V>(s.p[1] + j * s.step[1], s.step[1], 0);
+    const V a3 = lanes<V>(s.p[2] + j * s.step[2], s.step[2], 0);
+    const V b3 = lanes<V>(s.p[3] + j * s.step[3], s.step[3], 0);
+    V diff;
+    const V pred = predict_full<P, V, M>(a, b, a3, b3, diff);
+    const M zi = zero_context<V, M>(diff, inv);
+    std::memcpy(r.pred + j, &pred, sizeof pred);
+    std::memcpy(r.diff + j, &diff, sizeof diff);
+    std::memcpy(r.zi + j, &zi, sizeof zi);
+    if (j + kL == m) return;
+  }
+  for (; j < m; ++j) {  // fewer nodes than lanes
+    bool has;
+    r.pred[j] = brick_predict<P>(s, j, r.diff[j], has);
+    r.zi[j] = 2 * context_class(r.diff[j], true, inv);
+  }
+}
+
+template <int P>
+void fill_sources_sse(const BrickStencil& s, std::uint32_t m, double inv, RowBuffers& r) {
+  fill_sources_lanes<P, V2, M2>(s, m, inv, r);
+}
+#ifdef HJT_TILED_AVX2
+template <int P>
+__attribute__((target("avx2"))) void fill_sources_avx2(const BrickStencil& s, std::uint32_t m,
+                                                       double inv, RowBuffers& r) {
+  fill_sources_lanes<P, V4, M4>(s, m, inv, r);
+}
+#endif
+
+// Entries j0.. j0+m of the row buffers for nodes 0..m of a row stencil (any neighbours).
+template <int P>
+void fill_sources(const BrickStencil& s, std::uint32_t m, double inv, RowBuffers& r) {
+  if (s.has[1] && s.has[2] && s.has[3]) {
+#ifdef HJT_TILED_AVX2
+    if (g_tiled_avx2) return fill_sources_avx2<P>(s, m, inv, r);
+#endif
+    return fill_sources_sse<P>(s, m, inv, r);
+  }
+  for (std::uint32_t j = 0; j < m; ++j) {
+    bool has;
+    r.pred[j] = brick_predict<P>(s, j, r.diff[j], has);
+    r.zi[j] = 2 * context_class(r.diff[j], has, inv);
+  }
+}
+
+// Where the four neighbours of an edge node of the last axis's pass lie (brick_neighbor).
+struct EdgePlan {
+  BrickSource src[4];
+  std::int64_t at[4];
+};
+inline constexpr std::uint32_t kEdgePlans = 8;  // edge nodes: 1 at the start, <= 2 at the end
+
+template <int P>
+void decode_batched(const unsigned char* p, const unsigned char* end, const BrickGeometry& g,
+                    double step, double* out, const std::int64_t* str,
+                    const ResidualModel* prior) {
+  fill_coarse_nodes(g, out, str);
+  double steps[kModelLevels];
+  for (double& s : steps) s = step;  // one level: each pass's residuals have the same step
+  RowResiduals res(end > p ? p + 1 : p, end, steps, prior);
+  RowBuffers buf;
+  const double inv = 1.0 / step;
+  std::uint32_t start[HJT_MAX_DIMS], stride[HJT_MAX_DIMS], idx[HJT_MAX_DIMS];
+  const std::uint32_t last = g.ndim - 1, el = g.ext[last];
+  // The pass along the last axis: nodes j < interior_lo or >= interior_hi are edge nodes, at most
+  // kEdgePlans / 2 on each side; their neighbours' places are the same on every row.
+  const std::uint32_t total_last = el / 2;
+  const std::uint32_t interior_lo = total_last < 1 ? total_last : 1;
+  std::uint32_t interior_hi = el > 4 ? (el - 4 + 1) / 2 : 0;  // 1 + 2j + 3 < el
+  interior_hi = interior_hi < interior_lo ? interior_lo : interior_hi;
+  EdgePlan plans[kEdgePlans];
+  for (std::uint32_t e = 0; e < kEdgePlans; ++e) {
+    // plans [0, kEdgePlans / 2): j = e; the rest: j = total_last - (kEdgePlans - e)
+    const std::int64_t j = e < kEdgePlans / 2 ? e : std::int64_t{total_last} - (kEdgePlans - e);
+    if (j < 0 || j >= total_last) continue;
+    const int m[4] = {-1, 1, -3, 3};
+    for (int q = 0; q < 4; ++q)
+      plans[e].src[q] =
+          brick_neighbor(g, last, static_cast<std::uint32_t>(1 + 2 * j), m[q], plans[e].at[q]);
+  }
+  for (std::uint32_t k = 0; k < g.ndim; ++k) {
+    pass_lattice(g.ndim, 1, k, start, stride);
+    const std::int64_t inner = std::int64_t{stride[last]} * str[last];
+    const int pass = static_cast<int>(k);
+    for_each_row(g.ndim, g.ext, str, start, stride, idx, [&](std::int64_t off) {
+      if (k != last) {  // one stencil for the row (its nodes: last index 0, 2, ...)
+        BrickStencil s = row_stencil(g, k, idx, out, off, str, inner);
+        const std::uint32_t total = (el + 1) / 2;
+        for (std::uint32_t j0 = 0; j0 < total; j0 += kRowChunk) {
+          const std::uint32_t m = total - j0 < kRowChunk ? total - j0 : kRowChunk;
+          fill_sources<P>(s, m, inv, buf);
+          res.decode_row(buf, m, out + off + j0 * inner, inner, pass);
+          for (int q = 0; q < 4; ++q) s.p[q] += m * s.step[q];
+        }
+        return;
+      }
+      // along the last axis: nodes i = 1 + 2j; interior ones (3 <= i, i + 3 < el) read the row,
+      // edge ones the plan (their neighbours' places repeat on every row of the brick)
+      const std::int64_t row = off - str[last];
+      bool lower_even = true;
+      for (std::uint32_t j = 0; j < last; ++j) lower_even = lower_even && idx[j] % 2 == 0;
+      const double* crow =
+          lower_even ? g.coarse + coarse_row(g, idx, last) - g.origin[last] / 2 : nullptr;
+      auto edge = [&](const EdgePlan& e, std::uint32_t slot) {
+        double x[4];
+        bool has[4];
+        for (int q = 0; q < 4; ++q) {
+          has[q] = e.src[q] == kInBrick || (e.src[q] == kInCoarse && lower_even);
+          x[q] = e.src[q] == kInBrick ? out[row + e.at[q] * str[last]]
+                 : has[q]            ? crow[e.at[q]]
+                                     : 0.0;
+        }
+        bool h;
+        buf.pred[slot] = predict<P>(x[0], has[1] ? x[1] : 0.0, has[2] ? x[2] : 0.0,
+                                    has[1] && has[3] ? x[3] : 0.0, has[1], has[2], has[3],
+                                    buf.diff[slot], h);
+        buf.zi[slot] = 2 * context_class(buf.diff[slot], h, inv);
+      };
+      for (std::uint32_t j0 = 0; j0 < total_last; j0 += kRowChunk) {
+        const std::uint32_t j1 = total_last - j0 < kRowChunk ? total_last : j0 + kRowChunk;
+        const std::uint32_t a = interior_lo > j0 ? (interior_lo < j1 ? interior_lo : j1) : j0;
+        const std::uint32_t b = interior_hi > a ? (interior_hi < j1 ? interior_hi : j1) : a;
+        for (std::uint32_t j = j0; j < a; ++j) edge(plans[j], j - j0);
+        if (b > a) {
+          const double* x = out + off + a * inner;
+          if (str[last] == 1)
+            fill_full<P, 2, 1>(x, 1, 2, b - a, inv, buf, a - j0);
+          else
+            fill_full<P, 0, 0>(x, str[last], inner, b - a, inv, buf, a - j0);
+        }
+        for (std::uint32_t j = b; j < j1; ++j) edge(plans[kEdgePlans - (total_last - j)], j - j0);
+        res.decode_row(buf, j1 - j0, out + off + j0 * inner, inner, pass);
+      }
+    });
+  }
+}
+
+}  // namespace
+
+void decode_brick_stream_reference(const unsigned char* p, const unsigned char* end,
+                                   const BrickGeometry& g, double step, double* out,
+                                   const std::int64_t* ostr, const ResidualModel* prior) {
+  const unsigned predictor = end > p ? p[0] : 0u;
+  RangeDecoder rd(end > p ? p + 1 : p, end);
+  ResidualModel model;
+  if (prior)
+    model = *prior;
+  else
+    model.reset();
+  fill_coarse_nodes(g, out, ostr);
+  const double inv = 1.0 / step;
+  ResidualContext ctx{0, 0, 0, 0};
+  brick_order(g, predictor < kPredictors ? static_cast<int>(predictor) : kPredLinear, out, ostr,
+              [&](std::int64_t, double pred, int pass, double diff, bool has) {
+                const int cls = context_class(diff, has, inv);
+                if (rd.bit(model.zero[pass][cls][ctx.prev_nz]) == 0) {
+                  ctx.prev_nz = 0;
+                  return pred + 0.0;  // = pred + step * 0, as the encoder computes it
+                }
+                ctx = {pass, cls, diff > 0, 1};
+                std::int64_t q;
+                double raw;
+                if (!decode_nonzero(rd, model, ctx, q, raw)) return raw;
+                return pred + step * static_cast<double>(q);
+              });
+}
+
+void decode_brick_stream(const unsigned char* p, const unsigned char* end, const BrickGeometry& g,
+                         double step, double* out, const std::int64_t* ostr,
+                         const ResidualModel* prior) {
+  switch (end > p ? p[0] : 0u) {
+    case kPredCubic:
+      return decode_batched<kPredCubic>(p, end, g, step, out, ostr, prior);
+    case kPredEno:
+      return decode_batched<kPredEno>(p, end, g, step, out, ostr, prior);
+    default:
+      return decode_batched<kPredLinear>(p, end, g, step, out, ostr, prior);
+  }
+}
+
+}  // namespace hjtab::detail
