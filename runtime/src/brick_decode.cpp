@@ -69,11 +69,6 @@ void fill_sources(const BrickStencil& s, std::uint32_t m, double inv, RowBuffers
   }
 }
 
-// Where the four neighbours of an edge node of the last axis's pass lie (brick_neighbor).
-struct EdgePlan {
-  BrickSource src[4];
-  std::int64_t at[4];
-};
 inline constexpr std::uint32_t kEdgePlans = 8;  // edge nodes: 1 at the start, <= 2 at the end
 
 template <int P>
@@ -94,15 +89,12 @@ void decode_batched(const unsigned char* p, const unsigned char* end, const Bric
   const std::uint32_t interior_lo = total_last < 1 ? total_last : 1;
   std::uint32_t interior_hi = el > 4 ? (el - 4 + 1) / 2 : 0;  // 1 + 2j + 3 < el
   interior_hi = interior_hi < interior_lo ? interior_lo : interior_hi;
-  EdgePlan plans[kEdgePlans];
+  NeighbourPlaces plans[kEdgePlans];  // edge nodes of the pass along the last axis
   for (std::uint32_t e = 0; e < kEdgePlans; ++e) {
     // plans [0, kEdgePlans / 2): j = e; the rest: j = total_last - (kEdgePlans - e)
     const std::int64_t j = e < kEdgePlans / 2 ? e : std::int64_t{total_last} - (kEdgePlans - e);
     if (j < 0 || j >= total_last) continue;
-    const int m[4] = {-1, 1, -3, 3};
-    for (int q = 0; q < 4; ++q)
-      plans[e].src[q] =
-          brick_neighbor(g, last, static_cast<std::uint32_t>(1 + 2 * j), m[q], plans[e].at[q]);
+    plans[e] = neighbour_places(g, last, static_cast<std::uint32_t>(1 + 2 * j));
   }
   for (std::uint32_t k = 0; k < g.ndim; ++k) {
     pass_lattice(g.ndim, 1, k, start, stride);
@@ -110,7 +102,8 @@ void decode_batched(const unsigned char* p, const unsigned char* end, const Bric
     const int pass = static_cast<int>(k);
     for_each_row(g.ndim, g.ext, str, start, stride, idx, [&](std::int64_t off) {
       if (k != last) {  // one stencil for the row (its nodes: last index 0, 2, ...)
-        BrickStencil s = row_stencil(g, k, idx, out, off, str, inner);
+        BrickStencil s =
+            row_stencil(g, k, idx, neighbour_places(g, k, idx[k]), out, off, str, inner);
         const std::uint32_t total = (el + 1) / 2;
         for (std::uint32_t j0 = 0; j0 < total; j0 += kRowChunk) {
           const std::uint32_t m = total - j0 < kRowChunk ? total - j0 : kRowChunk;
@@ -127,7 +120,7 @@ void decode_batched(const unsigned char* p, const unsigned char* end, const Bric
       for (std::uint32_t j = 0; j < last; ++j) lower_even = lower_even && idx[j] % 2 == 0;
       const double* crow =
           lower_even ? g.coarse + coarse_row(g, idx, last) - g.origin[last] / 2 : nullptr;
-      auto edge = [&](const EdgePlan& e, std::uint32_t slot) {
+      auto edge = [&](const NeighbourPlaces& e, std::uint32_t slot) {
         double x[4];
         bool has[4];
         for (int q = 0; q < 4; ++q) {

@@ -81,29 +81,39 @@ struct BrickStencil {
   bool has[4];
 };
 
+// The four neighbours' places along axis k of the nodes at index i (brick_neighbor).
+struct NeighbourPlaces {
+  BrickSource src[4];  // -1, +1, -3, +3
+  std::int64_t at[4];
+};
+inline NeighbourPlaces neighbour_places(const BrickGeometry& g, std::uint32_t k, std::uint32_t i) {
+  NeighbourPlaces n;
+  const int m[4] = {-1, 1, -3, 3};
+  for (int q = 0; q < 4; ++q) n.src[q] = brick_neighbor(g, k, i, m[q], n.at[q]);
+  return n;
+}
+
 // The stencil along axis k of the row whose first node is at local indices idx and offset off
-// (row nodes `inner` apart in v; their coarse neighbours 1 apart): for passes along k < last.
+// (row nodes `inner` apart in v; their coarse neighbours 1 apart), from the places of
+// neighbour_places(g, k, idx[k]): for passes along k < last.
 inline BrickStencil row_stencil(const BrickGeometry& g, std::uint32_t k, const std::uint32_t* idx,
-                                const double* v, std::int64_t off, const std::int64_t* str,
-                                std::int64_t inner) {
+                                const NeighbourPlaces& n, const double* v, std::int64_t off,
+                                const std::int64_t* str, std::int64_t inner) {
   BrickStencil s;
   bool lower_even = true;
   for (std::uint32_t j = 0; j < k; ++j) lower_even = lower_even && idx[j] % 2 == 0;
-  const int m[4] = {-1, 1, -3, 3};
   std::int64_t crow = 0;
   bool crow_set = false;
   for (int q = 0; q < 4; ++q) {
-    std::int64_t at;
-    const BrickSource src = brick_neighbor(g, k, idx[k], m[q], at);
-    s.has[q] = src == kInBrick || (src == kInCoarse && lower_even);
+    s.has[q] = n.src[q] == kInBrick || (n.src[q] == kInCoarse && lower_even);
     s.p[q] = nullptr;
     s.step[q] = 0;
-    if (src == kInBrick) {
-      s.p[q] = v + off + (at - idx[k]) * str[k];
+    if (n.src[q] == kInBrick) {
+      s.p[q] = v + off + (n.at[q] - idx[k]) * str[k];
       s.step[q] = inner;
     } else if (s.has[q]) {
       if (!crow_set) crow = coarse_row(g, idx, k), crow_set = true;
-      s.p[q] = g.coarse + crow + at * g.cstr[k];
+      s.p[q] = g.coarse + crow + n.at[q] * g.cstr[k];
       s.step[q] = 1;
     }
   }
@@ -158,7 +168,8 @@ void brick_order_p(const BrickGeometry& g, double* v, const std::int64_t* str, C
     for_each_row(g.ndim, g.ext, str, start, step, idx, [&](std::int64_t off) {
       const int kk = static_cast<int>(k);
       if (k != last) {
-        const BrickStencil s = row_stencil(g, k, idx, v, off, str, inner);
+        const BrickStencil s =
+            row_stencil(g, k, idx, neighbour_places(g, k, idx[k]), v, off, str, inner);
         std::int64_t j = 0;
         for (std::uint32_t i = 0; i < g.ext[last]; i += 2, ++j, off += inner) {
           double diff;
