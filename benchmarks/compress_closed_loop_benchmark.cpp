@@ -35,6 +35,7 @@ struct Variant {
   const char* name;
   compress::Codec codec;  // kAuto here: raw float64
   std::vector<std::uint32_t> tile;
+  compress::EncodeOptions::Layout layout = compress::EncodeOptions::Layout::kAuto;
 };
 
 struct Fixture {
@@ -53,12 +54,12 @@ struct Fixture {
     co.horizon = 0.5;
     co.levels = {40, 25};  // 1000 points
     const auto cloud = hjb::make_cloud_section(hjb::Unicycle{}, co);
+    using L = compress::EncodeOptions::Layout;
     const Variant variants[] = {{"raw", compress::Codec::kAuto, {}},
-                                {"tiled", compress::Codec::kTiled, {}},
-                                {"tiled33", compress::Codec::kTiled, {33, 33, 64}},
-                                {"tiled15", compress::Codec::kTiled, {15, 15, 64}},
-                                {"tiled9", compress::Codec::kTiled, {9, 9, 64}},
-                                {"tiled17x16", compress::Codec::kTiled, {17, 17, 16}},
+                                {"tiled", compress::Codec::kTiled, {}},  // layered 8x8x32
+                                {"tiled16", compress::Codec::kTiled, {8, 8, 16}},
+                                {"plain", compress::Codec::kTiled, {}, L::kPlain},  // 17x17x64
+                                {"plain15", compress::Codec::kTiled, {15, 15, 64}, L::kPlain},
                                 {"blockq", compress::Codec::kBlockq, {}}};
     for (const Variant& v : variants) {
       TableSet set(table.grid, {});
@@ -72,6 +73,7 @@ struct Fixture {
           o.codec = v.codec;
           o.tolerance = env_or("HJTAB_BENCH_EPS", 1e-3) * (*hi - *lo);
           o.tile_shape = v.tile;
+          o.tiled_layout = v.layout;
           const auto e = compress::encode(table.grid, table.values, o);
           std::fprintf(stderr, "%-8s ratio %.1f\n", v.name,
                        8.0 * static_cast<double>(table.values.size()) /
@@ -207,12 +209,12 @@ void BM_closed_loop_warm(benchmark::State& state, const char* name, std::uint32_
 BENCHMARK_CAPTURE(BM_closed_loop_warm, raw, "raw", 0)->Iterations(40);
 BENCHMARK_CAPTURE(BM_closed_loop_warm, tiled, "tiled", 0)->Iterations(40);
 BENCHMARK_CAPTURE(BM_closed_loop_warm, tiled_cache32, "tiled", 32)->Iterations(40);
+BENCHMARK_CAPTURE(BM_closed_loop_warm, plain, "plain", 0)->Iterations(40);
 BENCHMARK_CAPTURE(BM_closed_loop, raw, "raw")->Iterations(40);
 BENCHMARK_CAPTURE(BM_closed_loop, tiled, "tiled")->Iterations(40);
-BENCHMARK_CAPTURE(BM_closed_loop, tiled33, "tiled33")->Iterations(40);
-BENCHMARK_CAPTURE(BM_closed_loop, tiled15, "tiled15")->Iterations(40);
-BENCHMARK_CAPTURE(BM_closed_loop, tiled9, "tiled9")->Iterations(40);
-BENCHMARK_CAPTURE(BM_closed_loop, tiled17x16, "tiled17x16")->Iterations(40);
+BENCHMARK_CAPTURE(BM_closed_loop, tiled16, "tiled16")->Iterations(40);
+BENCHMARK_CAPTURE(BM_closed_loop, plain, "plain")->Iterations(40);
+BENCHMARK_CAPTURE(BM_closed_loop, plain15, "plain15")->Iterations(40);
 BENCHMARK_CAPTURE(BM_closed_loop, blockq, "blockq")->Iterations(40);
 
 BENCHMARK_MAIN();

@@ -30,11 +30,11 @@ std::uint32_t default_brick(const Axis& a) {
   return kBrickEdge;
 }
 
-// One brick's stream: predictor byte, then the residuals of brick_order.
+// One brick's stream: the range-coded residuals of brick_order (its predictor goes in the index).
 std::vector<unsigned char> encode_brick(const BrickGeometry& g, const std::vector<double>& orig,
                                         double tol, double step, int predictor,
                                         const detail::ResidualModel* prior, Counts* counts) {
-  std::vector<unsigned char> out{static_cast<unsigned char>(predictor)};
+  std::vector<unsigned char> out;
   detail::RangeEncoder re(out);
   detail::ResidualModel model;
   model.reset();
@@ -171,37 +171,44 @@ std::vector<unsigned char> encode_tiled_layered(const Grid& grid, std::span<cons
     for (std::size_t k = 0; k < d; ++k) gb.origin[k] = boxes[b].origin[k], gb.ext[k] = boxes[b].ext[k];
     return gb;
   };
-  std::vector<int> predictors(boxes.size(), 0);
+  struct Coded {  // every brick's shortest stream and the predictor that made it
+    std::vector<std::vector<unsigned char>> streams;
+    std::vector<int> predictors;
+  };
   auto all = [&](const detail::ResidualModel* prior) {
-    std::vector<std::vector<unsigned char>> streams(boxes.size());
+    Coded r{std::vector<std::vector<unsigned char>>(boxes.size()),
+            std::vector<int>(boxes.size(), 0)};
     for (std::size_t b = 0; b < boxes.size(); ++b) {
       const BrickGeometry gb = geometry(b);
       for (int p = 0; p < hjtab::detail::kPredictors; ++p) {
         auto s = encode_brick(gb, values[b], tol, h.step, p, prior, nullptr);
-        if (p == 0 || s.size() < streams[b].size()) streams[b] = std::move(s), predictors[b] = p;
+        if (p == 0 || s.size() < r.streams[b].size())
+          r.streams[b] = std::move(s), r.predictors[b] = p;
       }
     }
-    return streams;
+    return r;
   };
-  std::vector<std::vector<unsigned char>> streams = all(nullptr);
+  Coded coded = all(nullptr);
   std::vector<unsigned char> prior_bytes;
   if (prior_wanted) {  // as the plain layout: a prior trained on the first encoding's decisions
     Counts counts(hjtab::detail::kModelProbs, {0u, 0u});
     for (std::size_t b = 0; b < boxes.size(); ++b)
-      encode_brick(geometry(b), values[b], tol, h.step, predictors[b], nullptr, &counts);
+      encode_brick(geometry(b), values[b], tol, h.step, coded.predictors[b], nullptr, &counts);
     detail::ResidualModel prior;
     std::vector<unsigned char> pb = detail::make_prior(counts, prior);
     if (pb.empty()) pb.push_back(0);
-    auto with_prior = all(&prior);
-    if (detail::total_size(with_prior) + pb.size() < detail::total_size(streams)) {
-      streams = std::move(with_prior);
+    Coded with_prior = all(&prior);
+    if (detail::total_size(with_prior.streams) + pb.size() < detail::total_size(coded.streams)) {
+      coded = std::move(with_prior);
       prior_bytes = std::move(pb);
       h.flags |= HJT_TILED_PRIOR;
     }
   }
+  const std::vector<std::vector<unsigned char>>& streams = coded.streams;
 
   std::vector<unsigned char> index;
-  for (const auto& s : streams) put_leb128(index, s.size());
+  for (std::size_t b = 0; b < streams.size(); ++b)  // length << 2 | predictor
+    put_leb128(index, std::uint64_t{streams[b].size()} << 2 | static_cast<unsigned>(coded.predictors[b]));
   hjt_tiled_layers layers{};
   layers.coarse_length = coarse_stream.size();
   layers.index_length = index.size();

@@ -78,7 +78,7 @@ void decode_batched(const unsigned char* p, const unsigned char* end, const Bric
   fill_coarse_nodes(g, out, str);
   double steps[kModelLevels];
   for (double& s : steps) s = step;  // one level: each pass's residuals have the same step
-  RowResiduals res(end > p ? p + 1 : p, end, steps, prior);
+  RowResiduals res(p, end, steps, prior);
   RowBuffers buf;
   const double inv = 1.0 / step;
   std::uint32_t start[HJT_MAX_DIMS], stride[HJT_MAX_DIMS], idx[HJT_MAX_DIMS];
@@ -157,10 +157,10 @@ void decode_batched(const unsigned char* p, const unsigned char* end, const Bric
 }  // namespace
 
 void decode_brick_stream_reference(const unsigned char* p, const unsigned char* end,
-                                   const BrickGeometry& g, double step, double* out,
-                                   const std::int64_t* ostr, const ResidualModel* prior) {
-  const unsigned predictor = end > p ? p[0] : 0u;
-  RangeDecoder rd(end > p ? p + 1 : p, end);
+                                   unsigned predictor, const BrickGeometry& g, double step,
+                                   double* out, const std::int64_t* ostr,
+                                   const ResidualModel* prior) {
+  RangeDecoder rd(p, end);
   ResidualModel model;
   if (prior)
     model = *prior;
@@ -184,10 +184,10 @@ void decode_brick_stream_reference(const unsigned char* p, const unsigned char* 
               });
 }
 
-void decode_brick_stream(const unsigned char* p, const unsigned char* end, const BrickGeometry& g,
-                         double step, double* out, const std::int64_t* ostr,
-                         const ResidualModel* prior) {
-  switch (end > p ? p[0] : 0u) {
+void decode_brick_stream(const unsigned char* p, const unsigned char* end, unsigned predictor,
+                         const BrickGeometry& g, double step, double* out,
+                         const std::int64_t* ostr, const ResidualModel* prior) {
+  switch (predictor) {
     case kPredCubic:
       return decode_batched<kPredCubic>(p, end, g, step, out, ostr, prior);
     case kPredEno:

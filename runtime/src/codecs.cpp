@@ -122,13 +122,13 @@ const char* parse_layered_parts(const hjt_table* t, ValueArray& va, const hjt_ti
   const unsigned char* qend = q + l.index_length;
   std::uint64_t off = at;  // the first brick follows the prior
   for (std::uint64_t b = 0; b < va.block_count; ++b) {
-    std::uint64_t len;
-    if (!read_leb128(q, qend, len)) return "brick index truncated or malformed";
-    if (len > va.length - off) return "brick streams run past the payload";
-    va.brick_offsets[b] = off;
-    off += len;
+    std::uint64_t entry;  // length << 2 | predictor
+    if (!read_leb128(q, qend, entry)) return "brick index truncated or malformed";
+    if ((entry >> 2) > va.length - off) return "brick streams run past the payload";
+    va.brick_offsets[b] = off << 2 | (entry & 3u);  // kept as the index has it
+    off += entry >> 2;
   }
-  va.brick_offsets[va.block_count] = off;
+  va.brick_offsets[va.block_count] = off << 2;
   if (q != qend) return "brick index longer than its bricks";
   if (off != va.length) return "brick streams do not end at the payload's end";
   if (l.prior_length) {
@@ -251,8 +251,9 @@ void decode_tile(const hjt_table* t, const ValueArray& va, std::uint64_t b, doub
     for (std::uint32_t k = 0; k < t->ndim; ++k) g.n[k] = t->axes[k].n, g.cstr[k] = va.coarse_str[k];
     g.wrap = va.wrap;
     g.coarse = va.coarse;
-    decode_brick_stream(p + va.brick_offsets[b], p + va.brick_offsets[b + 1], g, va.step, out,
-                        ostr, va.prior);
+    const std::uint64_t beg = va.brick_offsets[b] >> 2, end = va.brick_offsets[b + 1] >> 2;
+    decode_brick_stream(p + beg, p + end, static_cast<unsigned>(va.brick_offsets[b] & 3u), g,
+                        va.step, out, ostr, va.prior);
     return;
   }
   const std::uint64_t beg = read_u64(p + sizeof(hjt_tiled_header) + b * 8);

@@ -33,7 +33,8 @@ struct ValueArray {
   std::uint32_t wrap;  // TILED: axes whose predictions wrap around (hjt_tiled_header.wrap_axes)
   ResidualModel* prior;  // TILED with HJT_TILED_PRIOR: decoded at open, every tile starts from it
   // TILED with HJT_TILED_LAYERED (decoded / parsed at open): the coarse layer, its extents and
-  // strides, and each brick's stream offset (block_count + 1, from the payload start).
+  // strides, and each brick's stream offset from the payload start << 2 | its predictor
+  // (block_count + 1 entries; the last: the payload's length << 2).
   double* coarse;
   std::uint32_t coarse_ext[HJT_MAX_DIMS];
   std::int64_t coarse_str[HJT_MAX_DIMS];

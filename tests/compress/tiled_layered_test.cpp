@@ -59,6 +59,7 @@ struct Parts {
   std::int64_t cstr[HJT_MAX_DIMS];
   std::vector<double> coarse;
   std::vector<std::vector<unsigned char>> bricks;
+  std::vector<unsigned> predictors;
   detail::ResidualModel prior;
   bool has_prior = false;
 };
@@ -91,14 +92,15 @@ Parts take_apart(const Grid& g, const std::vector<unsigned char>& p) {
   r.has_prior = l.prior_length > 0;
   if (r.has_prior) detail::decode_prior(prior, brick, r.prior);
   for (std::uint32_t b = 0; b < r.h.tile_count; ++b) {
-    std::uint64_t len = 0;
+    std::uint64_t entry = 0;  // length << 2 | predictor
     for (int shift = 0;; shift += 7) {
       const unsigned char c = *idx++;
-      len |= std::uint64_t{c & 0x7fu} << shift;
+      entry |= std::uint64_t{c & 0x7fu} << shift;
       if (!(c & 0x80u)) break;
     }
-    r.bricks.emplace_back(brick, brick + len);
-    brick += len;
+    r.bricks.emplace_back(brick, brick + (entry >> 2));
+    r.predictors.push_back(static_cast<unsigned>(entry & 3u));
+    brick += entry >> 2;
   }
   REQUIRE(brick == p.data() + p.size());
   return r;
@@ -124,7 +126,7 @@ detail::BrickGeometry geometry(const Parts& r, std::uint32_t b) {
 
 // Every brick with both decoders (AVX2 lanes where the CPU has them, and 2 lanes), into buffers
 // with the cache's padded strides and tight ones (the rest left at a NaN pattern), as written,
-// with each predictor byte and as random bytes: the same bytes out. Returns the bricks checked.
+// with each predictor value and as random bytes: the same bytes out. Returns the bricks checked.
 std::size_t check_bricks(const Grid& grid, const std::vector<unsigned char>& payload,
                          std::mt19937& rng) {
   const Parts r = take_apart(grid, payload);
@@ -137,21 +139,22 @@ std::size_t check_bricks(const Grid& grid, const std::vector<unsigned char>& pay
     }
     std::vector<unsigned char> s = r.bricks[b];
     for (int mode = -2; mode < 4; ++mode) {
+      unsigned predictor = r.predictors[b];
       if (mode == -1) {
         for (auto& byte : s) byte = static_cast<unsigned char>(rng());
-      } else if (mode >= 0 && !s.empty()) {
-        s[0] = static_cast<unsigned char>(mode);
+      } else if (mode >= 0) {
+        predictor = static_cast<unsigned>(mode);
       }
       for (const auto& [str, span] : {std::pair{padded, sp}, std::pair{tight, st}}) {
         std::vector<double> ref(static_cast<std::size_t>(span), std::nan("7"));
         std::vector<double> got = ref;
         const auto* prior = r.has_prior ? &r.prior : nullptr;
-        detail::decode_brick_stream_reference(s.data(), s.data() + s.size(), g, r.h.step,
-                                              ref.data(), str, prior);
+        detail::decode_brick_stream_reference(s.data(), s.data() + s.size(), predictor, g,
+                                              r.h.step, ref.data(), str, prior);
         for (const bool avx2 : {true, false}) {
           detail::tiled_decode_allow_avx2(avx2);
-          detail::decode_brick_stream(s.data(), s.data() + s.size(), g, r.h.step, got.data(),
-                                      str, prior);
+          detail::decode_brick_stream(s.data(), s.data() + s.size(), predictor, g, r.h.step,
+                                      got.data(), str, prior);
           REQUIRE(std::memcmp(ref.data(), got.data(), ref.size() * sizeof(double)) == 0);
         }
         detail::tiled_decode_allow_avx2(true);
