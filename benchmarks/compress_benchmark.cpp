@@ -40,6 +40,7 @@ struct Variant {
   const char* name;
   compress::Codec codec;
   std::vector<std::uint32_t> tile;  // empty: the default shape
+  compress::EncodeOptions::Layout layout = compress::EncodeOptions::Layout::kAuto;
 };
 
 struct Fixture {
@@ -53,9 +54,10 @@ struct Fixture {
     formats::write_hjt(dir / "raw.hjt", table);
     handles.emplace("raw", formats::open_hjt(dir / "raw.hjt"));
     const auto [lo, hi] = std::minmax_element(table.values.begin(), table.values.end());
-    const Variant variants[] = {{"tiled", compress::Codec::kTiled, {}},
-                                {"tiled17", compress::Codec::kTiled, {17, 17, 64}},
-                                {"tiled33", compress::Codec::kTiled, {33}},
+    using L = compress::EncodeOptions::Layout;
+    const Variant variants[] = {{"tiled", compress::Codec::kTiled, {}},  // layered 8x8x32 bricks
+                                {"plain", compress::Codec::kTiled, {}, L::kPlain},  // 17x17x64
+                                {"plain33", compress::Codec::kTiled, {33}, L::kPlain},
                                 {"blockq", compress::Codec::kBlockq, {}},
 #ifdef HJTAB_RUNTIME_ZFP  // the runtime answers ZFP tables only when built with it
                                 {"zfp", compress::Codec::kZfp, {}},
@@ -67,6 +69,7 @@ struct Fixture {
       o.codec = v.codec;
       o.tolerance = rel_eps() * (*hi - *lo);
       o.tile_shape = v.tile;
+      o.tiled_layout = v.layout;
       const auto path = dir / (std::string(v.name) + ".hjt");
       const auto e = compress::encode(table.grid, table.values, o);
       std::fprintf(
@@ -160,8 +163,8 @@ void BM_decode_all(benchmark::State& state, const char* codec) {
 #define HJTAB_VARIANTS(BM)                   \
   BENCHMARK_CAPTURE(BM, raw, "raw");         \
   BENCHMARK_CAPTURE(BM, tiled, "tiled");     \
-  BENCHMARK_CAPTURE(BM, tiled17, "tiled17"); \
-  BENCHMARK_CAPTURE(BM, tiled33, "tiled33"); \
+  BENCHMARK_CAPTURE(BM, plain, "plain");     \
+  BENCHMARK_CAPTURE(BM, plain33, "plain33"); \
   BENCHMARK_CAPTURE(BM, blockq, "blockq");   \
   BENCHMARK_CAPTURE(BM, zfp, "zfp");         \
   BENCHMARK_CAPTURE(BM, tt, "tt")
@@ -170,8 +173,8 @@ HJTAB_VARIANTS(BM_query_random);
 HJTAB_VARIANTS(BM_query_trajectory);
 HJTAB_VARIANTS(BM_query_hot);
 BENCHMARK_CAPTURE(BM_decode_all, tiled, "tiled");
-BENCHMARK_CAPTURE(BM_decode_all, tiled17, "tiled17");
-BENCHMARK_CAPTURE(BM_decode_all, tiled33, "tiled33");
+BENCHMARK_CAPTURE(BM_decode_all, plain, "plain");
+BENCHMARK_CAPTURE(BM_decode_all, plain33, "plain33");
 BENCHMARK_CAPTURE(BM_decode_all, blockq, "blockq");
 BENCHMARK_CAPTURE(BM_decode_all, zfp, "zfp");
 

@@ -28,8 +28,10 @@ print(' '.join(map(str, v.shape[::-1])), v.max()-v.min())" > "$work/$table.$s.in
   done
   raw_total=$(( $(stat -c %s "$work/$table.0.f64") * n ))
   for rel in 1e-2 1e-3 1e-4; do
-    for codec in tiled blockq zfp tt lossless; do
-      out=$("$hjtab" compress "$in" -o "$work/out.hjt" --tol "$rel" --relative --codec "$codec")
+    for codec in tiled tiled-plain blockq zfp tt lossless; do
+      # tiled: the default layered layout; tiled-plain: independent 17x17x64 tiles
+      if [ "$codec" = tiled-plain ]; then args=(--codec tiled --tiled-layout plain); else args=(--codec "$codec"); fi
+      out=$("$hjtab" compress "$in" -o "$work/out.hjt" --tol "$rel" --relative "${args[@]}")
       # Per situation: max_error / tolerance (worst), enc and dec seconds (sums); then the total.
       echo "$out" | awk -v t="$table" -v r="$rel" -v c="$codec" -v raw="$raw_total" '
         NR > 1 && $1 ~ /^[0-9]+$/ { if ($7 > 0 && $6 / $7 > w) w = $6 / $7; enc += $8; dec += $9 }

@@ -5,6 +5,15 @@
 
 namespace hjtab::detail {
 
+std::uint32_t shared_cache_slots(const hjt_table* t) {
+  std::uint64_t slot_bytes = sizeof(double);
+  for (std::uint32_t s = 0; s < t->situation_count; ++s)
+    if (cached_codec(t->values[s].codec) && t->values[s].block_values * sizeof(double) > slot_bytes)
+      slot_bytes = t->values[s].block_values * sizeof(double);
+  const std::uint64_t n = kSharedCacheBytes / slot_bytes;
+  return n > HJT_DEFAULT_CACHE_SLOTS ? static_cast<std::uint32_t>(n) : HJT_DEFAULT_CACHE_SLOTS;
+}
+
 hjt_cache* cache_create(const hjt_table* t, std::uint32_t slots) {
   if (!t || slots == 0) return nullptr;
   std::uint64_t slot_values = 0;
@@ -20,11 +29,21 @@ hjt_cache* cache_create(const hjt_table* t, std::uint32_t slots) {
   c->data = static_cast<double*>(std::malloc(slots * slot_values * sizeof(double)));
   c->keys = static_cast<std::uint64_t*>(std::calloc(slots, sizeof(std::uint64_t)));
   c->stamps = static_cast<std::uint64_t*>(std::calloc(slots, sizeof(std::uint64_t)));
+  c->tile_base =
+      static_cast<std::uint64_t*>(std::malloc((t->situation_count + 1) * sizeof(std::uint64_t)));
+  std::uint64_t tiles = 0;
+  if (c->tile_base)
+    for (std::uint32_t s = 0; s <= t->situation_count; ++s) {
+      c->tile_base[s] = tiles;
+      if (s < t->situation_count && cached_codec(t->values[s].codec))
+        tiles += t->values[s].block_count;
+    }
+  c->slot_of = static_cast<std::uint32_t*>(std::calloc(tiles ? tiles : 1, sizeof(std::uint32_t)));
   bool zfp = false;
   for (std::uint32_t s = 0; s < t->situation_count; ++s)
     zfp = zfp || (kRuntimeZfp && t->values[s].codec == HJT_CODEC_ZFP);
   if (zfp) c->zfp = zfp_context_create(t);
-  if (!c->data || !c->keys || !c->stamps || (zfp && !c->zfp)) {
+  if (!c->data || !c->keys || !c->stamps || !c->tile_base || !c->slot_of || (zfp && !c->zfp)) {
     cache_destroy(c);
     return nullptr;
   }
@@ -36,6 +55,8 @@ void cache_destroy(hjt_cache* c) {
   std::free(c->data);
   std::free(c->keys);
   std::free(c->stamps);
+  std::free(c->tile_base);
+  std::free(c->slot_of);
   zfp_context_destroy(c->zfp);
   std::free(c);
 }

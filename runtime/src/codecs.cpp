@@ -420,21 +420,17 @@ std::uint64_t tile_decode_count() { return __atomic_load_n(&g_tile_decodes, __AT
 const double* tile_data(const hjt_table* t, hjt_cache* cache, std::uint32_t situation,
                         std::uint64_t b) {
   const ValueArray& va = t->values[situation];
-  const std::uint64_t key = ((std::uint64_t{situation} << 40) | b) + 1;
-  if (cache->keys[cache->last] == key) {
+  const std::uint64_t number = cache->tile_base[situation] + b;
+  if (const std::uint32_t s1 = cache->slot_of[number]) {
+    const std::uint32_t s = s1 - 1;
+    if (s != cache->last) cache->last = s, cache->stamps[s] = ++cache->clock;
     ++cache->hits;
-    return cache->data + cache->last * cache->slot_values;
+    return cache->data + s * cache->slot_values;
   }
-  std::uint32_t victim = 0;
-  for (std::uint32_t s = 0; s < cache->slots; ++s) {
-    if (cache->keys[s] == key) {
-      cache->last = s;
-      cache->stamps[s] = ++cache->clock;
-      ++cache->hits;
-      return cache->data + s * cache->slot_values;
-    }
+  std::uint32_t victim = 0;  // a miss: the least recently used slot
+  for (std::uint32_t s = 1; s < cache->slots; ++s)
     if (cache->stamps[s] < cache->stamps[victim]) victim = s;
-  }
+  if (cache->keys[victim]) cache->slot_of[cache->keys[victim] - 1] = 0;
   std::int64_t str[HJT_MAX_DIMS];
   std::int64_t stride = 1;
   for (std::uint32_t k = t->ndim; k-- > 0;) {
@@ -448,7 +444,8 @@ const double* tile_data(const hjt_table* t, hjt_cache* cache, std::uint32_t situ
     for (std::uint64_t i = 0; i < cache->slot_values; ++i) slot[i] = NAN;  // never on a valid file
   }
   __atomic_fetch_add(&g_tile_decodes, 1, __ATOMIC_RELAXED);
-  cache->keys[victim] = key;
+  cache->keys[victim] = number + 1;
+  cache->slot_of[number] = victim + 1;
   cache->stamps[victim] = ++cache->clock;
   cache->last = victim;
   ++cache->decodes;

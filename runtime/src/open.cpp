@@ -250,7 +250,7 @@ hjt_table* open_validated(const unsigned char* data, std::size_t size, void* map
     if (!t->values[k].data) return bail(r.fail(HJT_ERR_MISSING, "no VALUES section for situation %u", k));
   bool tiled = false;
   for (std::uint32_t k = 0; k < t->situation_count; ++k) tiled = tiled || hjtab::detail::cached_codec(t->values[k].codec);
-  if (tiled && !(t->cache = hjtab::detail::cache_create(t, HJT_DEFAULT_CACHE_SLOTS)))
+  if (tiled && !(t->cache = hjtab::detail::cache_create(t, hjtab::detail::shared_cache_slots(t))))
     return bail(r.fail(HJT_ERR_NO_MEMORY, "cannot allocate the decoded-tile cache"));
   if (r.status) *r.status = HJT_OK;
   if (r.detail && r.detail_size) r.detail[0] = '\0';

@@ -66,8 +66,12 @@ struct hjt_cache {
   std::uint64_t clock;
   std::uint64_t hits, decodes;
   double* data;                // slots * slot_values
-  std::uint64_t* keys;         // 0 = empty, else (situation << 40 | tile) + 1
+  std::uint64_t* keys;         // per slot: 0 = empty, else its tile's number + 1
   std::uint64_t* stamps;
+  // A tile's number: tile_base[situation] + tile (situations without a cached codec have none);
+  // slot_of[number]: 0 = not cached, else its slot + 1 (a hit costs one load, whatever slots).
+  std::uint64_t* tile_base;
+  std::uint32_t* slot_of;
   hjtab::detail::ZfpContext* zfp;  // libzfp state for ZFP blocks (HJTAB_RUNTIME_ZFP), else null
 };
 
@@ -120,6 +124,10 @@ double tt_interpolate(const hjt_table* t, const ValueArray& va, const std::uint3
 // included): benchmarks count the decodes of a closed loop with it.
 std::uint64_t tile_decode_count();
 hjt_cache* cache_create(const hjt_table* t, std::uint32_t slots);
+// The shared cache hjt_open allocates: HJT_DEFAULT_CACHE_SLOTS tiles, or as many more as fill
+// kSharedCacheBytes (small layered bricks: 64 of 8x8x32 rather than 8).
+inline constexpr std::uint64_t kSharedCacheBytes = 1u << 20;
+std::uint32_t shared_cache_slots(const hjt_table* t);
 // Nodes of block b of a blocked codec: origin and extents (edge blocks clipped to the grid).
 void block_box(const hjt_table* t, const ValueArray& va, std::uint64_t b, std::uint32_t* origin,
                std::uint32_t* ext);
