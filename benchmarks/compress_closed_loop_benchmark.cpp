@@ -208,7 +208,7 @@ void BM_closed_loop_warm(benchmark::State& state, const char* name, std::uint32_
 
 BENCHMARK_CAPTURE(BM_closed_loop_warm, raw, "raw", 0)->Iterations(40);
 BENCHMARK_CAPTURE(BM_closed_loop_warm, tiled, "tiled", 0)->Iterations(40);
-BENCHMARK_CAPTURE(BM_closed_loop_warm, tiled_cache32, "tiled", 32)->Iterations(40);
+BENCHMARK_CAPTURE(BM_closed_loop_warm, tiled_cache128, "tiled", 128)->Iterations(40);
 BENCHMARK_CAPTURE(BM_closed_loop_warm, plain, "plain", 0)->Iterations(40);
 BENCHMARK_CAPTURE(BM_closed_loop, raw, "raw")->Iterations(40);
 BENCHMARK_CAPTURE(BM_closed_loop, tiled, "tiled")->Iterations(40);

@@ -79,7 +79,8 @@ hjt_status hjt_section(const hjt_table* table, uint32_t index, hjt_section_view*
 hjt_status hjt_value(const hjt_table* table, uint32_t situation, const double* x, double* value);
 
 /* Compressed tables (docs/compression.md). TILED situations are served from decoded-tile caches:
- * hjt_open allocates a shared one of HJT_DEFAULT_CACHE_SLOTS tiles, which hjt_value uses behind
+ * hjt_open allocates a shared one of at least HJT_DEFAULT_CACHE_SLOTS tiles and at least 1 MiB of
+ * decoded values (64 layered 8x8x32 bricks), which hjt_value uses behind
  * a spin lock (thread-safe, but threads then take turns). For parallel queries give each thread
  * its own cache, created before the control loop; hjt_value_cached then takes no lock and
  * allocates nothing. A cache is used by one thread at a time and belongs to one table. */
