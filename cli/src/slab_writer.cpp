@@ -96,9 +96,9 @@ void write_slab_container(hjb::SlabComm& comm, const SlabFileOpener& open, const
     // others in the next collective: std::runtime_error, which build_mpi turns into MPI_Abort.
     try {
       fill(j, out, source);
-    } catch (const std::exception& e) {
+    } catch (const std::exception& error) {
       throw std::runtime_error(path.string() + ": rank " + std::to_string(comm.rank()) + ": " +
-                               e.what());
+                               error.what());
     }
     if (out.size() != count * size)
       throw std::runtime_error("slab writer: a slab of " + std::to_string(out.size()) +
