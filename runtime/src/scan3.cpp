@@ -14,6 +14,7 @@ constexpr std::uint32_t kSlots = 4;            // concurrent steps served by pat
 constexpr std::uint64_t kMaxPatch = 1u << 16;  // nodes per patch (512 KiB)
 constexpr double kMargin = 1e-7;               // cells of slack on the per-step bounds
 constexpr std::uint32_t kReuse = 2;            // nodes a patch may extend past its step's box
+constexpr std::uint64_t kMaxCacheTiles = 512;    // a miss scans the slots for the LRU one
 
 }  // namespace
 
@@ -279,9 +280,8 @@ hjt_status fast3_create(hjt_controller* c) {
   }
   if (capacity > kMaxPatch || !decodable) return HJT_OK;
   // TILED: one patch slot with its own tile cache (concurrent steps beyond it take the general
-  // path), holding up to four times the tiles a fill touches, so a vehicle turning on the spot
-  // or drifting across tile borders keeps hitting, but at most a quarter of the raw table's
-  // bytes (compressed tables are for small memories), and never fewer than one fill needs.
+  // path) of a quarter of the raw table's bytes (compressed tables are for small memories), and
+  // never fewer tiles than one fill needs.
   std::uint64_t tiles = 1, tile_bytes = sizeof(double);
   for (std::uint32_t s = 0; s < t->situation_count; ++s) {
     const ValueArray& va = t->values[s];
@@ -299,9 +299,11 @@ hjt_status fast3_create(hjt_controller* c) {
     tile_bytes = bytes > tile_bytes ? bytes : tile_bytes;
   }
   const bool memo = tiles + 1 <= 64;  // wrapped rows may touch one block more
-  const std::uint64_t budget = t->node_count * sizeof(double) / 4 / tile_bytes;
-  std::uint64_t want = 4 * tiles < 128 ? 4 * tiles : 128;
-  want = want < budget ? want : budget;
+  // A quarter of the raw bytes of all situations: small layered bricks then hold whole regions
+  // (a vehicle moving about, or switching currents, keeps hitting), in at most kMaxCacheTiles.
+  const std::uint64_t budget =
+      t->node_count * t->situation_count * sizeof(double) / 4 / tile_bytes;
+  std::uint64_t want = budget < kMaxCacheTiles ? budget : kMaxCacheTiles;
   if (c->options.tile_cache_tiles) want = c->options.tile_cache_tiles;  // the caller's choice
   tiles = want > tiles + 1 ? want : tiles + 1;
   F->slot_count = tiled ? 1 : kSlots;

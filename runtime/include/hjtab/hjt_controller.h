@@ -37,10 +37,10 @@ typedef struct hjt_controller_options {
    * sub-step); 1 = also piecewise-constant ones with one switch at a sub-step boundary
    * (K^2 (1 + K (N_T - i - 1)) transforms at sub-step i). */
   uint32_t ras_switches;
-  /* TILED tables: decoded tiles the fast path's cache keeps (allocated at create). 0 = up to
-   * four times the tiles one step touches, within a quarter of the raw table's bytes; never
-   * fewer than one step needs. More keeps a region's tiles across revisits (a long mission in one
-   * area) at the cost of memory. */
+  /* TILED tables: decoded tiles the fast path's cache keeps (allocated at create). 0 = as many
+   * as fill a quarter of the raw bytes of all situations (at most 512); never fewer than one
+   * step needs. More keeps a region's tiles across revisits (a long mission in one area) at the
+   * cost of memory. */
   uint32_t tile_cache_tiles;
 } hjt_controller_options;
 
