@@ -15,30 +15,19 @@ using namespace rows;
 template <int P, class V, class M>
 [[gnu::always_inline]] inline void fill_sources_lanes(const BrickStencil& s, std::uint32_t m,
                                                       double inv, RowBuffers& __restrict r) {
-  constexpr std::uint32_t kL = kLanes<V>;
-  std::uint32_t j = 0;
-  for (;; j += kL) {
-    if (j + kL > m) {
-      if (j == m || m < kL) break;
-      j = m - kL;  // the last group overlaps the previous one: same inputs, same results
-    }
-    const V a = lanes<V>(s.p[0] + j * s.step[0], s.step[0], 0);
-    const V b = lanes<V>(s.p[1] + j * s.step[1], s.step[1], 0);
-    const V a3 = lanes<V>(s.p[2] + j * s.step[2], s.step[2], 0);
-    const V b3 = lanes<V>(s.p[3] + j * s.step[3], s.step[3], 0);
-    V diff;
-    const V pred = predict_full<P, V, M>(a, b, a3, b3, diff);
-    const M zi = zero_context<V, M>(diff, inv);
-    std::memcpy(r.pred + j, &pred, sizeof pred);
-    std::memcpy(r.diff + j, &diff, sizeof diff);
-    std::memcpy(r.zi + j, &zi, sizeof zi);
-    if (j + kL == m) return;
-  }
-  for (; j < m; ++j) {  // fewer nodes than lanes
-    bool has;
-    r.pred[j] = brick_predict<P>(s, j, r.diff[j], has);
-    r.zi[j] = 2 * context_class(r.diff[j], true, inv);
-  }
+  fill_lanes<P, V, M>(
+      m, inv, r, 0,
+      [&](std::uint32_t j, V& a, V& b, V& a3, V& b3) __attribute__((always_inline)) {
+        a = lanes<V>(s.p[0] + j * s.step[0], s.step[0], 0);
+        b = lanes<V>(s.p[1] + j * s.step[1], s.step[1], 0);
+        a3 = lanes<V>(s.p[2] + j * s.step[2], s.step[2], 0);
+        b3 = lanes<V>(s.p[3] + j * s.step[3], s.step[3], 0);
+      },
+      [&](std::uint32_t j, double& a, double& b, double& a3, double& b3)
+          __attribute__((always_inline)) {
+            a = s.p[0][j * s.step[0]], b = s.p[1][j * s.step[1]];
+            a3 = s.p[2][j * s.step[2]], b3 = s.p[3][j * s.step[3]];
+          });
 }
 
 template <int P>

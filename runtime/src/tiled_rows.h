@@ -103,14 +103,13 @@ inline void fill_node(const double* x, const Stencil& t, double inv, RowBuffers&
   r.zi[j] = 2 * context_class(r.diff[j], has, inv);
 }
 
-// Entries j0.. j0+m of the row buffers for nodes x[j * inner] (j < m) with the full stencil at
-// +-d, +-3d; kInner / kD > 0 fix the row stride / the stencil offset at compile time.
-template <int P, int kInner, int kD, class V, class M>
-[[gnu::always_inline]] inline void fill_full_lanes(const double* __restrict x, std::int64_t d_rt,
-                                                   std::int64_t inner_rt, std::uint32_t m,
-                                                   double inv, RowBuffers& __restrict r,
-                                                   std::uint32_t j0) {
-  const std::int64_t inner = kInner > 0 ? kInner : inner_rt, d = kD > 0 ? kD : d_rt;
+// Entries j0.. j0+m of the row buffers for m nodes whose four stencil neighbours all exist, in
+// lanes: load(j, a, b, a3, b3) reads the lanes of nodes j.., one(j, a, b, a3, b3) the values of
+// node j alone (rows shorter than the lanes). Shared by the plain and the brick decoders.
+template <int P, class V, class M, class Load, class One>
+[[gnu::always_inline]] inline void fill_lanes(std::uint32_t m, double inv,
+                                              RowBuffers& __restrict r, std::uint32_t j0,
+                                              Load&& load, One&& one) {
   constexpr std::uint32_t kL = kLanes<V>;
   std::uint32_t j = 0;
   for (;; j += kL) {
@@ -118,10 +117,8 @@ template <int P, int kInner, int kD, class V, class M>
       if (j == m || m < kL) break;
       j = m - kL;  // the last group overlaps the previous one: same inputs, same results
     }
-    const double* y = x + j * inner;
-    const V a = lanes<V>(y, inner, -d), b = lanes<V>(y, inner, d);
-    const V a3 = lanes<V>(y, inner, -3 * d), b3 = lanes<V>(y, inner, 3 * d);
-    V diff;
+    V a, b, a3, b3, diff;
+    load(j, a, b, a3, b3);
     const V pred = predict_full<P, V, M>(a, b, a3, b3, diff);
     const M zi = zero_context<V, M>(diff, inv);
     std::memcpy(r.pred + j0 + j, &pred, sizeof pred);
@@ -130,12 +127,35 @@ template <int P, int kInner, int kD, class V, class M>
     if (j + kL == m) return;
   }
   for (; j < m; ++j) {  // fewer nodes than lanes
-    const double* y = x + j * inner;
+    double a, b, a3, b3;
+    one(j, a, b, a3, b3);
     bool has;
     double& diff = r.diff[j0 + j];
-    r.pred[j0 + j] = predict<P>(y[-d], y[d], y[-3 * d], y[3 * d], true, true, true, diff, has);
+    r.pred[j0 + j] = predict<P>(a, b, a3, b3, true, true, true, diff, has);
     r.zi[j0 + j] = 2 * context_class(diff, true, inv);
   }
+}
+
+// fill_lanes for nodes x[j * inner] (j < m) with the full stencil at +-d, +-3d; kInner / kD > 0
+// fix the row stride / the stencil offset at compile time.
+template <int P, int kInner, int kD, class V, class M>
+[[gnu::always_inline]] inline void fill_full_lanes(const double* __restrict x, std::int64_t d_rt,
+                                                   std::int64_t inner_rt, std::uint32_t m,
+                                                   double inv, RowBuffers& __restrict r,
+                                                   std::uint32_t j0) {
+  const std::int64_t inner = kInner > 0 ? kInner : inner_rt, d = kD > 0 ? kD : d_rt;
+  fill_lanes<P, V, M>(
+      m, inv, r, j0,
+      [&](std::uint32_t j, V& a, V& b, V& a3, V& b3) __attribute__((always_inline)) {
+        const double* y = x + j * inner;
+        a = lanes<V>(y, inner, -d), b = lanes<V>(y, inner, d);
+        a3 = lanes<V>(y, inner, -3 * d), b3 = lanes<V>(y, inner, 3 * d);
+      },
+      [&](std::uint32_t j, double& a, double& b, double& a3, double& b3)
+          __attribute__((always_inline)) {
+            const double* y = x + j * inner;
+            a = y[-d], b = y[d], a3 = y[-3 * d], b3 = y[3 * d];
+          });
 }
 
 template <int P, int kInner, int kD>

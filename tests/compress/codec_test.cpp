@@ -18,11 +18,6 @@ using namespace hjtab::test;
 
 namespace {
 
-double range_of(const std::vector<double>& v) {
-  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-  return *hi - *lo;
-}
-
 // Max |interp(V') - interp(V)| at n random points (heading beyond its range exercises the wrap).
 double off_grid_error(const Table& raw, const compress::Encoded& e, int n) {
   std::mt19937_64 rng(7);

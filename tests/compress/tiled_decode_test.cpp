@@ -18,23 +18,6 @@ using namespace hjtab;
 
 namespace {
 
-// Kinked (|.| and min of the axes) or smooth analytic field on any grid; `spikes` puts values of
-// about 1e18 on some nodes: more than 2^50 quantisation steps away from any prediction, so the
-// encoder must escape them (and the nodes predicted from them).
-std::vector<double> field(const Grid& g, bool kinked, bool spikes) {
-  std::vector<double> v(g.size()), x(g.ndim());
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    g.node_coordinates(i, x);
-    double s = 1.0;
-    for (std::size_t k = 0; k < g.ndim(); ++k) {
-      const double c = 0.7 * static_cast<double>(k + 1);
-      s += kinked ? std::fabs(x[k] - 0.3 * c) + 0.5 * std::min(x[k], c) : std::sin(c * x[k] + 0.2);
-    }
-    if (spikes && i % 97 == 13) s = 1e18 + static_cast<double>(i);
-    v[i] = s;
-  }
-  return v;
-}
 
 struct Counts {
   std::size_t tiles = 0, nodes = 0, wrap_tiles = 0, clipped_tiles = 0, prior_payloads = 0;
@@ -164,7 +147,7 @@ TEST_CASE("tiled decode: the batched decoder equals the reference on every node,
       for (const bool spikes : {false, true}) {
         for (const double rel : {1e-2, 1e-4}) {
           INFO(cs.name << " kinked " << kinked << " spikes " << spikes << " rel " << rel);
-          const std::vector<double> v = field(g, kinked, spikes);
+          const std::vector<double> v = test::any_grid_field(g, kinked, spikes);
           const compress::Encoded e = encode(g, v, rel, cs.tile);
           const Counts c = check_payload(g, e.payload, rng);
           total.tiles += c.tiles, total.nodes += c.nodes, total.wrap_tiles += c.wrap_tiles;

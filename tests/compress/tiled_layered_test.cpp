@@ -16,6 +16,7 @@
 #include "range_decoder.h"
 #include "support/compressed_file.hpp"
 #include "support/fields.hpp"
+#include "support/random_access.hpp"
 #include "support/temp_dir.hpp"
 #include "tiled_decode.h"
 
@@ -24,17 +25,6 @@ using namespace hjtab::test;
 using Layout = compress::EncodeOptions::Layout;
 
 namespace {
-
-double range_of(const std::vector<double>& v) {
-  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-  return *hi - *lo;
-}
-
-double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) {
-  double worst = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::fabs(a[i] - b[i]));
-  return worst;
-}
 
 compress::Encoded encode(const Table& t, double rel, std::vector<std::uint32_t> brick,
                          Layout layout = Layout::kLayered) {
@@ -164,22 +154,6 @@ std::size_t check_bricks(const Grid& grid, const std::vector<unsigned char>& pay
   return r.h.tile_count;
 }
 
-// Kinked (|.| and min of the axes) or smooth field on any grid, with spikes (~1e18) the encoder
-// must send verbatim.
-std::vector<double> field(const Grid& g, bool kinked, bool spikes) {
-  std::vector<double> v(g.size()), x(g.ndim());
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    g.node_coordinates(i, x);
-    double s = 1.0;
-    for (std::size_t k = 0; k < g.ndim(); ++k) {
-      const double c = 0.7 * static_cast<double>(k + 1);
-      s += kinked ? std::fabs(x[k] - 0.3 * c) + 0.5 * std::min(x[k], c) : std::sin(c * x[k] + 0.2);
-    }
-    if (spikes && i % 97 == 13) s = 1e18 + static_cast<double>(i);
-    v[i] = s;
-  }
-  return v;
-}
 
 }  // namespace
 
@@ -204,33 +178,7 @@ TEST_CASE("layered: the bound at every node; random access equals the full decod
   const double tol = rel * range_of(t.values);
   CHECK(max_abs_diff(back, t.values) <= tol);
   CHECK(max_abs_diff(back, t.values) == e.max_error);
-  TempDir dir;
-  write_compressed(dir / "c.hjt", t, e);
-  const auto table = formats::open_hjt(dir / "c.hjt");
-  std::vector<double> full(hjt_node_count(table.get()));
-  REQUIRE(hjt_decode_values(table.get(), 0, full.data(), full.size()) == HJT_OK);
-  CHECK(full == back);
-  std::vector<double> x(3);
-  double node_worst = 0.0;
-  for (std::size_t i = 0; i < t.grid.size(); i += 5) {
-    t.grid.node_coordinates(i, x);
-    double v;
-    REQUIRE(hjt_value(table.get(), 0, x.data(), &v) == HJT_OK);
-    node_worst = std::max(node_worst, std::fabs(v - full[i]));
-  }
-  CHECK(node_worst < 1e-12);
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> ux(-5.0, 5.0), uth(-4.0, 4.0);
-  double worst = 0.0, raw_worst = 0.0;
-  for (int i = 0; i < 3000; ++i) {
-    x = {ux(rng), ux(rng), uth(rng)};
-    double v;
-    REQUIRE(hjt_value(table.get(), 0, x.data(), &v) == HJT_OK);
-    worst = std::max(worst, std::fabs(v - t.grid.interpolate(full, x)));
-    raw_worst = std::max(raw_worst, std::fabs(v - t(x)));
-  }
-  CHECK(worst < 1e-12);
-  CHECK(raw_worst <= tol * (1 + 1e-12) + 1e-12);  // multilinear weights: a convex combination
+  check_random_access(t, e, back, tol, 5, 3000, 3);
 }
 
 TEST_CASE("layered: the batched brick decoder equals the reference on every node, bit for bit",
@@ -257,7 +205,7 @@ TEST_CASE("layered: the batched brick decoder equals the reference on every node
   std::size_t bricks = 0, with_prior = 0;
   for (const Case& c : cases) {
     const Grid g(c.axes);
-    const std::vector<double> v = field(g, c.kinked, c.spikes);
+    const std::vector<double> v = test::any_grid_field(g, c.kinked, c.spikes);
     for (const double rel : {1e-2, 1e-4}) {
       const double tol = rel * (c.spikes ? 10.0 : range_of(v));
       const auto p = compress::encode_tiled_layered(g, v, tol, c.brick, true);
@@ -315,14 +263,7 @@ TEST_CASE("layered: hjt_open refuses malformed layer lengths and brick indexes w
   const auto refused = [&](std::vector<unsigned char> p, const char* why) {
     compress::Encoded e = good;
     e.payload = std::move(p);
-    write_compressed(dir / "bad.hjt", t, e);
-    hjt_status st = HJT_OK;
-    char detail[256] = {};
-    hjt_table* bad = hjt_open_ex((dir / "bad.hjt").c_str(), &st, detail, sizeof detail);
-    CHECK(bad == nullptr);
-    CHECK(st == HJT_ERR_LAYOUT);
-    CHECK_THAT(std::string(detail), Catch::Contains(why));
-    hjt_close(bad);
+    check_refused_at_open(dir / "bad.hjt", t, e, why);
   };
   hjt_tiled_layers l;
   std::memcpy(&l, good.payload.data() + sizeof(hjt_tiled_header), sizeof l);

@@ -13,23 +13,13 @@
 #include "hjtab/hjtab.h"
 #include "support/compressed_file.hpp"
 #include "support/fields.hpp"
+#include "support/random_access.hpp"
 #include "support/temp_dir.hpp"
 
 using namespace hjtab;
 using namespace hjtab::test;
 
 namespace {
-
-double range_of(const std::vector<double>& v) {
-  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-  return *hi - *lo;
-}
-
-double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) {
-  double worst = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::fabs(a[i] - b[i]));
-  return worst;
-}
 
 hjt_tiled_header header_of(const compress::Encoded& e) {
   hjt_tiled_header h;
@@ -70,34 +60,7 @@ TEST_CASE("tiled: per-axis and wrap-around tile shapes keep the bound, random ac
   const auto back = compress::decode(t.grid, e.codec_id, e.payload);
   CHECK(max_abs_diff(back, t.values) <= o.tolerance);  // the strict bound at every node
   CHECK(max_abs_diff(back, t.values) == e.max_error);
-  TempDir dir;
-  write_compressed(dir / "c.hjt", t, e);
-  const auto table = formats::open_hjt(dir / "c.hjt");
-  std::vector<double> full(hjt_node_count(table.get()));
-  REQUIRE(hjt_decode_values(table.get(), 0, full.data(), full.size()) == HJT_OK);
-  CHECK(full == back);
-  // Node queries through the tile cache return exactly the decoded node values.
-  std::vector<double> x(3);
-  double node_worst = 0.0;
-  for (std::size_t i = 0; i < t.grid.size(); i += 7) {
-    t.grid.node_coordinates(i, x);
-    double v;
-    REQUIRE(hjt_value(table.get(), 0, x.data(), &v) == HJT_OK);
-    node_worst = std::max(node_worst, std::fabs(v - full[i]));
-  }
-  CHECK(node_worst < 1e-12);
-  std::mt19937_64 rng(17);
-  std::uniform_real_distribution<double> ux(-5.0, 5.0), uth(-4.0, 4.0);
-  double worst = 0.0, raw_worst = 0.0;
-  for (int i = 0; i < 5000; ++i) {
-    x = {ux(rng), ux(rng), uth(rng)};
-    double v;
-    REQUIRE(hjt_value(table.get(), 0, x.data(), &v) == HJT_OK);
-    worst = std::max(worst, std::fabs(v - t.grid.interpolate(full, x)));
-    raw_worst = std::max(raw_worst, std::fabs(v - t(x)));
-  }
-  CHECK(worst < 1e-12);
-  CHECK(raw_worst <= o.tolerance * (1 + 1e-12) + 1e-12);
+  check_random_access(t, e, back, o.tolerance, 7, 5000, 17);
 }
 
 TEST_CASE("tiled: the default shape compresses the kinked field over twice as well as 8^3 tiles",
@@ -212,15 +175,9 @@ TEST_CASE("tiled: a model prior trained on the table shrinks it; open checks its
     hjt_tiled_header h = header_of(e);
     h.flags = flags;
     std::memcpy(e.payload.data(), &h, sizeof h);
-    write_compressed(dir / "bad.hjt", t, e);
-    hjt_status st = HJT_OK;
-    char detail[256] = {};
-    hjt_table* bad = hjt_open_ex((dir / "bad.hjt").c_str(), &st, detail, sizeof detail);
-    CHECK(bad == nullptr);
-    CHECK(st == HJT_ERR_LAYOUT);
-    CHECK_THAT(std::string(detail), Catch::Contains(why));
-    hjt_close(bad);
+    check_refused_at_open(dir / "bad.hjt", t, e, why);
   };
-  refused(with, HJT_TILED_PRIOR | 2u, "unknown TILED flags");
+  refused(with, HJT_TILED_PRIOR | 4u, "unknown TILED flags");
+  refused(with, HJT_TILED_PRIOR | HJT_TILED_LAYERED, "");  // a plain payload read as layered
   refused(without, HJT_TILED_PRIOR, "no prior before the first tile");
 }

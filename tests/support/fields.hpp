@@ -10,6 +10,17 @@
 
 namespace hjtab::test {
 
+inline double range_of(const std::vector<double>& v) {
+  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+  return *hi - *lo;
+}
+
+inline double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::fabs(a[i] - b[i]));
+  return worst;
+}
+
 inline Grid field_grid(std::size_t nx, std::size_t ny, std::size_t nth) {
   return Grid({{"x", -5.0, 5.0, nx, false, "m"}, {"y", -5.0, 5.0, ny, false, "m"},
                {"heading", -std::numbers::pi, std::numbers::pi, nth, true, "rad"}});
@@ -30,6 +41,24 @@ inline Table min_time_field(std::size_t nx, std::size_t ny, std::size_t nth) {
     v[i] = d + std::min(d, 1.0) * std::fabs(turn);
   }
   return Table(g, std::move(v));
+}
+
+// Kinked (|.| and min of the axes) or smooth analytic field on any grid; `spikes` puts values of
+// about 1e18 on some nodes: more than 2^50 quantisation steps away from any prediction, so the
+// TILED encoders must escape them (and the nodes predicted from them).
+inline std::vector<double> any_grid_field(const Grid& g, bool kinked, bool spikes) {
+  std::vector<double> v(g.size()), x(g.ndim());
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    g.node_coordinates(i, x);
+    double s = 1.0;
+    for (std::size_t k = 0; k < g.ndim(); ++k) {
+      const double c = 0.7 * static_cast<double>(k + 1);
+      s += kinked ? std::fabs(x[k] - 0.3 * c) + 0.5 * std::min(x[k], c) : std::sin(c * x[k] + 0.2);
+    }
+    if (spikes && i % 97 == 13) s = 1e18 + static_cast<double>(i);
+    v[i] = s;
+  }
+  return v;
 }
 
 inline Table smooth_field(std::size_t nx, std::size_t ny, std::size_t nth) {
