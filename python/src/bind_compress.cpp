@@ -13,9 +13,19 @@ namespace hjtab::python {
 namespace {
 
 py::tuple compress_obj(py::handle obj, double tol, const std::string& codec_name, bool relative,
-                       const std::vector<std::uint32_t>& tile, std::uint32_t block) {
+                       const std::vector<std::uint32_t>& tile, std::uint32_t block,
+                       const std::string& layout_name) {
   const Target t = target_of(obj, "compress");
   const compress::Codec codec = compress::parse_codec(codec_name);
+  using Layout = compress::EncodeOptions::Layout;
+  Layout layout = Layout::kAuto;
+  if (layout_name == "plain")
+    layout = Layout::kPlain;
+  else if (layout_name == "layered")
+    layout = Layout::kLayered;
+  else if (layout_name != "auto")
+    throw Error(ErrorCode::kInvalidArgument,
+                "layout must be auto, plain or layered (got '" + layout_name + "')");
   if (codec != compress::Codec::kLossless && !(tol > 0))
     throw Error(ErrorCode::kInvalidArgument, "tol must be > 0 (got " + std::to_string(tol) + ")");
   if (!std::isfinite(tol))
@@ -37,6 +47,7 @@ py::tuple compress_obj(py::handle obj, double tol, const std::string& codec_name
       o.tolerance = relative ? tol * (*hi - *lo) : tol;
       o.tile_shape = tile;  // empty: the codec's own shape, as `hjtab compress` without --tile
       o.block = block;
+      o.tiled_layout = layout;
       if (codec != compress::Codec::kLossless && !(o.tolerance > 0))
         throw Error(
             ErrorCode::kInvalidArgument,
@@ -58,13 +69,15 @@ void register_compress(py::module_& m) {
   m.def(
       "compress", &compress_obj, py::arg("table"), py::arg("tol"), py::arg("codec") = "auto",
       py::arg("relative") = false, py::kw_only(), py::arg("tile") = std::vector<std::uint32_t>{}, py::arg("block") = 4,
+      py::arg("layout") = "auto",
       "Compresses a Table or TableSet so that max |V - V'| <= tol at every node (tol a fraction "
       "of\n"
       "each situation's value range with relative=True); codec auto|tiled|blockq|zfp|tt|lossless.\n"
       "Returns (compressed, max_error): the decoded, read-only table(s), which hjtab.save writes "
       "to\n"
       ".hjt with the verified payload, and the largest error measured over every node.\n"
-      "tile: TILED edges, [] for the codec's default shape, [e] for all axes or one per axis.");
+      "tile: TILED edges, [] for the codec's default shape, [e] for all axes or one per axis.\n"
+      "layout: TILED layered (coarse layer + bricks), plain (independent tiles) or auto.");
   m.def("codecs", [] {
     return std::vector<std::string>{"auto", "tiled", "blockq", "zfp", "tt", "lossless"};
   });

@@ -49,6 +49,12 @@ def test_compress_one_table_relative_and_errors():
         hjtab.compress(t, 1e-3, codec="gzip")
     with pytest.raises(TypeError, match="expected a hjtab.Table or hjtab.TableSet"):
         hjtab.compress(np.zeros(3), 1e-3)
+    # Both TILED layouts meet the bound; an unknown layout is one clear error.
+    for layout in ("plain", "layered"):
+        lc, le = hjtab.compress(t, 1e-4, relative=True, codec="tiled", layout=layout)
+        assert le <= 1e-4 * span and le == np.abs(lc.values - t.values).max()
+    with pytest.raises(hjtab.Error, match="layout must be auto, plain or layered"):
+        hjtab.compress(t, 1e-3, layout="bricks")
 
 
 @pytest.mark.parametrize("codec", ["zfp", "lossless"])
