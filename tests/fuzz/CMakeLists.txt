@@ -23,7 +23,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   target_compile_options(fuzz_code PUBLIC ${san} PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(fuzz_code PUBLIC -fsanitize=address,undefined)
   target_link_libraries(fuzz_code PUBLIC nlohmann_json::nlohmann_json ${BOOST_SERIALIZATION})
-  foreach(t hjt npy archive)
+  foreach(t hjt npy archive payload)
     add_executable(fuzz_${t} fuzz_${t}.cpp)
     target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
     target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
@@ -44,7 +44,7 @@ set(fuzz_build ${CMAKE_BINARY_DIR}/fuzz)
 add_test(NAME fuzz_build COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh build ${fuzz_build}
   ${CMAKE_CURRENT_SOURCE_DIR} ${HJTAB_CLANG} ${HJTAB_CLANGXX})
 set_tests_properties(fuzz_build PROPERTIES FIXTURES_SETUP fuzz LABELS "fuzz;no-sanitize" TIMEOUT 900)
-foreach(t hjt npy archive)
+foreach(t hjt npy archive payload)
   add_test(NAME fuzz_${t} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh run ${fuzz_build}
     ${CMAKE_CURRENT_SOURCE_DIR} ${t} ${HJTAB_FUZZ_SECONDS})
   set_tests_properties(fuzz_${t} PROPERTIES FIXTURES_REQUIRED fuzz LABELS "fuzz;no-sanitize"
