@@ -269,8 +269,16 @@ TableSet load_archive_bytes(std::span<const unsigned char> bytes, ArchiveKind ki
           detail::corrupt("does not end with " + std::string(kClose) + " (truncated)");
         // Boost 1.74's end-tag check reads past the expected name when a tag is longer (ASan);
         // values still parse in order and every count and value is validated here.
-        boost::archive::xml_iarchive ar(is, kFlags | boost::archive::no_xml_tag_checking);
-        ar >> boost::serialization::make_nvp("table_set", set);
+        // Leaving the archive's scope by an exception makes its destructor skip the closing-tag
+        // parse (it returns early while one is in flight), which would terminate on text after
+        // the last value that is not the closing tag (found by fuzz_archive).
+        struct Loaded {};
+        try {
+          boost::archive::xml_iarchive ar(is, kFlags | boost::archive::no_xml_tag_checking);
+          ar >> boost::serialization::make_nvp("table_set", set);
+          throw Loaded{};
+        } catch (const Loaded&) {
+        }
         break;
       }
       case ArchiveKind::kBinary: {

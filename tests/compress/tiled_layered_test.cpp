@@ -269,7 +269,9 @@ TEST_CASE("layered: hjt_open refuses malformed layer lengths and brick indexes w
   std::memcpy(&l, good.payload.data() + sizeof(hjt_tiled_header), sizeof l);
   auto with_layers = [&](hjt_tiled_layers x) {
     auto p = good.payload;
-    std::memcpy(p.data() + sizeof(hjt_tiled_header), &x, sizeof x);
+    unsigned char bytes[sizeof x];
+    std::memcpy(bytes, &x, sizeof x);
+    std::copy(bytes, bytes + sizeof x, p.begin() + sizeof(hjt_tiled_header));
     return p;
   };
   hjt_tiled_layers x = l;

@@ -62,4 +62,15 @@ TEST_CASE("a newer class version and corrupt counts are refused by name", "[form
   CHECK_THROWS_WITH(load(big, formats::ArchiveKind::kXml), Catch::Contains("field 'n'"));
   CHECK_THROWS_WITH(load("22 serialization::archive 19 garbage", formats::ArchiveKind::kText),
                     Catch::Contains("t.arch"));
+  // The set's end tag missing: with tag names unchecked the set then ends at the archive's end
+  // tag, and Boost, parsing that again in the archive's destructor, used to terminate the
+  // process (found by fuzz_archive).
+  std::string trailing = xml;
+  const auto close = trailing.rfind("</table_set>");
+  REQUIRE(close != std::string::npos);
+  trailing.erase(close, 12);
+  const TableSet back = formats::load_archive_bytes(
+      {reinterpret_cast<const unsigned char*>(trailing.data()), trailing.size()},
+      formats::ArchiveKind::kXml, "t.arch");
+  CHECK(test::same_bits(back, a));  // every value was read before the stray text
 }
