@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "hjtab/hjtab.h"
 #include "support/run_command.hpp"
 #include "support/temp_dir.hpp"
 
@@ -16,6 +17,19 @@ std::vector<double> query(const std::string& file, const std::string& points, in
   REQUIRE(r.exit_code == 0);
   std::istringstream in(r.out);
   return {std::istream_iterator<double>(in), {}};
+}
+
+// The file's METADATA JSON, read through the runtime (not searched for in the bytes: a
+// compressed payload may hold any byte pattern).
+nlohmann::json metadata_of(const std::string& file) {
+  hjt_status st = HJT_OK;
+  hjt_table* t = hjt_open(file.c_str(), &st);
+  REQUIRE(t != nullptr);
+  std::size_t length = 0;
+  const char* text = hjt_metadata(t, &length);
+  const std::string json(text ? text : "", text ? length : 0);
+  hjt_close(t);
+  return nlohmann::json::parse(json);
 }
 }  // namespace
 
@@ -53,11 +67,7 @@ TEST_CASE("compress: measured errors and tolerances are in the metadata", "[cli]
   const auto raw = (dir / "s.hjt").string(), out = (dir / "c.hjt").string();
   REQUIRE(run_command(cli() + " sample -o " + raw + " --speeds 1").exit_code == 0);
   REQUIRE(run_command(cli() + " compress " + raw + " -o " + out + " --tol 0.002 --codec tiled").exit_code == 0);
-  std::ifstream f(out, std::ios::binary);
-  const std::string bytes{std::istreambuf_iterator<char>(f), {}};
-  const auto beg = bytes.find("{\n"), end = bytes.find("\n}", beg);
-  REQUIRE(beg != std::string::npos);
-  const auto meta = nlohmann::json::parse(bytes.substr(beg, end + 2 - beg));
+  const auto meta = metadata_of(out);
   const auto& c = meta["compression"]["situations"][0];
   CHECK(c["codec"] == "tiled");
   CHECK(c["tolerance"].get<double>() == 0.002);
@@ -66,10 +76,7 @@ TEST_CASE("compress: measured errors and tolerances are in the metadata", "[cli]
   CHECK(c["parameters"]["tile"] == nlohmann::json::array({8, 8}));  // the default bricks, per axis
   CHECK(c["parameters"]["layout"] == "layered");
   REQUIRE(run_command(cli() + " compress " + raw + " -o " + out + " --tol 0.002 --codec tiled --tile 8,16").exit_code == 0);
-  std::ifstream g(out, std::ios::binary);
-  const std::string bytes2{std::istreambuf_iterator<char>(g), {}};
-  const auto beg2 = bytes2.find("{\n"), end2 = bytes2.find("\n}", beg2);
-  const auto meta2 = nlohmann::json::parse(bytes2.substr(beg2, end2 + 2 - beg2));
+  const auto meta2 = metadata_of(out);
   CHECK(meta2["compression"]["situations"][0]["parameters"]["tile"] == nlohmann::json::array({8, 16}));
 }
 
