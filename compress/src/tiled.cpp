@@ -83,10 +83,7 @@ std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, std::uint3
   for (int l = 0; l < hjtab::detail::kMaxLevels; ++l) inv[l] = 1.0 / steps[l];
   RangeEncoder re(out);
   ResidualModel model;
-  model.reset();
-  if (prior) model = *prior;
-  if (counts)
-    re.count_into(&model.zero[0][0][0], reinterpret_cast<std::uint32_t(*)[2]>(counts->data()));
+  start_model(re, model, prior, counts);
   hjtab::detail::ResidualContext ctx{0, 0, 0, 0};
   std::int64_t str[HJT_MAX_DIMS];
   std::int64_t s = 1;

@@ -16,6 +16,16 @@ inline constexpr double kEscapeBound = 1125899906842624.0;  // 2^50: larger resi
 // Decisions per model probability (counting pass of the prior): [probability][bit].
 using Counts = std::vector<std::array<std::uint32_t, 2>>;
 
+// A stream's model at its start: the prior, or even odds without one; with counts, re counts
+// every decision against it (training a prior).
+inline void start_model(RangeEncoder& re, ResidualModel& model, const ResidualModel* prior,
+                        Counts* counts) {
+  model.reset();
+  if (prior) model = *prior;
+  if (counts)
+    re.count_into(&model.zero[0][0][0], reinterpret_cast<std::uint32_t(*)[2]>(counts->data()));
+}
+
 // Codes node value x against its prediction (context ctx.level already set) and returns what the
 // decoder will reconstruct: pred + step * q within tol, else x itself sent verbatim.
 inline double code_node(RangeEncoder& re, ResidualModel& model, hjtab::detail::ResidualContext& ctx,

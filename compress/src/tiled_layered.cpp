@@ -37,10 +37,7 @@ std::vector<unsigned char> encode_brick(const BrickGeometry& g, const std::vecto
   std::vector<unsigned char> out;
   detail::RangeEncoder re(out);
   detail::ResidualModel model;
-  model.reset();
-  if (prior) model = *prior;
-  if (counts)
-    re.count_into(&model.zero[0][0][0], reinterpret_cast<std::uint32_t(*)[2]>(counts->data()));
+  detail::start_model(re, model, prior, counts);
   std::int64_t str[HJT_MAX_DIMS];
   std::int64_t s = 1;
   for (std::uint32_t k = g.ndim; k-- > 0;) str[k] = s, s *= g.ext[k];
@@ -107,7 +104,8 @@ bool layered_bricks(const Grid& grid, std::span<const std::uint32_t> brick, std:
   std::uint64_t coarse = 1, nodes = 1;
   for (std::size_t k = 0; k < d; ++k) {
     const auto n = static_cast<std::uint32_t>(grid.axis(k).n);
-    std::uint32_t e = brick.empty() ? default_brick(grid.axis(k)) : brick[brick.size() == 1 ? 0 : k];
+    std::uint32_t e =
+        brick.empty() ? default_brick(grid.axis(k)) : brick[brick.size() == 1 ? 0 : k];
     e = std::min(e, n);
     if (e < 2 || (e % 2 != 0 && e != n)) return false;  // brick origins must be even
     edges[k] = e;
@@ -165,10 +163,12 @@ std::vector<unsigned char> encode_tiled_layered(const Grid& grid, std::span<cons
     if (hjtab::detail::layered_wraps(g.n[k], grid.axis(k).periodic)) g.wrap |= 1u << k;
   }
   std::vector<std::vector<double>> values(boxes.size());
-  for (std::size_t b = 0; b < boxes.size(); ++b) values[b] = detail::gather(grid, boxes[b], v.data());
+  for (std::size_t b = 0; b < boxes.size(); ++b)
+    values[b] = detail::gather(grid, boxes[b], v.data());
   auto geometry = [&](std::size_t b) {
     BrickGeometry gb = g;
-    for (std::size_t k = 0; k < d; ++k) gb.origin[k] = boxes[b].origin[k], gb.ext[k] = boxes[b].ext[k];
+    for (std::size_t k = 0; k < d; ++k)
+      gb.origin[k] = boxes[b].origin[k], gb.ext[k] = boxes[b].ext[k];
     return gb;
   };
   struct Coded {  // every brick's shortest stream and the predictor that made it
@@ -208,7 +208,8 @@ std::vector<unsigned char> encode_tiled_layered(const Grid& grid, std::span<cons
 
   std::vector<unsigned char> index;
   for (std::size_t b = 0; b < streams.size(); ++b)  // length << 2 | predictor
-    put_leb128(index, std::uint64_t{streams[b].size()} << 2 | static_cast<unsigned>(coded.predictors[b]));
+    put_leb128(index, std::uint64_t{streams[b].size()} << 2 |
+                          static_cast<unsigned>(coded.predictors[b]));
   hjt_tiled_layers layers{};
   layers.coarse_length = coarse_stream.size();
   layers.index_length = index.size();

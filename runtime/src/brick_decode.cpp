@@ -42,7 +42,7 @@ __attribute__((target("avx2"))) void fill_sources_avx2(const BrickStencil& s, st
 }
 #endif
 
-// Entries j0.. j0+m of the row buffers for nodes 0..m of a row stencil (any neighbours).
+// Entries 0..m of the row buffers for nodes 0..m of a row stencil (any neighbours).
 template <int P>
 void fill_sources(const BrickStencil& s, std::uint32_t m, double inv, RowBuffers& r) {
   if (s.has[1] && s.has[2] && s.has[3]) {
@@ -105,24 +105,13 @@ void decode_batched(const unsigned char* p, const unsigned char* end, const Bric
       // along the last axis: nodes i = 1 + 2j; interior ones (3 <= i, i + 3 < el) read the row,
       // edge ones the plan (their neighbours' places repeat on every row of the brick)
       const std::int64_t row = off - str[last];
-      bool lower_even = true;
-      for (std::uint32_t j = 0; j < last; ++j) lower_even = lower_even && idx[j] % 2 == 0;
-      const double* crow =
-          lower_even ? g.coarse + coarse_row(g, idx, last) - g.origin[last] / 2 : nullptr;
+      const bool coarse = coarse_beyond(idx, last);
+      const double* crow = coarse ? coarse_row_start(g, idx) : nullptr;
       auto edge = [&](const NeighbourPlaces& e, std::uint32_t slot) {
-        double x[4];
-        bool has[4];
-        for (int q = 0; q < 4; ++q) {
-          has[q] = e.src[q] == kInBrick || (e.src[q] == kInCoarse && lower_even);
-          x[q] = e.src[q] == kInBrick ? out[row + e.at[q] * str[last]]
-                 : has[q]            ? crow[e.at[q]]
-                                     : 0.0;
-        }
-        bool h;
-        buf.pred[slot] = predict<P>(x[0], has[1] ? x[1] : 0.0, has[2] ? x[2] : 0.0,
-                                    has[1] && has[3] ? x[3] : 0.0, has[1], has[2], has[3],
-                                    buf.diff[slot], h);
-        buf.zi[slot] = 2 * context_class(buf.diff[slot], h, inv);
+        const BrickStencil s = last_axis_stencil(e, coarse, crow, out, row, str, last);
+        bool has;
+        buf.pred[slot] = brick_predict<P>(s, 0, buf.diff[slot], has);
+        buf.zi[slot] = 2 * context_class(buf.diff[slot], has, inv);
       };
       for (std::uint32_t j0 = 0; j0 < total_last; j0 += kRowChunk) {
         const std::uint32_t j1 = total_last - j0 < kRowChunk ? total_last : j0 + kRowChunk;
@@ -160,16 +149,7 @@ void decode_brick_stream_reference(const unsigned char* p, const unsigned char* 
   ResidualContext ctx{0, 0, 0, 0};
   brick_order(g, predictor < kPredictors ? static_cast<int>(predictor) : kPredLinear, out, ostr,
               [&](std::int64_t, double pred, int pass, double diff, bool has) {
-                const int cls = context_class(diff, has, inv);
-                if (rd.bit(model.zero[pass][cls][ctx.prev_nz]) == 0) {
-                  ctx.prev_nz = 0;
-                  return pred + 0.0;  // = pred + step * 0, as the encoder computes it
-                }
-                ctx = {pass, cls, diff > 0, 1};
-                std::int64_t q;
-                double raw;
-                if (!decode_nonzero(rd, model, ctx, q, raw)) return raw;
-                return pred + step * static_cast<double>(q);
+                return decode_node(rd, model, ctx, pred, pass, diff, has, step, inv);
               });
 }
 

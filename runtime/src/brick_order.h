@@ -61,6 +61,14 @@ inline std::int64_t coarse_row(const BrickGeometry& g, const std::uint32_t* idx,
   return o;
 }
 
+// Whether the neighbours along axis k of nodes at local indices idx outside the brick are coarse
+// nodes: the nodes' indices along the axes before k are even (local parity = grid parity).
+inline bool coarse_beyond(const std::uint32_t* idx, std::uint32_t k) {
+  bool even = true;
+  for (std::uint32_t j = 0; j < k; ++j) even = even && idx[j] % 2 == 0;
+  return even;
+}
+
 // Copies the brick's coarse nodes (all local indices even) from the coarse layer into v.
 inline void fill_coarse_nodes(const BrickGeometry& g, double* v, const std::int64_t* str) {
   std::uint32_t start[HJT_MAX_DIMS], step[HJT_MAX_DIMS], idx[HJT_MAX_DIMS];
@@ -100,12 +108,11 @@ inline BrickStencil row_stencil(const BrickGeometry& g, std::uint32_t k, const s
                                 const NeighbourPlaces& n, const double* v, std::int64_t off,
                                 const std::int64_t* str, std::int64_t inner) {
   BrickStencil s;
-  bool lower_even = true;
-  for (std::uint32_t j = 0; j < k; ++j) lower_even = lower_even && idx[j] % 2 == 0;
+  const bool coarse = coarse_beyond(idx, k);
   std::int64_t crow = 0;
   bool crow_set = false;
   for (int q = 0; q < 4; ++q) {
-    s.has[q] = n.src[q] == kInBrick || (n.src[q] == kInCoarse && lower_even);
+    s.has[q] = n.src[q] == kInBrick || (n.src[q] == kInCoarse && coarse);
     s.p[q] = nullptr;
     s.step[q] = 0;
     if (n.src[q] == kInBrick) {
@@ -120,27 +127,30 @@ inline BrickStencil row_stencil(const BrickGeometry& g, std::uint32_t k, const s
   return s;
 }
 
-// The stencil along the last axis of the node at local index i of a row at idx (offset off of
-// the row's local index 0): for the pass along the last axis.
-inline BrickStencil node_stencil_last(const BrickGeometry& g, const std::uint32_t* idx,
-                                      std::uint32_t i, const double* v, std::int64_t off,
-                                      const std::int64_t* str) {
+// The stencil along the last axis of a node whose neighbours lie at `n` (neighbour_places at its
+// index), in a row whose local index 0 is at offset row of v; crow: the coarse layer at the
+// row's coarse index 0 along the last axis (used only when `coarse`, see coarse_beyond).
+[[gnu::always_inline]] inline BrickStencil last_axis_stencil(const NeighbourPlaces& n,
+                                                             bool coarse, const double* crow,
+                                                             const double* v, std::int64_t row,
+                                                             const std::int64_t* str,
+                                                             std::uint32_t last) {
   BrickStencil s;
-  const std::uint32_t last = g.ndim - 1;
-  bool lower_even = true;
-  for (std::uint32_t j = 0; j < last; ++j) lower_even = lower_even && idx[j] % 2 == 0;
-  const int m[4] = {-1, 1, -3, 3};
   for (int q = 0; q < 4; ++q) {
-    std::int64_t at;
-    const BrickSource src = brick_neighbor(g, last, i, m[q], at);
-    s.has[q] = src == kInBrick || (src == kInCoarse && lower_even);
+    s.has[q] = n.src[q] == kInBrick || (n.src[q] == kInCoarse && coarse);
     s.step[q] = 0;
-    // coarse_row puts the last axis at the brick's first node; at is the coarse index itself
-    s.p[q] = src == kInBrick ? v + off + at * str[last]
-             : s.has[q]      ? g.coarse + coarse_row(g, idx, last) - g.origin[last] / 2 + at
-                             : nullptr;
+    s.p[q] = n.src[q] == kInBrick ? v + row + n.at[q] * str[last]
+             : s.has[q]           ? crow + n.at[q]
+                                  : nullptr;
   }
   return s;
+}
+
+// The coarse layer at coarse index 0 along the last axis of the row at idx (coarse_row puts the
+// last axis at the brick's first node).
+inline const double* coarse_row_start(const BrickGeometry& g, const std::uint32_t* idx) {
+  const std::uint32_t last = g.ndim - 1;
+  return g.coarse + coarse_row(g, idx, last) - g.origin[last] / 2;
 }
 
 // predict<P> of the node j of a stencil's row.
@@ -179,8 +189,11 @@ void brick_order_p(const BrickGeometry& g, double* v, const std::int64_t* str, C
         }
       } else {
         const std::int64_t row = off - str[last];  // the row's local index 0
+        const bool coarse = coarse_beyond(idx, last);
+        const double* crow = coarse_row_start(g, idx);
         for (std::uint32_t i = 1; i < g.ext[last]; i += 2, off += inner) {
-          const BrickStencil s = node_stencil_last(g, idx, i, v, row, str);
+          const BrickStencil s =
+              last_axis_stencil(neighbour_places(g, last, i), coarse, crow, v, row, str, last);
           double diff;
           bool has;
           const double pred = brick_predict<P>(s, 0, diff, has);

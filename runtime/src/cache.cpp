@@ -5,22 +5,28 @@
 
 namespace hjtab::detail {
 
-std::uint32_t shared_cache_slots(const hjt_table* t) {
-  std::uint64_t slot_bytes = sizeof(double);
+namespace {
+
+// Doubles in a cache slot: the largest cached block of any situation (1 without any: a valid,
+// unused cache).
+std::uint64_t slot_values_of(const hjt_table* t) {
+  std::uint64_t v = 1;
   for (std::uint32_t s = 0; s < t->situation_count; ++s)
-    if (cached_codec(t->values[s].codec) && t->values[s].block_values * sizeof(double) > slot_bytes)
-      slot_bytes = t->values[s].block_values * sizeof(double);
-  const std::uint64_t n = kSharedCacheBytes / slot_bytes;
+    if (cached_codec(t->values[s].codec) && t->values[s].block_values > v)
+      v = t->values[s].block_values;
+  return v;
+}
+
+}  // namespace
+
+std::uint32_t shared_cache_slots(const hjt_table* t) {
+  const std::uint64_t n = kSharedCacheBytes / (slot_values_of(t) * sizeof(double));
   return n > HJT_DEFAULT_CACHE_SLOTS ? static_cast<std::uint32_t>(n) : HJT_DEFAULT_CACHE_SLOTS;
 }
 
 hjt_cache* cache_create(const hjt_table* t, std::uint32_t slots) {
   if (!t || slots == 0) return nullptr;
-  std::uint64_t slot_values = 0;
-  for (std::uint32_t s = 0; s < t->situation_count; ++s)
-    if (cached_codec(t->values[s].codec) && t->values[s].block_values > slot_values)
-      slot_values = t->values[s].block_values;
-  if (slot_values == 0) slot_values = 1;  // no TILED situation: a valid, unused cache
+  const std::uint64_t slot_values = slot_values_of(t);
   auto* c = static_cast<hjt_cache*>(std::calloc(1, sizeof(hjt_cache)));
   if (!c) return nullptr;
   c->table = t;

@@ -173,7 +173,8 @@ const char* parse_compressed(const hjt_table* t, ValueArray& va) {
       va.wrap = va.codec == HJT_CODEC_TILED ? h.wrap_axes : 0u;
       if (kRuntimeZfp && va.codec == HJT_CODEC_ZFP && h.ndim > 4) return "zfp handles 1 to 4 axes";
       if (va.wrap >> h.ndim) return "wrap axes beyond ndim";
-      if (va.codec == HJT_CODEC_TILED && (h.flags & HJT_TILED_LAYERED)) return parse_layered(t, va, h);
+      if (va.codec == HJT_CODEC_TILED && (h.flags & HJT_TILED_LAYERED))
+        return parse_layered(t, va, h);
       if (const char* e = check_offsets64(va, va.block_count)) return e;
       if (va.codec != HJT_CODEC_TILED || h.flags == 0) return nullptr;
       if (h.flags != HJT_TILED_PRIOR) return "unknown TILED flags";

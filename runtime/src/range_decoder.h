@@ -225,17 +225,23 @@ inline bool decode_nonzero(RangeDecoder& rd, ResidualModel& m, const ResidualCon
   return true;
 }
 
-// One residual: returns false and sets `raw` for an escaped (verbatim float64) node, else sets q.
-inline bool decode_residual(RangeDecoder& rd, ResidualModel& m, ResidualContext& c, std::int64_t& q,
-                            double& raw) {
-  const int level = c.level >= kModelLevels ? kModelLevels - 1 : c.level;
-  if (rd.bit(m.zero[level][c.cls][c.prev_nz]) == 0) {
-    c.prev_nz = 0;
-    q = 0;
-    return true;
+// One node of the node-by-node reference decoders (plain tiles, layered bricks): the encoder's
+// code_node in reverse, from the prediction, the context level, the curvature change and the
+// level's step. The zero flag (nearly every node) inline, the rest of a nonzero residual apart.
+inline double decode_node(RangeDecoder& rd, ResidualModel& model, ResidualContext& ctx,
+                          double pred, int level, double diff, bool has, double step,
+                          double inv) {
+  const int cls = context_class(diff, has, inv);
+  const int lm = level >= kModelLevels ? kModelLevels - 1 : level;
+  if (rd.bit(model.zero[lm][cls][ctx.prev_nz]) == 0) {
+    ctx.prev_nz = 0;
+    return pred + 0.0;  // = pred + step * 0, as the encoder computes it
   }
-  c.prev_nz = 1;
-  return decode_nonzero(rd, m, c, q, raw);
+  ctx = {level, cls, diff > 0, 1};
+  std::int64_t q;
+  double raw;
+  if (!decode_nonzero(rd, model, ctx, q, raw)) return raw;
+  return pred + step * static_cast<double>(q);
 }
 
 }  // namespace hjtab::detail

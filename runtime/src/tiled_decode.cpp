@@ -191,20 +191,10 @@ void decode_tile_stream_reference(const unsigned char* p, const unsigned char* e
   else
     model.reset();
   ResidualContext ctx{0, 0, 0, 0};
-  // The zero flag (nearly every node) inline; the rest of a nonzero residual out of line.
   interp_order(ndim, ext, ostr, m.predictor, wrap, out,
                [&](std::int64_t, double pred, int level, double diff, bool has) {
-                 const int cls = context_class(diff, has, m.inv[level]);
-                 const int lm = level >= kModelLevels ? kModelLevels - 1 : level;
-                 if (rd.bit(model.zero[lm][cls][ctx.prev_nz]) == 0) {
-                   ctx.prev_nz = 0;
-                   return pred + 0.0;  // = pred + steps[level] * 0, as the encoder computes it
-                 }
-                 ctx = {level, cls, diff > 0, 1};
-                 std::int64_t q;
-                 double raw;
-                 if (!decode_nonzero(rd, model, ctx, q, raw)) return raw;
-                 return pred + m.steps[level] * static_cast<double>(q);
+                 return decode_node(rd, model, ctx, pred, level, diff, has, m.steps[level],
+                                    m.inv[level]);
                });
 }
 

@@ -146,8 +146,9 @@ TEST_CASE("tiled: a flat plateau (a saturated Kruzkov value) costs almost nothin
 
 TEST_CASE("tiled: a model prior trained on the table shrinks it; open checks its flag and block",
           "[compress][tiled]") {
-  // 49x49x32 kinked field, default tiles, 1e-3 of the range. Measured 2026-12-14: 7,183 bytes with the
-  // prior, 7,486 without (-4%; the 101x101x64 unicycle table: -8%, ratio 203 -> 220).
+  // 49x49x32 kinked field, plain default tiles, 1e-3 of the range. Measured 2026-12-14 (with the
+  // shortest flush): 7,150 bytes with the prior, 7,458 without (-4%; the 101x101x64 unicycle
+  // table: -8%, ratio 203 -> 221).
   const Table t = min_time_field(49, 49, 32);
   compress::EncodeOptions o;
   o.codec = compress::Codec::kTiled;
