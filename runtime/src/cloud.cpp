@@ -38,6 +38,7 @@ hjt_status parse_cloud(const hjt_table* t, std::uint32_t index, CloudView* v) {
       h.segment_count < 1 || h.segment_count > HJT_CLOUD_MAX_SEGMENTS || h.alphabet_size < 1 ||
       h.alphabet_size > (1u << 20) || h.ras_steps > 1024 || h.family_dim > HJT_CLOUD_MAX_FAMILY)
     return HJT_ERR_LAYOUT;
+  if (h.reserved != 0) return HJT_ERR_LAYOUT;  // reserved: 0 (a later version may give it a meaning)
   if (!(std::isfinite(h.horizon) && h.horizon > 0) || !all_finite(h.reference, HJT_MAX_DIMS))
     return HJT_ERR_LAYOUT;
   if (h.flags == HJT_CLOUD_SE2) {
@@ -75,7 +76,11 @@ hjt_status parse_cloud(const hjt_table* t, std::uint32_t index, CloudView* v) {
   const std::uint64_t seq_bytes = (P * h.segment_count * 4 + 7) / 8 * 8;
   v->path_offset = v->sequence_offset + seq_bytes;
   v->cloud_bytes = v->path_offset + std::uint64_t{h.alphabet_size} * h.ras_steps * h.state_dim * 8;
-  if (s.length != off + v->cloud_bytes * h.cloud_count) return HJT_ERR_LAYOUT;
+  // The bounds above keep every product under 2^57; the total is still computed without wrapping.
+  std::uint64_t clouds_bytes = 0;
+  if (__builtin_mul_overflow(v->cloud_bytes, std::uint64_t{h.cloud_count}, &clouds_bytes) ||
+      clouds_bytes > s.length || s.length - clouds_bytes != off)
+    return HJT_ERR_LAYOUT;
   v->clouds = p + off;
   if (!all_finite(v->alphabet, alphabet_bytes / 8)) return HJT_ERR_LAYOUT;
   for (std::uint32_t c = 0; c < h.cloud_count; ++c) {

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <initializer_list>
 
 #include "interp_order.h"
 #include "range_decoder.h"
@@ -25,17 +26,30 @@ std::uint32_t read_u32(const unsigned char* p) {
   return v;
 }
 
+// a * b, false when it does not fit 64 bits (every product of declared sizes goes through it).
+bool mul(std::uint64_t a, std::uint64_t b, std::uint64_t& out) {
+  return !__builtin_mul_overflow(a, b, &out);
+}
+
+// Entries k >= ndim of a header's per-axis array: unused, written as 0.
+bool tail_zero(const std::uint32_t* a, std::uint32_t from, std::uint32_t size) {
+  for (std::uint32_t k = from; k < size; ++k)
+    if (a[k] != 0) return false;
+  return true;
+}
+
 // Shared by TILED, BLOCKQ and ZFP: block edges, block grid, strides; nullptr when consistent.
 const char* parse_blocks(const hjt_table* t, ValueArray& va, std::uint32_t ndim,
                          std::uint32_t count, const std::uint32_t* block) {
   if (ndim != t->ndim) return "header ndim differs from the grid";
+  if (!tail_zero(block, ndim, HJT_MAX_DIMS)) return "block edge of an axis beyond ndim is not 0";
   std::uint64_t n = 1, vals = 1;
   for (std::uint32_t k = 0; k < ndim; ++k) {
     if (block[k] < 1 || block[k] > t->axes[k].n) return "block edge outside 1..n of its axis";
     va.block[k] = block[k];
     va.block_grid[k] = (t->axes[k].n + block[k] - 1) / block[k];
-    n *= va.block_grid[k];
-    vals *= block[k];
+    if (!mul(n, va.block_grid[k], n)) return "block count overflows 64 bits";
+    vals *= block[k];  // <= 2^24 * 2^32: no overflow
     if (vals > kMaxTileValues) return "block larger than 2^24 nodes";
   }
   if (n != count) return "block count does not match the grid and block edges";
@@ -56,6 +70,7 @@ const char* parse_blocks(const hjt_table* t, ValueArray& va, std::uint32_t ndim,
 // Offset table of count+1 uint64 entries after a 64-byte header: increasing, inside the payload.
 const char* check_offsets64(const ValueArray& va, std::uint64_t count) {
   const auto* p = static_cast<const unsigned char*>(va.data);
+  // count < 2^32 (a u32 header field): the table's size cannot overflow.
   const std::uint64_t first = sizeof(hjt_tiled_header) + (count + 1) * 8;
   if (va.length < first) return "payload shorter than its block index";
   std::uint64_t prev = first;
@@ -79,70 +94,219 @@ bool read_leb128(const unsigned char*& p, const unsigned char* end, std::uint64_
   return false;
 }
 
-// HJT_TILED_LAYERED: checks the layer lengths, decodes the coarse layer and the brick index.
-const char* parse_layered_parts(const hjt_table* t, ValueArray& va, const hjt_tiled_header& h) {
+// The layer header of a layered TILED payload and where its three parts begin.
+struct Layers {
+  hjt_tiled_layers l;
+  std::uint64_t begin[3];  // coarse stream, brick index, prior
+  std::uint64_t bricks;    // offset of the first brick stream
+};
+
+void read_layers(const ValueArray& va, Layers& ls) {
   const auto* p = static_cast<const unsigned char*>(va.data);
-  if (h.flags & ~(HJT_TILED_PRIOR | HJT_TILED_LAYERED)) return "unknown TILED flags";
+  std::memcpy(&ls.l, p + sizeof(hjt_tiled_header), sizeof ls.l);
+  std::uint64_t at = sizeof(hjt_tiled_header) + sizeof ls.l;
+  const std::uint64_t lengths[3] = {ls.l.coarse_length, ls.l.index_length, ls.l.prior_length};
+  for (int i = 0; i < 3; ++i) ls.begin[i] = at, at += lengths[i];
+  ls.bricks = at;
+}
+
+std::uint64_t coarse_nodes(const hjt_table* t, const ValueArray& va) {
+  std::uint64_t n = 1;
+  for (std::uint32_t k = 0; k < t->ndim; ++k) n *= va.coarse_ext[k];  // checked at parse
+  return n;
+}
+
+// HJT_TILED_LAYERED: checks the layer lengths, the coarse layer's size and the whole brick index
+// (nothing allocated or decoded: load_layered does that once the open's budget allows it).
+const char* check_layered(const hjt_table* t, ValueArray& va, const hjt_tiled_header& h,
+                          std::uint64_t& open_bytes) {
+  const auto* p = static_cast<const unsigned char*>(va.data);
   for (std::uint32_t k = 0; k < t->ndim; ++k)
     if (va.block[k] % 2 != 0 && va.block[k] != t->axes[k].n)
       return "layered brick edge odd and not a whole axis";
-  hjt_tiled_layers l;
-  if (va.length < sizeof h + sizeof l) return "payload shorter than its layer header";
-  std::memcpy(&l, p + sizeof h, sizeof l);
-  std::uint64_t at = sizeof h + sizeof l;
-  const std::uint64_t lengths[3] = {l.coarse_length, l.index_length, l.prior_length};
-  std::uint64_t begin[3];
-  for (int i = 0; i < 3; ++i) {
-    if (lengths[i] > va.length - at) return "layer lengths run past the payload";
-    begin[i] = at;
-    at += lengths[i];
+  if (va.length < sizeof h + sizeof(hjt_tiled_layers)) return "payload shorter than its layer header";
+  Layers ls;
+  read_layers(va, ls);
+  if (ls.l.reserved != 0) return "hjt_tiled_layers.reserved is not 0";
+  std::uint64_t at = sizeof h + sizeof ls.l;
+  for (const std::uint64_t len : {ls.l.coarse_length, ls.l.index_length, ls.l.prior_length}) {
+    if (len > va.length - at) return "layer lengths run past the payload";
+    at += len;
   }
-  if ((l.prior_length != 0) != ((h.flags & HJT_TILED_PRIOR) != 0))
+  if ((ls.l.prior_length != 0) != ((h.flags & HJT_TILED_PRIOR) != 0))
     return "TILED prior flag and prior length disagree";
-  std::uint64_t coarse_nodes = 1;
+  std::uint64_t nodes = 1;
   std::uint32_t periodic = 0;
   for (std::uint32_t k = 0; k < t->ndim; ++k) {
     const bool per = (h.wrap_axes >> k) & 1u;
     va.coarse_ext[k] = coarse_extent(t->axes[k].n, per);
     if (layered_wraps(t->axes[k].n, per)) periodic |= 1u << k;
-    coarse_nodes *= va.coarse_ext[k];
+    if (!mul(nodes, va.coarse_ext[k], nodes)) return "coarse layer size overflows 64 bits";
   }
-  if (coarse_nodes > kMaxTileValues) return "coarse layer larger than 2^24 nodes";
+  if (nodes > kMaxTileValues) return "coarse layer larger than 2^24 nodes";
   std::int64_t stride = 1;
   for (std::uint32_t k = t->ndim; k-- > 0;) va.coarse_str[k] = stride, stride *= va.coarse_ext[k];
   va.wrap = periodic;  // a layered brick wraps along these axes (brick_order)
-  va.coarse = static_cast<double*>(std::malloc(coarse_nodes * sizeof(double)));
-  va.brick_offsets =
-      static_cast<std::uint64_t*>(std::malloc((va.block_count + 1) * sizeof(std::uint64_t)));
-  if (!va.coarse || !va.brick_offsets) return "cannot allocate the coarse layer";
-  decode_tile_stream(p + begin[0], p + begin[0] + l.coarse_length, t->ndim, va.coarse_ext,
-                     wrap_mask(t->ndim, va.coarse_ext, va.coarse_ext, periodic), va.step,
-                     va.coarse, va.coarse_str);
-  const unsigned char* q = p + begin[1];
-  const unsigned char* qend = q + l.index_length;
-  std::uint64_t off = at;  // the first brick follows the prior
+  // Every brick takes at least one index byte, so block_count <= index_length from here on.
+  const unsigned char* q = p + ls.begin[1];
+  const unsigned char* qend = q + ls.l.index_length;
+  std::uint64_t off = ls.bricks;
   for (std::uint64_t b = 0; b < va.block_count; ++b) {
     std::uint64_t entry;  // length << 2 | predictor
     if (!read_leb128(q, qend, entry)) return "brick index truncated or malformed";
     if ((entry >> 2) > va.length - off) return "brick streams run past the payload";
+    off += entry >> 2;
+  }
+  if (q != qend) return "brick index longer than its bricks";
+  if (off != va.length) return "brick streams do not end at the payload's end";
+  open_bytes = nodes * sizeof(double) + (va.block_count + 1) * sizeof(std::uint64_t) +
+               (ls.l.prior_length ? sizeof(ResidualModel) : 0);
+  return nullptr;
+}
+
+// Allocates and decodes the coarse layer, the brick offsets and the prior of a checked payload.
+bool load_layered(const hjt_table* t, ValueArray& va) {
+  const auto* p = static_cast<const unsigned char*>(va.data);
+  Layers ls;
+  read_layers(va, ls);
+  va.coarse = static_cast<double*>(std::malloc(coarse_nodes(t, va) * sizeof(double)));
+  va.brick_offsets =
+      static_cast<std::uint64_t*>(std::malloc((va.block_count + 1) * sizeof(std::uint64_t)));
+  if (ls.l.prior_length) va.prior = static_cast<ResidualModel*>(std::malloc(sizeof(ResidualModel)));
+  if (!va.coarse || !va.brick_offsets || (ls.l.prior_length && !va.prior)) return false;
+  decode_tile_stream(p + ls.begin[0], p + ls.begin[0] + ls.l.coarse_length, t->ndim,
+                     va.coarse_ext, wrap_mask(t->ndim, va.coarse_ext, va.coarse_ext, va.wrap),
+                     va.step, va.coarse, va.coarse_str);
+  const unsigned char* q = p + ls.begin[1];
+  const unsigned char* qend = q + ls.l.index_length;
+  std::uint64_t off = ls.bricks;
+  for (std::uint64_t b = 0; b < va.block_count; ++b) {
+    std::uint64_t entry = 0;
+    read_leb128(q, qend, entry);  // checked by check_layered
     va.brick_offsets[b] = off << 2 | (entry & 3u);  // kept as the index has it
     off += entry >> 2;
   }
   va.brick_offsets[va.block_count] = off << 2;
-  if (q != qend) return "brick index longer than its bricks";
-  if (off != va.length) return "brick streams do not end at the payload's end";
-  if (l.prior_length) {
-    va.prior = static_cast<ResidualModel*>(std::malloc(sizeof(ResidualModel)));
-    if (!va.prior) return "cannot allocate the TILED prior";
-    decode_prior(p + begin[2], p + begin[2] + l.prior_length, *va.prior);
+  if (va.prior) decode_prior(p + ls.begin[2], p + ls.begin[2] + ls.l.prior_length, *va.prior);
+  return true;
+}
+
+bool all_finite(const unsigned char* p, std::uint64_t count) {
+  for (std::uint64_t i = 0; i < count; ++i) {
+    double v;
+    std::memcpy(&v, p + i * 8, sizeof v);
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+
+const char* check_tiled(const hjt_table* t, ValueArray& va, std::uint64_t& open_bytes) {
+  const auto* p = static_cast<const unsigned char*>(va.data);
+  hjt_tiled_header h;  // hjt_zfp_header has the same layout
+  if (va.length < sizeof h) return "payload shorter than its header";
+  std::memcpy(&h, p, sizeof h);
+  if (const char* e = parse_blocks(t, va, h.ndim, h.tile_count, h.tile)) return e;
+  if (!(std::isfinite(h.step) && h.step >= 0)) return "step/tolerance not finite and >= 0";
+  va.step = h.step;
+  if (va.codec == HJT_CODEC_ZFP) {
+    if (h.wrap_axes != 0 || h.flags != 0 || h.reserved != 0) return "hjt_zfp_header.reserved is not 0";
+    if (kRuntimeZfp && h.ndim > 4) return "zfp handles 1 to 4 axes";
+    return check_offsets64(va, va.block_count);
+  }
+  if (h.reserved != 0) return "hjt_tiled_header.reserved is not 0";
+  if (h.flags & ~(HJT_TILED_PRIOR | HJT_TILED_LAYERED)) return "unknown TILED flags";
+  if (h.wrap_axes >> h.ndim) return "wrap axes beyond ndim";
+  va.flags = h.flags;
+  va.wrap = h.wrap_axes;
+  if (h.flags & HJT_TILED_LAYERED) return check_layered(t, va, h, open_bytes);
+  if (const char* e = check_offsets64(va, va.block_count)) return e;
+  if (h.flags & HJT_TILED_PRIOR) {
+    const std::uint64_t beg = sizeof h + (va.block_count + 1) * 8, end = read_u64(p + sizeof h);
+    if (end <= beg) return "TILED prior flagged but no prior before the first tile";
+    open_bytes = sizeof(ResidualModel);
   }
   return nullptr;
 }
 
-const char* parse_layered(const hjt_table* t, ValueArray& va, const hjt_tiled_header& h) {
-  const char* e = parse_layered_parts(t, va, h);
-  if (e) free_compressed(va);  // the caller drops va on failure
-  return e;
+const char* check_blockq(const hjt_table* t, ValueArray& va) {
+  const auto* p = static_cast<const unsigned char*>(va.data);
+  hjt_blockq_header h;
+  if (va.length < sizeof h + 8) return "payload shorter than its header";
+  std::memcpy(&h, p, sizeof h);
+  if (h.reserved[0] != 0 || h.reserved[1] != 0) return "hjt_blockq_header.reserved is not 0";
+  if (const char* e = parse_blocks(t, va, h.ndim, h.block_count, h.block)) return e;
+  if (!(std::isfinite(h.step) && h.step > 0)) return "step not finite and > 0";
+  va.step = h.step;
+  const std::uint64_t first = sizeof h + va.block_count * 4;  // block_count < 2^32
+  if (va.length < first + 8) return "payload shorter than its block index";
+  std::uint32_t ext[HJT_MAX_DIMS], origin[HJT_MAX_DIMS];
+  for (std::uint64_t b = 0; b < va.block_count; ++b) {
+    const std::uint64_t o = read_u32(p + sizeof h + b * 4);
+    if (o < first || o + 5 > va.length - 8) return "block offset outside the payload";
+    const std::uint32_t bits = p[o + 4];
+    if (bits > 56 && bits != HJT_BLOCKQ_RAW_BITS) return "block bit width above 56";
+    block_box(t, va, b, origin, ext);
+    std::uint64_t nodes = 1;
+    for (std::uint32_t k = 0; k < t->ndim; ++k) nodes *= ext[k];  // <= block_values <= 2^24
+    if (o + 5 + (nodes * bits + 7) / 8 > va.length - 8) return "block data runs past the payload";
+    // Values must be finite, as the C++ reader requires: base + step * (2^bits - 1) bounds them.
+    if (bits == HJT_BLOCKQ_RAW_BITS) {
+      if (!all_finite(p + o + 5, nodes)) return "block holds a value that is not finite";
+      continue;
+    }
+    float base;
+    std::memcpy(&base, p + o, sizeof base);
+    const double top = static_cast<double>(base) + h.step * std::ldexp(1.0, static_cast<int>(bits));
+    if (!std::isfinite(base) || !std::isfinite(top)) return "block decodes to values that are not finite";
+  }
+  return nullptr;
+}
+
+const char* check_tt(const hjt_table* t, ValueArray& va) {
+  const auto* p = static_cast<const unsigned char*>(va.data);
+  hjt_tt_header h;
+  if (va.length < sizeof h) return "payload shorter than its header";
+  std::memcpy(&h, p, sizeof h);
+  if (h.reserved != 0 || h.reserved2 != 0) return "hjt_tt_header.reserved is not 0";
+  if (h.ndim != t->ndim) return "header ndim differs from the grid";
+  if (!tail_zero(h.rank, h.ndim + 1, HJT_MAX_DIMS + 1)) return "rank beyond ndim is not 0";
+  if (h.rank[0] != 1 || h.rank[h.ndim] != 1) return "boundary ranks are not 1";
+  std::uint64_t off = sizeof h;
+  for (std::uint32_t k = 0; k <= h.ndim; ++k) {
+    if (h.rank[k] < 1 || h.rank[k] > HJT_TT_MAX_RANK) return "rank outside 1..HJT_TT_MAX_RANK";
+    va.rank[k] = h.rank[k];
+  }
+  for (std::uint32_t k = 0; k < h.ndim; ++k) {
+    va.cores[k] = p + off;
+    std::uint64_t core = 0;
+    if (!mul(std::uint64_t{t->axes[k].n} * h.rank[k], std::uint64_t{h.rank[k + 1]} * 8, core) ||
+        core > va.length - off)
+      return "payload length differs from the cores' size";
+    off += core;
+  }
+  if (off != va.length) return "payload length differs from the cores' size";
+  if (!all_finite(p + sizeof h, (va.length - sizeof h) / 8)) return "a core holds a value that is not finite";
+  // |V| <= prod_k max_i (largest column sum of |G_k[i]|), also for interpolated values (convex
+  // combinations) and every partial product: that bound must stay far below DBL_MAX.
+  double log2_bound = 0.0;
+  for (std::uint32_t k = 0; k < h.ndim; ++k) {
+    double worst = 0.0;
+    const std::uint32_t ra = h.rank[k], rb = h.rank[k + 1];
+    for (std::uint32_t i = 0; i < t->axes[k].n; ++i)
+      for (std::uint32_t b = 0; b < rb; ++b) {
+        double sum = 0.0;  // scaled by 2^-16: 256 terms of at most DBL_MAX cannot overflow
+        for (std::uint32_t a = 0; a < ra; ++a) {
+          double g;
+          std::memcpy(&g, va.cores[k] + ((std::uint64_t{i} * ra + a) * rb + b) * 8, sizeof g);
+          sum += std::fabs(g) * 0x1p-16;
+        }
+        if (sum > worst) worst = sum;
+      }
+    if (worst == 0.0) return nullptr;  // every value is 0
+    log2_bound += std::log2(worst) + 16;
+  }
+  if (log2_bound > 1000) return "the cores' product can overflow float64 (bound above 2^1000)";
+  return nullptr;
 }
 
 }  // namespace
@@ -159,77 +323,48 @@ void block_box(const hjt_table* t, const ValueArray& va, std::uint64_t b, std::u
   }
 }
 
-const char* parse_compressed(const hjt_table* t, ValueArray& va) {
-  const auto* p = static_cast<const unsigned char*>(va.data);
+const char* check_compressed(const hjt_table* t, ValueArray& va, std::uint64_t* open_bytes) {
+  std::uint64_t bytes = 0;
+  const char* e = "unknown codec";
   switch (va.codec) {
     case HJT_CODEC_TILED:
-    case HJT_CODEC_ZFP: {
-      hjt_tiled_header h;  // hjt_zfp_header has the same layout
-      if (va.length < sizeof h) return "payload shorter than its header";
-      std::memcpy(&h, p, sizeof h);
-      if (const char* e = parse_blocks(t, va, h.ndim, h.tile_count, h.tile)) return e;
-      if (!(std::isfinite(h.step) && h.step >= 0)) return "step/tolerance not finite and >= 0";
-      va.step = h.step;
-      va.wrap = va.codec == HJT_CODEC_TILED ? h.wrap_axes : 0u;
-      if (kRuntimeZfp && va.codec == HJT_CODEC_ZFP && h.ndim > 4) return "zfp handles 1 to 4 axes";
-      if (va.wrap >> h.ndim) return "wrap axes beyond ndim";
-      if (va.codec == HJT_CODEC_TILED && (h.flags & HJT_TILED_LAYERED))
-        return parse_layered(t, va, h);
-      if (const char* e = check_offsets64(va, va.block_count)) return e;
-      if (va.codec != HJT_CODEC_TILED || h.flags == 0) return nullptr;
-      if (h.flags != HJT_TILED_PRIOR) return "unknown TILED flags";
-      const std::uint64_t beg = sizeof h + (va.block_count + 1) * 8, end = read_u64(p + sizeof h);
-      if (end <= beg) return "TILED prior flagged but no prior before the first tile";
-      va.prior = static_cast<ResidualModel*>(std::malloc(sizeof(ResidualModel)));
-      if (!va.prior) return "cannot allocate the TILED prior";
-      decode_prior(p + beg, p + end, *va.prior);
-      return nullptr;
-    }
-    case HJT_CODEC_BLOCKQ: {
-      hjt_blockq_header h;
-      if (va.length < sizeof h + 8) return "payload shorter than its header";
-      std::memcpy(&h, p, sizeof h);
-      if (const char* e = parse_blocks(t, va, h.ndim, h.block_count, h.block)) return e;
-      if (!(std::isfinite(h.step) && h.step > 0)) return "step not finite and > 0";
-      va.step = h.step;
-      const std::uint64_t first = sizeof h + va.block_count * 4;
-      if (va.length < first + 8) return "payload shorter than its block index";
-      std::uint32_t ext[HJT_MAX_DIMS], origin[HJT_MAX_DIMS];
-      for (std::uint64_t b = 0; b < va.block_count; ++b) {
-        const std::uint64_t o = read_u32(p + sizeof h + b * 4);
-        if (o < first || o + 5 > va.length - 8) return "block offset outside the payload";
-        const std::uint32_t bits = p[o + 4];
-        if (bits > 56 && bits != HJT_BLOCKQ_RAW_BITS) return "block bit width above 56";
-        block_box(t, va, b, origin, ext);
-        std::uint64_t nodes = 1;
-        for (std::uint32_t k = 0; k < t->ndim; ++k) nodes *= ext[k];
-        if (o + 5 + (nodes * bits + 7) / 8 > va.length - 8)
-          return "block data runs past the payload";
-      }
-      return nullptr;
-    }
-    case HJT_CODEC_TT: {
-      hjt_tt_header h;
-      if (va.length < sizeof h) return "payload shorter than its header";
-      std::memcpy(&h, p, sizeof h);
-      if (h.ndim != t->ndim) return "header ndim differs from the grid";
-      if (h.rank[0] != 1 || h.rank[h.ndim] != 1) return "boundary ranks are not 1";
-      std::uint64_t off = sizeof h;
-      for (std::uint32_t k = 0; k <= h.ndim; ++k) {
-        if (h.rank[k] < 1 || h.rank[k] > HJT_TT_MAX_RANK) return "rank outside 1..HJT_TT_MAX_RANK";
-        va.rank[k] = h.rank[k];
-      }
-      for (std::uint32_t k = 0; k < h.ndim; ++k) {
-        va.cores[k] = p + off;
-        off += std::uint64_t{t->axes[k].n} * h.rank[k] * h.rank[k + 1] * 8;
-      }
-      if (off != va.length) return "payload length differs from the cores' size";
-      return nullptr;
-    }
+    case HJT_CODEC_ZFP:
+      e = check_tiled(t, va, bytes);
+      break;
+    case HJT_CODEC_BLOCKQ:
+      e = check_blockq(t, va);
+      break;
+    case HJT_CODEC_TT:
+      e = check_tt(t, va);
+      break;
     case HJT_CODEC_ZSTD:
-      return nullptr;  // opaque to the runtime
+      e = nullptr;  // opaque to the runtime
+      break;
   }
-  return "unknown codec";
+  if (open_bytes) *open_bytes = e ? 0 : bytes;
+  return e;
+}
+
+bool load_compressed(const hjt_table* t, ValueArray& va) {
+  if (va.codec != HJT_CODEC_TILED) return true;
+  bool ok = true;
+  if (va.flags & HJT_TILED_LAYERED) {
+    ok = load_layered(t, va);
+  } else if (va.flags & HJT_TILED_PRIOR) {
+    const auto* p = static_cast<const unsigned char*>(va.data);
+    va.prior = static_cast<ResidualModel*>(std::malloc(sizeof(ResidualModel)));
+    if (va.prior)
+      decode_prior(p + sizeof(hjt_tiled_header) + (va.block_count + 1) * 8,
+                   p + read_u64(p + sizeof(hjt_tiled_header)), *va.prior);
+    ok = va.prior != nullptr;
+  }
+  if (!ok) free_compressed(va);
+  return ok;
+}
+
+const char* parse_compressed(const hjt_table* t, ValueArray& va) {
+  if (const char* e = check_compressed(t, va, nullptr)) return e;
+  return load_compressed(t, va) ? nullptr : "cannot allocate the decoder's state";
 }
 
 void free_compressed(ValueArray& va) {
@@ -456,11 +591,18 @@ const double* tile_data(const hjt_table* t, hjt_cache* cache, std::uint32_t situ
 hjt_status decode_all(const hjt_table* t, const ValueArray& va, double* out) {
   std::int64_t gstr[HJT_MAX_DIMS];
   for (std::uint32_t k = 0; k < t->ndim; ++k) gstr[k] = static_cast<std::int64_t>(t->strides[k]);
+  // A hand-made table (hjt_decode_payload) may carry a shape whose node count wrapped.
+  std::uint64_t nodes = 1;
+  for (std::uint32_t k = 0; k < t->ndim; ++k)
+    if (!mul(nodes, t->axes[k].n, nodes)) return HJT_ERR_ARGUMENT;
+  if (nodes != t->node_count) return HJT_ERR_ARGUMENT;
   switch (va.codec) {
     case HJT_CODEC_RAW_F64:
+      if (!mul(nodes, 8, nodes) || va.length != nodes) return HJT_ERR_LAYOUT;  // the shape's bytes
       std::memcpy(out, va.data, t->node_count * 8);
       return HJT_OK;
     case HJT_CODEC_RAW_F32:
+      if (!mul(nodes, 4, nodes) || va.length != nodes) return HJT_ERR_LAYOUT;
       for (std::uint64_t i = 0; i < t->node_count; ++i)
         out[i] = static_cast<const float*>(va.data)[i];
       return HJT_OK;

@@ -39,6 +39,23 @@ struct Report {
   }
 };
 
+// What an open may still allocate (hjt_open_options.max_memory): every allocation is taken from
+// it, from the declared sizes, before it is made.
+struct Budget {
+  std::uint64_t limit, used;
+
+  bool take(std::uint64_t bytes, const char* what, const Report& r) {
+    if (bytes <= limit - used) {
+      used += bytes;
+      return true;
+    }
+    r.fail(HJT_ERR_NO_MEMORY, "%s need %llu bytes, over the open's memory budget (%llu of %llu bytes left; hjt_open_options.max_memory)",
+           what, static_cast<unsigned long long>(bytes), static_cast<unsigned long long>(limit - used),
+           static_cast<unsigned long long>(limit));
+    return false;
+  }
+};
+
 const char* section_name(std::uint32_t type) {
   switch (type) {
     case HJT_SECTION_METADATA: return "METADATA";
@@ -68,11 +85,31 @@ void free_table(hjt_table* t) {
   std::free(t);
 }
 
+// Index of the first node of a RAW_F64 / RAW_F32 payload that is NaN or infinite; count if none.
+std::uint64_t first_non_finite(const void* data, std::uint64_t count, std::uint64_t elem) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::uint64_t i = 0; i < count; ++i) {
+    bool ok;
+    if (elem == 8) {
+      double v;
+      std::memcpy(&v, p + i * 8, sizeof v);
+      ok = std::isfinite(v);
+    } else {
+      float v;
+      std::memcpy(&v, p + i * 4, sizeof v);
+      ok = std::isfinite(v);
+    }
+    if (!ok) return i;
+  }
+  return count;
+}
+
 // Reads the GRID payload into the table; returns false (with the report filled) on a bad grid.
 bool parse_grid(hjt_table* t, const unsigned char* p, std::uint64_t len, const Report& r) {
   hjt_grid_header gh;
   if (len < sizeof gh) return r.fail(HJT_ERR_LAYOUT, "GRID section is %llu bytes, shorter than its header", static_cast<unsigned long long>(len)), false;
   std::memcpy(&gh, p, sizeof gh);
+  if (gh.flags != 0) return r.fail(HJT_ERR_LAYOUT, "GRID header flags = 0x%x, expected 0 (reserved)", gh.flags), false;
   if (gh.ndim < 1 || gh.ndim > HJT_MAX_DIMS)
     return r.fail(HJT_ERR_LAYOUT, "GRID ndim = %u, expected 1..%d", gh.ndim, HJT_MAX_DIMS), false;
   if (len != sizeof gh + gh.ndim * sizeof(hjt_axis_record))
@@ -100,10 +137,14 @@ bool parse_grid(hjt_table* t, const unsigned char* p, std::uint64_t len, const R
     ax.periodic = periodic;
     ax.spacing = (a.hi - a.lo) / (periodic ? a.n : a.n - 1);
     ax.inv_spacing = 1.0 / ax.spacing;
+    // hi - lo can overflow to inf, a tiny range gives a denormal or zero step: no usable index.
+    if (!std::isnormal(ax.spacing) || !std::isfinite(ax.inv_spacing))
+      return r.fail(HJT_ERR_LAYOUT, "GRID axis %u has spacing %g, expected a normal (finite, non-zero, not denormal) number", k, ax.spacing), false;
     copy_name(ax.name, a.name, HJT_NAME_SIZE);
     copy_name(ax.unit, a.unit, HJT_UNIT_SIZE);
+    // Divide before multiplying: count * n must not wrap (5 axes can multiply to 2^64 + 21).
+    if (count > kMaxNodes / a.n) return r.fail(HJT_ERR_LAYOUT, "GRID has more than 2^40 nodes (axes 0..%u already)", k), false;
     count *= a.n;
-    if (count > kMaxNodes) return r.fail(HJT_ERR_LAYOUT, "GRID has more than 2^40 nodes"), false;
   }
   t->node_count = count;
   std::uint64_t stride = 1;
@@ -114,7 +155,7 @@ bool parse_grid(hjt_table* t, const unsigned char* p, std::uint64_t len, const R
   return true;
 }
 
-bool parse_situations(hjt_table* t, const unsigned char* p, std::uint64_t len, const Report& r) {
+bool parse_situations(hjt_table* t, const unsigned char* p, std::uint64_t len, Budget& budget, const Report& r) {
   hjt_situations_header sh;
   if (len < sizeof sh) return r.fail(HJT_ERR_LAYOUT, "SITUATIONS section shorter than its header"), false;
   std::memcpy(&sh, p, sizeof sh);
@@ -122,11 +163,18 @@ bool parse_situations(hjt_table* t, const unsigned char* p, std::uint64_t len, c
     return r.fail(HJT_ERR_LAYOUT, "SITUATIONS count = %u, expected 1..2^24", sh.count), false;
   if (sh.param_count > kMaxParams)
     return r.fail(HJT_ERR_LAYOUT, "SITUATIONS param_count = %u, expected 0..%u", sh.param_count, kMaxParams), false;
+  // Every situation needs its own VALUES section: a larger count is refused before allocating.
+  if (sh.count > t->section_count)
+    return r.fail(HJT_ERR_MISSING, "SITUATIONS count = %u, more than the file's %u sections (one VALUES section per situation)",
+                  sh.count, t->section_count), false;
   const std::uint64_t expect = sizeof sh + std::uint64_t{sh.param_count} * HJT_NAME_SIZE +
                                std::uint64_t{sh.count} * sh.param_count * sizeof(double);
   if (len != expect)
     return r.fail(HJT_ERR_LAYOUT, "SITUATIONS section is %llu bytes, expected %llu",
                   static_cast<unsigned long long>(len), static_cast<unsigned long long>(expect)), false;
+  const std::uint64_t bytes = std::uint64_t{sh.count} * sizeof(hjtab::detail::ValueArray) +
+                              std::uint64_t{sh.param_count} * (HJT_NAME_SIZE + 1) + std::uint64_t{sh.count} * sh.param_count * sizeof(double);
+  if (!budget.take(bytes, "the situations", r)) return false;
   t->situation_count = sh.count;
   t->param_count = sh.param_count;
   t->values = static_cast<hjtab::detail::ValueArray*>(std::calloc(sh.count, sizeof(hjtab::detail::ValueArray)));
@@ -145,7 +193,7 @@ bool parse_situations(hjt_table* t, const unsigned char* p, std::uint64_t len, c
   return true;
 }
 
-hjt_table* open_validated(const unsigned char* data, std::size_t size, void* mapping, const Report& r) {
+hjt_table* open_validated(const unsigned char* data, std::size_t size, void* mapping, std::uint64_t limit, const Report& r) {
   hjt_table* t = nullptr;  // once allocated, it owns the mapping
   auto bail = [&](hjt_table* /*the report's nullptr*/) {
     if (t) free_table(t);
@@ -184,6 +232,13 @@ hjt_table* open_validated(const unsigned char* data, std::size_t size, void* map
     if (hh != h.header_hash) return bail(r.fail(HJT_ERR_HEADER_HASH, "header hash mismatch: stored %016llx, computed %016llx",
                                                 static_cast<unsigned long long>(h.header_hash), static_cast<unsigned long long>(hh)));
   }
+  // A required flag this runtime does not know changes how the file must be read: refuse it.
+  if (h.required_flags & ~HJT_REQUIRED_FLAGS_KNOWN)
+    return bail(r.fail(HJT_ERR_LAYOUT, "file header required_flags = 0x%x: bits 0x%x are unknown to this runtime",
+                       h.required_flags, h.required_flags & ~HJT_REQUIRED_FLAGS_KNOWN));
+  if (h.reserved != 0) return bail(r.fail(HJT_ERR_LAYOUT, "file header reserved = 0x%x, expected 0", h.reserved));
+  Budget budget{limit, 0};
+  if (!budget.take(sizeof(hjt_table) + table_bytes, "the table handle and section table", r)) return bail(nullptr);
 
   t = static_cast<hjt_table*>(std::calloc(1, sizeof(hjt_table)));
   if (!t) return bail(r.fail(HJT_ERR_NO_MEMORY, "cannot allocate the table handle"));
@@ -204,6 +259,15 @@ hjt_table* open_validated(const unsigned char* data, std::size_t size, void* map
                          section_name(s.type), static_cast<unsigned long long>(s.offset), static_cast<unsigned long long>(s.length)));
     const std::uint64_t hash = xxh64(data + s.offset, s.length, 0);
     if (hash != s.hash) return bail(r.fail(HJT_ERR_CHECKSUM, "section %u (%s) checksum mismatch", i, section_name(s.type)));
+    if (s.flags != 0) return bail(r.fail(HJT_ERR_LAYOUT, "section %u (%s) flags = 0x%x, expected 0 (reserved)", i, section_name(s.type), s.flags));
+    if (s.type == HJT_SECTION_METADATA || s.type == HJT_SECTION_GRID || s.type == HJT_SECTION_SITUATIONS) {
+      if (s.codec != HJT_CODEC_NONE)
+        return bail(r.fail(HJT_ERR_CODEC, "section %u (%s) has codec %u, expected 0 (NONE)", i, section_name(s.type), s.codec));
+      if (s.situation != HJT_NO_SITUATION || s.decoded_length != s.length)
+        return bail(r.fail(HJT_ERR_LAYOUT, "section %u (%s) has situation = %u, decoded_length = %llu, expected 0x%x and its length %llu", i,
+                           section_name(s.type), s.situation, static_cast<unsigned long long>(s.decoded_length), HJT_NO_SITUATION,
+                           static_cast<unsigned long long>(s.length)));
+    }
     int* slot = s.type == HJT_SECTION_GRID ? &grid : s.type == HJT_SECTION_SITUATIONS ? &situations
               : s.type == HJT_SECTION_METADATA ? &metadata : nullptr;
     if (slot) {
@@ -217,10 +281,13 @@ hjt_table* open_validated(const unsigned char* data, std::size_t size, void* map
   const auto& gs = t->sections[grid];
   if (!parse_grid(t, data + gs.offset, gs.length, r)) return bail(nullptr);
   const auto& ss = t->sections[situations];
-  if (!parse_situations(t, data + ss.offset, ss.length, r)) return bail(nullptr);
+  if (!parse_situations(t, data + ss.offset, ss.length, budget, r)) return bail(nullptr);
   t->metadata = reinterpret_cast<const char*>(data + t->sections[metadata].offset);
   t->metadata_length = t->sections[metadata].length;
 
+  // Every VALUES section is checked, with what decoding it needs at open summed, before any of
+  // it is allocated or decoded.
+  std::uint64_t load_bytes = 0;
   for (std::uint32_t i = 0; i < h.section_count; ++i) {
     const hjt_section_entry& s = t->sections[i];
     if (s.type != HJT_SECTION_VALUES) continue;
@@ -238,18 +305,42 @@ hjt_table* open_validated(const unsigned char* data, std::size_t size, void* map
       if (s.decoded_length != t->node_count * 8)
         return bail(r.fail(HJT_ERR_LAYOUT, "section %u (VALUES, situation %u) decodes to %llu bytes, the grid needs %llu",
                            i, s.situation, static_cast<unsigned long long>(s.decoded_length), static_cast<unsigned long long>(t->node_count * 8)));
-      if (const char* why = hjtab::detail::parse_compressed(t, va))
+      std::uint64_t bytes = 0;
+      if (const char* why = hjtab::detail::check_compressed(t, va, &bytes))
         return bail(r.fail(HJT_ERR_LAYOUT, "section %u (VALUES, situation %u, codec %u): %s", i, s.situation, s.codec, why));
+      load_bytes += bytes;  // each < 2^36: no overflow over 2^16 sections
     } else if (s.length != t->node_count * elem || s.decoded_length != s.length) {
       return bail(r.fail(HJT_ERR_LAYOUT, "section %u (VALUES, situation %u) is %llu bytes, the grid needs %llu",
                          i, s.situation, static_cast<unsigned long long>(s.length), static_cast<unsigned long long>(t->node_count * elem)));
+    } else if (const std::uint64_t bad = first_non_finite(va.data, t->node_count, elem); bad < t->node_count) {
+      // The C++ reader refuses a table with a NaN or infinite value; so does the runtime.
+      return bail(r.fail(HJT_ERR_LAYOUT, "section %u (VALUES, situation %u) node %llu is not finite",
+                         i, s.situation, static_cast<unsigned long long>(bad)));
     }
     t->values[s.situation] = va;
   }
   for (std::uint32_t k = 0; k < t->situation_count; ++k)
     if (!t->values[k].data) return bail(r.fail(HJT_ERR_MISSING, "no VALUES section for situation %u", k));
+  if (!budget.take(load_bytes, "the compressed situations' open-time state (coarse layers, brick indexes, priors)", r))
+    return bail(nullptr);
   bool tiled = false;
-  for (std::uint32_t k = 0; k < t->situation_count; ++k) tiled = tiled || hjtab::detail::cached_codec(t->values[k].codec);
+  std::uint64_t tiles = 0, slot_values = 1;
+  for (std::uint32_t k = 0; k < t->situation_count; ++k) {
+    const auto& va = t->values[k];
+    if (!hjtab::detail::cached_codec(va.codec)) continue;
+    tiled = true;
+    tiles += va.block_count;
+    if (va.block_values > slot_values) slot_values = va.block_values;
+  }
+  if (tiled) {  // the shared cache: its slots, their keys and stamps, the tile map (cache.cpp)
+    const std::uint64_t slots = hjtab::detail::shared_cache_slots(t);
+    const std::uint64_t cache_bytes = slots * (slot_values * sizeof(double) + 2 * sizeof(std::uint64_t)) +
+                                      (t->situation_count + 1) * sizeof(std::uint64_t) + tiles * sizeof(std::uint32_t);
+    if (!budget.take(cache_bytes, "the decoded-tile cache", r)) return bail(nullptr);
+  }
+  for (std::uint32_t k = 0; k < t->situation_count; ++k)
+    if (!hjtab::detail::load_compressed(t, t->values[k]))
+      return bail(r.fail(HJT_ERR_NO_MEMORY, "cannot allocate the open-time state of situation %u (codec %u)", k, t->values[k].codec));
   if (tiled && !(t->cache = hjtab::detail::cache_create(t, hjtab::detail::shared_cache_slots(t))))
     return bail(r.fail(HJT_ERR_NO_MEMORY, "cannot allocate the decoded-tile cache"));
   if (r.status) *r.status = HJT_OK;
@@ -257,23 +348,43 @@ hjt_table* open_validated(const unsigned char* data, std::size_t size, void* map
   return t;
 }
 
+// The options' memory budget; false (report filled) on an unknown field value.
+bool budget_of(const hjt_open_options* o, std::uint64_t& limit, const Report& r) {
+  limit = HJT_DEFAULT_OPEN_MEMORY;
+  if (!o) return true;
+  if (o->reserved[0] || o->reserved[1] || o->reserved[2])
+    return r.fail(HJT_ERR_ARGUMENT, "hjt_open_options.reserved is not 0"), false;
+  if (o->max_memory) limit = o->max_memory;
+  return true;
+}
+
 }  // namespace
 
 extern "C" {
 
-hjt_table* hjt_open_buffer_ex(const void* data, size_t size, hjt_status* status, char* detail, size_t detail_size) {
+hjt_table* hjt_open_buffer_with(const void* data, size_t size, const hjt_open_options* options, hjt_status* status,
+                                char* detail, size_t detail_size) {
   const Report r{status, detail, detail_size};
+  std::uint64_t limit;
+  if (!budget_of(options, limit, r)) return nullptr;
   if (!data) return r.fail(HJT_ERR_ARGUMENT, "null buffer");
   if (reinterpret_cast<std::uintptr_t>(data) % 8 != 0) return r.fail(HJT_ERR_ALIGNMENT, "buffer address is not 8-byte aligned");
-  return open_validated(static_cast<const unsigned char*>(data), size, nullptr, r);
+  return open_validated(static_cast<const unsigned char*>(data), size, nullptr, limit, r);
+}
+
+hjt_table* hjt_open_buffer_ex(const void* data, size_t size, hjt_status* status, char* detail, size_t detail_size) {
+  return hjt_open_buffer_with(data, size, nullptr, status, detail, detail_size);
 }
 
 hjt_table* hjt_open_buffer(const void* data, size_t size, hjt_status* status) {
-  return hjt_open_buffer_ex(data, size, status, nullptr, 0);
+  return hjt_open_buffer_with(data, size, nullptr, status, nullptr, 0);
 }
 
-hjt_table* hjt_open_ex(const char* path, hjt_status* status, char* detail, size_t detail_size) {
+hjt_table* hjt_open_with(const char* path, const hjt_open_options* options, hjt_status* status, char* detail,
+                         size_t detail_size) {
   const Report r{status, detail, detail_size};
+  std::uint64_t limit;
+  if (!budget_of(options, limit, r)) return nullptr;
   if (!path) return r.fail(HJT_ERR_ARGUMENT, "null path");
   const int fd = ::open(path, O_RDONLY | O_CLOEXEC);
   if (fd < 0) return r.fail(HJT_ERR_IO, "%s: %s", path, std::strerror(errno));
@@ -296,10 +407,14 @@ hjt_table* hjt_open_ex(const char* path, hjt_status* status, char* detail, size_
   const int e = errno;
   ::close(fd);
   if (map == MAP_FAILED) return r.fail(HJT_ERR_IO, "%s: mmap failed: %s", path, std::strerror(e));
-  return open_validated(static_cast<const unsigned char*>(map), size, map, r);
+  return open_validated(static_cast<const unsigned char*>(map), size, map, limit, r);
 }
 
-hjt_table* hjt_open(const char* path, hjt_status* status) { return hjt_open_ex(path, status, nullptr, 0); }
+hjt_table* hjt_open_ex(const char* path, hjt_status* status, char* detail, size_t detail_size) {
+  return hjt_open_with(path, nullptr, status, detail, detail_size);
+}
+
+hjt_table* hjt_open(const char* path, hjt_status* status) { return hjt_open_with(path, nullptr, status, nullptr, 0); }
 
 void hjt_close(hjt_table* table) { free_table(table); }
 

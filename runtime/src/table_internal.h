@@ -31,6 +31,7 @@ struct ValueArray {
   std::uint64_t block_magic[HJT_MAX_DIMS];  // i / block[k] == (i * magic) >> 32 on this axis (0: divide)
   double step;
   std::uint32_t wrap;  // TILED: axes whose predictions wrap around (hjt_tiled_header.wrap_axes)
+  std::uint32_t flags;  // TILED: hjt_tiled_header.flags (checked)
   ResidualModel* prior;  // TILED with HJT_TILED_PRIOR: decoded at open, every tile starts from it
   // TILED with HJT_TILED_LAYERED (decoded / parsed at open): the coarse layer, its extents and
   // strides, and each brick's stream offset from the payload start << 2 | its predictor
@@ -100,8 +101,14 @@ struct hjt_table {
 
 namespace hjtab::detail {
 
-// Checks a compressed VALUES payload against the grid and fills the parsed fields of `va`;
-// returns nullptr when it is consistent, else a static message for the open report.
+// Checks a compressed VALUES payload against the grid and fills the parsed fields of `va`, with
+// no allocation and no decoding; returns nullptr when it is consistent, else a static message for
+// the open report. *open_bytes (may be null): what load_compressed will allocate.
+const char* check_compressed(const hjt_table* t, ValueArray& va, std::uint64_t* open_bytes);
+// Allocates and decodes what open keeps of a checked payload (layered coarse layer and brick
+// offsets, the TILED prior); false when an allocation fails (`va` is then freed).
+bool load_compressed(const hjt_table* t, ValueArray& va);
+// check_compressed then load_compressed (hjt_decode_payload).
 const char* parse_compressed(const hjt_table* t, ValueArray& va);
 // Frees what parse_compressed allocated for `va` (TILED prior, coarse layer, brick index); safe on
 // any ValueArray.

@@ -22,3 +22,10 @@ if(TARGET hjtab::hjb)
     target_compile_definitions(test_runtime_alloc PRIVATE HJTAB_TEST_COMPRESS)
   endif()
 endif()
+
+# Hostile files with valid checksums (issue 23), crafted from the writer's and encoders' output.
+if(TARGET hjtab::compress)
+  hjtab_add_test(test_runtime_hostile SOURCES hostile_open_test.cpp hostile_sweep_test.cpp
+    LIBS hjtab::runtime hjtab::formats hjtab::compress ${XXHASH_LIBRARY})
+  target_include_directories(test_runtime_hostile PRIVATE ${XXHASH_INCLUDE_DIR})
+endif()

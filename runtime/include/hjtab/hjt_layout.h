@@ -33,12 +33,17 @@ typedef struct hjt_file_header {
   uint32_t header_size;        /* sizeof(hjt_file_header) = 64 */
   uint32_t section_entry_size; /* sizeof(hjt_section_entry) = 48 */
   uint32_t section_count;
-  uint32_t flags;              /* reserved, 0 */
+  uint32_t required_flags;     /* features a reader must understand: an unknown bit is refused */
   uint64_t section_table_offset;
   uint64_t file_size; /* total bytes; a shorter file is truncated */
   uint64_t header_hash;
-  uint64_t reserved;
+  uint32_t optional_flags; /* features a reader may ignore: unknown bits are ignored */
+  uint32_t reserved;       /* 0 */
 } hjt_file_header;
+/* Flags defined by this version (none yet): a later minor version adds a required flag when an
+ * older reader would misread the file, an optional one when it may safely ignore the feature. */
+#define HJT_REQUIRED_FLAGS_KNOWN 0u
+#define HJT_OPTIONAL_FLAGS_KNOWN 0u
 
 /* Section types. */
 enum {

@@ -42,6 +42,21 @@ hjt_table* hjt_open_ex(const char* path, hjt_status* status, char* detail, size_
 hjt_table* hjt_open_buffer(const void* data, size_t size, hjt_status* status);
 hjt_table* hjt_open_buffer_ex(const void* data, size_t size, hjt_status* status, char* detail,
                               size_t detail_size);
+/* Limits of an open, for files from untrusted sources. Everything hjt_open allocates (the section
+ * table, per-situation state, decoded coarse layers of layered TILED payloads, brick indexes,
+ * priors, the shared tile cache) is summed from the declared sizes before anything is allocated
+ * or decoded; a file over max_memory is refused with HJT_ERR_NO_MEMORY. Zero-initialise the
+ * struct: a zero field takes its default. */
+#define HJT_DEFAULT_OPEN_MEMORY (1ULL << 30) /* 1 GiB */
+typedef struct hjt_open_options {
+  uint64_t max_memory; /* bytes hjt_open may allocate; 0: HJT_DEFAULT_OPEN_MEMORY */
+  uint64_t reserved[3]; /* 0 */
+} hjt_open_options;
+/* hjt_open_ex / hjt_open_buffer_ex with options (NULL: the defaults, as the calls above). */
+hjt_table* hjt_open_with(const char* path, const hjt_open_options* options, hjt_status* status,
+                         char* detail, size_t detail_size);
+hjt_table* hjt_open_buffer_with(const void* data, size_t size, const hjt_open_options* options,
+                                hjt_status* status, char* detail, size_t detail_size);
 void hjt_close(hjt_table* table);
 
 /* Shape. */
