@@ -12,7 +12,10 @@ namespace hjtab::test {
 
 using Layout = compress::EncodeOptions::Layout;
 
-inline Grid grid3() { return Grid({{"x", 0.0, 1.0, 9}, {"y", -1.0, 1.0, 8}, {"psi", 0.0, 6.0, 8, true}}); }
+inline Grid grid3() {
+  return Grid({{"x", 0.0, 1.0, 9, false, "m"}, {"y", -1.0, 1.0, 8, false, "m"},
+               {"psi", 0.0, 6.0, 8, true, "rad"}});
+}
 
 inline std::vector<double> values_of(const Grid& g) {
   std::vector<double> v(g.size());

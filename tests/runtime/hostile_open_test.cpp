@@ -227,9 +227,11 @@ TEST_CASE("reserved fields of sections and codec headers must be 0", "[runtime][
 TEST_CASE("F1: a node count whose product wraps 64 bits is refused", "[runtime][hostile]") {
   const std::vector<test::RawAxis> axes = {
       {0, 1, 19}, {0, 1, 787}, {0, 1, 1499}, {0, 1, 13309}, {0, 1, 61836419}};
-  unsigned __int128 product = 1;
-  for (const auto& a : axes) product *= a.n;
-  REQUIRE(product == (static_cast<unsigned __int128>(1) << 64) + 21);  // wraps to 21
+  std::uint64_t wrapped = 1;
+  bool overflows = false;
+  for (const auto& a : axes) overflows |= __builtin_mul_overflow(wrapped, a.n, &wrapped);
+  REQUIRE(overflows);
+  REQUIRE(wrapped == 21);  // 2^64 + 21 modulo 2^64
   const Opened o = open_bytes(raw_file(axes, std::vector<double>(21, 1.0)));
   CHECK(o.status == HJT_ERR_LAYOUT);
   CHECK_THAT(o.detail, Catch::Contains("more than 2^40 nodes"));
@@ -348,4 +350,38 @@ TEST_CASE("F12: hjt_decode_payload checks the length against the shape", "[runti
   // 65536^4 = 2^64 nodes: the count wraps to 0, which a zero-length payload would match.
   const std::uint32_t wraps[4] = {65536, 65536, 65536, 65536};
   CHECK(hjt_decode_payload(HJT_CODEC_RAW_F64, eight_bytes, 0, 4, wraps, out.data()) == HJT_ERR_ARGUMENT);
+}
+
+TEST_CASE("the CLOUD header's reserved field must be 0", "[runtime][hostile]") {
+  // A one-point TRANSLATE cloud of a 1-D state: header, alphabet (1 f64), endpoints, cost,
+  // the sequence (1 u32 padded to 8 bytes).
+  hjt_cloud_header h{};
+  h.state_dim = h.control_dim = h.point_count = h.segment_count = h.alphabet_size = 1;
+  h.cloud_count = 1;
+  h.flags = HJT_CLOUD_TRANSLATE;
+  h.se2_axes[0] = h.se2_axes[1] = h.se2_axes[2] = -1;
+  h.horizon = 0.1;
+  auto with_reserved = [&](std::uint64_t reserved) {
+    hjt_cloud_header c = h;
+    c.reserved = reserved;
+    std::vector<unsigned char> p(sizeof c + 4 * 8, 0);
+    std::memcpy(p.data(), &c, sizeof c);
+    const double alphabet = 1.0, endpoint = 0.05, cost = 0.1;
+    std::memcpy(p.data() + sizeof c, &alphabet, 8);
+    std::memcpy(p.data() + sizeof c + 8, &endpoint, 8);
+    std::memcpy(p.data() + sizeof c + 16, &cost, 8);
+    HjtPatch f(raw_file({{0, 1, 8}}, std::vector<double>(8, 1.0)));
+    f.parts.push_back({{HJT_SECTION_CLOUD, HJT_CODEC_NONE, HJT_NO_SITUATION, 0, 0, 0, 0, 0}, p});
+    test::AlignedBytes buf(f.bytes());
+    hjt_status st = HJT_OK;
+    hjt_table* t = hjt_open_buffer(buf.data(), buf.size, &st);
+    REQUIRE(t);
+    hjt_controller* ctl = hjt_controller_create(t, nullptr, &st);
+    hjt_controller_destroy(ctl);
+    hjt_close(t);
+    return st;
+  };
+  CHECK(with_reserved(0) == HJT_OK);
+  CHECK(with_reserved(1) == HJT_ERR_LAYOUT);
+  CHECK(with_reserved(1ULL << 63) == HJT_ERR_LAYOUT);
 }

@@ -75,12 +75,12 @@ enum {
 typedef struct hjt_tiled_header {
   uint32_t ndim;
   uint32_t tile_count;
-  uint32_t tile[HJT_MAX_DIMS]; /* tile edge in nodes per axis; edge tiles are clipped */
+  uint32_t tile[HJT_MAX_DIMS]; /* tile edge in nodes per axis (0 beyond ndim); edge tiles clipped */
   double step;                 /* quantisation step, 2 eps (slightly less, see docs) */
   uint32_t wrap_axes;          /* bit k: axis k is periodic, predictions wrap around it where a
                                   tile covers all of its 2^j nodes (docs/format.md) */
   uint32_t flags;              /* HJT_TILED_PRIOR; 0 in hjt_zfp_header */
-  uint64_t reserved;
+  uint64_t reserved;           /* 0 */
 } hjt_tiled_header;
 /* TILED flag: a range-coded prior of the residual model lies between the tile index and the first
  * tile; every tile's adaptive model starts from it instead of from even odds. */
@@ -134,7 +134,7 @@ typedef struct hjt_section_entry {
   uint32_t type;
   uint32_t codec;
   uint32_t situation; /* index for VALUES sections, HJT_NO_SITUATION otherwise */
-  uint32_t flags;     /* reserved, 0 */
+  uint32_t flags;     /* reserved, 0 (a reader refuses another value) */
   uint64_t offset;    /* from the start of the file, multiple of HJT_ALIGNMENT */
   uint64_t length;    /* stored payload bytes */
   uint64_t decoded_length; /* bytes once decoded (= length for uncompressed codecs) */
@@ -144,7 +144,7 @@ typedef struct hjt_section_entry {
 /* GRID payload: this header, then ndim axis records. */
 typedef struct hjt_grid_header {
   uint32_t ndim;
-  uint32_t flags;           /* reserved, 0 */
+  uint32_t flags;           /* reserved, 0 (a reader refuses another value) */
   double outside_slope;     /* out-of-domain penalty per unit of distance (see docs/format.md) */
 } hjt_grid_header;
 
