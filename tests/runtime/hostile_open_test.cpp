@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <limits>
 #include <string>
 
@@ -36,6 +37,10 @@ Opened open_bytes(const std::vector<unsigned char>& bytes, const hjt_open_option
   char msg[512] = {};
   hjt_table* t = hjt_open_buffer_with(buf.data(), buf.size, o, &r.status, msg, sizeof msg);
   r.detail = msg;
+  // HJTAB_HOSTILE_SEEDS=DIR keeps every small refused file (seeds for the fuzz corpus).
+  static int seeds = 0;
+  if (const char* dir = std::getenv("HJTAB_HOSTILE_SEEDS"); dir && !t && bytes.size() <= 8192)
+    test::write_bytes(std::filesystem::path(dir) / ("open_" + std::to_string(seeds++) + ".hjt"), bytes);
   if (t) {
     CHECK(r.status == HJT_OK);
     hjt_close(t);

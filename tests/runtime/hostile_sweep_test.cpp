@@ -55,7 +55,9 @@ void try_file(const std::vector<unsigned char>& bytes, Tally& tally, const std::
     REQUIRE(st < 0);
     REQUIRE(msg[0] != '\0');
     ++tally.refused[st];
-    const std::string kind = std::to_string(st) + " " + std::string(msg).substr(0, 40);
+    std::string kind = std::to_string(st) + " ";  // the detail without its numbers
+    for (const char* c = msg; *c; ++c)
+      if (!(*c >= '0' && *c <= '9')) kind += *c;
     if (!tally.seeds.count(kind) && bytes.size() <= 8192) tally.seeds[kind] = bytes;
     return;
   }
