@@ -17,7 +17,7 @@ typedef enum hjt_status {
   HJT_OUTSIDE = 1,
   HJT_ERR_ARGUMENT = -1,     /* a NULL pointer, a bad index, a non-finite coordinate */
   HJT_ERR_IO = -2,           /* the file could not be opened, sized or mapped */
-  HJT_ERR_NO_MEMORY = -3,    /* allocation at open failed */
+  HJT_ERR_NO_MEMORY = -3,    /* an allocation failed, or an open over hjt_open_options.max_memory */
   HJT_ERR_TRUNCATED = -4,    /* shorter than its header says */
   HJT_ERR_MAGIC = -5,        /* not a .hjt file */
   HJT_ERR_VERSION = -6,      /* a format major version this runtime does not read */
