@@ -1,6 +1,7 @@
 // Files for the hostile-open tests: one situation written by the project's writer (and encoder).
 #pragma once
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "hjtab/compress/codec.hpp"
@@ -27,7 +28,24 @@ inline std::vector<double> values_of(const Grid& g) {
   return v;
 }
 
-enum class Kind { kRawF64, kTiledPlain, kTiledLayered, kBlockq, kTt };
+enum class Kind { kRawF64, kTiledPlain, kTiledLayered, kBlockq, kTt, kRawCloud };
+
+// A one-point TRANSLATE cloud of a 3-D state (header, alphabet, endpoints, cost, sequence).
+inline std::vector<unsigned char> small_cloud() {
+  hjt_cloud_header h{};
+  h.state_dim = 3;
+  h.control_dim = h.point_count = h.segment_count = h.alphabet_size = h.cloud_count = 1;
+  h.flags = HJT_CLOUD_TRANSLATE;
+  h.se2_axes[0] = h.se2_axes[1] = h.se2_axes[2] = -1;
+  h.horizon = 0.1;
+  std::vector<unsigned char> p(sizeof h + 8 + 3 * 8 + 8 + 8, 0);
+  std::memcpy(p.data(), &h, sizeof h);
+  const double alphabet = 1.0, end[3] = {0.05, -0.02, 0.1}, cost = 0.1;
+  std::memcpy(p.data() + sizeof h, &alphabet, 8);
+  std::memcpy(p.data() + sizeof h + 8, end, sizeof end);
+  std::memcpy(p.data() + sizeof h + 32, &cost, 8);
+  return p;
+}
 
 // A one-situation file written by the project's writer (and encoder, for the compressed kinds).
 inline std::vector<unsigned char> file_of(Kind kind) {
@@ -36,7 +54,9 @@ inline std::vector<unsigned char> file_of(Kind kind) {
   TableSet set(g, {});
   set.add({}, Table(g, v));
   auto sections = formats::table_set_sections(set);
-  if (kind != Kind::kRawF64) {
+  if (kind == Kind::kRawCloud)
+    sections.push_back({HJT_SECTION_CLOUD, HJT_CODEC_NONE, HJT_NO_SITUATION, small_cloud(), 0});
+  if (kind != Kind::kRawF64 && kind != Kind::kRawCloud) {
     compress::EncodeOptions o;
     o.tolerance = 1e-3;
     o.tile_shape = {4, 4, 4};

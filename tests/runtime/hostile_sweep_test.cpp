@@ -30,7 +30,7 @@ const double kF64[] = {0.0, -0.0, 1.0, -1.0, 0.5, std::nan(""),
                        1e308, -1e308, 5e-324, 1e-300, 9.2e18};
 
 struct Tally {
-  std::uint64_t cases = 0, opened = 0;
+  std::uint64_t cases = 0, opened = 0, controllers = 0;
   // TILED files whose header makes the decode overflow (a step near DBL_MAX): what a tile decodes
   // to is not checked at open (docs/format.md), so these are counted, not failed.
   std::uint64_t tiled_non_finite = 0;
@@ -101,6 +101,21 @@ void try_file(const std::vector<unsigned char>& bytes, Tally& tally, const std::
         for (double v : all) finite = finite && std::isfinite(v);
     }
   }
+  // A CLOUD section is parsed when a controller is created (cloud.cpp): refused, or created.
+  // HJTAB_HOSTILE_STEP=1 also takes one step (it crashes in the fast scan on a cloud endpoint of
+  // -1e308 along the periodic axis: reported to the controller's owner, not fixed here).
+  static const bool step = std::getenv("HJTAB_HOSTILE_STEP") != nullptr;
+  hjt_controller* ctl = hjt_controller_create(t, nullptr, &st);
+  if (ctl) ++tally.controllers;
+  if (ctl && step) {
+    double x[HJT_MAX_DIMS] = {0.5, 0.1, 1.0};
+    hjt_asmpc_out out{};
+    const hjt_status q = hjt_asmpc_step(ctl, x, &out);
+    CHECK((q == HJT_OK || q == HJT_OUTSIDE));
+    if (q == HJT_OK) CHECK(std::isfinite(out.value));
+  }
+  if (!ctl) CHECK(st < 0);
+  hjt_controller_destroy(ctl);
   hjt_close(t);
   if (tiled && !finite && !tally.tiled_non_finite++) tally.first_tiled_non_finite = what;
   if (!tiled) CHECK(finite);
@@ -178,7 +193,8 @@ void sweep(Kind kind, Tally& tally) {
 TEST_CASE("every header and codec-header field set to hostile values: refused or served finite",
           "[runtime][hostile][sweep]") {
   Tally tally;
-  for (Kind k : {Kind::kRawF64, Kind::kTiledPlain, Kind::kTiledLayered, Kind::kBlockq, Kind::kTt})
+  for (Kind k : {Kind::kRawF64, Kind::kTiledPlain, Kind::kTiledLayered, Kind::kBlockq, Kind::kTt,
+                 Kind::kRawCloud})
     sweep(k, tally);
   std::fprintf(stderr, "hostile sweep: %llu files, %llu opened and served finite values, refused:",
                static_cast<unsigned long long>(tally.cases), static_cast<unsigned long long>(tally.opened));
@@ -187,6 +203,8 @@ TEST_CASE("every header and codec-header field set to hostile values: refused or
                  static_cast<unsigned long long>(count));
   std::fprintf(stderr, "\nTILED files that opened and decoded non-finite values: %llu (first: %s)\n",
                static_cast<unsigned long long>(tally.tiled_non_finite), tally.first_tiled_non_finite.c_str());
+  std::fprintf(stderr, "controllers created from a CLOUD section: %llu\n",
+               static_cast<unsigned long long>(tally.controllers));
   std::fprintf(stderr, "non-finite values outside the box: %llu (first: %s)\n",
                static_cast<unsigned long long>(tally.outside_non_finite), tally.first_outside_non_finite.c_str());
   CHECK(tally.cases > 10000);
