@@ -49,7 +49,7 @@ struct Budget {
       used += bytes;
       return true;
     }
-    r.fail(HJT_ERR_NO_MEMORY, "%s need %llu bytes, over the open's memory budget (%llu of %llu bytes left; hjt_open_options.max_memory)",
+    r.fail(HJT_ERR_NO_MEMORY, "%s: %llu bytes, over the open's memory budget (%llu of %llu bytes left; hjt_open_options.max_memory)",
            what, static_cast<unsigned long long>(bytes), static_cast<unsigned long long>(limit - used),
            static_cast<unsigned long long>(limit));
     return false;
