@@ -38,20 +38,24 @@ hjt_status parse_cloud(const hjt_table* t, std::uint32_t index, CloudView* v) {
       h.segment_count < 1 || h.segment_count > HJT_CLOUD_MAX_SEGMENTS || h.alphabet_size < 1 ||
       h.alphabet_size > (1u << 20) || h.ras_steps > 1024 || h.family_dim > HJT_CLOUD_MAX_FAMILY)
     return HJT_ERR_LAYOUT;
-  if (h.reserved != 0) return HJT_ERR_LAYOUT;  // reserved: 0 (a later version may give it a meaning)
+  if (h.reserved != 0)
+    return HJT_ERR_LAYOUT;  // reserved: 0 (a later version may give it a meaning)
   if (!(std::isfinite(h.horizon) && h.horizon > 0) || !all_finite(h.reference, HJT_MAX_DIMS))
     return HJT_ERR_LAYOUT;
   if (h.flags == HJT_CLOUD_SE2) {
     for (int k = 0; k < 3; ++k)
-      if (h.se2_axes[k] < 0 || h.se2_axes[k] >= static_cast<int>(h.state_dim)) return HJT_ERR_LAYOUT;
-    if (h.se2_axes[0] == h.se2_axes[1] || h.se2_axes[0] == h.se2_axes[2] || h.se2_axes[1] == h.se2_axes[2])
+      if (h.se2_axes[k] < 0 || h.se2_axes[k] >= static_cast<int>(h.state_dim))
+        return HJT_ERR_LAYOUT;
+    if (h.se2_axes[0] == h.se2_axes[1] || h.se2_axes[0] == h.se2_axes[2] ||
+        h.se2_axes[1] == h.se2_axes[2])
       return HJT_ERR_LAYOUT;
   } else if (h.flags != HJT_CLOUD_TRANSLATE) {
     return HJT_ERR_LAYOUT;
   }
   std::uint64_t off = sizeof h;
   std::uint64_t count = 1;
-  if (s.length < off + std::uint64_t{h.family_dim} * sizeof(hjt_cloud_family_axis)) return HJT_ERR_LAYOUT;
+  if (s.length < off + std::uint64_t{h.family_dim} * sizeof(hjt_cloud_family_axis))
+    return HJT_ERR_LAYOUT;
   for (std::uint32_t k = 0; k < h.family_dim; ++k) {
     hjt_cloud_family_axis& a = v->family[k];
     std::memcpy(&a, p + off, sizeof a);
@@ -88,7 +92,8 @@ hjt_status parse_cloud(const hjt_table* t, std::uint32_t index, CloudView* v) {
     const std::uint32_t* q = v->sequence(c);
     for (std::uint64_t i = 0; i < P * h.segment_count; ++i)
       if (q[i] >= h.alphabet_size) return HJT_ERR_LAYOUT;
-    if (h.ras_steps > 0 && !all_finite(v->path(c, 0, 1), std::uint64_t{h.alphabet_size} * h.ras_steps * h.state_dim))
+    if (h.ras_steps > 0 &&
+        !all_finite(v->path(c, 0, 1), std::uint64_t{h.alphabet_size} * h.ras_steps * h.state_dim))
       return HJT_ERR_LAYOUT;
   }
   return HJT_OK;

@@ -124,7 +124,8 @@ const char* check_layered(const hjt_table* t, ValueArray& va, const hjt_tiled_he
   for (std::uint32_t k = 0; k < t->ndim; ++k)
     if (va.block[k] % 2 != 0 && va.block[k] != t->axes[k].n)
       return "layered brick edge odd and not a whole axis";
-  if (va.length < sizeof h + sizeof(hjt_tiled_layers)) return "payload shorter than its layer header";
+  if (va.length < sizeof h + sizeof(hjt_tiled_layers))
+    return "payload shorter than its layer header";
   Layers ls;
   read_layers(va, ls);
   if (ls.l.reserved != 0) return "hjt_tiled_layers.reserved is not 0";
@@ -174,15 +175,15 @@ bool load_layered(const hjt_table* t, ValueArray& va) {
       static_cast<std::uint64_t*>(std::malloc((va.block_count + 1) * sizeof(std::uint64_t)));
   if (ls.l.prior_length) va.prior = static_cast<ResidualModel*>(std::malloc(sizeof(ResidualModel)));
   if (!va.coarse || !va.brick_offsets || (ls.l.prior_length && !va.prior)) return false;
-  decode_tile_stream(p + ls.begin[0], p + ls.begin[0] + ls.l.coarse_length, t->ndim,
-                     va.coarse_ext, wrap_mask(t->ndim, va.coarse_ext, va.coarse_ext, va.wrap),
-                     va.step, va.coarse, va.coarse_str);
+  decode_tile_stream(p + ls.begin[0], p + ls.begin[0] + ls.l.coarse_length, t->ndim, va.coarse_ext,
+                     wrap_mask(t->ndim, va.coarse_ext, va.coarse_ext, va.wrap), va.step, va.coarse,
+                     va.coarse_str);
   const unsigned char* q = p + ls.begin[1];
   const unsigned char* qend = q + ls.l.index_length;
   std::uint64_t off = ls.bricks;
   for (std::uint64_t b = 0; b < va.block_count; ++b) {
     std::uint64_t entry = 0;
-    read_leb128(q, qend, entry);  // checked by check_layered
+    read_leb128(q, qend, entry);                    // checked by check_layered
     va.brick_offsets[b] = off << 2 | (entry & 3u);  // kept as the index has it
     off += entry >> 2;
   }
@@ -209,7 +210,8 @@ const char* check_tiled(const hjt_table* t, ValueArray& va, std::uint64_t& open_
   if (!(std::isfinite(h.step) && h.step >= 0)) return "step/tolerance not finite and >= 0";
   va.step = h.step;
   if (va.codec == HJT_CODEC_ZFP) {
-    if (h.wrap_axes != 0 || h.flags != 0 || h.reserved != 0) return "hjt_zfp_header.reserved is not 0";
+    if (h.wrap_axes != 0 || h.flags != 0 || h.reserved != 0)
+      return "hjt_zfp_header.reserved is not 0";
     if (kRuntimeZfp && h.ndim > 4) return "zfp handles 1 to 4 axes";
     return check_offsets64(va, va.block_count);
   }
@@ -257,7 +259,8 @@ const char* check_blockq(const hjt_table* t, ValueArray& va) {
     float base;
     std::memcpy(&base, p + o, sizeof base);
     const double top = static_cast<double>(base) + h.step * std::ldexp(1.0, static_cast<int>(bits));
-    if (!std::isfinite(base) || !std::isfinite(top)) return "block decodes to values that are not finite";
+    if (!std::isfinite(base) || !std::isfinite(top))
+      return "block decodes to values that are not finite";
   }
   return nullptr;
 }
@@ -285,7 +288,8 @@ const char* check_tt(const hjt_table* t, ValueArray& va) {
     off += core;
   }
   if (off != va.length) return "payload length differs from the cores' size";
-  if (!all_finite(p + sizeof h, (va.length - sizeof h) / 8)) return "a core holds a value that is not finite";
+  if (!all_finite(p + sizeof h, (va.length - sizeof h) / 8))
+    return "a core holds a value that is not finite";
   // |V| <= prod_k max_i (largest column sum of |G_k[i]|), also for interpolated values (convex
   // combinations) and every partial product: that bound must stay far below DBL_MAX.
   double log2_bound = 0.0;

@@ -14,7 +14,8 @@ namespace hjtab::test {
 using Layout = compress::EncodeOptions::Layout;
 
 inline Grid grid3() {
-  return Grid({{"x", 0.0, 1.0, 9, false, "m"}, {"y", -1.0, 1.0, 8, false, "m"},
+  return Grid({{"x", 0.0, 1.0, 9, false, "m"},
+               {"y", -1.0, 1.0, 8, false, "m"},
                {"psi", 0.0, 6.0, 8, true, "rad"}});
 }
 

@@ -12,16 +12,16 @@
 #include "hjtab/formats/hjt.hpp"
 #include "hjtab/hjt_layout.h"
 #include "hjtab/hjtab.h"
+#include "hostile_files.hpp"
 #include "support/hjt_patch.hpp"
 #include "support/temp_dir.hpp"
-#include "hostile_files.hpp"
 
 using namespace hjtab;
+using test::file_of;
+using test::grid3;
 using test::HjtPart;
 using test::HjtPatch;
 using test::Kind;
-using test::file_of;
-using test::grid3;
 using test::values_of;
 
 namespace {
@@ -40,7 +40,8 @@ Opened open_bytes(const std::vector<unsigned char>& bytes, const hjt_open_option
   // HJTAB_HOSTILE_SEEDS=DIR keeps every small refused file (seeds for the fuzz corpus).
   static int seeds = 0;
   if (const char* dir = std::getenv("HJTAB_HOSTILE_SEEDS"); dir && !t && bytes.size() <= 8192)
-    test::write_bytes(std::filesystem::path(dir) / ("open_" + std::to_string(seeds++) + ".hjt"), bytes);
+    test::write_bytes(std::filesystem::path(dir) / ("open_" + std::to_string(seeds++) + ".hjt"),
+                      bytes);
   if (t) {
     CHECK(r.status == HJT_OK);
     hjt_close(t);
@@ -195,9 +196,10 @@ TEST_CASE("reserved fields of sections and codec headers must be 0", "[runtime][
   }
   SECTION("hjt_blockq_header.reserved, both words") {
     for (std::size_t w : {0u, 1u})
-      CHECK_THAT(patched_detail(Kind::kBlockq, HJT_SECTION_VALUES,
-                                offsetof(hjt_blockq_header, reserved) + 8 * w + 4, 1u, HJT_ERR_LAYOUT),
-                 Catch::Contains("hjt_blockq_header.reserved is not 0"));
+      CHECK_THAT(
+          patched_detail(Kind::kBlockq, HJT_SECTION_VALUES,
+                         offsetof(hjt_blockq_header, reserved) + 8 * w + 4, 1u, HJT_ERR_LAYOUT),
+          Catch::Contains("hjt_blockq_header.reserved is not 0"));
   }
   SECTION("hjt_tt_header.reserved and reserved2") {
     for (std::size_t at : {offsetof(hjt_tt_header, reserved), offsetof(hjt_tt_header, reserved2)})
@@ -212,10 +214,12 @@ TEST_CASE("reserved fields of sections and codec headers must be 0", "[runtime][
   SECTION("hjt_zfp_header.reserved") {
     // A plain TILED payload without a prior has the ZFP layout (header, offsets, streams).
     const Grid g = grid3();
-    auto payload = compress::encode_tiled(g, values_of(g), 1e-3, std::vector<std::uint32_t>{4, 4, 4}, false);
+    auto payload =
+        compress::encode_tiled(g, values_of(g), 1e-3, std::vector<std::uint32_t>{4, 4, 4}, false);
     std::fill(payload.begin() + 48, payload.begin() + 64, 0);  // TILED's wrap_axes: ZFP's reserved
     std::vector<test::RawAxis> axes;
-    for (const Axis& a : g.axes()) axes.push_back({a.lo, a.hi, static_cast<std::uint32_t>(a.n), a.periodic ? 1u : 0u});
+    for (const Axis& a : g.axes())
+      axes.push_back({a.lo, a.hi, static_cast<std::uint32_t>(a.n), a.periodic ? 1u : 0u});
     const Opened ok = open_bytes(coded_file(axes, HJT_CODEC_ZFP, payload));
     CHECK(ok.status == HJT_OK);
     CHECK(ok.detail == "");
@@ -253,7 +257,8 @@ TEST_CASE("F5: open-time memory is checked against a budget before anything is d
     o.max_memory = 64u << 20;
     const Opened r = open_bytes(coded_file(big, HJT_CODEC_TILED, bomb), &o);
     CHECK(r.status == HJT_ERR_NO_MEMORY);
-    CHECK_THAT(r.detail, Catch::Contains("coarse layers") && Catch::Contains("of 67108864 bytes left"));
+    CHECK_THAT(r.detail,
+               Catch::Contains("coarse layers") && Catch::Contains("of 67108864 bytes left"));
   }
   SECTION("nine situations (1.1 GiB of coarse layers) are over the default budget") {
     const Opened r = open_bytes(coded_file(big, HJT_CODEC_TILED, bomb, 9));
@@ -298,8 +303,9 @@ TEST_CASE("F6: unusable spacing and values that are not finite are refused at op
           "[runtime][hostile]") {
   SECTION("spacing") {
     const double denormal_range = 1e-310, huge = 1.5e308;
-    for (const test::RawAxis a : {test::RawAxis{0, denormal_range, 2}, test::RawAxis{-huge, huge, 2},
-                                  test::RawAxis{0, 1e-303, 1u << 20}, test::RawAxis{0, 5e-324, 2}}) {
+    for (const test::RawAxis a :
+         {test::RawAxis{0, denormal_range, 2}, test::RawAxis{-huge, huge, 2},
+          test::RawAxis{0, 1e-303, 1u << 20}, test::RawAxis{0, 5e-324, 2}}) {
       INFO("lo " << a.lo << " hi " << a.hi << " n " << a.n);
       const Opened o = open_bytes(raw_file({a}, std::vector<double>(a.n, 0.0)));
       CHECK(o.status == HJT_ERR_LAYOUT);
@@ -321,7 +327,8 @@ TEST_CASE("F6: unusable spacing and values that are not finite are refused at op
     HjtPart& v = f.section(HJT_SECTION_VALUES);
     const float fv[4] = {1.0f, -std::numeric_limits<float>::infinity(), 2.0f, 3.0f};
     v.entry.codec = HJT_CODEC_RAW_F32;
-    v.payload.assign(reinterpret_cast<const unsigned char*>(fv), reinterpret_cast<const unsigned char*>(fv) + sizeof fv);
+    v.payload.assign(reinterpret_cast<const unsigned char*>(fv),
+                     reinterpret_cast<const unsigned char*>(fv) + sizeof fv);
     v.entry.decoded_length = sizeof fv;
     const Opened o = open_bytes(f.bytes());
     CHECK(o.status == HJT_ERR_LAYOUT);
@@ -347,14 +354,17 @@ TEST_CASE("F12: hjt_decode_payload checks the length against the shape", "[runti
   alignas(8) static const double eight_bytes[1] = {1.0};
   std::vector<double> out(1000);
   const std::uint32_t shape[1] = {1000};
-  CHECK(hjt_decode_payload(HJT_CODEC_RAW_F64, eight_bytes, 8, 1, shape, out.data()) == HJT_ERR_LAYOUT);
-  CHECK(hjt_decode_payload(HJT_CODEC_RAW_F32, eight_bytes, 8, 1, shape, out.data()) == HJT_ERR_LAYOUT);
+  CHECK(hjt_decode_payload(HJT_CODEC_RAW_F64, eight_bytes, 8, 1, shape, out.data()) ==
+        HJT_ERR_LAYOUT);
+  CHECK(hjt_decode_payload(HJT_CODEC_RAW_F32, eight_bytes, 8, 1, shape, out.data()) ==
+        HJT_ERR_LAYOUT);
   const std::vector<double> full(1000, 2.0);
   CHECK(hjt_decode_payload(HJT_CODEC_RAW_F64, full.data(), 8000, 1, shape, out.data()) == HJT_OK);
   CHECK(out[999] == 2.0);
   // 65536^4 = 2^64 nodes: the count wraps to 0, which a zero-length payload would match.
   const std::uint32_t wraps[4] = {65536, 65536, 65536, 65536};
-  CHECK(hjt_decode_payload(HJT_CODEC_RAW_F64, eight_bytes, 0, 4, wraps, out.data()) == HJT_ERR_ARGUMENT);
+  CHECK(hjt_decode_payload(HJT_CODEC_RAW_F64, eight_bytes, 0, 4, wraps, out.data()) ==
+        HJT_ERR_ARGUMENT);
 }
 
 TEST_CASE("the CLOUD header's reserved field must be 0", "[runtime][hostile]") {

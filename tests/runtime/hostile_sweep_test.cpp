@@ -22,12 +22,23 @@ using test::Kind;
 
 namespace {
 
-const std::uint32_t kU32[] = {0u, 1u, 2u, 3u, 7u, 64u, 1u << 24, 1u << 30, 0x7fffffffu, 0x80000000u,
-                              0xfffffffeu, 0xffffffffu};
+const std::uint32_t kU32[] = {0u,          1u,          2u,          3u,
+                              7u,          64u,         1u << 24,    1u << 30,
+                              0x7fffffffu, 0x80000000u, 0xfffffffeu, 0xffffffffu};
 const std::uint64_t kU64[] = {1ULL << 32, (1ULL << 40) + 1, 1ULL << 63, ~0ULL};
-const double kF64[] = {0.0, -0.0, 1.0, -1.0, 0.5, std::nan(""),
-                       std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-                       1e308, -1e308, 5e-324, 1e-300, 9.2e18};
+const double kF64[] = {0.0,
+                       -0.0,
+                       1.0,
+                       -1.0,
+                       0.5,
+                       std::nan(""),
+                       std::numeric_limits<double>::infinity(),
+                       -std::numeric_limits<double>::infinity(),
+                       1e308,
+                       -1e308,
+                       5e-324,
+                       1e-300,
+                       9.2e18};
 
 struct Tally {
   std::uint64_t cases = 0, opened = 0, controllers = 0;
@@ -37,7 +48,7 @@ struct Tally {
   std::string first_tiled_non_finite;
   std::uint64_t outside_non_finite = 0;  // a non-finite value outside the box (counted)
   std::string first_outside_non_finite;
-  std::map<int, std::uint64_t> refused;            // by status
+  std::map<int, std::uint64_t> refused;                     // by status
   std::map<std::string, std::vector<unsigned char>> seeds;  // one small file per refusal kind
 };
 
@@ -141,7 +152,8 @@ void sweep(Kind kind, Tally& tally) {
   std::memcpy(&h, base.data(), sizeof h);
   std::vector<std::size_t> words;
   for (std::size_t at = 8; at < sizeof h; at += 4)
-    if (at < offsetof(hjt_file_header, header_hash) || at >= offsetof(hjt_file_header, header_hash) + 8)
+    if (at < offsetof(hjt_file_header, header_hash) ||
+        at >= offsetof(hjt_file_header, header_hash) + 8)
       words.push_back(at);
   for (std::uint32_t i = 0; i < h.section_count; ++i)
     for (std::size_t at = 0; at < offsetof(hjt_section_entry, hash); at += 4)
@@ -171,18 +183,24 @@ void sweep(Kind kind, Tally& tally) {
       for (std::uint32_t v : kU32) {
         HjtPatch g = f;
         HjtPatch::poke(g.parts[i], at, v);
-        try_file(g.bytes(), tally, name + " section " + std::to_string(i) + " word " + std::to_string(at) + " = " + std::to_string(v));
+        try_file(g.bytes(), tally,
+                 name + " section " + std::to_string(i) + " word " + std::to_string(at) + " = " +
+                     std::to_string(v));
       }
       if (at % 8 != 0 || at + 8 > len) continue;
       for (double v : kF64) {
         HjtPatch g = f;
         HjtPatch::poke(g.parts[i], at, v);
-        try_file(g.bytes(), tally, name + " section " + std::to_string(i) + " f64 " + std::to_string(at) + " = " + num(v));
+        try_file(
+            g.bytes(), tally,
+            name + " section " + std::to_string(i) + " f64 " + std::to_string(at) + " = " + num(v));
       }
       for (std::uint64_t v : kU64) {
         HjtPatch g = f;
         HjtPatch::poke(g.parts[i], at, v);
-        try_file(g.bytes(), tally, name + " section " + std::to_string(i) + " u64 " + std::to_string(at) + " = " + std::to_string(v));
+        try_file(g.bytes(), tally,
+                 name + " section " + std::to_string(i) + " u64 " + std::to_string(at) + " = " +
+                     std::to_string(v));
       }
     }
   }
@@ -197,26 +215,31 @@ TEST_CASE("every header and codec-header field set to hostile values: refused or
                  Kind::kRawCloud})
     sweep(k, tally);
   std::fprintf(stderr, "hostile sweep: %llu files, %llu opened and served finite values, refused:",
-               static_cast<unsigned long long>(tally.cases), static_cast<unsigned long long>(tally.opened));
+               static_cast<unsigned long long>(tally.cases),
+               static_cast<unsigned long long>(tally.opened));
   for (const auto& [status, count] : tally.refused)
     std::fprintf(stderr, " %s %llu;", hjt_status_message(static_cast<hjt_status>(status)),
                  static_cast<unsigned long long>(count));
-  std::fprintf(stderr, "\nTILED files that opened and decoded non-finite values: %llu (first: %s)\n",
-               static_cast<unsigned long long>(tally.tiled_non_finite), tally.first_tiled_non_finite.c_str());
+  std::fprintf(stderr,
+               "\nTILED files that opened and decoded non-finite values: %llu (first: %s)\n",
+               static_cast<unsigned long long>(tally.tiled_non_finite),
+               tally.first_tiled_non_finite.c_str());
   std::fprintf(stderr, "controllers created from a CLOUD section: %llu\n",
                static_cast<unsigned long long>(tally.controllers));
   std::fprintf(stderr, "non-finite values outside the box: %llu (first: %s)\n",
-               static_cast<unsigned long long>(tally.outside_non_finite), tally.first_outside_non_finite.c_str());
+               static_cast<unsigned long long>(tally.outside_non_finite),
+               tally.first_outside_non_finite.c_str());
   CHECK(tally.cases > 10000);
   CHECK(tally.opened + [&] {
-          std::uint64_t r = 0;
-          for (const auto& c : tally.refused) r += c.second;
-          return r;
-        }() == tally.cases);
+    std::uint64_t r = 0;
+    for (const auto& c : tally.refused) r += c.second;
+    return r;
+  }() == tally.cases);
   // HJTAB_HOSTILE_SEEDS=DIR writes one small file per kind of refusal (fuzz corpus seeds).
   if (const char* dir = std::getenv("HJTAB_HOSTILE_SEEDS")) {
     int k = 0;
     for (const auto& [kind, bytes] : tally.seeds)
-      test::write_bytes(std::filesystem::path(dir) / ("hostile_" + std::to_string(k++) + ".hjt"), bytes);
+      test::write_bytes(std::filesystem::path(dir) / ("hostile_" + std::to_string(k++) + ".hjt"),
+                        bytes);
   }
 }

@@ -32,7 +32,8 @@ inline void rehash_header(std::vector<unsigned char>& b) {
   hjt_file_header h;
   std::memcpy(&h, b.data(), sizeof h);
   const std::size_t table = std::size_t{h.section_count} * sizeof(hjt_section_entry);
-  if (h.section_table_offset > b.size() || table > b.size() - h.section_table_offset) return;  // no table to hash
+  if (h.section_table_offset > b.size() || table > b.size() - h.section_table_offset)
+    return;  // no table to hash
   h.header_hash = hjt_header_hash(h, b.data() + h.section_table_offset, table);
   std::memcpy(b.data(), &h, sizeof h);
 }
@@ -79,7 +80,9 @@ class HjtPatch {
   // set from its payload (and decoded_length for codec NONE; the rest kept as set), then the
   // header hash. Poke the result and call rehash_header for a table the writer would not make.
   std::vector<unsigned char> bytes() const {
-    auto align = [](std::uint64_t x) { return (x + HJT_ALIGNMENT - 1) / HJT_ALIGNMENT * HJT_ALIGNMENT; };
+    auto align = [](std::uint64_t x) {
+      return (x + HJT_ALIGNMENT - 1) / HJT_ALIGNMENT * HJT_ALIGNMENT;
+    };
     hjt_file_header h = header;
     h.section_count = static_cast<std::uint32_t>(parts.size());
     h.section_table_offset = sizeof h;
