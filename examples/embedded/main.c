@@ -26,24 +26,43 @@ int main(int argc, char** argv) {
   }
   hjt_controller_default_options(&options);
   ctrl = hjt_controller_create(table, &options, &status); /* all memory is taken here */
-  if (!ctrl || hjt_controller_cloud(ctrl, &cloud) != HJT_OK || cloud.state_dim != 2) {
-    fprintf(stderr, "%s: no usable 2-state cloud: %s\n", argv[1], hjt_status_message(status));
+  if (!ctrl) {
+    fprintf(stderr, "%s: no usable cloud: %s\n", argv[1], hjt_status_message(status));
+    hjt_close(table);
+    return 1;
+  }
+  status = hjt_controller_cloud(ctrl, &cloud);
+  if (status != HJT_OK || cloud.state_dim != 2) {
+    /* The controller exists here: a status of "ok" with the wrong cloud is no reason to print. */
+    if (status != HJT_OK)
+      fprintf(stderr, "%s: %s\n", argv[1], hjt_status_message(status));
+    else
+      fprintf(stderr, "%s: the cloud has %u states, this example flies the 2-state integrator\n",
+              argv[1], (unsigned)cloud.state_dim);
+    hjt_controller_destroy(ctrl);
     hjt_close(table);
     return 1;
   }
   x[0] = atof(argv[2]);
   x[1] = atof(argv[3]);
+  status = HJT_OK;
   for (step = 0; step < max_steps; ++step) {
     hjt_asmpc_out out;
-    if (hjt_controller_value(ctrl, x, &value) < 0) break;
+    status = hjt_controller_value(ctrl, x, &value);
+    if (status < 0) break;
     if (value <= 1e-9) break; /* inside the target */
-    if (hjt_asmpc_step(ctrl, x, &out) < 0) break;
+    status = hjt_asmpc_step(ctrl, x, &out);
+    if (status < 0) break;
     x[0] += out.control[0] * cos(out.control[1]) * cloud.horizon;
     x[1] += out.control[0] * sin(out.control[1]) * cloud.horizon;
     elapsed += cloud.horizon;
   }
-  printf("reached %d steps %d time %.3f final %.6f %.6f\n", value <= 1e-9, step, elapsed, x[0], x[1]);
   hjt_controller_destroy(ctrl);
   hjt_close(table);
+  if (status < 0) { /* a refused state: say why instead of a trajectory */
+    fprintf(stderr, "step %d at (%g, %g): %s\n", step, x[0], x[1], hjt_status_message(status));
+    return 1;
+  }
+  printf("reached %d steps %d time %.3f final %.6f %.6f\n", value <= 1e-9, step, elapsed, x[0], x[1]);
   return value <= 1e-9 ? 0 : 3;
 }

@@ -1,4 +1,7 @@
-// Decoded-tile caches: the table's shared one (behind a spin lock) and per-thread handles.
+// Decoded-tile caches: the table's shared one (behind a priority-inheritance mutex) and
+// per-thread handles.
+#include <pthread.h>
+
 #include <cstdlib>
 
 #include "table_internal.h"
@@ -17,6 +20,18 @@ std::uint64_t slot_values_of(const hjt_table* t) {
   return v;
 }
 
+// A mutex a SCHED_FIFO thread may wait on: with priority inheritance the preempted holder runs at
+// the waiter's priority until it unlocks, so the waiter sleeps instead of spinning (a spin lock
+// livelocks when the holder shares the waiter's core). A plain mutex where PI is unsupported.
+bool init_lock(pthread_mutex_t* m) {
+  pthread_mutexattr_t a;
+  if (pthread_mutexattr_init(&a) != 0) return false;
+  const bool pi = pthread_mutexattr_setprotocol(&a, PTHREAD_PRIO_INHERIT) == 0 &&
+                  pthread_mutex_init(m, &a) == 0;
+  pthread_mutexattr_destroy(&a);
+  return pi || pthread_mutex_init(m, nullptr) == 0;
+}
+
 }  // namespace
 
 std::uint32_t shared_cache_slots(const hjt_table* t) {
@@ -29,6 +44,10 @@ hjt_cache* cache_create(const hjt_table* t, std::uint32_t slots) {
   const std::uint64_t slot_values = slot_values_of(t);
   auto* c = static_cast<hjt_cache*>(std::calloc(1, sizeof(hjt_cache)));
   if (!c) return nullptr;
+  if (!init_lock(&c->lock)) {
+    std::free(c);
+    return nullptr;
+  }
   c->table = t;
   c->slots = slots;
   c->slot_values = slot_values;
@@ -64,6 +83,7 @@ void cache_destroy(hjt_cache* c) {
   std::free(c->tile_base);
   std::free(c->slot_of);
   zfp_context_destroy(c->zfp);
+  pthread_mutex_destroy(&c->lock);
   std::free(c);
 }
 
@@ -78,8 +98,15 @@ hjt_cache* hjt_cache_create(const hjt_table* table, uint32_t slots) {
 void hjt_cache_destroy(hjt_cache* cache) { hjtab::detail::cache_destroy(cache); }
 
 void hjt_cache_stats(const hjt_cache* cache, uint64_t* hits, uint64_t* decodes) {
-  if (hits) *hits = cache ? cache->hits : 0;
-  if (decodes) *decodes = cache ? cache->decodes : 0;
+  if (hits) *hits = 0;
+  if (decodes) *decodes = 0;
+  if (!cache) return;
+  // The shared cache's counters move under its lock while other threads query.
+  auto* lock = const_cast<pthread_mutex_t*>(&cache->lock);
+  pthread_mutex_lock(lock);
+  if (hits) *hits = cache->hits;
+  if (decodes) *decodes = cache->decodes;
+  pthread_mutex_unlock(lock);
 }
 
 const hjt_cache* hjt_shared_cache(const hjt_table* table) { return table ? table->cache : nullptr; }

@@ -1,8 +1,10 @@
 // The AS-MPC step: transform the cloud, score every point, take the argmin. 3-D multilinear
 // tables take the fast scan (scan3.cpp); others a templated raw loop or hjt_value per point.
+#include <cfloat>
 #include <cmath>
 #include <cstring>
 
+#include "locate.h"
 #include "scan_internal.h"
 
 namespace {
@@ -19,23 +21,16 @@ using hjtab::detail::RuntimeAxis;
 using hjtab::detail::transform_point;
 
 struct AxisFast {
-  double lo, hi, inv_spacing, n, inv_n;
+  double lo, hi, spacing, inv_spacing, n;
   std::uint32_t last;  // n - 1 (periodic) or n - 2 (cell index limit)
   bool periodic;
   std::uint64_t stride;
 };
 
+// Returns half the distance by which x lies outside a non-periodic axis (0 inside).
 inline double locate(const AxisFast& a, double x, std::uint64_t& o0, std::uint64_t& o1, double& w) {
-  double out2 = 0.0;
   if (a.periodic) {
-    double t = (x - a.lo) * a.inv_spacing;
-    const double turns = t * a.inv_n;
-    // floor without a libm call (baseline x86-64 has no inline floor); |turns| < 2^62 here
-    double fl =
-        (std::fabs(turns) < 4.0e18) ? static_cast<double>(static_cast<std::int64_t>(turns)) : 0.0;
-    if (fl > turns) fl -= 1.0;
-    t -= a.n * fl;
-    if (t >= a.n || t < 0.0) t = 0.0;  // rounding of a tiny negative t
+    const double t = hjtab::detail::periodic_cells(x, a.lo, a.spacing, a.inv_spacing, a.n);
     std::uint32_t i = static_cast<std::uint32_t>(t);
     if (i > a.last) i = a.last;
     w = t - i;
@@ -43,9 +38,9 @@ inline double locate(const AxisFast& a, double x, std::uint64_t& o0, std::uint64
     o1 = (i == a.last ? 0 : i + 1) * a.stride;
     return 0.0;
   }
-  const double lo_d = a.lo - x, hi_d = x - a.hi;
-  if (lo_d > 0) out2 = lo_d * lo_d, x = a.lo;
-  if (hi_d > 0) out2 = hi_d * hi_d, x = a.hi;
+  const double half = hjtab::detail::outside_half(x, a.lo, a.hi);
+  if (x < a.lo) x = a.lo;
+  if (x > a.hi) x = a.hi;
   const double t = (x - a.lo) * a.inv_spacing;
   std::uint32_t i = static_cast<std::uint32_t>(t);
   if (i > a.last) i = a.last;
@@ -53,15 +48,15 @@ inline double locate(const AxisFast& a, double x, std::uint64_t& o0, std::uint64
   if (w > 1.0) w = 1.0;
   o0 = i * a.stride;
   o1 = o0 + a.stride;
-  return out2;
+  return half;
 }
 
 void fast_axes(const hjt_table* t, AxisFast* f) {
   for (std::uint32_t k = 0; k < t->ndim; ++k) {
     const RuntimeAxis& a = t->axes[k];
     f[k] = {a.lo,          a.hi,
-            a.inv_spacing, static_cast<double>(a.n),
-            1.0 / a.n,     a.periodic ? a.n - 1 : a.n - 2,
+            a.spacing,     a.inv_spacing,
+            static_cast<double>(a.n), a.periodic ? a.n - 1 : a.n - 2,
             a.periodic,    t->strides[k]};
   }
 }
@@ -79,6 +74,25 @@ inline double multilinear(const T* v, const std::uint64_t* o0, const std::uint64
   for (int k = 0; k < D; ++k)
     for (int i = 0; i < (1 << (D - k - 1)); ++i) c[i] = c[2 * i] + w[k] * (c[2 * i + 1] - c[2 * i]);
   return c[0];
+}
+
+// The same value as a weighted sum of the corners: no difference of two values that can overflow
+// (values near DBL_MAX of both signs), for where the lerps above give inf or NaN.
+template <typename T, int D>
+double multilinear_weighted(const T* v, const std::uint64_t* o0, const std::uint64_t* o1,
+                            const double* w) {
+  double sum = 0.0;
+  for (int i = 0; i < (1 << D); ++i) {
+    std::uint64_t idx = 0;
+    double weight = 1.0;
+    for (int k = 0; k < D; ++k) {
+      const bool up = (i >> k) & 1;
+      idx += up ? o1[k] : o0[k];
+      weight *= up ? w[k] : 1.0 - w[k];
+    }
+    sum += weight * static_cast<double>(v[idx]);
+  }
+  return sum;
 }
 
 double node_value(const hjt_table* t, std::uint32_t s, std::uint64_t index) {
@@ -150,9 +164,13 @@ double value_generic(const hjt_controller* c, const AxisFast* ax, const double* 
   const hjt_table* t = c->table;
   const std::uint32_t d = t->ndim;
   std::uint64_t o0[HJT_MAX_DIMS], o1[HJT_MAX_DIMS];
-  double w[HJT_MAX_DIMS];
-  double out2 = 0.0;
-  for (std::uint32_t k = 0; k < d; ++k) out2 += locate(ax[k], q[k], o0[k], o1[k], w[k]);
+  double w[HJT_MAX_DIMS], half[HJT_MAX_DIMS], qc[HJT_MAX_DIMS];
+  outside = false;
+  for (std::uint32_t k = 0; k < d; ++k) {
+    half[k] = locate(ax[k], q[k], o0[k], o1[k], w[k]);
+    outside = outside || half[k] > 0.0;
+    qc[k] = ax[k].periodic ? q[k] : (q[k] < ax[k].lo ? ax[k].lo : (q[k] > ax[k].hi ? ax[k].hi : q[k]));
+  }
   double v = 0.0;
   for (std::uint32_t b = 0; b < c->blend_count; ++b) {
     const std::uint32_t s = c->blend_situation[b];
@@ -173,13 +191,12 @@ double value_generic(const hjt_controller* c, const AxisFast* ax, const double* 
       }
       vs = sum;
     } else {
-      hjt_value(t, s, q, &vs);  // includes the outside term, removed below
-      if (out2 > 0) vs -= t->outside_slope * std::sqrt(out2);
+      vs = NAN;  // a failed query must not read as a value (the step refuses non-finite ones)
+      hjt_value(t, s, qc, &vs);  // the clamped point: no outside term to take back out
     }
     v += c->blend_weight[b] * vs;
   }
-  outside = out2 > 0;
-  return outside ? v + t->outside_slope * std::sqrt(out2) : v;
+  return outside ? v + t->outside_slope * (2.0 * hjtab::detail::scaled_norm(half, d)) : v;
 }
 
 // One table axis of the hot loop in index units: t_j = a + b e1[j] + c e2[j] is the fractional
@@ -207,7 +224,8 @@ IndexForm index_form(const Form& f, const AxisFast& ax, const RuntimeAxis& ra) {
   r.stride = ax.stride;
   r.periodic = ax.periodic;
   r.last_cell = static_cast<std::int32_t>(ax.last);
-  if (r.periodic) r.a -= r.n * std::floor(r.a / r.n);  // once per step: the base wraps to [0, n)
+  if (r.periodic)  // once per step: the base wraps to [0, n), finite for any finite state
+    r.a = hjtab::detail::periodic_cells(f.a, ax.lo, ax.spacing, ax.inv_spacing, ax.n);
   return r;
 }
 
@@ -236,7 +254,7 @@ Best scan_fast(const hjt_controller* c, const Frame& f, const AxisFast* ax, cons
     }
     for (std::uint32_t i = 0; i < len; ++i) {
       std::uint64_t o0[D], o1[D];
-      double w[D], out2 = 0.0;
+      double w[D], e[D], out2 = 0.0;
       for (int k = 0; k < D; ++k) {
         double x = t[k][i];
         std::int32_t cell;
@@ -250,10 +268,11 @@ Best scan_fast(const hjt_controller* c, const Frame& f, const AxisFast* ax, cons
           w[k] = x - cell;
           o0[k] = static_cast<std::uint64_t>(cell) * F[k].stride;
           o1[k] = cell == F[k].last_cell ? 0 : o0[k] + F[k].stride;
+          e[k] = 0.0;
         } else {
           const double xc = x < 0 ? 0 : (x > F[k].top ? F[k].top : x);
-          const double e = (x - xc) * F[k].spacing;
-          out2 += e * e;
+          e[k] = (x - xc) * F[k].spacing;
+          out2 += e[k] * e[k];
           cell = static_cast<std::int32_t>(xc);
           if (cell > F[k].last_cell) cell = F[k].last_cell;
           w[k] = xc - cell;
@@ -262,7 +281,9 @@ Best scan_fast(const hjt_controller* c, const Frame& f, const AxisFast* ax, cons
         }
       }
       double v = multilinear<T, D>(values, o0, o1, w);
-      if (out2 > 0) v += slope * std::sqrt(out2);
+      if (!std::isfinite(v)) v = multilinear_weighted<T, D>(values, o0, o1, w);  // rare
+      if (out2 > 0)  // rescaled where the squares overflow (points beyond ~1e154)
+        v += slope * (out2 <= DBL_MAX ? std::sqrt(out2) : hjtab::detail::scaled_norm(e, D));
       const std::uint32_t j = j0 + i;
       double score = cw * cost[j] + vw * v;
       if (obstacles)
@@ -373,15 +394,19 @@ hjt_status hjt_asmpc_step(const hjt_controller* c, const double* state, hjt_asmp
 
   // Describe the chosen point (recomputed once, so the loop above keeps nothing but the argmin).
   const std::uint32_t j = best.index;
-  double p[HJT_MAX_DIMS];
+  double p[HJT_MAX_DIMS], predicted[HJT_MAX_DIMS] = {};
   for (std::uint32_t k = 0; k < n; ++k) p[k] = v.endpoints(cloud, k)[j];
-  transform_point(v, state, p, out->predicted);
-  for (std::uint32_t k = n; k < HJT_MAX_DIMS; ++k) out->predicted[k] = 0.0;
-  std::memcpy(out->start, state, n * sizeof(double));
+  transform_point(v, state, p, predicted);
   double q[HJT_MAX_DIMS];
-  for (std::uint32_t k = 0; k < c->table_ndim; ++k) q[k] = out->predicted[c->table_axes[k]];
+  for (std::uint32_t k = 0; k < c->table_ndim; ++k) q[k] = predicted[c->table_axes[k]];
   bool outside = best.outside;
-  out->table_value = fast ? best.table_value : value_generic(c, ax, q, outside);
+  const double table_value = fast ? best.table_value : value_generic(c, ax, q, outside);
+  // A state so far off the grid that no point scores finitely: refused, out left untouched.
+  if (!std::isfinite(best.value) || !std::isfinite(table_value) || !finite_state(predicted, n))
+    return HJT_ERR_ARGUMENT;
+  std::memcpy(out->predicted, predicted, sizeof predicted);
+  std::memcpy(out->start, state, n * sizeof(double));
+  out->table_value = table_value;
   out->running_cost = cost[j];
   out->penalty = f.planar ? penalties(c, out->predicted[px], out->predicted[py]) : 0.0;
   out->value = best.value;
@@ -408,7 +433,9 @@ hjt_status hjt_controller_value(const hjt_controller* c, const double* state, do
   double q[HJT_MAX_DIMS];
   for (std::uint32_t k = 0; k < c->table_ndim; ++k) q[k] = state[c->table_axes[k]];
   bool outside = false;
-  *value = value_generic(c, ax, q, outside);
+  const double v = value_generic(c, ax, q, outside);
+  if (!std::isfinite(v)) return HJT_ERR_ARGUMENT;  // so far off the grid that V overflows
+  *value = v;
   return outside ? HJT_OUTSIDE : HJT_OK;
 }
 

@@ -1,9 +1,10 @@
 // Accessors and the value query: multilinear interpolation with periodic wrap and the outside policy.
-#include <sched.h>
+#include <pthread.h>
 
 #include <cmath>
 #include <cstring>
 
+#include "locate.h"
 #include "table_internal.h"
 
 namespace {
@@ -11,25 +12,20 @@ namespace {
 using hjtab::detail::RuntimeAxis;
 
 // Cell of x on one axis: lower node index i0, upper i1 (wrapped), weight w of the upper node.
-// Returns the squared distance by which x lies outside a non-periodic axis (0 inside).
-inline double locate_axis(const RuntimeAxis& a, double x, std::uint32_t& i0, std::uint32_t& i1, double& w) {
-  double outside2 = 0.0;
+// Returns half the distance by which x lies outside a non-periodic axis (0 inside).
+inline double locate_axis(const RuntimeAxis& a, double x, std::uint32_t& i0, std::uint32_t& i1,
+                          double& w) {
   if (a.periodic) {
-    double t = (x - a.lo) * a.inv_spacing;
-    t -= a.n * std::floor(t / a.n);
-    if (t >= a.n) t = 0.0;  // rounding of a tiny negative t
+    const double t = hjtab::detail::periodic_cells(x, a.lo, a.spacing, a.inv_spacing, a.n);
     i0 = static_cast<std::uint32_t>(t);
+    if (i0 > a.n - 1) i0 = a.n - 1;
     w = t - i0;
     i1 = i0 + 1 == a.n ? 0 : i0 + 1;
     return 0.0;
   }
-  if (x < a.lo) {
-    outside2 = (a.lo - x) * (a.lo - x);
-    x = a.lo;
-  } else if (x > a.hi) {
-    outside2 = (x - a.hi) * (x - a.hi);
-    x = a.hi;
-  }
+  const double half = hjtab::detail::outside_half(x, a.lo, a.hi);
+  if (x < a.lo) x = a.lo;
+  if (x > a.hi) x = a.hi;
   const double t = (x - a.lo) * a.inv_spacing;
   std::uint32_t i = static_cast<std::uint32_t>(t);
   if (i > a.n - 2) i = a.n - 2;
@@ -37,7 +33,7 @@ inline double locate_axis(const RuntimeAxis& a, double x, std::uint32_t& i0, std
   i1 = i + 1;
   w = t - i;
   if (w > 1.0) w = 1.0;  // x == hi with rounding
-  return outside2;
+  return half;
 }
 
 template <typename T>
@@ -114,7 +110,10 @@ __attribute__((noinline)) double compressed_blend(const hjt_table* t, hjt_cache*
   const std::uint32_t corners = 1u << t->ndim;
   if (hjtab::detail::cached_codec(va.codec)) {  // one cache lookup per tile the cell touches
     double v;
-    if (hjtab::detail::tiled_cell(t, cache, situation, i0, i1, w, &v)) return v;
+    // Its lerps a + w (c - a) overflow where c - a does (values near DBL_MAX of both signs:
+    // 0 * inf at a node): then the weighted corners below, as the raw path sums them.
+    if (hjtab::detail::tiled_cell(t, cache, situation, i0, i1, w, &v) && std::isfinite(v))
+      return v;
   }
   double sum = 0.0;
   std::uint32_t g[HJT_MAX_DIMS];
@@ -135,10 +134,12 @@ hjt_status value_impl(const hjt_table* t, hjt_cache* cache, uint32_t situation, 
   std::uint64_t lo[HJT_MAX_DIMS], hi[HJT_MAX_DIMS];
   std::uint32_t l0[HJT_MAX_DIMS], l1[HJT_MAX_DIMS];
   double w[HJT_MAX_DIMS];
-  double outside2 = 0.0;
+  double half[HJT_MAX_DIMS];
+  bool outside = false;
   for (std::uint32_t k = 0; k < t->ndim; ++k) {
     if (!std::isfinite(x[k])) return HJT_ERR_ARGUMENT;
-    outside2 += locate_axis(t->axes[k], x[k], l0[k], l1[k], w[k]);
+    half[k] = locate_axis(t->axes[k], x[k], l0[k], l1[k], w[k]);
+    outside = outside || half[k] > 0.0;
     lo[k] = l0[k] * t->strides[k];
     hi[k] = l1[k] * t->strides[k];
   }
@@ -153,20 +154,21 @@ hjt_status value_impl(const hjt_table* t, hjt_cache* cache, uint32_t situation, 
       if (cache->table != t) return HJT_ERR_ARGUMENT;
       v = compressed_blend(t, cache, situation, l0, l1, w);
     } else {
-      auto* lock = const_cast<int*>(&t->cache_lock);
-      // Spin briefly, then yield: a preempted holder (a tile decode) must not burn a whole slice.
-      for (int spins = 0; __atomic_exchange_n(lock, 1, __ATOMIC_ACQUIRE); ++spins)
-        if (spins > 64) sched_yield();
+      // Blocks (never spins) while another thread decodes into the shared cache; priority
+      // inheritance bounds a real-time caller's wait by the holder's one cell (cache.cpp).
+      pthread_mutex_lock(&t->cache->lock);
       v = compressed_blend(t, t->cache, situation, l0, l1, w);
-      __atomic_store_n(lock, 0, __ATOMIC_RELEASE);
+      pthread_mutex_unlock(&t->cache->lock);
     }
   } else if (va.codec == HJT_CODEC_BLOCKQ || va.codec == HJT_CODEC_TT) {
     v = compressed_blend(t, nullptr, situation, l0, l1, w);
   } else {
     return HJT_ERR_CODEC;
   }
-  if (outside2 > 0.0) {
-    *value = v + t->outside_slope * std::sqrt(outside2);
+  if (outside) {
+    const double r = v + t->outside_slope * (2.0 * hjtab::detail::scaled_norm(half, t->ndim));
+    if (!std::isfinite(r) && std::isfinite(v)) return HJT_ERR_ARGUMENT;  // too far: overflows
+    *value = r;
     return HJT_OUTSIDE;
   }
   *value = v;

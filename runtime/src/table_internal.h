@@ -1,5 +1,7 @@
 // The opaque hjt_table: everything a query needs, resolved and validated once at open.
 #pragma once
+#include <pthread.h>
+
 #include <cstddef>
 #include <cstdint>
 
@@ -73,6 +75,7 @@ struct hjt_cache {
   std::uint64_t* tile_base;
   std::uint32_t* slot_of;
   hjtab::detail::ZfpContext* zfp;  // libzfp state for ZFP blocks (HJTAB_RUNTIME_ZFP), else null
+  pthread_mutex_t lock;  // hjt_value's guard of the shared cache: priority inheritance (cache.cpp)
 };
 
 struct hjt_table {
@@ -95,7 +98,6 @@ struct hjt_table {
   const char* metadata;
   std::size_t metadata_length;
   hjt_cache* cache;     // shared cache for hjt_value on TILED situations (null if none)
-  int cache_lock;       // spin lock guarding `cache` (__atomic builtins)
 };
 
 namespace hjtab::detail {

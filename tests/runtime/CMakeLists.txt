@@ -22,3 +22,22 @@ if(TARGET hjtab::hjb)
     target_compile_definitions(test_runtime_alloc PRIVATE HJTAB_TEST_COMPRESS)
   endif()
 endif()
+
+# The embedded example users copy, built against this tree's runtime (C99, the project's C
+# warnings) and run by embedded_example_test.cpp on a good table and on unusable clouds.
+add_executable(hjtab_embedded_example ${PROJECT_SOURCE_DIR}/examples/embedded/main.c)
+set_target_properties(hjtab_embedded_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+  C_EXTENSIONS OFF)
+target_link_libraries(hjtab_embedded_example PRIVATE hjtab::runtime m)
+hjtab_c_warnings(hjtab_embedded_example)
+
+# Issue 23: huge coordinates, the shared cache under SCHED_FIFO threads, status texts, the
+# embedded example.
+if(TARGET hjtab::hjb AND TARGET hjtab::compress)
+  hjtab_add_test(test_runtime_reliability SOURCES huge_coordinate_test.cpp shared_cache_rt_test.cpp
+    status_message_test.cpp embedded_example_test.cpp
+    LIBS hjtab::runtime hjtab::formats hjtab::hjb hjtab::compress)
+  target_compile_definitions(test_runtime_reliability PRIVATE
+    HJTAB_EMBEDDED_EXAMPLE="$<TARGET_FILE:hjtab_embedded_example>")
+  add_dependencies(test_runtime_reliability hjtab_embedded_example)
+endif()

@@ -15,9 +15,9 @@ extern "C" {
 typedef enum hjt_status {
   HJT_OK = 0,
   HJT_OUTSIDE = 1,
-  HJT_ERR_ARGUMENT = -1,     /* a NULL pointer, a bad index, a non-finite coordinate */
+  HJT_ERR_ARGUMENT = -1,     /* NULL pointer, bad index or option, non-finite or too large number */
   HJT_ERR_IO = -2,           /* the file could not be opened, sized or mapped */
-  HJT_ERR_NO_MEMORY = -3,    /* allocation at open failed */
+  HJT_ERR_NO_MEMORY = -3,    /* allocation failed: open, cache, controller, automaton, decoder */
   HJT_ERR_TRUNCATED = -4,    /* shorter than its header says */
   HJT_ERR_MAGIC = -5,        /* not a .hjt file */
   HJT_ERR_VERSION = -6,      /* a format major version this runtime does not read */
@@ -75,13 +75,14 @@ hjt_status hjt_section(const hjt_table* table, uint32_t index, hjt_section_view*
 
 /* Value at a state x (hjt_ndim entries) by multilinear interpolation. Periodic axes wrap. Outside
  * a non-periodic axis the state is clamped to the box, the grid's outside_slope times the distance
- * to the box is added, and HJT_OUTSIDE is returned with the value written. Thread-safe. */
+ * to the box is added, and HJT_OUTSIDE is returned with the value written (HJT_ERR_ARGUMENT, nothing
+ * written, where that sum overflows a double). Thread-safe. */
 hjt_status hjt_value(const hjt_table* table, uint32_t situation, const double* x, double* value);
 
 /* Compressed tables (docs/compression.md). TILED situations are served from decoded-tile caches:
  * hjt_open allocates a shared one of at least HJT_DEFAULT_CACHE_SLOTS tiles and at least 1 MiB of
- * decoded values (64 layered 8x8x32 bricks), which hjt_value uses behind
- * a spin lock (thread-safe, but threads then take turns). For parallel queries give each thread
+ * decoded values (64 layered 8x8x32 bricks), which hjt_value uses behind a priority-inheritance
+ * mutex (thread-safe, never spins; threads take turns). For parallel queries give each thread
  * its own cache, created before the control loop; hjt_value_cached then takes no lock and
  * allocates nothing. A cache is used by one thread at a time and belongs to one table. */
 #define HJT_DEFAULT_CACHE_SLOTS 8
