@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
     fprintf(stderr, "step %d at (%g, %g): %s\n", step, x[0], x[1], hjt_status_message(status));
     return 1;
   }
-  printf("reached %d steps %d time %.3f final %.6f %.6f\n", value <= 1e-9, step, elapsed, x[0], x[1]);
+  printf("reached %d steps %d time %.3f final %.6f %.6f\n", value <= 1e-9, step, elapsed, x[0],
+         x[1]);
   return value <= 1e-9 ? 0 : 3;
 }

@@ -54,10 +54,14 @@ inline double locate(const AxisFast& a, double x, std::uint64_t& o0, std::uint64
 void fast_axes(const hjt_table* t, AxisFast* f) {
   for (std::uint32_t k = 0; k < t->ndim; ++k) {
     const RuntimeAxis& a = t->axes[k];
-    f[k] = {a.lo,          a.hi,
-            a.spacing,     a.inv_spacing,
-            static_cast<double>(a.n), a.periodic ? a.n - 1 : a.n - 2,
-            a.periodic,    t->strides[k]};
+    f[k] = {a.lo,
+            a.hi,
+            a.spacing,
+            a.inv_spacing,
+            static_cast<double>(a.n),
+            a.periodic ? a.n - 1 : a.n - 2,
+            a.periodic,
+            t->strides[k]};
   }
 }
 
@@ -169,7 +173,8 @@ double value_generic(const hjt_controller* c, const AxisFast* ax, const double* 
   for (std::uint32_t k = 0; k < d; ++k) {
     half[k] = locate(ax[k], q[k], o0[k], o1[k], w[k]);
     outside = outside || half[k] > 0.0;
-    qc[k] = ax[k].periodic ? q[k] : (q[k] < ax[k].lo ? ax[k].lo : (q[k] > ax[k].hi ? ax[k].hi : q[k]));
+    qc[k] =
+        ax[k].periodic ? q[k] : (q[k] < ax[k].lo ? ax[k].lo : (q[k] > ax[k].hi ? ax[k].hi : q[k]));
   }
   double v = 0.0;
   for (std::uint32_t b = 0; b < c->blend_count; ++b) {

@@ -112,8 +112,7 @@ __attribute__((noinline)) double compressed_blend(const hjt_table* t, hjt_cache*
     double v;
     // Its lerps a + w (c - a) overflow where c - a does (values near DBL_MAX of both signs:
     // 0 * inf at a node): then the weighted corners below, as the raw path sums them.
-    if (hjtab::detail::tiled_cell(t, cache, situation, i0, i1, w, &v) && std::isfinite(v))
-      return v;
+    if (hjtab::detail::tiled_cell(t, cache, situation, i0, i1, w, &v) && std::isfinite(v)) return v;
   }
   double sum = 0.0;
   std::uint32_t g[HJT_MAX_DIMS];

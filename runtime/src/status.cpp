@@ -11,7 +11,8 @@ extern "C" const char* hjt_status_message(hjt_status status) {
       return "invalid argument (null pointer, index, count or option out of range, non-finite"
              " number, a cache of another table, or a point so far off the grid that its value"
              " overflows)";
-    case HJT_ERR_IO: return "cannot open, size or map the file, or it is not a regular file";
+    case HJT_ERR_IO:
+      return "cannot open, size or map the file, or it is not a regular file";
     case HJT_ERR_NO_MEMORY:
       return "out of memory: what this call needs could not be allocated (opening a table, or"
              " creating a cache, a controller, an automaton or a decoder)";

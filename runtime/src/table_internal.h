@@ -97,7 +97,7 @@ struct hjt_table {
   std::uint32_t section_count;
   const char* metadata;
   std::size_t metadata_length;
-  hjt_cache* cache;     // shared cache for hjt_value on TILED situations (null if none)
+  hjt_cache* cache;  // shared cache for hjt_value on TILED situations (null if none)
 };
 
 namespace hjtab::detail {

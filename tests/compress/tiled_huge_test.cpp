@@ -35,10 +35,11 @@ TEST_CASE("tiled: values near +-1.7e308 decode within the tolerance, no NaN",
   // node with weight 1 and the others with weight 0 (a decoded NaN would still show).
   const bool periodic = GENERATE(false, true);
   const Grid g = periodic ? test::field_grid(19, 17, 12)
-                          : Grid({{"x", 0.0, 18.0, 19, false, ""}, {"y", 0.0, 16.0, 17, false, ""},
+                          : Grid({{"x", 0.0, 18.0, 19, false, ""},
+                                  {"y", 0.0, 16.0, 17, false, ""},
                                   {"z", 0.0, 11.0, 12, false, ""}});
-  const auto layout = GENERATE(compress::EncodeOptions::Layout::kPlain,
-                               compress::EncodeOptions::Layout::kLayered);
+  const auto layout =
+      GENERATE(compress::EncodeOptions::Layout::kPlain, compress::EncodeOptions::Layout::kLayered);
   struct Case {
     const char* name;
     double scale;
@@ -54,7 +55,8 @@ TEST_CASE("tiled: values near +-1.7e308 decode within the tolerance, no NaN",
   o.tolerance = 1e-3;
   o.tile = 8;
   o.tiled_layout = layout;
-  INFO(c.name << (periodic ? ", periodic" : "") << (layout == compress::EncodeOptions::Layout::kPlain ? ", plain" : ", layered"));
+  INFO(c.name << (periodic ? ", periodic" : "")
+              << (layout == compress::EncodeOptions::Layout::kPlain ? ", plain" : ", layered"));
   const compress::Encoded e = compress::encode(g, v, o);
   std::vector<double> out(g.size());
   std::uint32_t shape[3];

@@ -84,14 +84,14 @@ TEST_CASE("the embedded example refuses unusable clouds with a true message",
     write_table(dir / "t.hjt", {});
     const auto r = run_example(dir / "t.hjt");
     CHECK(r.exit_code == 1);
-    CHECK(r.out == (dir / "t.hjt").string() + ": no usable cloud: " +
-                       hjt_status_message(HJT_ERR_MISSING) + "\n");
+    CHECK(r.out == (dir / "t.hjt").string() +
+                       ": no usable cloud: " + hjt_status_message(HJT_ERR_MISSING) + "\n");
   }
   SECTION("a CLOUD section of garbage (valid checksum)") {
     write_table(dir / "t.hjt", std::vector<unsigned char>(40, 0x5a));
     const auto r = run_example(dir / "t.hjt");
     CHECK(r.exit_code == 1);
-    CHECK(r.out == (dir / "t.hjt").string() + ": no usable cloud: " +
-                       hjt_status_message(HJT_ERR_LAYOUT) + "\n");
+    CHECK(r.out == (dir / "t.hjt").string() +
+                       ": no usable cloud: " + hjt_status_message(HJT_ERR_LAYOUT) + "\n");
   }
 }

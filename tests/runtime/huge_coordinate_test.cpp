@@ -52,8 +52,7 @@ void write_field(const std::filesystem::path& path, bool tiled) {
 
 }  // namespace
 
-TEST_CASE("hjt_value wraps periodic coordinates near 1e308 to finite values",
-          "[runtime][huge]") {
+TEST_CASE("hjt_value wraps periodic coordinates near 1e308 to finite values", "[runtime][huge]") {
   test::TempDir dir;
   const bool tiled = GENERATE(false, true);
   write_field(dir / "t.hjt", tiled);
@@ -100,8 +99,7 @@ TEST_CASE("the outside penalty stays finite beyond 1e154 and overflow is refused
   CHECK(vb == 123.0);
 }
 
-TEST_CASE("the controller step at headings near 1e308 returns finite values",
-          "[runtime][huge]") {
+TEST_CASE("the controller step at headings near 1e308 returns finite values", "[runtime][huge]") {
   test::TempDir dir;
   const bool tiled = GENERATE(false, true);
   write_field(dir / "t.hjt", tiled);

@@ -15,7 +15,7 @@ extern "C" {
 typedef enum hjt_status {
   HJT_OK = 0,
   HJT_OUTSIDE = 1,
-  HJT_ERR_ARGUMENT = -1,     /* NULL pointer, bad index or option, non-finite or too large number */
+  HJT_ERR_ARGUMENT = -1,     /* NULL pointer, bad index or option, non-finite or huge number */
   HJT_ERR_IO = -2,           /* the file could not be opened, sized or mapped */
   HJT_ERR_NO_MEMORY = -3,    /* allocation failed: open, cache, controller, automaton, decoder */
   HJT_ERR_TRUNCATED = -4,    /* shorter than its header says */
