@@ -34,7 +34,7 @@ TEST_CASE("every status has its own text, naming every place that returns it",
   CHECK(message(HJT_ERR_MISSING) ==
         "a required section is missing (GRID, SITUATIONS, METADATA, a situation's VALUES, or the"
         " CLOUD section a controller asks for)");
-  CHECK(message(static_cast<hjt_status>(-99)) == "unknown status");
+  CHECK(message(static_cast<hjt_status>(-14)) == "unknown status");  // in range, not a status
   const hjt_status all[] = {HJT_OK,
                             HJT_OUTSIDE,
                             HJT_ERR_ARGUMENT,
