@@ -10,6 +10,7 @@
 #include "hjtab/error.hpp"
 #include "hjtab/hjt_layout.h"
 #include "hjtab/hjtab.h"
+#include "hjtab/nan_aware.hpp"
 
 namespace hjtab::compress {
 namespace {
@@ -38,15 +39,26 @@ std::uint32_t codec_id(Codec c) {
   throw Error(ErrorCode::kInvalidArgument, "codec auto has no id");
 }
 
-// Full decode and max |V - V'| over every node into e.max_error (and the decode time).
-void measure(const Grid& grid, std::span<const double> v, Encoded& e) {
+// "node 12 [0, 3]": a flat index with its multi-index, for messages.
+std::string node_name(const Grid& grid, std::size_t flat) {
+  std::vector<std::size_t> idx(grid.ndim());
+  grid.multi_index(flat, idx);
+  std::string s = "node " + std::to_string(flat) + " [";
+  for (std::size_t k = 0; k < idx.size(); ++k) s += (k ? ", " : "") + std::to_string(idx[k]);
+  return s + "]";
+}
+
+// Full decode and max |V - V'| over every node into e.max_error (and the decode time). Returns
+// the first node whose error is NaN (a NaN decoded or input value), MaxAbsError::kNone if none.
+std::size_t measure(const Grid& grid, std::span<const double> v, Encoded& e) {
   const auto t1 = Clock::now();
   const std::vector<double> back = decode(grid, e.codec_id, e.payload);
   e.decode_seconds = seconds_since(t1);
-  e.max_error = 0.0;
-  for (std::size_t i = 0; i < v.size(); ++i)
-    e.max_error = std::max(e.max_error, std::fabs(back[i] - v[i]));
-  if (std::isnan(e.max_error) || back.size() != v.size()) e.max_error = INFINITY;
+  MaxAbsError err;
+  const std::size_t n = std::min(back.size(), v.size());
+  for (std::size_t i = 0; i < n; ++i) err.add(back[i] - v[i], i);
+  e.max_error = err.has_nan() || back.size() != v.size() ? INFINITY : err.max;
+  return err.first_nan;
 }
 
 Encoded encode_one(const Grid& grid, std::span<const double> v, const EncodeOptions& o,
@@ -125,7 +137,14 @@ void verify(const Grid& grid, std::span<const double> v, Encoded& e) {
     throw Error(ErrorCode::kInvalidArgument, "verify: " + std::to_string(v.size()) +
                                                  " values for a grid of " +
                                                  std::to_string(grid.size()));
-  measure(grid, v, e);
+  const std::size_t nan_at = measure(grid, v, e);
+  if (nan_at != MaxAbsError::kNone)
+    throw Error(ErrorCode::kNumerical,
+                std::string("codec ") + codec_name(e.codec) + ": " + node_name(grid, nan_at) +
+                    (std::isnan(v[nan_at]) ? " holds NaN in the table itself"
+                                           : " decodes to NaN (the table holds " +
+                                                 std::to_string(v[nan_at]) + ")") +
+                    "; refusing this encoding");
   if (!(e.max_error <= e.tolerance))
     throw Error(ErrorCode::kNumerical, std::string("codec ") + codec_name(e.codec) +
                                            ": measured max error " + std::to_string(e.max_error) +
@@ -203,6 +222,11 @@ Encoded encode(const Grid& grid, std::span<const double> v, const EncodeOptions&
   if (o.codec != Codec::kLossless && !(o.tolerance > 0 && std::isfinite(o.tolerance)))
     throw Error(ErrorCode::kInvalidArgument,
                 "encode: tolerance must be finite and > 0, got " + std::to_string(o.tolerance));
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i]))
+      throw Error(ErrorCode::kInvalidArgument, "encode: " + node_name(grid, i) + " holds " +
+                                                   std::to_string(v[i]) +
+                                                   ", expected a finite value");
   if (o.codec != Codec::kAuto) return encode_one(grid, v, o, o.codec);
   Encoded best;
   bool have = false;

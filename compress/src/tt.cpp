@@ -8,6 +8,7 @@
 #include "blocks.hpp"
 #include "hjtab/compress/codec.hpp"
 #include "hjtab/error.hpp"
+#include "hjtab/nan_aware.hpp"
 
 namespace hjtab::compress {
 namespace {
@@ -54,9 +55,9 @@ double max_error(const Grid& grid, const Train& tt, std::span<const double> v) {
     const RowMatrix q = p * tt.cores[k];
     p = Eigen::Map<const RowMatrix>(q.data(), static_cast<Eigen::Index>(q.rows() * grid.axis(k).n), tt.rank[k + 1]);
   }
-  double e = 0.0;
-  for (std::size_t i = 0; i < v.size(); ++i) e = std::max(e, std::fabs(p(static_cast<Eigen::Index>(i), 0) - v[i]));
-  return e;
+  MaxAbsError e;  // NaN when any node's error is NaN, so `<= tol` refuses it
+  for (std::size_t i = 0; i < v.size(); ++i) e.add(p(static_cast<Eigen::Index>(i), 0) - v[i], i);
+  return e.value();
 }
 
 }  // namespace
@@ -65,7 +66,7 @@ std::vector<unsigned char> encode_tt(const Grid& grid, std::span<const double> v
   // Bisection on the relative Frobenius truncation in log space: the largest that meets tol.
   double good = -16.0, bad = 0.0;
   Train best = tt_svd(grid, v, std::pow(10.0, good));
-  if (max_error(grid, best, v) > tol)
+  if (!(max_error(grid, best, v) <= tol))
     throw Error(ErrorCode::kNumerical, "tt codec: even the untruncated train misses the tolerance");
   for (int it = 0; it < 14; ++it) {
     const double mid = 0.5 * (good + bad);
