@@ -11,6 +11,9 @@ namespace hjtab::hjb {
 namespace {
 
 [[noreturn]] void bad(const std::string& what) { throw Error(ErrorCode::kInvalidSpec, "cloud: " + what); }
+[[noreturn]] void non_finite(const std::string& what) {
+  throw Error(ErrorCode::kNumerical, "cloud: " + what);
+}
 
 template <class T>
 void put(std::vector<unsigned char>& out, const T* p, std::size_t count) {
@@ -39,11 +42,13 @@ std::vector<std::vector<double>> cloud_alphabet(const std::vector<double>& lower
   if (o.levels.size() != m)
     bad("levels has " + std::to_string(o.levels.size()) + " entries, expected one per control (" + std::to_string(m) + ")");
   std::size_t total = 1;
-  for (std::size_t l : o.levels) {
+  for (const std::size_t& l : o.levels) {
     if (l < 1 || l > 100000) bad("levels entry " + std::to_string(l) + ", expected 1..100000");
-    total *= l;
+    total *= l;  // <= 2^20 * 100000 before the check below: cannot wrap
+    if (total > (1u << 20))
+      bad("the alphabet has more than 2^20 controls (levels " + std::to_string(l) + " of control " +
+          std::to_string(&l - o.levels.data()) + " reach " + std::to_string(total) + ")");
   }
-  if (total > (1u << 20)) bad("the alphabet has " + std::to_string(total) + " controls, at most 2^20");
   std::vector<std::vector<double>> a(total, std::vector<double>(m));
   for (std::size_t i = 0; i < total; ++i) {
     std::size_t r = i;
@@ -143,6 +148,20 @@ std::vector<unsigned char> build_cloud_section(const void* model, TrajectoryFn f
         std::memcpy(x, y, sizeof x);
       }
     }
+    // A NaN endpoint or cost would be served by the runtime as a reachable state: refuse it here.
+    for (std::size_t i = 0; i < ends.size(); ++i)
+      if (!std::isfinite(ends[i]))
+        non_finite("cloud " + std::to_string(c) + ": endpoint of sequence " + std::to_string(i % P) +
+            ", state " + std::to_string(i / P) + " is " + std::to_string(ends[i]) +
+            " (the model's dynamics gave a non-finite state)");
+    for (std::size_t j = 0; j < P; ++j)
+      if (!std::isfinite(cost[j]))
+        non_finite("cloud " + std::to_string(c) + ": cost of sequence " + std::to_string(j) + " is " +
+            std::to_string(cost[j]));
+    for (std::size_t i = 0; i < paths.size(); ++i)
+      if (!std::isfinite(paths[i]))
+        non_finite("cloud " + std::to_string(c) + ": RAS path entry " + std::to_string(i) + " is " +
+            std::to_string(paths[i]));
     put(out, ends.data(), ends.size());
     put(out, cost.data(), cost.size());
     put(out, seq.data(), seq.size());

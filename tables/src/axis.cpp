@@ -25,6 +25,20 @@ void Axis::validate() const {
     fail(s.str());
   }
   if (n < 2 || n > (std::size_t{1} << 30)) fail("n = " + std::to_string(n) + ", expected 2 .. 2^30");
+  // Zero, denormal or infinite spacing (or nodes that round onto each other) makes every cell
+  // index h-relative arithmetic meaningless: refuse it with the value.
+  const double h = spacing();
+  if (!std::isnormal(h) || lo + h == lo || hi - h == hi) {
+    std::ostringstream s;
+    s << "spacing (hi - lo) / " << (periodic ? "n" : "(n - 1)") << " = (" << hi << " - " << lo
+      << ") / " << (periodic ? n : n - 1) << " = " << h << " is "
+      << (h == 0      ? "zero"
+          : std::isinf(h) ? "infinite"
+          : !std::isnormal(h) ? "denormal"
+                            : "below the resolution of doubles at lo and hi")
+      << ", expected a finite normal spacing that keeps neighbouring nodes distinct";
+    fail(s.str());
+  }
   if (name.size() > 32) fail("name longer than 32 bytes");
   if (unit.size() > 16) fail("unit '" + unit + "' longer than 16 bytes");
 }

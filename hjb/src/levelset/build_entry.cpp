@@ -1,6 +1,8 @@
 // The level-set solver behind `solver = "levelset"` in a build spec: the [levelset] section is
 // solved on the spec's [grid] (its axes are taken from there unless the section repeats them).
+#include <algorithm>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <toml++/toml.h>
 
 #include "build_entry.hpp"
@@ -62,6 +64,37 @@ Table levelset_table(const levelset::LevelSetSpec& spec, const levelset::LevelSe
     return t;
   }
   return Table(r.grid, r.values.back(), levelset_metadata(spec, r));
+}
+
+// The engine's arrays (levelset/solver.hpp) from the section's sizes alone (the target is not
+// evaluated): per node the target and obstacle values, phi and the RK stage, the left and right
+// derivatives of every axis, each kept output time, the time to reach and its previous phi; in
+// double, so a product of sizes cannot wrap.
+MemoryEstimate memory_levelset(const std::string& situation_toml, const std::string& source,
+                               const Grid& grid) {
+  toml::table root;
+  try {
+    root = toml::parse(situation_toml, source);
+  } catch (const toml::parse_error& e) {
+    throw Error(ErrorCode::kInvalidSpec, source + ": " + std::string(e.description()));
+  }
+  const toml::table* section = root["levelset"].as_table();
+  double real = 8, outputs = 1;
+  bool ttr = false;
+  if (section) {
+    if (const auto p = (*section)["precision"].value<std::string>()) real = *p == "float" ? 4 : 8;
+    if (const toml::array* t = (*section)["output_times"].as_array())
+      outputs = std::max<double>(1, static_cast<double>(t->size()));
+    ttr = (*section)["time_to_reach"].value_or(false);
+  }
+  const double d = static_cast<double>(grid.ndim());
+  const double per_node = 8 + 8 + real * (2 + 2 * d + 1) + 8 * outputs + (ttr ? 8 + real : 0);
+  MemoryEstimate m;
+  m.bytes = static_cast<double>(grid.size()) * per_node;
+  std::ostringstream o;
+  o << "grid " << static_cast<double>(grid.size()) << " nodes x " << per_node << " B";
+  m.detail = o.str();
+  return m;
 }
 
 void validate_levelset(const std::string& situation_toml, const std::string& source) {

@@ -24,7 +24,12 @@ double get_number(const toml::table& t, const std::string& src, const std::strin
     if (fallback) return *fallback;
     bad(src, path + key, "missing, expected a number");
   }
-  if (auto v = n->value<double>()) return *v;
+  if (auto v = n->value<double>()) {
+    // nan and inf are valid TOML floats: no field of a levelset spec means them.
+    if (!std::isfinite(*v))
+      bad(src, path + key, "found " + std::to_string(*v) + ", expected a finite number");
+    return *v;
+  }
   bad(src, path + key,
       "found a " + std::string(toml::impl::node_type_friendly_names[static_cast<int>(n->type())]) +
           ", expected a number");
@@ -52,9 +57,12 @@ std::vector<double> get_numbers(const toml::table& t, const std::string& src,
   }
   const toml::array* a = n->as_array();
   if (!a) bad(src, path + key, "expected an array of numbers");
-  for (const auto& e : *a) {
-    auto v = e.value<double>();
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    auto v = a->get(i)->value<double>();
     if (!v) bad(src, path + key, "expected an array of numbers");
+    if (!std::isfinite(*v))
+      bad(src, path + key + "[" + std::to_string(i) + "]",
+          "found " + std::to_string(*v) + ", expected a finite number");
     out.push_back(*v);
   }
   if (expected && out.size() != expected)

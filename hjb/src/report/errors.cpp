@@ -5,8 +5,25 @@
 #include <array>
 #include <cmath>
 #include <random>
+#include <string>
+
+#include "hjtab/error.hpp"
+#include "hjtab/nan_aware.hpp"
 
 namespace hjtab::hjb::report {
+namespace {
+
+std::string point_text(std::span<const double> x) {
+  std::string s = "[";
+  for (std::size_t k = 0; k < x.size(); ++k) s += (k ? ", " : "") + std::to_string(x[k]);
+  return s + "]";
+}
+
+[[noreturn]] void refuse_nan(const std::string& what) {
+  throw Error(ErrorCode::kNumerical, what + " is NaN; refusing to report an error measure over it");
+}
+
+}  // namespace
 
 std::vector<double> random_points(const Grid& grid, std::size_t count, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
@@ -36,8 +53,8 @@ double simplex_estimate(const Grid& grid, std::span<const double> values, std::s
   for (std::size_t i = 0; i <= d; ++i) {
     if (i > 0) idx[order[i - 1]] = loc.upper[order[i - 1]];
     vert[i] = values[grid.flat_index({idx.data(), d})];
-    lo = std::min(lo, vert[i]);
-    hi = std::max(hi, vert[i]);
+    lo = nan_aware_min(lo, vert[i]);  // a NaN vertex makes the spread (and the bound) NaN
+    hi = nan_aware_max(hi, vert[i]);
   }
   if (spread) *spread = hi - lo;
   for (std::size_t i = 0; i < d; ++i) g[order[i]] = (vert[i + 1] - vert[i]) / h[order[i]];
@@ -65,7 +82,11 @@ double gradient_bound(const Grid& grid, std::span<const double> values) {
       if (!a.periodic && idx[k] + 1 >= a.n) continue;
       const std::size_t next =
           a.periodic && idx[k] + 1 == a.n ? flat - idx[k] * grid.stride(k) : flat + grid.stride(k);
-      worst[k] = std::max(worst[k], std::abs(values[next] - values[flat]) / a.spacing());
+      const double g = std::abs(values[next] - values[flat]) / a.spacing();
+      if (std::isnan(g))
+        refuse_nan("gradient bound: the difference between nodes " + std::to_string(flat) +
+                   " and " + std::to_string(next));
+      worst[k] = std::max(worst[k], g);
     }
   }
   double c2 = 0;
@@ -82,7 +103,11 @@ double cell_diagonal(const Grid& grid) {
 ErrorStats error_stats(const std::vector<double>& e) {
   ErrorStats s;
   s.count = e.size();
-  for (double v : e) s.max = std::max(s.max, v), s.mean += v, s.rms += v * v;
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    const double v = e[i];
+    if (std::isnan(v)) refuse_nan("error statistics: error " + std::to_string(i));
+    s.max = std::max(s.max, v), s.mean += v, s.rms += v * v;
+  }
   if (!e.empty()) s.mean /= double(e.size()), s.rms = std::sqrt(s.rms / double(e.size()));
   return s;
 }
@@ -100,10 +125,16 @@ InterpolationStudy interpolation_study(
     const double ref = reference(x);
     double spread = 0;
     const double simplex = simplex_estimate(grid, values, x, &spread);
-    s.multilinear_errors.push_back(std::abs(grid.interpolate(values, x) - ref));
+    const double multilinear = grid.interpolate(values, x);
+    const std::string where = " at point " + std::to_string(i) + " " + point_text(x);
+    if (std::isnan(ref)) refuse_nan("interpolation study: the reference" + where);
+    if (std::isnan(multilinear)) refuse_nan("interpolation study: the multilinear value" + where);
+    if (std::isnan(simplex) || std::isnan(spread))
+      refuse_nan("interpolation study: the simplex estimate" + where);
+    s.multilinear_errors.push_back(std::abs(multilinear - ref));
     s.simplex_errors.push_back(std::abs(simplex - ref));
     s.bounds.push_back(spread + s.c * s.delta);
-    if (s.simplex_errors.back() > s.bounds.back()) ++s.bound_violations;
+    if (!(s.simplex_errors.back() <= s.bounds.back())) ++s.bound_violations;
   }
   s.multilinear = error_stats(s.multilinear_errors);
   s.simplex = error_stats(s.simplex_errors);
@@ -114,8 +145,13 @@ CompressionStudy compression_study(const Grid& grid, std::span<const double> raw
                                    std::span<const double> decoded,
                                    const std::vector<double>& points) {
   CompressionStudy s;
-  for (std::size_t i = 0; i < raw.size(); ++i)
-    s.node_max = std::max(s.node_max, std::abs(decoded[i] - raw[i]));
+  MaxAbsError node;
+  for (std::size_t i = 0; i < raw.size(); ++i) node.add(decoded[i] - raw[i], i);
+  if (node.has_nan())
+    refuse_nan("compression study: the error at node " + std::to_string(node.first_nan) +
+               " (decoded " + std::to_string(decoded[node.first_nan]) + ", raw " +
+               std::to_string(raw[node.first_nan]) + ")");
+  s.node_max = node.max;
   const std::size_t d = grid.ndim();
   for (std::size_t i = 0; i < points.size() / d; ++i) {
     const std::span<const double> x(&points[i * d], d);

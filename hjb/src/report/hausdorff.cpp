@@ -39,6 +39,14 @@ void check(const PointCloud& a, const PointCloud& b) {
                                                  std::to_string(b.dim) + ", expected equal");
   if (b.size() > std::numeric_limits<std::uint32_t>::max())
     throw Error(ErrorCode::kInvalidArgument, "hausdorff: more than 2^32 points");
+  // A NaN coordinate compares false everywhere, so the max-reductions would silently drop it.
+  for (const PointCloud* c : {&a, &b})
+    for (std::size_t i = 0; i < c->coords.size(); ++i)
+      if (!std::isfinite(c->coords[i]))
+        throw Error(ErrorCode::kNumerical,
+                    std::string("hausdorff: point ") + std::to_string(i / c->dim) + " of cloud " +
+                        (c == &a ? "A" : "B") + " has coordinate " + std::to_string(i % c->dim) +
+                        " = " + std::to_string(c->coords[i]) + ", expected a finite number");
 }
 
 }  // namespace
@@ -60,6 +68,7 @@ double directed_hausdorff(const PointCloud& a, const PointCloud& b) {
 }
 
 double hausdorff(const PointCloud& a, const PointCloud& b) {
+  check(a, b);  // here, so a refusal names the clouds in this call's order
   return std::max(directed_hausdorff(a, b), directed_hausdorff(b, a));
 }
 

@@ -94,9 +94,14 @@ class Fields {
                                   : "an array of numbers";
     if (!a || (size && a->size() != size)) fail(key, show(*n), what);
     std::vector<double> out;
-    for (const auto& e : *a) {
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const toml::node& e = *a->get(i);
       if (!e.is_number()) fail(key, show(*n), what);
-      out.push_back(*e.value<double>());
+      const double v = *e.value<double>();
+      // nan and inf are valid TOML floats: no field of a spec means them.
+      if (!std::isfinite(v))
+        fail(key + "[" + std::to_string(i) + "]", show(e), "a finite number");
+      out.push_back(v);
     }
     return out;
   }

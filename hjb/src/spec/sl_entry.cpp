@@ -216,6 +216,41 @@ void validate_semi_lagrangian(const std::string& text, const std::string& source
   });
 }
 
+// The solver's arrays (semi_lagrangian.hpp): per node the values and the next sweep's, the
+// coordinates, the node flags, costs, discounts and terminal values, the foot table's layer index
+// and, for policy iteration, the policies and the sparse system's triplets (2^D + 1 a row); per
+// control its sample and costs; the foot table itself at most 64 MB. Computed in double, so a
+// product of sizes cannot wrap.
+MemoryEstimate memory_semi_lagrangian(const std::string& text, const std::string& source,
+                                      const Grid& grid) {
+  const toml::table root = parse(text, source);
+  MemoryEstimate m;
+  with_model(root, source, [&](const auto& model) {
+    using M = std::decay_t<decltype(model)>;
+    (void)model;
+    const Settings s = read_settings<M>(root, source, grid);
+    constexpr double d = static_cast<double>(M::kStateDim);
+    constexpr double corners = static_cast<double>(std::size_t{1} << M::kStateDim);
+    double per_node = 16 + 8 * d + 1 + 24 + 4;
+    if (s.problem.kind != ProblemKind::kFiniteHorizon &&
+        s.options.scheme == Scheme::kPolicyIteration)
+      per_node += 8 + 16 * (corners + 1) + 8;
+    double controls = 1;
+    for (std::size_t k = 0; k < M::kControlDim; ++k)
+      controls *= s.options.control_samples.empty()
+                      ? 5.0
+                      : static_cast<double>(s.options.control_samples[k]);
+    const double per_control = 8.0 * static_cast<double>(M::kControlDim) + 3 * 8.0 + 24.0;
+    const double nodes = static_cast<double>(grid.size());
+    m.bytes = nodes * per_node + controls * per_control + 64e6;
+    std::ostringstream o;
+    o << "grid " << nodes << " nodes x " << per_node << " B + " << controls << " controls x "
+      << per_control << " B + 64 MB of precomputed feet";
+    m.detail = o.str();
+  });
+  return m;
+}
+
 namespace {
 
 // Values in the stored unit (minimum time from the Kruzkov transform, or as solved).

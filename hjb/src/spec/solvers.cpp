@@ -9,6 +9,10 @@ namespace detail {
 void validate_semi_lagrangian(const std::string& toml, const std::string& source);
 Table solve_semi_lagrangian_spec(const std::string& toml, const std::string& source,
                                  const Grid& grid, const SolveObserver& observer);
+MemoryEstimate memory_semi_lagrangian(const std::string& toml, const std::string& source,
+                                      const Grid& grid);
+MemoryEstimate memory_levelset(const std::string& toml, const std::string& source,
+                               const Grid& grid);
 void validate_levelset(const std::string& toml, const std::string& source);
 Table solve_levelset_spec(const std::string& toml, const std::string& source, const Grid& grid,
                           const SolveObserver& observer);
@@ -16,8 +20,10 @@ Table solve_levelset_spec(const std::string& toml, const std::string& source, co
 
 namespace {
 const SolverEntry kSolvers[] = {
-    {"semi_lagrangian", &detail::validate_semi_lagrangian, &detail::solve_semi_lagrangian_spec},
-    {"levelset", &detail::validate_levelset, &detail::solve_levelset_spec},
+    {"semi_lagrangian", &detail::validate_semi_lagrangian, &detail::solve_semi_lagrangian_spec,
+     &detail::memory_semi_lagrangian},
+    {"levelset", &detail::validate_levelset, &detail::solve_levelset_spec,
+     &detail::memory_levelset},
 };
 }  // namespace
 

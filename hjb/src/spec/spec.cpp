@@ -133,10 +133,19 @@ Grid parse_grid(const toml::table& root, const std::string& source) {
     if (ax.n == 0) a.fail("n", "nothing", "a node count (integer >= 2)");
     ax.unit = a.string("unit", "");
     a.finish();
+    try {
+      ax.validate();  // spacing and sizes, refused here with the spec's field
+    } catch (const Error& e) {
+      throw Error(ErrorCode::kInvalidSpec, source + ": field '" + a.path() + "': " + e.what());
+    }
     out.push_back(ax);
   }
   f.finish();
-  return Grid(std::move(out));
+  try {
+    return Grid(std::move(out));
+  } catch (const Error& e) {
+    throw Error(ErrorCode::kInvalidSpec, source + ": field 'grid.axes': " + e.what());
+  }
 }
 
 std::string to_json(const toml::table& t) {
@@ -147,8 +156,19 @@ std::string to_json(const toml::table& t) {
 
 }  // namespace
 
+std::string format_bytes(double bytes) {
+  static const char* const kUnits[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
+  std::size_t u = 0;
+  while (bytes >= 1024 && u + 1 < std::size(kUnits)) bytes /= 1024, ++u;
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(u == 0 ? 0 : 1);
+  s << bytes << " " << kUnits[u];
+  return s.str();
+}
+
 BuildPlan plan_build(const std::string& text, const std::string& source,
-                     const std::vector<std::string>& overrides) {
+                     const std::vector<std::string>& overrides, double max_memory_bytes) {
   toml::table root = parse_toml(text, source);
   for (const auto& o : overrides) apply_override(root, o);
   BuildPlan plan;
@@ -164,6 +184,8 @@ BuildPlan plan_build(const std::string& text, const std::string& source,
   struct Sweep {
     std::string key, name;
     std::vector<double> values;
+    std::vector<bool> integer;  // the value was a TOML integer (kept one for integer fields)
+    std::vector<std::int64_t> ints;
   };
   std::vector<Sweep> sweeps;
   if (const toml::node* n = root.get("sweep")) {
@@ -179,8 +201,30 @@ BuildPlan plan_build(const std::string& text, const std::string& source,
       s.name = f.string("name", s.key);
       if (s.name.empty() || s.name.size() > 32)
         f.fail("name", "\"" + s.name + "\"", "a parameter name of 1 to 32 bytes");
+      // The grid is read once for the whole set (every situation shares it), so a sweep there
+      // would change nothing: refuse it rather than build copies of one table.
+      if (s.key == "grid" || s.key.rfind("grid.", 0) == 0 || s.key.rfind("grid[", 0) == 0)
+        f.fail("key", "\"" + s.key + "\"",
+               "a key outside [grid]: all situations of a set share one grid (build one set per "
+               "grid, or use --set " + s.key + "=...)");
+      for (std::size_t j = 0; j < sweeps.size(); ++j) {
+        if (sweeps[j].key == s.key)
+          f.fail("key", "\"" + s.key + "\"",
+                 "a key no other sweep has (sweep[" + std::to_string(j) +
+                     "] sweeps it already: the situations would repeat)");
+        if (sweeps[j].name == s.name)
+          f.fail("name", "\"" + s.name + "\"",
+                 "a parameter name no other sweep has (sweep[" + std::to_string(j) + "] has it)");
+      }
       s.values = f.numbers("values", {});
       if (s.values.empty()) f.fail("values", "nothing", "a non-empty array of numbers");
+      for (const auto& e : *f.node("values")->as_array()) {
+        s.integer.push_back(e.is_integer());
+        s.ints.push_back(e.is_integer() ? *e.value<std::int64_t>() : 0);
+      }
+      if (s.values.size() > kMaxSituations)
+        f.fail("values", std::to_string(s.values.size()) + " values",
+               "at most " + std::to_string(kMaxSituations) + " situations in a set");
       f.finish();
       sweeps.push_back(std::move(s));
       plan.parameter_names.push_back(sweeps.back().name);
@@ -195,8 +239,19 @@ BuildPlan plan_build(const std::string& text, const std::string& source,
     if (const toml::node* n = root.get("sweep")) n->visit([&](auto&& v) { meta.insert("sweep", v); });
     plan.metadata_json = to_json(meta);
   }
+  // The product of the sweep sizes, checked before it can wrap (2^64 + 4 would read as 4).
   std::size_t total = 1;
-  for (const auto& s : sweeps) total *= s.values.size();
+  for (std::size_t j = 0; j < sweeps.size(); ++j) {
+    const std::size_t m = sweeps[j].values.size();
+    if (total > kMaxSituations / m)
+      throw Error(ErrorCode::kInvalidSpec,
+                  source + ": field 'sweep[" + std::to_string(j) + "].values': found " +
+                      std::to_string(m) + " values after " + std::to_string(total) +
+                      " situations of the sweeps before it, expected at most " +
+                      std::to_string(kMaxSituations) +
+                      " situations in all (the most a .hjt set holds)");
+    total *= m;
+  }
   for (std::size_t k = 0; k < total; ++k) {
     toml::table t = base;
     SituationSpec sit;
@@ -208,14 +263,30 @@ BuildPlan plan_build(const std::string& text, const std::string& source,
     }
     for (std::size_t j = 0; j < sweeps.size(); ++j) {
       const double v = sweeps[j].values[pick[j]];
-      set_path(t, sweeps[j].key, toml::value<double>(v),
-               source + ": sweep[" + std::to_string(j) + "].key");
+      const std::string what = source + ": sweep[" + std::to_string(j) + "].key";
+      if (sweeps[j].integer[pick[j]])
+        set_path(t, sweeps[j].key, toml::value<std::int64_t>(sweeps[j].ints[pick[j]]), what);
+      else
+        set_path(t, sweeps[j].key, toml::value<double>(v), what);
       sit.parameters.push_back(v);
     }
     std::ostringstream s;
     s << t;
     sit.toml = s.str();
     sit.hash = fnv1a64(sit.toml);
+    if (max_memory_bytes > 0) {  // before validate: a solver may evaluate fields on the grid
+      MemoryEstimate m = solver.memory(sit.toml, source, plan.grid);
+      // The build keeps every situation's table (8 B a node) until the set is written.
+      const double kept = static_cast<double>(total) * 8.0 * static_cast<double>(plan.grid.size());
+      m.bytes += kept;
+      if (!(m.bytes <= max_memory_bytes))
+        throw Error(ErrorCode::kInvalidArgument,
+                    source + ": situation " + std::to_string(k + 1) + " of " +
+                        std::to_string(total) + ": the solve needs about " +
+                        format_bytes(m.bytes) + " (" + m.detail + ", and " +
+                        std::to_string(total) + " kept table(s) of 8 B a node), more than " +
+                        "--max-memory " + format_bytes(max_memory_bytes));
+    }
     solver.validate(sit.toml, source);
     plan.situations.push_back(std::move(sit));
   }

@@ -6,7 +6,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <vector>
+
+#include "hjtab/error.hpp"
 
 #include "hjtab/tables/grid.hpp"
 
@@ -91,6 +94,8 @@ class FootTable {
       for (std::size_t j = 0; j < controls; ++j) {
         double y[D];
         foot(x.data(), j, y);
+        for (std::size_t k = 0; k < D; ++k)
+          if (!std::isfinite(y[k])) refuse_foot(x, j, k, y[k]);
         FootEntry<D>& e = entries_[l * controls + j];
         std::array<double, D> t{};
         std::array<std::int64_t, D> lo{}, hi{};
@@ -219,6 +224,17 @@ class FootTable {
   }
 
  private:
+  // A non-finite foot cannot be located on the grid (its cell index would be undefined).
+  [[noreturn]] static void refuse_foot(const std::array<double, D>& x, std::size_t control,
+                                       std::size_t axis, double value) {
+    std::string at = "[";
+    for (std::size_t k = 0; k < D; ++k) at += (k ? ", " : "") + std::to_string(x[k]);
+    throw Error(ErrorCode::kNumerical,
+                "semi-Lagrangian: the foot of x = " + at + "] under control " +
+                    std::to_string(control) + " is " + std::to_string(value) + " on axis " +
+                    std::to_string(axis) + "; the model's dynamics give a non-finite state there");
+  }
+
   bool enabled_ = false;
   std::size_t controls_ = 0;
   std::vector<FootEntry<D>> entries_;

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 
 #include "hjtab/error.hpp"
 #include "hjtab/tables/grid.hpp"
@@ -31,13 +32,21 @@ class GridKernel {
   }
 
   // Corner indices and weights of y. A coordinate beyond a non-periodic axis is clamped when
-  // `clamp`, otherwise the function returns false (y outside the domain) and fills nothing.
+  // `clamp`, otherwise the function returns false (y outside the domain) and fills nothing. A NaN
+  // coordinate gives NaN weights (so the interpolated value is NaN and the caller's check sees
+  // it) on defined corners: a NaN converted to an index would be undefined behaviour.
   bool corners(const double* y, bool clamp, std::size_t* idx, double* w) const {
     std::array<std::size_t, D> i0, i1;
     std::array<double, D> t;
     for (std::size_t k = 0; k < D; ++k) {
       double s = (y[k] - lo_[k]) * inv_h_[k];
       const double n = static_cast<double>(n_[k]);
+      if (std::isnan(s) || (periodic_[k] && std::isinf(s))) {
+        i0[k] = 0;
+        i1[k] = n_[k] > 1 ? 1 : 0;
+        t[k] = std::numeric_limits<double>::quiet_NaN();
+        continue;
+      }
       if (periodic_[k]) {
         s -= n * std::floor(s / n);
         std::size_t i = static_cast<std::size_t>(s);

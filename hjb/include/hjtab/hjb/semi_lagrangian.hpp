@@ -17,6 +17,7 @@
 #include "hjtab/hjb/linear_solve.hpp"
 #include "hjtab/hjb/model.hpp"
 #include "hjtab/hjb/problem.hpp"
+#include "hjtab/nan_aware.hpp"
 #include "hjtab/tables/grid.hpp"
 
 namespace hjtab::hjb {
@@ -41,6 +42,22 @@ std::vector<double> solve_semi_lagrangian(const M& model, const Grid& grid, cons
                                           const SolveObserver& observer = {});
 
 namespace detail {
+
+// No node is NaN: the value a "first NaN node" min-reduction starts from.
+inline constexpr std::size_t kNoNode = std::numeric_limits<std::size_t>::max();
+
+// The refusal of a sweep that produced NaN at `node` (a NaN would read as "no change", so the
+// sweep would look converged): names the sweep, the node and its coordinates.
+[[noreturn]] inline void refuse_nan_sweep(const Grid& grid, std::size_t sweep, std::size_t node) {
+  std::vector<double> x(grid.ndim());
+  grid.node_coordinates(node, x);
+  std::string at = "[";
+  for (std::size_t k = 0; k < x.size(); ++k) at += (k ? ", " : "") + std::to_string(x[k]);
+  throw Error(ErrorCode::kNumerical,
+              "semi-Lagrangian sweep " + std::to_string(sweep) + ": the value at node " +
+                  std::to_string(node) + " (x = " + at +
+                  "]) is NaN; the model's dynamics, costs or penalties give NaN there");
+}
 
 template <Model M>
 class SlSolver {
@@ -93,12 +110,14 @@ class SlSolver {
 
   // One Jacobi Bellman sweep vin -> vout; records the argmin when policy != nullptr. Returns the
   // sup-norm change. The result is independent of the thread count (no reduction on values).
+  // Throws hjtab::Error naming the first node whose new value is NaN (sweep number `count`).
   double sweep(const std::vector<double>& vin, std::vector<double>& vout,
-               std::vector<int>* policy) {
+               std::vector<int>* policy, std::size_t count = 0) {
     const long n = static_cast<long>(n_);
     double change = 0.0;
+    std::size_t first_nan = kNoNode;
     const double* v = vin.data();
-#pragma omp parallel for schedule(static) reduction(max : change)
+#pragma omp parallel for schedule(static) reduction(max : change) reduction(min : first_nan)
     for (long li = 0; li < n; ++li) {
       const std::size_t i = static_cast<std::size_t>(li);
       if (fixed_[i]) {
@@ -110,9 +129,11 @@ class SlSolver {
       const double best = update(i, v, policy ? &arg : nullptr);
       vout[i] = best;
       if (policy) (*policy)[i] = arg;
-      change = std::max(change, std::abs(best - vin[i]));
+      if (std::isnan(best)) first_nan = std::min(first_nan, i);
+      change = std::max(change, step_change(best, vin[i]));
     }
     updates_ += static_cast<double>(n_ - fixed_count_) * static_cast<double>(controls_.size());
+    if (first_nan != kNoNode) refuse_nan_sweep(grid_, count, first_nan);
     return change;
   }
 
@@ -134,9 +155,10 @@ class SlSolver {
     const bool down0 = k & 1u, down1 = (k >> 1) & 1u, down2 = (k >> 2) & 1u;
     double* v = values.data();
     double change = 0.0;
+    std::size_t first_nan = kNoNode;
     for (std::size_t color = 0; color < std::min<std::size_t>(blocks, 2); ++color) {
       const long count = static_cast<long>((blocks - color + 1) / 2);
-#pragma omp parallel for schedule(static, 1) reduction(max : change)
+#pragma omp parallel for schedule(static, 1) reduction(max : change) reduction(min : first_nan)
       for (long lb = 0; lb < count; ++lb) {
         const std::size_t b = color + 2 * static_cast<std::size_t>(lb);
         const std::size_t a0 = n0 * b / blocks, a1 = n0 * (b + 1) / blocks;
@@ -148,7 +170,8 @@ class SlSolver {
               const std::size_t i = i1 + (down2 ? row - 1 - r : r);
               if (fixed_[i]) continue;
               const double best = update_in_place(i, v);
-              change = std::max(change, std::abs(best - v[i]));
+              if (std::isnan(best)) first_nan = std::min(first_nan, i);
+              change = std::max(change, step_change(best, v[i]));
               v[i] = best;
             }
           }
@@ -156,6 +179,7 @@ class SlSolver {
       }
     }
     updates_ += static_cast<double>(n_ - fixed_count_) * static_cast<double>(controls_.size());
+    if (first_nan != kNoNode) refuse_nan_sweep(grid_, k + 1, first_nan);
     return change;
   }
 
@@ -205,6 +229,10 @@ class SlSolver {
   static constexpr double kInf = std::numeric_limits<double>::infinity();
 
   bool clamp() const { return p_.out_of_domain == OutOfDomain::kClamp; }
+  // |new - old|, 0 when both are the same infinity (inf - inf is NaN, but nothing changed).
+  static double step_change(double now, double before) {
+    return now == before ? 0.0 : std::abs(now - before);
+  }
   double discount(std::size_t i) const {
     if (p_.kind == ProblemKind::kMinimumTime) return node_beta_[i];
     return p_.kind == ProblemKind::kDiscounted ? beta_ : 1.0;
@@ -238,7 +266,7 @@ class SlSolver {
       for (std::size_t j = 0; j < nc; ++j) {
         const double val = e[j].exit ? p_.exit_cost : FootTable<D>::interpolate(v, i, e[j]);
         const double q = cc[j] + b * val;
-        if (q < best) best = q, *arg = static_cast<int>(j);
+        if (q < best || std::isnan(q)) best = q, *arg = static_cast<int>(j);  // a NaN sticks
       }
     } else {
       // Near the ends of a translation axis: the table's foot where its corners fit the grid.
@@ -256,7 +284,7 @@ class SlSolver {
           if (!kernel_.interpolate(v, y, !exit, val)) val = p_.exit_cost;
         }
         const double q = cc[j] + b * val;
-        if (q < best) {
+        if (q < best || std::isnan(q)) {  // a NaN control's value sticks (std::min drops it)
           best = q;
           if (arg) *arg = static_cast<int>(j);
         }
@@ -296,7 +324,8 @@ class SlSolver {
     for (std::size_t j = 0; j < nc; ++j) {
       if (e && FootTable<D>::fits(e[j], win)) {
         const double val = e[j].exit ? p_.exit_cost : FootTable<D>::interpolate(v, i, e[j]);
-        best = std::min(best, (a + cc[j] + b * (val - e[j].self * vi)) / (1.0 - b * e[j].self));
+        best = nan_aware_min(best,
+                             (a + cc[j] + b * (val - e[j].self * vi)) / (1.0 - b * e[j].self));
         continue;
       }
       double y[D];
@@ -313,23 +342,30 @@ class SlSolver {
             rest += w[c] * v[idx[c]];
         }
       }
-      best = std::min(best, (a + cc[j] + b * rest) / (1.0 - b * self));
+      best = nan_aware_min(best, (a + cc[j] + b * rest) / (1.0 - b * self));
     }
     return best;
   }
 
-  // min_j q(j) in four independent chains, so the compares do not serialise the loop.
+  // min_j q(j) in four independent chains, so the compares do not serialise the loop; NaN when
+  // any q(j) is NaN (std::min would drop it), flagged on the side to keep the chains branch-free.
   template <class Q>
   static double min_over(std::size_t nc, Q&& q) {
     double m0 = kInf, m1 = kInf, m2 = kInf, m3 = kInf;
+    bool nan = false;
+    auto take = [&nan](double& m, double x) {
+      nan |= std::isnan(x);
+      m = std::min(m, x);
+    };
     std::size_t j = 0;
     for (; j + 4 <= nc; j += 4) {
-      m0 = std::min(m0, q(j));
-      m1 = std::min(m1, q(j + 1));
-      m2 = std::min(m2, q(j + 2));
-      m3 = std::min(m3, q(j + 3));
+      take(m0, q(j));
+      take(m1, q(j + 1));
+      take(m2, q(j + 2));
+      take(m3, q(j + 3));
     }
-    for (; j < nc; ++j) m0 = std::min(m0, q(j));
+    for (; j < nc; ++j) take(m0, q(j));
+    if (nan) return std::numeric_limits<double>::quiet_NaN();
     return std::min(std::min(m0, m1), std::min(m2, m3));
   }
 
@@ -444,7 +480,7 @@ std::vector<double> solve_semi_lagrangian(const M& model, const Grid& grid, cons
   const bool gauss_seidel = options.gauss_seidel && s.gauss_seidel_ready();
   auto value_sweep = [&] {
     if (gauss_seidel) return s.gauss_seidel_sweep(v, summary.iterations);
-    const double change = s.sweep(v, next, nullptr);
+    const double change = s.sweep(v, next, nullptr, summary.iterations + 1);
     v.swap(next);
     return change;
   };
@@ -456,7 +492,7 @@ std::vector<double> solve_semi_lagrangian(const M& model, const Grid& grid, cons
   if (problem.kind == ProblemKind::kFiniteHorizon) {
     summary.scheme = "backward_march";
     for (std::size_t k = 0; k < s.steps(); ++k) {
-      record(s.sweep(v, next, nullptr));
+      record(s.sweep(v, next, nullptr, summary.iterations + 1));
       v.swap(next);
     }
     summary.termination = "horizon";
@@ -480,7 +516,7 @@ std::vector<double> solve_semi_lagrangian(const M& model, const Grid& grid, cons
       record(value_sweep());
     std::vector<int> policy(v.size(), 0), previous;
     while (summary.iterations < options.max_iterations) {
-      const double change = s.sweep(v, next, &policy);
+      const double change = s.sweep(v, next, &policy, summary.iterations + 1);
       v.swap(next);
       record(change);
       if (change < options.tolerance) {

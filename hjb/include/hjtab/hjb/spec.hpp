@@ -10,6 +10,9 @@
 
 namespace hjtab::hjb {
 
+// The most situations a set may hold: the .hjt reader's limit (runtime/src/open.cpp).
+inline constexpr std::size_t kMaxSituations = std::size_t{1} << 24;
+
 // One typified situation: its sweep parameters and its complete spec (TOML text, sweeps applied).
 struct SituationSpec {
   std::vector<double> parameters;
@@ -31,8 +34,13 @@ struct BuildPlan {
 // strings; `a.b[1]` indexes an array), expands the sweeps, and validates every situation with
 // its solver. Throws hjtab::Error (kInvalidSpec) naming the source, the field, the value found
 // and what is allowed.
+// max_memory_bytes > 0: every situation's estimated peak memory (its solve plus the tables the
+// set keeps) is checked against it before anything is solved or allocated (kInvalidArgument).
 BuildPlan plan_build(const std::string& text, const std::string& source,
-                     const std::vector<std::string>& overrides = {});
+                     const std::vector<std::string>& overrides = {}, double max_memory_bytes = 0);
+
+// "8.0 TiB", "23.4 GiB", "512 B": a byte count for messages.
+std::string format_bytes(double bytes);
 
 // Solves situation k of the plan. The Table's metadata_json holds the solve summary.
 Table solve_situation(const BuildPlan& plan, std::size_t k, const SolveObserver& observer = {});
@@ -48,13 +56,22 @@ double set_outside_slope(const BuildPlan& plan, const std::vector<std::string>& 
 // and the situation's parameters by name.
 void stamp_situation(const BuildPlan& plan, std::size_t k, Table& table);
 
-// Solver registry for `solver = "NAME"`. A solver validates and solves one situation's TOML text.
+// A solve's estimated peak memory and what it is made of, e.g. "grid 1e+12 nodes x 97 B".
+struct MemoryEstimate {
+  double bytes = 0.0;
+  std::string detail;
+};
+
+// Solver registry for `solver = "NAME"`. A solver validates and solves one situation's TOML text,
+// and estimates its memory from the text and the grid alone (no allocation proportional to it).
 // The built-in list (src/spec/solvers.cpp) is the hook a new solver adds its line to.
 struct SolverEntry {
   const char* name;
   void (*validate)(const std::string& situation_toml, const std::string& source);
   Table (*solve)(const std::string& situation_toml, const std::string& source, const Grid& grid,
                  const SolveObserver& observer);
+  MemoryEstimate (*memory)(const std::string& situation_toml, const std::string& source,
+                           const Grid& grid);
 };
 const SolverEntry& find_solver(const std::string& name, const std::string& source);
 

@@ -108,7 +108,8 @@ class SlabSl {
     const std::size_t off = l_.halo * l_.slab;
     const double* v = vin.data();
     double change = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : change)
+    std::size_t first_nan = kNoNode;
+#pragma omp parallel for schedule(static) reduction(max : change) reduction(min : first_nan)
     for (long li = 0; li < n; ++li) {
       const std::size_t i = static_cast<std::size_t>(li);
       if (fixed_[i]) {
@@ -121,13 +122,26 @@ class SlabSl {
         double y[D];
         foot(x, controls_[j].data(), y);
         double val;
-        if (!interpolate(v, y, val)) val = p_.exit_cost;
+        if (unlocatable(y))  // as GridKernel: NaN, never a cell index from a NaN
+          val = std::numeric_limits<double>::quiet_NaN();
+        else if (!interpolate(v, y, val))
+          val = p_.exit_cost;
         const double q = cost(i, j) + discount(i) * val;
-        if (q < best) best = q;
+        if (q < best || std::isnan(q)) best = q;  // a NaN sticks (std::min would drop it)
       }
       vout[off + i] = best;
-      change = std::max(change, std::abs(best - vin[off + i]));
+      if (std::isnan(best)) first_nan = std::min(first_nan, i);
+      change = std::max(change, best == vin[off + i] ? 0.0 : std::abs(best - vin[off + i]));
     }
+    // Every rank learns of a NaN anywhere (and its lowest global node), so all refuse together.
+    const double nan_ranks = comm_.sum(first_nan == kNoNode ? 0.0 : 1.0);
+    if (nan_ranks > 0) {
+      const double mine = first_nan == kNoNode
+                              ? -static_cast<double>(grid_.size())
+                              : -static_cast<double>(l_.begin * l_.slab + first_nan);
+      refuse_nan_sweep(grid_, sweeps_ + 1, static_cast<std::size_t>(-comm_.max(mine)));
+    }
+    ++sweeps_;
     return comm_.max(change);
   }
 
@@ -152,6 +166,14 @@ class SlabSl {
     for (std::size_t k = 0; k < D; ++k) z[k] = x[k] + h_ * k1[k];
     model_.dynamics(z, u, k2);
     for (std::size_t k = 0; k < D; ++k) y[k] = x[k] + 0.5 * h_ * (k1[k] + k2[k]);
+  }
+
+  // A foot no cell holds: a NaN coordinate, or an infinite one on a periodic axis.
+  bool unlocatable(const double* y) const {
+    bool bad = false;
+    for (std::size_t k = 0; k < D; ++k)
+      bad |= std::isnan(y[k]) || (periodic_[k] && std::isinf(y[k]));
+    return bad;
   }
 
   // GridKernel::corners per axis (global cell indices), false when outside and not clamped.
@@ -313,6 +335,7 @@ class SlabSl {
   SolverOptions o_;
   SlabComm& comm_;
   SlabLayout l_;
+  std::size_t sweeps_ = 0;  // sweeps done, for messages
   std::array<double, D> lo_{}, inv_h_{};
   std::array<std::size_t, D> n_{}, stride_{};
   std::array<bool, D> periodic_{};

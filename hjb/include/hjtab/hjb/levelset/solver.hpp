@@ -110,6 +110,11 @@ class Engine : private ::hjtab::detail::LineDispatch<Engine<Kernel, R, D>, R> {
       k_.alpha(x.data(), idx.data(), a.data());
       double local = 0.0;
       for (std::size_t d = 0; d < D; ++d) {
+        // std::max would drop a NaN bound, and the CFL step would then ignore this node.
+        if (std::isnan(static_cast<double>(a[d])))
+          throw Error(ErrorCode::kNumerical,
+                      "levelset: the model's dissipation bound |dH/dp_" + std::to_string(d) +
+                          "| at node " + std::to_string(f) + " is NaN");
         alpha_[d] = std::max(alpha_[d], a[d]);
         local += static_cast<double>(a[d]) / static_cast<double>(dx_[d]);
       }
@@ -316,6 +321,12 @@ LevelSetResult solve(const Model& model, const LevelSetProblem& prob, const Leve
   auto keep = [&]() {
     while (next < res.times.size() && res.times[next] <= tau + 1e-12 * (1.0 + tau)) {
       const std::vector<R>& phi = engine.phi();
+      // A NaN node compares false: it would count as neither reached nor negative, silently.
+      for (std::size_t i = 0; i < phi.size(); ++i)
+        if (std::isnan(static_cast<double>(phi[i])))
+          throw Error(ErrorCode::kNumerical, "levelset: the value at node " + std::to_string(i) +
+                                                 " is NaN at t = " + std::to_string(tau) +
+                                                 " (after " + std::to_string(steps) + " steps)");
       std::copy(phi.begin(), phi.end(), res.values[next].begin());
       ++next;
     }

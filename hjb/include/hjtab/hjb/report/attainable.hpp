@@ -13,6 +13,7 @@
 
 #include "hjtab/hjb/model_params.hpp"
 #include "hjtab/error.hpp"
+#include "hjtab/nan_aware.hpp"
 #include "hjtab/hjb/cloud.hpp"
 #include "hjtab/hjb/report/hausdorff.hpp"
 
@@ -94,13 +95,18 @@ double alphabet_eps(const M& model, const std::vector<double>& x0,
   for (std::size_t p = 0; p < probe.size() / m; ++p) {
     double f[n];
     model.dynamics(x0.data(), &probe[p * m], f);
+    for (std::size_t k = 0; k < n; ++k)
+      if (std::isnan(f[k]))
+        throw Error(ErrorCode::kNumerical,
+                    "attainable study: the model's dynamics give NaN for probe control " +
+                        std::to_string(p) + ", state " + std::to_string(k));
     double best = INFINITY;
     for (std::size_t i = 0; i < fa.size() / n; ++i) {
       double d2 = 0;
       for (std::size_t k = 0; k < n; ++k) d2 += (f[k] - fa[i * n + k]) * (f[k] - fa[i * n + k]);
-      best = std::min(best, d2);
+      best = nan_aware_min(best, d2);  // a NaN alphabet derivative must not vanish from eps
     }
-    worst = std::max(worst, best);
+    worst = nan_aware_max(worst, best);
   }
   return std::sqrt(worst);
 }
