@@ -4,7 +4,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -53,19 +55,47 @@ struct Progress {
   }
 };
 
-void build(const BuildArgs& a) {
+// Physical memory: the default --max-memory (a solve beyond it would swap or be killed).
+double physical_memory() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
+}
+
+// "24G", "1.5TiB", "512M", "1e9" (bytes): binary units, an optional "iB" / "B".
+double parse_memory(const std::string& text) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  std::string unit = text.substr(used);
+  for (char& c : unit) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  if (unit.size() > 1 && unit.back() == 'B') unit.pop_back();
+  if (unit.size() > 1 && unit.back() == 'I') unit.pop_back();
+  const std::string units = "BKMGTP";
+  const auto u = unit.empty() ? 0 : units.find(unit);
+  if (used == 0 || unit.size() > 1 || u == std::string::npos || !(v > 0) || !std::isfinite(v))
+    throw Error(ErrorCode::kInvalidArgument,
+                "--max-memory '" + text + "': expected a size > 0 such as 24G, 512M or 1.5T");
+  return v * std::pow(1024.0, static_cast<double>(u));
+}
+
+void build(const BuildArgs& a, double max_memory) {
   if (a.threads < 0) throw Error(ErrorCode::kInvalidArgument, "--threads must be >= 1");
   if (a.threads > 0) omp_set_num_threads(a.threads);
 #if HJTAB_HAVE_MPI
   if (distributed::launched_by_mpirun() && build_mpi(a)) return;
 #endif
   if (a.decompose) {  // one process: the slab drivers with the periodic halo wrapping onto itself
-    const hjb::BuildPlan plan = hjb::plan_build(read_text(a.spec), a.spec, a.overrides);
+    const hjb::BuildPlan plan =
+        hjb::plan_build(read_text(a.spec), a.spec, a.overrides, max_memory);
     hjb::SerialSlabComm comm;
     build_decomposed(a, plan, comm, open_serial_slab_file);
     return;
   }
-  const hjb::BuildPlan plan = hjb::plan_build(read_text(a.spec), a.spec, a.overrides);
+  const hjb::BuildPlan plan = hjb::plan_build(read_text(a.spec), a.spec, a.overrides, max_memory);
   prepare_parts(a);
   Progress progress;
   progress.tty = isatty(fileno(stderr));
@@ -113,7 +143,15 @@ void register_build(CLI::App& app, Action& action) {
   cmd->add_flag("--float32", a->float32, "store float32 values");
   cmd->add_flag("--decompose", a->decompose,
                 "split each situation's grid into slabs across the MPI ranks (docs/cluster.md)");
-  cmd->callback([&action, a] { action = [a] { build(*a); }; });
+  auto memory = std::make_shared<std::string>();
+  cmd->add_option("--max-memory", *memory,
+                  "refuse a build whose estimated memory exceeds this (e.g. 24G; default: the "
+                  "machine's physical memory)");
+  cmd->callback([&action, a, memory] {
+    action = [a, memory] {
+      build(*a, memory->empty() ? physical_memory() : parse_memory(*memory));
+    };
+  });
 }
 
 const CommandRegistrar registrar{"build", register_build};
