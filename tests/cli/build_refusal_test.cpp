@@ -123,7 +123,8 @@ TEST_CASE("build refuses nan, degenerate spacing and bad sweeps before solving",
   CHECK_THAT(grid.r.out, Catch::Contains("field 'sweep[0].key': found \"grid.axes[0].n\""));
   CHECK(!grid.output_exists);
 
-  // 20 x 5581 x 8681 x ... values: refused at the third sweep, before the product wraps.
+  // 20 x 5581 x 8681 x 49477 x 384773 = 2^64 + 4 (it wrapped to 4 situations and exited 0):
+  // refused at the third sweep, before the product can wrap.
   auto values = [](std::size_t n) {
     std::string s = "[";
     for (std::size_t i = 0; i < n; ++i) s += (i ? ", " : "") + std::to_string(i + 1) + ".0";
@@ -133,7 +134,10 @@ TEST_CASE("build refuses nan, degenerate spacing and bad sweeps before solving",
       dir, spec(kSmall, "[[sweep]]\nkey = \"model.vmax\"\nvalues = " + values(20) +
                             "\n[[sweep]]\nkey = \"problem.target.radius\"\nvalues = " +
                             values(5581) + "\n[[sweep]]\nkey = \"problem.exit_cost\"\nvalues = " +
-                            values(8681) + "\n"));
+                            values(8681) + "\n[[sweep]]\nkey = \"problem.time_cap\"\nvalues = " +
+                            values(49477) +
+                            "\n[[sweep]]\nkey = \"solver_options.tolerance\"\nvalues = " +
+                            values(384773) + "\n"));
   CHECK(many.r.exit_code != 0);
   CHECK_THAT(many.r.out, Catch::Contains("field 'sweep[2].values': found 8681 values after "
                                          "111620 situations"));

@@ -116,8 +116,11 @@ TEST_CASE("sweep products beyond the situation limit are refused without wrappin
     for (std::size_t i = 0; i < n; ++i) s += (i ? ", " : "") + std::to_string(i + 1) + ".0";
     return s + "]";
   };
-  std::string sweeps = sweep("model.vmax", values(20)) + sweep("model.current[0]", values(5581)) +
-                       sweep("model.current[1]", values(8681));
+  const std::string sweeps = sweep("model.vmax", values(20)) +
+                             sweep("problem.target.radius", values(5581)) +
+                             sweep("problem.exit_cost", values(8681)) +
+                             sweep("problem.time_cap", values(49477)) +
+                             sweep("solver_options.tolerance", values(384773));
   CHECK_THROWS_WITH(plan_build(spec(kAxes, sweeps), "s.toml"),
                     "s.toml: field 'sweep[2].values': found 8681 values after 111620 situations "
                     "of the sweeps before it, expected at most 16777216 situations in all (the "

@@ -222,9 +222,6 @@ BuildPlan plan_build(const std::string& text, const std::string& source,
         s.integer.push_back(e.is_integer());
         s.ints.push_back(e.is_integer() ? *e.value<std::int64_t>() : 0);
       }
-      if (s.values.size() > kMaxSituations)
-        f.fail("values", std::to_string(s.values.size()) + " values",
-               "at most " + std::to_string(kMaxSituations) + " situations in a set");
       f.finish();
       sweeps.push_back(std::move(s));
       plan.parameter_names.push_back(sweeps.back().name);
