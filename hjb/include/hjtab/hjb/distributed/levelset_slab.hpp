@@ -52,6 +52,7 @@ class SlabEngine : private ::hjtab::detail::LineDispatch<SlabEngine<Kernel, D>, 
                               bc_[0] == Boundary::kPeriodic);
     hjb::set_halo(l_, kStencilHalo, "levelset");
     own_ = l_.owned() * l_.slab;
+    grid_size_ = g.size();
     first_ = l_.begin * l_.slab;
     off_ = l_.halo * l_.slab;
     for (std::size_t a = 0; a < D; ++a) {
@@ -134,16 +135,23 @@ class SlabEngine : private ::hjtab::detail::LineDispatch<SlabEngine<Kernel, D>, 
     double worst = 0.0;
     std::array<std::size_t, D> idx{};
     std::array<R, D> x{}, a{};
+    std::size_t nan_node = grid_size_;
     for (std::size_t f = 0; f < own_; ++f) {
       locate(f, idx.data(), x.data());
       k_.alpha(x.data(), idx.data(), a.data());
       double local = 0.0;
       for (std::size_t d = 0; d < D; ++d) {
+        if (std::isnan(a[d]) && nan_node == grid_size_) nan_node = first_ + f;
         alpha_[d] = std::max(alpha_[d], a[d]);
         local += static_cast<double>(a[d]) / static_cast<double>(dx_[d]);
       }
       worst = std::max(worst, local);
     }
+    // std::max drops a NaN bound; every rank learns of one anywhere and refuses together.
+    const std::size_t first_nan = hjb::lowest_node(comm_, nan_node, grid_size_);
+    if (first_nan != grid_size_)
+      throw Error(ErrorCode::kNumerical, "levelset: the model's dissipation bound |dH/dp| at node " +
+                                             std::to_string(first_nan) + " is NaN");
     for (std::size_t d = 0; d < D; ++d) alpha_[d] = comm_.max(alpha_[d]);
     worst = comm_.max(worst);
     if (opt_.dissipation == Dissipation::kGlobal) {
@@ -312,7 +320,7 @@ class SlabEngine : private ::hjtab::detail::LineDispatch<SlabEngine<Kernel, D>, 
   hjb::SlabComm& comm_;
   hjb::SlabLayout l_;
   int threads_ = 1;
-  std::size_t own_ = 0, first_ = 0, off_ = 0, scratch_size_ = 0;
+  std::size_t own_ = 0, first_ = 0, off_ = 0, scratch_size_ = 0, grid_size_ = 0;
   std::array<std::size_t, D> n_{}, stride_{};
   std::array<R, D> dx_{}, alpha_{};
   std::array<std::vector<R>, D> xs_, dl_, dr_;
@@ -375,6 +383,16 @@ LevelSetResult solve_levelset_slab(const Model& model, const LevelSetProblem& pr
   res.grid = prob.grid;
   res.times = {times.back()};
   const double* phi = engine.owned_phi();
+  {  // A NaN node compares false: it would count as neither reached nor negative, silently.
+    std::size_t mine = prob.grid.size();
+    for (std::size_t i = 0; i < n && mine == prob.grid.size(); ++i)
+      if (std::isnan(phi[i])) mine = engine.layout().begin * engine.layout().slab + i;
+    const std::size_t first = hjb::lowest_node(comm, mine, prob.grid.size());
+    if (first != prob.grid.size())
+      throw Error(ErrorCode::kNumerical, "levelset: the value at node " + std::to_string(first) +
+                                             " is NaN at t = " + std::to_string(tau) + " (after " +
+                                             std::to_string(steps) + " steps)");
+  }
   double lowest = std::numeric_limits<double>::infinity(), negative = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     lowest = std::min(lowest, phi[i]);

@@ -134,13 +134,10 @@ class SlabSl {
       change = std::max(change, best == vin[off + i] ? 0.0 : std::abs(best - vin[off + i]));
     }
     // Every rank learns of a NaN anywhere (and its lowest global node), so all refuse together.
-    const double nan_ranks = comm_.sum(first_nan == kNoNode ? 0.0 : 1.0);
-    if (nan_ranks > 0) {
-      const double mine = first_nan == kNoNode
-                              ? -static_cast<double>(grid_.size())
-                              : -static_cast<double>(l_.begin * l_.slab + first_nan);
-      refuse_nan_sweep(grid_, sweeps_ + 1, static_cast<std::size_t>(-comm_.max(mine)));
-    }
+    const std::size_t none = grid_.size();
+    const std::size_t nan_node = lowest_node(
+        comm_, first_nan == kNoNode ? none : l_.begin * l_.slab + first_nan, none);
+    if (nan_node != none) refuse_nan_sweep(grid_, sweeps_ + 1, nan_node);
     ++sweeps_;
     return comm_.max(change);
   }

@@ -66,6 +66,13 @@ class SlabFile {
 };
 
 // One process: the periodic halo wraps onto the rank's own slabs.
+// The lowest of the ranks' node indices (`none` where a rank has none): every rank gets it, so a
+// refusal is collective and no rank waits in a later reduction for one that threw.
+inline std::size_t lowest_node(SlabComm& comm, std::size_t mine, std::size_t none) {
+  if (comm.sum(mine == none ? 0.0 : 1.0) == 0.0) return none;
+  return static_cast<std::size_t>(-comm.max(-static_cast<double>(mine)));
+}
+
 class SerialSlabComm final : public SlabComm {
  public:
   int rank() const override { return 0; }
