@@ -89,8 +89,7 @@ void build(const BuildArgs& a, double max_memory) {
   if (distributed::launched_by_mpirun() && build_mpi(a)) return;
 #endif
   if (a.decompose) {  // one process: the slab drivers with the periodic halo wrapping onto itself
-    const hjb::BuildPlan plan =
-        hjb::plan_build(read_text(a.spec), a.spec, a.overrides, max_memory);
+    const hjb::BuildPlan plan = hjb::plan_build(read_text(a.spec), a.spec, a.overrides, max_memory);
     hjb::SerialSlabComm comm;
     build_decomposed(a, plan, comm, open_serial_slab_file);
     return;

@@ -141,9 +141,9 @@ void verify(const Grid& grid, std::span<const double> v, Encoded& e) {
   if (nan_at != MaxAbsError::kNone)
     throw Error(ErrorCode::kNumerical,
                 std::string("codec ") + codec_name(e.codec) + ": " + node_name(grid, nan_at) +
-                    (std::isnan(v[nan_at]) ? " holds NaN in the table itself"
-                                           : " decodes to NaN (the table holds " +
-                                                 std::to_string(v[nan_at]) + ")") +
+                    (std::isnan(v[nan_at])
+                         ? " holds NaN in the table itself"
+                         : " decodes to NaN (the table holds " + std::to_string(v[nan_at]) + ")") +
                     "; refusing this encoding");
   if (!(e.max_error <= e.tolerance))
     throw Error(ErrorCode::kNumerical, std::string("codec ") + codec_name(e.codec) +

@@ -151,17 +151,17 @@ std::vector<unsigned char> build_cloud_section(const void* model, TrajectoryFn f
     // A NaN endpoint or cost would be served by the runtime as a reachable state: refuse it here.
     for (std::size_t i = 0; i < ends.size(); ++i)
       if (!std::isfinite(ends[i]))
-        non_finite("cloud " + std::to_string(c) + ": endpoint of sequence " + std::to_string(i % P) +
-            ", state " + std::to_string(i / P) + " is " + std::to_string(ends[i]) +
-            " (the model's dynamics gave a non-finite state)");
+        non_finite("cloud " + std::to_string(c) + ": endpoint of sequence " +
+                   std::to_string(i % P) + ", state " + std::to_string(i / P) + " is " +
+                   std::to_string(ends[i]) + " (the model's dynamics gave a non-finite state)");
     for (std::size_t j = 0; j < P; ++j)
       if (!std::isfinite(cost[j]))
-        non_finite("cloud " + std::to_string(c) + ": cost of sequence " + std::to_string(j) + " is " +
-            std::to_string(cost[j]));
+        non_finite("cloud " + std::to_string(c) + ": cost of sequence " + std::to_string(j) +
+                   " is " + std::to_string(cost[j]));
     for (std::size_t i = 0; i < paths.size(); ++i)
       if (!std::isfinite(paths[i]))
         non_finite("cloud " + std::to_string(c) + ": RAS path entry " + std::to_string(i) + " is " +
-            std::to_string(paths[i]));
+                   std::to_string(paths[i]));
     put(out, ends.data(), ends.size());
     put(out, cost.data(), cost.size());
     put(out, seq.data(), seq.size());

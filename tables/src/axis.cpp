@@ -32,10 +32,10 @@ void Axis::validate() const {
     std::ostringstream s;
     s << "spacing (hi - lo) / " << (periodic ? "n" : "(n - 1)") << " = (" << hi << " - " << lo
       << ") / " << (periodic ? n : n - 1) << " = " << h << " is "
-      << (h == 0      ? "zero"
-          : std::isinf(h) ? "infinite"
+      << (h == 0              ? "zero"
+          : std::isinf(h)     ? "infinite"
           : !std::isnormal(h) ? "denormal"
-                            : "below the resolution of doubles at lo and hi")
+                              : "below the resolution of doubles at lo and hi")
       << ", expected a finite normal spacing that keeps neighbouring nodes distinct";
     fail(s.str());
   }

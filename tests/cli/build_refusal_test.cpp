@@ -17,7 +17,8 @@ std::string spec(const std::string& axes, const std::string& extra = "") {
 [model]
 name = "integrator2d"
 [grid]
-axes = [ )" + axes + R"( ]
+axes = [ )" +
+         axes + R"( ]
 [problem]
 kind = "minimum_time"
 target = { center = [0.0, 0.0], radius = 0.25 }
@@ -42,11 +43,11 @@ Refusal build(const TempDir& dir, const std::string& text, const std::string& fl
   const auto out = dir / "out.hjt";
   const auto t0 = std::chrono::steady_clock::now();
   Refusal f;
-  f.r = run_command(cli() + " build " + (dir / "s.toml").string() + " -o " + out.string() +
-                    " -q " + flags);
+  f.r = run_command(cli() + " build " + (dir / "s.toml").string() + " -o " + out.string() + " -q " +
+                    flags);
   f.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  f.output_exists = std::filesystem::exists(out) ||
-                    std::filesystem::exists(out.string() + ".parts");
+  f.output_exists =
+      std::filesystem::exists(out) || std::filesystem::exists(out.string() + ".parts");
   return f;
 }
 
@@ -77,7 +78,8 @@ TEST_CASE("build refuses a solve larger than --max-memory before allocating",
   CHECK_THAT(d.r.out, Catch::Contains("more than --max-memory "));
   CHECK(!d.output_exists);
   // 1e9 x 1e9 control samples.
-  const Refusal c = build(dir, spec(kSmall), "--set 'solver_options.controls=[1000000000, 1000000000]'");
+  const Refusal c =
+      build(dir, spec(kSmall), "--set 'solver_options.controls=[1000000000, 1000000000]'");
   CHECK(c.r.exit_code != 0);
   CHECK_THAT(c.r.out, Catch::Contains("1e+18 controls x ") && !Catch::Contains("bad_alloc"));
   CHECK(!c.output_exists);
@@ -110,8 +112,9 @@ TEST_CASE("build refuses nan, degenerate spacing and bad sweeps before solving",
   CHECK(!inf.output_exists);
 
   const Refusal twice =
-      build(dir, spec(kSmall, "[[sweep]]\nkey = \"model.vmax\"\nvalues = [1.0, 2.0]\n"
-                              "[[sweep]]\nkey = \"model.vmax\"\nname = \"v2\"\nvalues = [3.0]\n"));
+      build(dir, spec(kSmall,
+                      "[[sweep]]\nkey = \"model.vmax\"\nvalues = [1.0, 2.0]\n"
+                      "[[sweep]]\nkey = \"model.vmax\"\nname = \"v2\"\nvalues = [3.0]\n"));
   CHECK(twice.r.exit_code != 0);
   CHECK_THAT(twice.r.out, Catch::Contains("field 'sweep[1].key': found \"model.vmax\", expected "
                                           "a key no other sweep has"));
@@ -131,13 +134,13 @@ TEST_CASE("build refuses nan, degenerate spacing and bad sweeps before solving",
     return s + "]";
   };
   const Refusal many = build(
-      dir, spec(kSmall, "[[sweep]]\nkey = \"model.vmax\"\nvalues = " + values(20) +
-                            "\n[[sweep]]\nkey = \"problem.target.radius\"\nvalues = " +
-                            values(5581) + "\n[[sweep]]\nkey = \"problem.exit_cost\"\nvalues = " +
-                            values(8681) + "\n[[sweep]]\nkey = \"problem.time_cap\"\nvalues = " +
-                            values(49477) +
-                            "\n[[sweep]]\nkey = \"solver_options.tolerance\"\nvalues = " +
-                            values(384773) + "\n"));
+      dir, spec(kSmall,
+                "[[sweep]]\nkey = \"model.vmax\"\nvalues = " + values(20) +
+                    "\n[[sweep]]\nkey = \"problem.target.radius\"\nvalues = " + values(5581) +
+                    "\n[[sweep]]\nkey = \"problem.exit_cost\"\nvalues = " + values(8681) +
+                    "\n[[sweep]]\nkey = \"problem.time_cap\"\nvalues = " + values(49477) +
+                    "\n[[sweep]]\nkey = \"solver_options.tolerance\"\nvalues = " + values(384773) +
+                    "\n"));
   CHECK(many.r.exit_code != 0);
   CHECK_THAT(many.r.out, Catch::Contains("field 'sweep[2].values': found 8681 values after "
                                          "111620 situations"));

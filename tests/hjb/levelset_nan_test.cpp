@@ -64,9 +64,9 @@ TEST_CASE("levelset refuses a NaN dissipation bound before marching", "[hjb][lev
 }
 
 TEST_CASE("levelset refuses a NaN value instead of storing it", "[hjb][levelset][nan]") {
-  CHECK_THROWS_WITH(solve_levelset(NanExpansion<false>{}, problem(), options()),
-                    Contains("levelset: the value at node ") &&
-                        Contains(" is NaN at t = 0.200000"));
+  CHECK_THROWS_WITH(
+      solve_levelset(NanExpansion<false>{}, problem(), options()),
+      Contains("levelset: the value at node ") && Contains(" is NaN at t = 0.200000"));
 }
 
 TEST_CASE("the slab level-set driver refuses NaN on every rank together",
@@ -74,7 +74,7 @@ TEST_CASE("the slab level-set driver refuses NaN on every rank together",
   hjb::SerialSlabComm comm;
   CHECK_THROWS_WITH(solve_levelset_slab(NanExpansion<true>{}, problem(), options(), comm),
                     "levelset: the model's dissipation bound |dH/dp| at node 336 is NaN");
-  CHECK_THROWS_WITH(solve_levelset_slab(NanExpansion<false>{}, problem(), options(), comm),
-                    Contains("levelset: the value at node ") &&
-                        Contains(" is NaN at t = 0.200000"));
+  CHECK_THROWS_WITH(
+      solve_levelset_slab(NanExpansion<false>{}, problem(), options(), comm),
+      Contains("levelset: the value at node ") && Contains(" is NaN at t = 0.200000"));
 }

@@ -78,16 +78,16 @@ const char* kPatchNode = "the value at node 96 (x = [0.600000, 0.600000]) is NaN
 
 TEST_CASE("value iteration refuses a NaN value instead of converging", "[hjb][nan]") {
   SolveSummary s;
-  CHECK_THROWS_WITH(solve_semi_lagrangian(NanPatch{}, square(), disk(),
-                                          options(Scheme::kValueIteration), s),
-                    Contains("semi-Lagrangian sweep 1: ") && Contains(kPatchNode));
+  CHECK_THROWS_WITH(
+      solve_semi_lagrangian(NanPatch{}, square(), disk(), options(Scheme::kValueIteration), s),
+      Contains("semi-Lagrangian sweep 1: ") && Contains(kPatchNode));
 }
 
 TEST_CASE("policy iteration refuses a NaN value instead of converging", "[hjb][nan]") {
   SolveSummary s;
-  CHECK_THROWS_WITH(solve_semi_lagrangian(NanPatch{}, square(), disk(),
-                                          options(Scheme::kPolicyIteration), s),
-                    Contains("semi-Lagrangian sweep 1: ") && Contains(kPatchNode));
+  CHECK_THROWS_WITH(
+      solve_semi_lagrangian(NanPatch{}, square(), disk(), options(Scheme::kPolicyIteration), s),
+      Contains("semi-Lagrangian sweep 1: ") && Contains(kPatchNode));
 }
 
 TEST_CASE("a finite-horizon march refuses a NaN value", "[hjb][nan]") {
@@ -96,9 +96,9 @@ TEST_CASE("a finite-horizon march refuses a NaN value", "[hjb][nan]") {
   p.horizon = 0.5;
   p.q_terminal = {1.0, 1.0};
   SolveSummary s;
-  CHECK_THROWS_WITH(solve_semi_lagrangian(NanPatch{}, square(), p,
-                                          options(Scheme::kValueIteration), s),
-                    Contains("semi-Lagrangian sweep 1: ") && Contains(kPatchNode));
+  CHECK_THROWS_WITH(
+      solve_semi_lagrangian(NanPatch{}, square(), p, options(Scheme::kValueIteration), s),
+      Contains("semi-Lagrangian sweep 1: ") && Contains(kPatchNode));
 }
 
 TEST_CASE("the decomposed sweep refuses a NaN value on every rank", "[hjb][nan]") {
@@ -108,6 +108,22 @@ TEST_CASE("the decomposed sweep refuses a NaN value on every rank", "[hjb][nan]"
   SolveSummary s;
   CHECK_THROWS_WITH(solve_semi_lagrangian_slab(NanPatch{}, square(), disk(), o, comm, s),
                     Contains("semi-Lagrangian sweep 1: ") && Contains(kPatchNode));
+}
+
+// Declares translation axes but is NaN on x > 0.55 (a broken contract): the foot table, built at
+// x = -1, is clean, so only the per-node feet of nodes near the grid's ends meet the NaN, in the
+// in-place Gauss-Seidel sweep.
+struct NanEdges : NanPatch {
+  static constexpr std::array<bool, 2> kTranslationAxes{true, true};
+};
+
+TEST_CASE("a Gauss-Seidel sweep refuses a NaN value instead of converging", "[hjb][nan]") {
+  SolverOptions o = options(Scheme::kValueIteration);
+  REQUIRE(o.gauss_seidel);
+  SolveSummary s;
+  CHECK_THROWS_WITH(solve_semi_lagrangian(NanEdges{}, square(), disk(), o, s),
+                    Contains("semi-Lagrangian sweep 1: the value at node ") &&
+                        Contains(") is NaN; the model's dynamics, costs or penalties give NaN"));
 }
 
 TEST_CASE("a NaN foot in the precomputed foot table is refused before the first sweep",
@@ -127,12 +143,12 @@ TEST_CASE("error measures refuse NaN errors and name the node or point", "[hjb][
   for (std::size_t i = 0; i < g.size(); ++i) raw[i] = decoded[i] = 0.01 * static_cast<double>(i);
   decoded[17] = kNan;
   const auto pts = report::random_points(g, 20, 1);
-  CHECK_THROWS_WITH(report::compression_study(g, raw, decoded, pts),
-                    Contains("compression study: the error at node 17 (decoded ") &&
-                        Contains("is NaN"));
-  CHECK_THROWS_WITH(report::gradient_bound(g, decoded),
-                    Contains("gradient bound: the difference between nodes ") &&
-                        Contains("is NaN"));
+  CHECK_THROWS_WITH(
+      report::compression_study(g, raw, decoded, pts),
+      Contains("compression study: the error at node 17 (decoded ") && Contains("is NaN"));
+  CHECK_THROWS_WITH(
+      report::gradient_bound(g, decoded),
+      Contains("gradient bound: the difference between nodes ") && Contains("is NaN"));
   CHECK_THROWS_WITH(report::error_stats({0.1, kNan, 0.2}),
                     Contains("error statistics: error 1 is NaN"));
   // A NaN reference at one point: the multilinear error there must not read as 0.

@@ -20,10 +20,12 @@ std::string spec(const std::string& grid, const std::string& extra = "",
 [model]
 name = "integrator2d"
 [grid]
-axes = [ )" + grid + R"( ]
+axes = [ )" +
+         grid + R"( ]
 [problem]
 kind = "minimum_time"
-target = { center = )" + target + R"(, radius = 0.25 }
+target = { center = )" +
+         target + R"(, radius = 0.25 }
 [solver_options]
 controls = [2, 8]
 )" + extra;
@@ -116,11 +118,10 @@ TEST_CASE("sweep products beyond the situation limit are refused without wrappin
     for (std::size_t i = 0; i < n; ++i) s += (i ? ", " : "") + std::to_string(i + 1) + ".0";
     return s + "]";
   };
-  const std::string sweeps = sweep("model.vmax", values(20)) +
-                             sweep("problem.target.radius", values(5581)) +
-                             sweep("problem.exit_cost", values(8681)) +
-                             sweep("problem.time_cap", values(49477)) +
-                             sweep("solver_options.tolerance", values(384773));
+  const std::string sweeps =
+      sweep("model.vmax", values(20)) + sweep("problem.target.radius", values(5581)) +
+      sweep("problem.exit_cost", values(8681)) + sweep("problem.time_cap", values(49477)) +
+      sweep("solver_options.tolerance", values(384773));
   CHECK_THROWS_WITH(plan_build(spec(kAxes, sweeps), "s.toml"),
                     "s.toml: field 'sweep[2].values': found 8681 values after 111620 situations "
                     "of the sweeps before it, expected at most 16777216 situations in all (the "
@@ -144,14 +145,13 @@ TEST_CASE("a sweep over the grid is refused with the reason", "[hjb][spec_refusa
 TEST_CASE("integer sweep values stay integers; non-integers for integer fields are refused",
           "[hjb][spec_refusal]") {
   const std::string opts = "max_iterations = 50\n";
-  const BuildPlan ok = plan_build(
-      spec(kAxes, opts + sweep("solver_options.max_iterations", "[11, 12]")), "s.toml");
+  const BuildPlan ok =
+      plan_build(spec(kAxes, opts + sweep("solver_options.max_iterations", "[11, 12]")), "s.toml");
   REQUIRE(ok.situations.size() == 2);
   CHECK(ok.situations[1].toml.find("max_iterations = 12") != std::string::npos);
   CHECK(ok.situations[1].parameters[0] == 12.0);
   CHECK_THROWS_WITH(
-      plan_build(spec(kAxes, opts + sweep("solver_options.max_iterations", "[11, 2.5]")),
-                 "s.toml"),
+      plan_build(spec(kAxes, opts + sweep("solver_options.max_iterations", "[11, 2.5]")), "s.toml"),
       "s.toml: field 'solver_options.max_iterations': found 2.5, expected an integer >= 1");
 }
 

@@ -1,11 +1,13 @@
 // The level-set solver behind `solver = "levelset"` in a build spec: the [levelset] section is
 // solved on the spec's [grid] (its axes are taken from there unless the section repeats them).
+#include "build_entry.hpp"
+
+#include <toml++/toml.h>
+
 #include <algorithm>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <toml++/toml.h>
 
-#include "build_entry.hpp"
 #include "hjtab/error.hpp"
 #include "hjtab/hjb/spec.hpp"
 

@@ -99,8 +99,7 @@ class Fields {
       if (!e.is_number()) fail(key, show(*n), what);
       const double v = *e.value<double>();
       // nan and inf are valid TOML floats: no field of a spec means them.
-      if (!std::isfinite(v))
-        fail(key + "[" + std::to_string(i) + "]", show(e), "a finite number");
+      if (!std::isfinite(v)) fail(key + "[" + std::to_string(i) + "]", show(e), "a finite number");
       out.push_back(v);
     }
     return out;

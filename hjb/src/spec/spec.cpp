@@ -206,7 +206,8 @@ BuildPlan plan_build(const std::string& text, const std::string& source,
       if (s.key == "grid" || s.key.rfind("grid.", 0) == 0 || s.key.rfind("grid[", 0) == 0)
         f.fail("key", "\"" + s.key + "\"",
                "a key outside [grid]: all situations of a set share one grid (build one set per "
-               "grid, or use --set " + s.key + "=...)");
+               "grid, or use --set " +
+                   s.key + "=...)");
       for (std::size_t j = 0; j < sweeps.size(); ++j) {
         if (sweeps[j].key == s.key)
           f.fail("key", "\"" + s.key + "\"",
@@ -279,10 +280,10 @@ BuildPlan plan_build(const std::string& text, const std::string& source,
       if (!(m.bytes <= max_memory_bytes))
         throw Error(ErrorCode::kInvalidArgument,
                     source + ": situation " + std::to_string(k + 1) + " of " +
-                        std::to_string(total) + ": the solve needs about " +
-                        format_bytes(m.bytes) + " (" + m.detail + ", and " +
-                        std::to_string(total) + " kept table(s) of 8 B a node), more than " +
-                        "--max-memory " + format_bytes(max_memory_bytes));
+                        std::to_string(total) + ": the solve needs about " + format_bytes(m.bytes) +
+                        " (" + m.detail + ", and " + std::to_string(total) +
+                        " kept table(s) of 8 B a node), more than " + "--max-memory " +
+                        format_bytes(max_memory_bytes));
     }
     solver.validate(sit.toml, source);
     plan.situations.push_back(std::move(sit));

@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "hjtab/error.hpp"
-
 #include "hjtab/tables/grid.hpp"
 
 namespace hjtab::hjb {

@@ -111,8 +111,8 @@ class SlSolver {
   // One Jacobi Bellman sweep vin -> vout; records the argmin when policy != nullptr. Returns the
   // sup-norm change. The result is independent of the thread count (no reduction on values).
   // Throws hjtab::Error naming the first node whose new value is NaN (sweep number `count`).
-  double sweep(const std::vector<double>& vin, std::vector<double>& vout,
-               std::vector<int>* policy, std::size_t count = 0) {
+  double sweep(const std::vector<double>& vin, std::vector<double>& vout, std::vector<int>* policy,
+               std::size_t count = 0) {
     const long n = static_cast<long>(n_);
     double change = 0.0;
     std::size_t first_nan = kNoNode;
@@ -324,8 +324,8 @@ class SlSolver {
     for (std::size_t j = 0; j < nc; ++j) {
       if (e && FootTable<D>::fits(e[j], win)) {
         const double val = e[j].exit ? p_.exit_cost : FootTable<D>::interpolate(v, i, e[j]);
-        best = nan_aware_min(best,
-                             (a + cc[j] + b * (val - e[j].self * vi)) / (1.0 - b * e[j].self));
+        best =
+            nan_aware_min(best, (a + cc[j] + b * (val - e[j].self * vi)) / (1.0 - b * e[j].self));
         continue;
       }
       double y[D];

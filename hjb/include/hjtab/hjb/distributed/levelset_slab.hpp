@@ -150,8 +150,9 @@ class SlabEngine : private ::hjtab::detail::LineDispatch<SlabEngine<Kernel, D>, 
     // std::max drops a NaN bound; every rank learns of one anywhere and refuses together.
     const std::size_t first_nan = hjb::lowest_node(comm_, nan_node, grid_size_);
     if (first_nan != grid_size_)
-      throw Error(ErrorCode::kNumerical, "levelset: the model's dissipation bound |dH/dp| at node " +
-                                             std::to_string(first_nan) + " is NaN");
+      throw Error(ErrorCode::kNumerical,
+                  "levelset: the model's dissipation bound |dH/dp| at node " +
+                      std::to_string(first_nan) + " is NaN");
     for (std::size_t d = 0; d < D; ++d) alpha_[d] = comm_.max(alpha_[d]);
     worst = comm_.max(worst);
     if (opt_.dissipation == Dissipation::kGlobal) {

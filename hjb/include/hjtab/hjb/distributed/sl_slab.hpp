@@ -135,8 +135,8 @@ class SlabSl {
     }
     // Every rank learns of a NaN anywhere (and its lowest global node), so all refuse together.
     const std::size_t none = grid_.size();
-    const std::size_t nan_node = lowest_node(
-        comm_, first_nan == kNoNode ? none : l_.begin * l_.slab + first_nan, none);
+    const std::size_t nan_node =
+        lowest_node(comm_, first_nan == kNoNode ? none : l_.begin * l_.slab + first_nan, none);
     if (nan_node != none) refuse_nan_sweep(grid_, sweeps_ + 1, nan_node);
     ++sweeps_;
     return comm_.max(change);

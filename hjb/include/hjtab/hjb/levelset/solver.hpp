@@ -112,9 +112,9 @@ class Engine : private ::hjtab::detail::LineDispatch<Engine<Kernel, R, D>, R> {
       for (std::size_t d = 0; d < D; ++d) {
         // std::max would drop a NaN bound, and the CFL step would then ignore this node.
         if (std::isnan(static_cast<double>(a[d])))
-          throw Error(ErrorCode::kNumerical,
-                      "levelset: the model's dissipation bound |dH/dp_" + std::to_string(d) +
-                          "| at node " + std::to_string(f) + " is NaN");
+          throw Error(ErrorCode::kNumerical, "levelset: the model's dissipation bound |dH/dp_" +
+                                                 std::to_string(d) + "| at node " +
+                                                 std::to_string(f) + " is NaN");
         alpha_[d] = std::max(alpha_[d], a[d]);
         local += static_cast<double>(a[d]) / static_cast<double>(dx_[d]);
       }

@@ -11,11 +11,11 @@
 #include <string_view>
 #include <vector>
 
-#include "hjtab/hjb/model_params.hpp"
 #include "hjtab/error.hpp"
-#include "hjtab/nan_aware.hpp"
 #include "hjtab/hjb/cloud.hpp"
+#include "hjtab/hjb/model_params.hpp"
 #include "hjtab/hjb/report/hausdorff.hpp"
+#include "hjtab/nan_aware.hpp"
 
 namespace hjtab::hjb::report {
 
