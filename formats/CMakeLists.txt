@@ -11,7 +11,7 @@ find_library(HJTAB_BOOST_SERIALIZATION boost_serialization HINTS ${Boost_LIBRARY
 
 add_library(hjtab_formats src/atomic_file.cpp src/hjt_writer.cpp src/hjt_reader.cpp
   src/set_description.cpp src/npy.cpp src/npy_io.cpp src/hdf5_io.cpp src/mat_io.cpp src/archive.cpp
-  src/convert.cpp)
+  src/convert.cpp src/text_checks.cpp src/memory_budget.cpp)
 target_include_directories(hjtab_formats PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_BINARY_DIR}/generated)

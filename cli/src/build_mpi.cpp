@@ -26,6 +26,7 @@ void build_queue(const BuildArgs& a, const hjb::BuildPlan& plan, const distribut
   std::size_t resumed = 0;
   std::vector<std::pair<std::size_t, std::string>> failures;
   const bool root = s.rank() == 0;
+  const PartsFolderCleanup cleanup{a, root};
   if (root) {
     prepare_parts(a);
     for (std::size_t k = 0; k < plan.situations.size(); ++k) {

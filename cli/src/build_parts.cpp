@@ -47,6 +47,11 @@ void prepare_parts(const BuildArgs& a) {
     throw Error(ErrorCode::kIo, parts.string() + ": cannot create the folder of partial results");
 }
 
+PartsFolderCleanup::~PartsFolderCleanup() {
+  std::error_code ec;
+  if (active && fs::is_empty(parts_dir(args), ec) && !ec) fs::remove(parts_dir(args), ec);
+}
+
 bool load_part(const fs::path& path, const hjb::BuildPlan& plan, std::size_t k, Table& out) {
   std::error_code ec;
   if (!fs::exists(path, ec)) return false;
@@ -198,6 +203,7 @@ void build_decomposed(const BuildArgs& a, const hjb::BuildPlan& plan, hjb::SlabC
   std::vector<unsigned char> todo(plan.situations.size(), 1);
   std::size_t resumed = 0;
   std::string why;
+  const PartsFolderCleanup cleanup{a, root};
   if (root) {
     try {
       prepare_parts(a);

@@ -28,6 +28,13 @@ std::filesystem::path parts_dir(const BuildArgs& a);
 std::filesystem::path part_path(const std::filesystem::path& dir, std::size_t k);
 // Empties (unless resuming) and creates the checkpoint folder.
 void prepare_parts(const BuildArgs& a);
+// Removes the checkpoint folder when it is left empty (a build that failed before any situation
+// was stored, e.g. on a full disk); a folder with checkpoints stays for --resume.
+struct PartsFolderCleanup {
+  const BuildArgs& args;
+  bool active = true;  // the rank that owns the folder
+  ~PartsFolderCleanup();
+};
 // A finished situation from an earlier run, if its spec hash and grid match this plan.
 bool load_part(const std::filesystem::path& path, const hjb::BuildPlan& plan, std::size_t k,
                Table& out);

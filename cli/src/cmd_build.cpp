@@ -12,6 +12,7 @@
 #include "build_parts.hpp"
 #include "commands.hpp"
 #include "hjtab/error.hpp"
+#include "hjtab/formats/atomic_file.hpp"
 #include "hjtab/hjb/spec.hpp"
 #if HJTAB_HAVE_MPI
 #include "hjtab/distributed/mpi.hpp"
@@ -54,6 +55,7 @@ struct Progress {
 };
 
 void build(const BuildArgs& a) {
+  formats::check_output_path(a.out);  // before any solving: a directory or unwritable folder
   if (a.threads < 0) throw Error(ErrorCode::kInvalidArgument, "--threads must be >= 1");
   if (a.threads > 0) omp_set_num_threads(a.threads);
 #if HJTAB_HAVE_MPI
@@ -67,6 +69,7 @@ void build(const BuildArgs& a) {
   }
   const hjb::BuildPlan plan = hjb::plan_build(read_text(a.spec), a.spec, a.overrides);
   prepare_parts(a);
+  const PartsFolderCleanup cleanup{a};
   Progress progress;
   progress.tty = isatty(fileno(stderr));
   progress.quiet = a.quiet;

@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "hjtab/error.hpp"
+#include "hjtab/formats/atomic_file.hpp"
 #include "hjtab/formats/hjt.hpp"
 #include "hjtab/hjb/cloud.hpp"
 #include "hjtab/hjt_layout.h"
@@ -20,6 +21,7 @@ struct CloudArgs {
 };
 
 void add_cloud(const CloudArgs& a) {
+  formats::check_output_path(a.out);  // before generating the cloud
   hjb::CloudOptions o = a.options;
   o.reference = a.reference;
   const std::vector<unsigned char> cloud = hjb::make_cloud_section(a.model, o);
@@ -44,7 +46,7 @@ void add_cloud(const CloudArgs& a) {
   s.codec = HJT_CODEC_NONE;
   s.payload = cloud;
   sections.push_back(std::move(s));
-  formats::write_container(a.out, sections);
+  formats::write_checked_container(a.out, sections);
   hjt_cloud_header h;
   std::memcpy(&h, cloud.data(), sizeof h);
   std::printf("wrote %s: cloud of %u points (%u controls, %u segments) x %u clouds, horizon %g s\n",

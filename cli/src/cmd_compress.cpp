@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "hjtab/compress/codec.hpp"
 #include "hjtab/error.hpp"
+#include "hjtab/formats/atomic_file.hpp"
 #include "hjtab/formats/hjt.hpp"
 #include "hjtab/hjt_layout.h"
 
@@ -28,6 +29,7 @@ void run_compress(const CompressArgs& a) {
   const compress::Codec codec = compress::parse_codec(a.codec);
   if (codec != compress::Codec::kLossless && !(a.tol > 0))
     throw Error(ErrorCode::kInvalidArgument, "--tol must be > 0 (got " + std::to_string(a.tol) + ")");
+  formats::check_output_path(a.out);  // before encoding
   const TableSet set = formats::read_hjt(a.in);
   std::vector<formats::HjtSection> sections = formats::table_set_sections(set, {formats::ValueType::kFloat64, command_line()});
   nlohmann::json info = nlohmann::json::array();
@@ -68,13 +70,9 @@ void run_compress(const CompressArgs& a) {
   meta["compression"] = {{"situations", info}, {"verified", "max |V - V'| measured over every node after decoding"}};
   const std::string text = meta.dump(1);
   meta_sec.payload.assign(text.begin(), text.end());
-  formats::write_container(a.out, sections);
-  try {
-    formats::open_hjt(a.out);  // every checksum and codec header, as the vehicle will see them
-  } catch (const Error&) {
-    std::filesystem::remove(a.out);
-    throw;
-  }
+  // Opened by the runtime (every checksum and codec header, as the vehicle will see them) before
+  // it takes the name, so a refused file never replaces the old one.
+  formats::write_checked_container(a.out, sections);
   std::printf("total: %llu -> %llu bytes, ratio %.2f; wrote %s\n", static_cast<unsigned long long>(raw_total),
               static_cast<unsigned long long>(packed_total), static_cast<double>(raw_total) / static_cast<double>(packed_total),
               a.out.c_str());

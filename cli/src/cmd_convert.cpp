@@ -5,7 +5,9 @@
 
 #include "commands.hpp"
 #include "hjtab/error.hpp"
+#include "hjtab/formats/atomic_file.hpp"
 #include "hjtab/formats/convert.hpp"
+#include "hjtab/formats/memory_budget.hpp"
 
 namespace hjtab::cli {
 namespace {
@@ -15,6 +17,7 @@ struct ConvertArgs {
   long long situation = -1;
   formats::ConvertOptions options;
   bool quiet = false;
+  std::string max_memory;  // empty: the machine's physical memory
 };
 
 void register_convert(CLI::App& app, Action& action) {
@@ -39,6 +42,9 @@ void register_convert(CLI::App& app, Action& action) {
   cmd->add_option("--compress", a->options.compression,
                   "h5: deflate level 0-9; npz/mat: compress when > 0")
       ->check(CLI::Range(0, 9));
+  cmd->add_option("--max-memory", a->max_memory,
+                  "refuse inputs that need more memory than this (e.g. 8G; default: the "
+                  "machine's physical memory)");
   cmd->add_flag("--quiet", a->quiet, "do not report what the output format cannot hold");
   cmd->callback([&action, a] {
     action = [a] {
@@ -49,8 +55,14 @@ void register_convert(CLI::App& app, Action& action) {
       if (a->situation >= 0) a->options.situation = static_cast<std::size_t>(a->situation);
       a->options.command = command_line();
       const auto out_format = formats::format_from_extension(a->out);
+      formats::check_output_path(a->out);  // before reading the input
+      if (out_format == formats::FileFormat::kNpy) formats::check_output_path(a->out + ".json");
+      a->options.max_memory = a->max_memory.empty()
+                                  ? formats::physical_memory_bytes()
+                                  : formats::parse_bytes(a->max_memory, "--max-memory");
       formats::ConvertOptions read_options;
       read_options.variable = a->options.variable;
+      read_options.max_memory = a->options.max_memory;
       const TableSet set = formats::read_table_set(a->in, read_options);
       formats::write_table_set(a->out, set, a->options);
       if (!a->quiet)

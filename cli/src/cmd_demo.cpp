@@ -17,6 +17,7 @@
 
 #include "commands.hpp"
 #include "hjtab/error.hpp"
+#include "hjtab/formats/atomic_file.hpp"
 #include "hjtab/hjt_controller.h"
 #include "hjtab/hjtab.h"
 
@@ -91,6 +92,7 @@ Latency time_steps(const fs::path& file) {
 }
 
 void run_demo(const DemoArgs& a) {
+  formats::check_output_dir(a.out);  // before the build step
   const fs::path out = a.out, ex = find_examples(a.examples);
   fs::create_directories(out);
   const auto t0 = std::chrono::steady_clock::now();

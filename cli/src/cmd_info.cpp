@@ -9,6 +9,7 @@
 #include "hjtab/hjt_layout.h"
 #include "hjtab/hjtab.h"
 #include "hjtab/formats/hjt.hpp"
+#include "hjtab/formats/text_checks.hpp"
 
 namespace hjtab::cli {
 namespace {
@@ -43,6 +44,7 @@ nlohmann::json describe(const std::string& path, const hjt_table* t) {
   j["file"] = path;
   std::size_t meta_len = 0;
   const char* meta_text = hjt_metadata(t, &meta_len);
+  formats::check_json_depth({meta_text, meta_len}, path + ": METADATA");
   auto meta = nlohmann::json::parse(meta_text, meta_text + meta_len, nullptr, false);
   if (meta.is_discarded()) throw Error(ErrorCode::kFormat, path + ": METADATA section is not valid JSON");
   j["format"] = meta.value("format", nlohmann::json::object());
@@ -51,6 +53,8 @@ nlohmann::json describe(const std::string& path, const hjt_table* t) {
   for (std::uint32_t k = 0; k < hjt_ndim(t); ++k) {
     hjt_axis_info a;
     hjt_axis(t, k, &a);
+    formats::check_utf8(a.name, path + ": GRID axis " + std::to_string(k) + " name");
+    formats::check_utf8(a.unit, path + ": GRID axis " + std::to_string(k) + " unit");
     axes.push_back({{"name", a.name}, {"lo", a.lo}, {"hi", a.hi}, {"n", a.n}, {"periodic", a.periodic != 0},
                     {"unit", a.unit}, {"spacing", a.spacing}});
     nodes *= a.n;
@@ -59,6 +63,9 @@ nlohmann::json describe(const std::string& path, const hjt_table* t) {
   nlohmann::json situations = nlohmann::json::array();
   const auto meta_situations = meta.value("situations", nlohmann::json::array());
   std::vector<double> params(hjt_param_count(t));
+  for (std::uint32_t i = 0; i < params.size(); ++i)
+    formats::check_utf8(hjt_param_name(t, i),
+                        path + ": SITUATIONS parameter " + std::to_string(i) + " name");
   for (std::uint32_t s = 0; s < hjt_situation_count(t); ++s) {
     hjt_situation_params(t, s, params.data());
     nlohmann::json p = nlohmann::json::object();
@@ -87,22 +94,32 @@ nlohmann::json describe(const std::string& path, const hjt_table* t) {
   return j;
 }
 
+// Text from the file, safe for a terminal: control characters escaped, long text clipped.
+std::string shown(const std::string& s, std::size_t max_bytes = 200) {
+  return formats::printable(formats::clipped(s, max_bytes));
+}
+
 void print_human(const nlohmann::json& j) {
-  std::printf("%s: .hjt format %d.%d, %s values\n", j["file"].get<std::string>().c_str(),
-              j["format"].value("major", 0), j["format"].value("minor", 0), j["value_type"].get<std::string>().c_str());
+  std::printf("%s: .hjt format %d.%d, %s values\n", shown(j["file"].get<std::string>(), 4096).c_str(),
+              j["format"].value("major", 0), j["format"].value("minor", 0),
+              shown(j["value_type"].is_string() ? j["value_type"].get<std::string>() : "?").c_str());
   std::printf("grid: %zu axes, %llu nodes, outside slope %g\n", j["grid"]["axes"].size(),
               static_cast<unsigned long long>(j["grid"]["nodes"].get<std::uint64_t>()), j["grid"]["outside_slope"].get<double>());
   for (const auto& a : j["grid"]["axes"])
-    std::printf("  %-12s [%g, %g%s  n = %llu  spacing %g %s\n", a["name"].get<std::string>().c_str(), a["lo"].get<double>(),
+    std::printf("  %-12s [%g, %g%s  n = %llu  spacing %g %s\n", shown(a["name"].get<std::string>()).c_str(), a["lo"].get<double>(),
                 a["hi"].get<double>(), a["periodic"].get<bool>() ? ") periodic" : "]",
                 static_cast<unsigned long long>(a["n"].get<std::uint64_t>()), a["spacing"].get<double>(),
-                a["unit"].get<std::string>().c_str());
+                shown(a["unit"].get<std::string>()).c_str());
   std::printf("situations: %zu\n", j["situations"].size());
-  for (const auto& s : j["situations"]) std::printf("  #%llu %s\n", static_cast<unsigned long long>(s["index"].get<std::uint64_t>()), s["parameters"].dump().c_str());
+  for (const auto& s : j["situations"]) std::printf("  #%llu %s\n", static_cast<unsigned long long>(s["index"].get<std::uint64_t>()), shown(s["parameters"].dump(), 4096).c_str());
   std::printf("sections: %zu, %llu payload bytes\n", j["sections"].size(), static_cast<unsigned long long>(j["payload_bytes"].get<std::uint64_t>()));
-  if (!j["metadata"].empty()) std::printf("metadata: %s\n", j["metadata"].dump().c_str());
+  // JSON dumps escape control characters; long metadata is clipped (--json prints it whole).
+  if (!j["metadata"].empty()) std::printf("metadata: %s\n", shown(j["metadata"].dump(), 4096).c_str());
   const auto& p = j["provenance"];
-  if (!p.empty()) std::printf("written by hjtab %s on %s: %s\n", p.value("version", "?").c_str(), p.value("created", "?").c_str(), p.value("command", "").c_str());
+  auto text = [&](const char* key, const char* fallback) {
+    return shown(p.contains(key) && p[key].is_string() ? p[key].get<std::string>() : fallback, 4096);
+  };
+  if (p.is_object() && !p.empty()) std::printf("written by hjtab %s on %s: %s\n", text("version", "?").c_str(), text("created", "?").c_str(), text("command", "").c_str());
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 // `hjtab query FILE --points CSV [--situation K]`: values at states, through the onboard runtime.
+#include <cctype>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -8,28 +9,47 @@
 #include "commands.hpp"
 #include "hjtab/error.hpp"
 #include "hjtab/formats/hjt.hpp"
+#include "hjtab/formats/text_checks.hpp"
 
 namespace hjtab::cli {
 namespace {
 
-// Parses one CSV row of numbers; returns false for a header row (first field not a number).
-bool parse_row(const std::string& line, std::vector<double>& out, const std::string& where) {
-  out.clear();
+// The fields of one CSV line, blanks trimmed.
+std::vector<std::string> split_row(const std::string& line) {
+  std::vector<std::string> fields;
   std::stringstream ss(line);
   std::string field;
   while (std::getline(ss, field, ',')) {
     const auto b = field.find_first_not_of(" \t\r");
     const auto e = field.find_last_not_of(" \t\r");
-    field = b == std::string::npos ? "" : field.substr(b, e - b + 1);
+    fields.push_back(b == std::string::npos ? "" : field.substr(b, e - b + 1));
+  }
+  return fields;
+}
+
+// A header names columns: every field starts with a letter, '_' or a quote (so `1;2` is not one).
+bool looks_like_header(const std::vector<std::string>& fields) {
+  for (const auto& f : fields) {
+    const auto c = f.empty() ? '\0' : f[0];
+    if (!(std::isalpha(static_cast<unsigned char>(c)) || c == '_' || c == '"' || c == '\''))
+      return false;
+  }
+  return !fields.empty();
+}
+
+// Parses one CSV row of numbers; throws naming the field that is not a number.
+void parse_row(const std::vector<std::string>& fields, std::vector<double>& out,
+               const std::string& where) {
+  out.clear();
+  for (const auto& field : fields) {
     char* end = nullptr;
     const double v = std::strtod(field.c_str(), &end);
-    if (field.empty() || *end != '\0') {
-      if (out.empty()) return false;
-      throw Error(ErrorCode::kInvalidArgument, where + ": field '" + field + "' is not a number");
-    }
+    if (field.empty() || *end != '\0')
+      throw Error(ErrorCode::kInvalidArgument,
+                  where + ": field '" + formats::printable(field.substr(0, 60)) +
+                      "' is not a number (expected numbers separated by commas)");
     out.push_back(v);
   }
-  return true;
 }
 
 void run_query(const std::string& path, const std::string& points, std::uint32_t situation) {
@@ -47,14 +67,18 @@ void run_query(const std::string& path, const std::string& points, std::uint32_t
   std::string line;
   std::vector<double> x;
   std::size_t line_no = 0, outside = 0, count = 0;
+  bool seen_row = false;  // a header or a row of numbers came before
   while (std::getline(in, line)) {
     ++line_no;
     if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
     const std::string where = points + ":" + std::to_string(line_no);
-    if (!parse_row(line, x, where)) {
-      if (count == 0) continue;  // a header line before the first row
-      throw Error(ErrorCode::kInvalidArgument, where + ": expected numbers");
+    const auto fields = split_row(line);
+    if (!seen_row && looks_like_header(fields)) {  // only the first line may be a header
+      seen_row = true;
+      continue;
     }
+    seen_row = true;
+    parse_row(fields, x, where);
     if (x.size() != ndim)
       throw Error(ErrorCode::kInvalidArgument, where + ": " + std::to_string(x.size()) + " columns, the grid has " +
                                                    std::to_string(ndim) + " axes");
@@ -65,6 +89,10 @@ void run_query(const std::string& path, const std::string& points, std::uint32_t
     std::printf("%.17g\n", v);
     ++count;
   }
+  if (count == 0)
+    throw Error(ErrorCode::kInvalidArgument,
+                points + ": no point read (expected rows of comma-separated numbers, one column "
+                         "per axis)");
   if (outside > 0)
     std::fprintf(stderr, "hjtab: note: %zu of %zu points lie outside the grid: clamped to it, %g per unit distance added\n",
                  outside, count, hjt_outside_slope(t.get()));

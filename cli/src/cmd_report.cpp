@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "hjtab/compress/codec.hpp"
 #include "hjtab/error.hpp"
+#include "hjtab/formats/atomic_file.hpp"
 #include "hjtab/formats/hjt.hpp"
 #include "hjtab/hjb/model_params.hpp"
 #include "hjtab/hjb/models.hpp"
@@ -336,6 +337,7 @@ json convergence_section(const TableSet& set) {
 }
 
 void run_report(const ReportArgs& a) {
+  formats::check_output_dir(a.out);  // before the studies, which take minutes
   const Progress progress(a.quiet);
   progress("reading " + a.in);
   const TableSet set = formats::read_hjt(a.in);

@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "hjtab/error.hpp"
+#include "hjtab/formats/atomic_file.hpp"
 #include "hjtab/formats/hjt.hpp"
 
 namespace hjtab::cli {
@@ -23,6 +24,7 @@ struct SampleArgs {
 };
 
 void write_sample(const SampleArgs& a) {
+  formats::check_output_path(a.out);
   if (a.target.size() != 2) throw Error(ErrorCode::kInvalidArgument, "--target needs 2 numbers (x,y)");
   if (a.n.size() != 2) throw Error(ErrorCode::kInvalidArgument, "--n needs 2 node counts (nx,ny)");
   if (!(a.radius >= 0)) throw Error(ErrorCode::kInvalidArgument, "--radius must be >= 0");

@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "hjtab/error.hpp"
+#include "hjtab/formats/atomic_file.hpp"
 #include "hjtab/sim/simulate.hpp"
 
 namespace hjtab::cli {
@@ -44,6 +45,7 @@ void print_result(const sim::Scenario& sc, const sim::Result& r) {
 }
 
 void run_simulate(const SimulateArgs& a) {
+  formats::check_output_dir(a.out);  // before simulating
   const sim::Scenario sc = sim::load_scenario(a.scenario);
   sim::SimOptions o;
   o.table_dir = a.tables.empty() ? std::filesystem::path(a.out) : std::filesystem::path(a.tables);

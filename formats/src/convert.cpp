@@ -84,13 +84,13 @@ TableSet read_table_set(const std::filesystem::path& path, const ConvertOptions&
       case FileFormat::kHjt:
         return read_hjt(path);
       case FileFormat::kNpy:
-        return read_npy(path);
+        return read_npy(path, o.max_memory);
       case FileFormat::kNpz:
-        return read_npz(path, o.variable);
+        return read_npz(path, o.variable, o.max_memory);
       case FileFormat::kH5:
-        return read_h5(path, o.variable);
+        return read_h5(path, o.variable, o.max_memory);
       case FileFormat::kMat:
-        return read_mat(path, o.variable.empty() ? "data" : o.variable);
+        return read_mat(path, o.variable.empty() ? "data" : o.variable, o.max_memory);
       case FileFormat::kXml:
         return load_archive(path, ArchiveKind::kXml);
       case FileFormat::kText:

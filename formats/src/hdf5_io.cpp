@@ -6,6 +6,7 @@
 #include "hjtab/error.hpp"
 #include "hjtab/formats/atomic_file.hpp"
 #include "hjtab/formats/hdf5.hpp"
+#include "hjtab/formats/memory_budget.hpp"
 #include "set_description.hpp"
 
 namespace hjtab::formats {
@@ -23,6 +24,12 @@ class Handle {
   Handle& operator=(const Handle&) = delete;
   hid_t get() const { return id_; }
   bool ok() const { return id_ >= 0; }
+  // Closes now and returns the result (a file's close writes its metadata and can fail).
+  herr_t close_now() {
+    const herr_t r = id_ >= 0 ? close_(id_) : 0;
+    id_ = -1;
+    return r;
+  }
 
  private:
   hid_t id_;
@@ -125,7 +132,7 @@ std::vector<double> read_attr_doubles(const Ctx& c, hid_t obj, const char* name)
 
 // Reads a float dataset as doubles in C order; checks class, rank and size.
 std::vector<double> read_dataset(const Ctx& c, hid_t file, const std::string& name,
-                                 std::vector<std::size_t>& shape) {
+                                 std::vector<std::size_t>& shape, std::uint64_t max_memory) {
   Handle d(
       c.check(H5Dopen2(file, name.c_str(), H5P_DEFAULT), "dataset '" + name + "' cannot be opened"),
       H5Dclose);
@@ -146,6 +153,10 @@ std::vector<double> read_dataset(const Ctx& c, hid_t file, const std::string& na
     if (n > (std::size_t{1} << 40) / s) c.fail("dataset '" + name + "' is too large");
     n *= s;
   }
+  std::string dims_text;
+  for (auto s : shape) dims_text += (dims_text.empty() ? "" : " x ") + std::to_string(s);
+  check_memory(c.file, "dataset '" + name + "' (" + dims_text + " values)",
+               static_cast<double>(n) * sizeof(double) * kConvertCopies, max_memory);
   std::vector<double> v(n);
   c.check(H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()),
           "reading dataset '" + name + "' failed");
@@ -228,11 +239,13 @@ void write_h5(const std::filesystem::path& path, const TableSet& set, const H5Wr
     write_attr_string(c, f.get(), "metadata", set.metadata_json);
     write_attr_string(c, f.get(), "hjtab", detail::describe_set(set).dump());
     if (H5Fflush(f.get(), H5F_SCOPE_GLOBAL) < 0) c.fail("flush failed", ErrorCode::kIo);
+    if (f.close_now() < 0) c.fail("closing the file failed (disk full?)", ErrorCode::kIo);
   }
   out.commit();
 }
 
-TableSet read_h5(const std::filesystem::path& path, const std::string& variable) {
+TableSet read_h5(const std::filesystem::path& path, const std::string& variable,
+                 std::uint64_t max_memory) {
   silence_hdf5();
   const Ctx c{path.string()};
   if (!std::filesystem::exists(path)) c.fail("no such file", ErrorCode::kIo);
@@ -264,10 +277,23 @@ TableSet read_h5(const std::filesystem::path& path, const std::string& variable)
   std::vector<std::size_t> shape;
   for (const auto& n : value_names) {
     std::vector<std::size_t> s;
-    values.push_back(read_dataset(c, f.get(), n, s));
+    values.push_back(read_dataset(c, f.get(), n, s, max_memory));
     if (!shape.empty() && s != shape)
       c.fail("dataset '" + n + "' has a different shape than '" + value_names[0] + "'");
     shape = s;
+  }
+  if (has_attr(f.get(), "grid_n")) {  // a stated node count must be the data's
+    const auto n = read_attr_doubles(c, f.get(), "grid_n");
+    const std::vector<double> want(shape.begin(), shape.end());
+    if (n != want) {
+      auto list = [](const std::vector<double>& v) {
+        std::string s;
+        for (double x : v) s += (s.empty() ? "" : ", ") + std::to_string(static_cast<long long>(x));
+        return "[" + s + "]";
+      };
+      c.fail("attribute grid_n = " + list(n) + " contradicts the shape " + list(want) +
+             " of dataset '" + value_names[0] + "'");
+    }
   }
   if (ours) {
     const auto d =

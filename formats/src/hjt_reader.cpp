@@ -5,6 +5,7 @@
 
 #include "hjtab/error.hpp"
 #include "hjtab/formats/hjt.hpp"
+#include "hjtab/formats/text_checks.hpp"
 #include "hjtab/hjt_layout.h"
 #include "hjtab/hjtab.h"
 
@@ -27,14 +28,21 @@ TableSet read_hjt(const std::filesystem::path& path) {
   for (std::uint32_t k = 0; k < hjt_ndim(t.get()); ++k) {
     hjt_axis_info a;
     hjt_axis(t.get(), k, &a);
+    // Names go on into JSON (sidecars, descriptions), which holds UTF-8 only: refuse them here.
+    check_utf8(a.name, path.string() + ": GRID axis " + std::to_string(k) + " name");
+    check_utf8(a.unit, path.string() + ": GRID axis " + std::to_string(k) + " unit");
     axes.push_back({a.name, a.lo, a.hi, a.n, a.periodic != 0, a.unit});
   }
   Grid grid(std::move(axes));
   std::vector<std::string> names;
-  for (std::uint32_t j = 0; j < hjt_param_count(t.get()); ++j) names.emplace_back(hjt_param_name(t.get(), j));
+  for (std::uint32_t j = 0; j < hjt_param_count(t.get()); ++j) {
+    names.emplace_back(hjt_param_name(t.get(), j));
+    check_utf8(names.back(), path.string() + ": SITUATIONS parameter " + std::to_string(j) + " name");
+  }
 
   std::size_t meta_len = 0;
   const char* meta_text = hjt_metadata(t.get(), &meta_len);
+  check_json_depth({meta_text, meta_len}, path.string() + ": METADATA");
   const auto meta = nlohmann::json::parse(meta_text, meta_text + meta_len, nullptr, false);
   if (meta.is_discarded() || !meta.is_object()) throw fail("METADATA section is not a JSON object");
   const auto situations = meta.value("situations", nlohmann::json::array());

@@ -9,6 +9,7 @@
 #include "hjtab/error.hpp"
 #include "hjtab/formats/atomic_file.hpp"
 #include "hjtab/formats/hjt.hpp"
+#include "hjtab/formats/text_checks.hpp"
 #include "hjtab/hjt_layout.h"
 #include "hjtab/version.hpp"
 
@@ -40,6 +41,7 @@ std::string utc_now() {
 }
 
 nlohmann::json parse_object(const std::string& text, const std::string& what) {
+  check_json_depth(text, what + " metadata");
   nlohmann::json j = nlohmann::json::parse(text.empty() ? "{}" : text, nullptr, false);
   if (j.is_discarded() || !j.is_object())
     throw Error(ErrorCode::kInvalidArgument, what + " metadata is not a JSON object: " + text.substr(0, 80));
@@ -83,7 +85,9 @@ std::vector<unsigned char> container_head(const std::vector<hjt_section_entry>& 
   return head;
 }
 
-void write_container(const std::filesystem::path& path, const std::vector<HjtSection>& sections) {
+namespace {
+void write_sections(const std::filesystem::path& path, const std::vector<HjtSection>& sections,
+                    bool verify) {
   std::vector<hjt_section_entry> entries(sections.size());
   for (std::size_t i = 0; i < sections.size(); ++i) {
     const HjtSection& s = sections[i];
@@ -103,7 +107,29 @@ void write_container(const std::filesystem::path& path, const std::vector<HjtSec
     out.write({zeros, static_cast<std::size_t>(next - written)});
     written = next;
   }
-  out.commit();
+  // The runtime's own open (layout, every field, every checksum) before the file takes the name,
+  // so no writer can produce a file the vehicle refuses, nor replace a good one with it.
+  if (!verify) return out.commit();
+  out.commit([&](const std::filesystem::path& temp) {
+    hjt_status status = HJT_OK;
+    char detail[256] = {};
+    hjt_table* t = hjt_open_ex(temp.c_str(), &status, detail, sizeof detail);
+    if (!t)
+      throw Error(ErrorCode::kInvalidArgument,
+                  path.string() + ": not written, the runtime would refuse it: " +
+                      hjt_status_message(status) + " (" + detail + ")");
+    hjt_close(t);
+  });
+}
+}  // namespace
+
+void write_container(const std::filesystem::path& path, const std::vector<HjtSection>& sections) {
+  write_sections(path, sections, false);
+}
+
+void write_checked_container(const std::filesystem::path& path,
+                             const std::vector<HjtSection>& sections) {
+  write_sections(path, sections, true);
 }
 
 std::vector<HjtSection> table_set_head_sections(const HjtSetHead& set, const HjtWriteOptions& options) {
@@ -190,7 +216,7 @@ std::vector<HjtSection> table_set_sections(const TableSet& set, const HjtWriteOp
 }
 
 void write_hjt(const std::filesystem::path& path, const TableSet& set, const HjtWriteOptions& options) {
-  write_container(path, table_set_sections(set, options));
+  write_checked_container(path, table_set_sections(set, options));
 }
 
 void write_hjt(const std::filesystem::path& path, const Table& table, const HjtWriteOptions& options) {

@@ -9,6 +9,7 @@
 #include "hjtab/error.hpp"
 #include "hjtab/formats/atomic_file.hpp"
 #include "hjtab/formats/mat.hpp"
+#include "hjtab/formats/memory_budget.hpp"
 #include "set_description.hpp"
 
 namespace hjtab::formats {
@@ -302,17 +303,53 @@ void write_mat(const std::filesystem::path& path, const TableSet& set, const Mat
                        o.compress ? MAT_COMPRESSION_ZLIB : MAT_COMPRESSION_NONE) != 0)
         throw Error(ErrorCode::kIo, path.string() + ": matio cannot write variable '" +
                                         (v->name ? v->name : "?") + "'");
+    if (Mat_Close(mat.release()) != 0)
+      throw Error(ErrorCode::kIo, path.string() + ": matio cannot close the file (disk full?)");
   }
-  out.commit();
+  // matio's v5 writer ignores failed fwrite calls (a full disk gave a short file and exit 0), so
+  // the synced temporary is read back and compared value for value before it takes the name.
+  out.commit([&](const std::filesystem::path& temp) {
+    TableSet back;
+    try {
+      back = read_mat(temp, o.variable);
+    } catch (const Error& e) {
+      throw Error(ErrorCode::kIo, path.string() +
+                                      ": not written, the file matio wrote does not read back "
+                                      "(disk full or a failed write?): " +
+                                      e.what());
+    }
+    bool same = back.size() == set.size() && back.grid().shape() == g.shape();
+    for (std::size_t k = 0; same && k < s; ++k)
+      same = std::memcmp(back.table(k).values.data(), set.table(k).values.data(),
+                         g.size() * sizeof(double)) == 0;
+    if (!same)
+      throw Error(ErrorCode::kIo, path.string() +
+                                      ": not written, the values matio wrote differ when read "
+                                      "back (disk full or a failed write?)");
+  });
 }
 
-TableSet read_mat(const std::filesystem::path& path, const std::string& variable) {
+TableSet read_mat(const std::filesystem::path& path, const std::string& variable,
+                  std::uint64_t max_memory) {
   const std::string file = path.string();
   if (!std::filesystem::exists(path)) throw Error(ErrorCode::kIo, file + ": no such file");
   check_v5_structure(path);
   std::unique_ptr<mat_t, MatClose> mat(Mat_Open(file.c_str(), MAT_ACC_RDONLY));
   if (!mat) fail(file, "not a MATLAB .mat file (v5 or v7.3) that matio can open");
   const std::string var = variable.empty() ? "data" : variable;
+  {  // the declared dimensions, before matio allocates them
+    Var info(Mat_VarReadInfo(mat.get(), var.c_str()));
+    if (!info) fail(file, "variable '" + var + "' is missing or unreadable");
+    double n = 1;
+    std::string dims_text;
+    for (int k = 0; k < info->rank; ++k) {
+      n *= static_cast<double>(info->dims[k]);
+      dims_text += (k ? " x " : "") + std::to_string(info->dims[k]);
+    }
+    check_memory(file, "variable '" + var + "' (" + dims_text + " values)",
+                 n * sizeof(double) * (1.0 + kConvertCopies), max_memory);
+    Mat_Rewind(mat.get());
+  }
   Var data(Mat_VarRead(mat.get(), var.c_str()));
   if (!data) fail(file, "variable '" + var + "' is missing or unreadable");
   const std::vector<double> values = numbers(data.get(), file, var);

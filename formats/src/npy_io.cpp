@@ -1,11 +1,13 @@
 // .npy and .npz files <-> TableSet: one array per situation, the grid as arrays or a sidecar.
 #include <zip.h>
 
+#include <cstdio>
 #include <map>
 #include <memory>
 
 #include "hjtab/error.hpp"
 #include "hjtab/formats/atomic_file.hpp"
+#include "hjtab/formats/memory_budget.hpp"
 #include "hjtab/formats/npy.hpp"
 #include "set_description.hpp"
 
@@ -37,6 +39,19 @@ std::vector<std::size_t> check_value_array(const NpyArray& a, const std::string&
   return a.shape;
 }
 
+std::string list(const std::vector<double>& v);
+
+// A stated node count must be the data's, not be silently overridden by it.
+void check_grid_n(const std::map<std::string, NpyArray>& arrays,
+                  const std::vector<std::size_t>& shape, const std::filesystem::path& path) {
+  if (!arrays.count("grid_n")) return;
+  const auto n = arrays.at("grid_n").to_doubles();
+  const std::vector<double> want(shape.begin(), shape.end());
+  if (n != want)
+    throw format_error(path, "grid_n = " + list(n) + " contradicts the values' shape " +
+                                 list(want));
+}
+
 // The grid a foreign npz carries as grid_min/grid_max/grid_n[/grid_periodic], or index axes.
 std::vector<Axis> grid_from_arrays(const std::map<std::string, NpyArray>& arrays,
                                    const std::vector<std::size_t>& shape,
@@ -57,6 +72,34 @@ std::vector<Axis> grid_from_arrays(const std::map<std::string, NpyArray>& arrays
     axes[k].periodic = periodic[k] != 0;
   }
   return axes;
+}
+
+// "[a, b, c]" of whole numbers as they were stored.
+std::string list(const std::vector<double>& v) {
+  std::string s = "[";
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", v[k]);
+    s += (k ? ", " : "") + std::string(buf);
+  }
+  return s + "]";
+}
+
+// Members of an npz we wrote (or one foreign value array and its grid): anything else would be
+// silently dropped, so it is refused by name.
+void check_members(const std::map<std::string, NpyArray>& arrays,
+                   const std::vector<std::string>& value_names, std::size_t ndim,
+                   const std::filesystem::path& path) {
+  for (const auto& [name, a] : arrays) {
+    bool known = name == "grid_min" || name == "grid_max" || name == "grid_n" ||
+                 name == "grid_periodic" || name == "parameters" || name == "hjtab";
+    for (std::size_t k = 0; !known && k < ndim; ++k) known = name == "coord_" + std::to_string(k);
+    for (const auto& v : value_names) known = known || name == v;
+    if (!known)
+      throw format_error(path, "member '" + name +
+                                   ".npy' is neither a value array nor grid data and would be "
+                                   "dropped; remove it, or read one array with --var");
+  }
 }
 
 struct ZipCloser {
@@ -84,7 +127,12 @@ void write_npy(const std::filesystem::path& path, const TableSet& set, const Npy
   out.commit();
 }
 
-TableSet read_npy(const std::filesystem::path& path) {
+TableSet read_npy(const std::filesystem::path& path, std::uint64_t max_memory) {
+  std::error_code ec;
+  const auto file_size = std::filesystem::file_size(path, ec);
+  if (!ec)  // the bytes, then float64 copies of at most as many values
+    check_memory(path.string(), "reading " + std::to_string(file_size) + " bytes of values",
+                 static_cast<double>(file_size) * (1.0 + kConvertCopies), max_memory);
   const auto bytes = detail::read_file(path);
   const NpyArray a = parse_npy(bytes, path.string());
   const auto shape = check_value_array(a, path.string());
@@ -161,7 +209,8 @@ void write_npz(const std::filesystem::path& path, const TableSet& set, const Npy
   out.commit();
 }
 
-TableSet read_npz(const std::filesystem::path& path, const std::string& variable) {
+TableSet read_npz(const std::filesystem::path& path, const std::string& variable,
+                  std::uint64_t max_memory) {
   if (!std::filesystem::exists(path)) throw Error(ErrorCode::kIo, path.string() + ": no such file");
   int err = 0;
   std::unique_ptr<zip_t, ZipCloser> z(zip_open(path.c_str(), ZIP_RDONLY | ZIP_CHECKCONS, &err));
@@ -181,9 +230,19 @@ TableSet read_npz(const std::filesystem::path& path, const std::string& variable
       throw format_error(
           path, "zip entry " + std::to_string(i) + " cannot be read: " + zip_strerror(z.get()));
     std::string name = st.name;
-    if (name.size() < 4 || name.substr(name.size() - 4) != ".npy") continue;
+    if (name.size() < 4 || name.substr(name.size() - 4) != ".npy") {
+      if (variable.empty())
+        throw format_error(path, "member '" + name +
+                                     "' is not an .npy array and would be dropped; remove it, or "
+                                     "read one array with --var");
+      continue;
+    }
     if (st.size > (std::uint64_t{1} << 36))
       throw format_error(path, "entry '" + name + "' is larger than 64 GiB");
+    // The zip states the uncompressed size: a small archive may declare a huge array.
+    check_memory(path.string(),
+                 "entry '" + name + "' (" + std::to_string(st.size) + " bytes uncompressed)",
+                 static_cast<double>(st.size) * (1.0 + kConvertCopies), max_memory);
     std::vector<unsigned char> bytes(static_cast<std::size_t>(st.size));
     zip_file_t* f = zip_fopen_index(z.get(), static_cast<zip_uint64_t>(i), 0);
     const zip_int64_t got = f ? zip_fread(f, bytes.data(), bytes.size()) : -1;
@@ -227,6 +286,8 @@ TableSet read_npz(const std::filesystem::path& path, const std::string& variable
     shape = s;
     values.push_back(arrays.at(n).to_doubles());
   }
+  if (variable.empty()) check_members(arrays, value_names, shape.size(), path);
+  check_grid_n(arrays, shape, path);
   if (variable.empty() && arrays.count("hjtab")) {
     const auto d = detail::parse_json_object(arrays.at("hjtab").to_text(), path.string(), "hjtab");
     if (Grid(detail::axes_from_description(d, path.string())).shape() != shape)

@@ -2,11 +2,13 @@
 #include "set_description.hpp"
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
 
 #include "hjtab/error.hpp"
+#include "hjtab/formats/text_checks.hpp"
 
 namespace hjtab::detail {
 
@@ -20,6 +22,7 @@ std::vector<Axis> axes_from_description_unchecked(const nlohmann::json& d, const
 
 nlohmann::json parse_json_object(const std::string& text, const std::string& file,
                                  const std::string& field) {
+  formats::check_json_depth(text, file + ": field '" + field + "'");
   auto j = nlohmann::json::parse(text.empty() ? std::string("{}") : text, nullptr, false);
   if (j.is_discarded() || !j.is_object())
     throw format_error(file,
@@ -117,8 +120,17 @@ TableSet set_from_description(const nlohmann::json& d, std::vector<std::vector<d
     }
     if (d.contains("metadata") && d["metadata"].is_object())
       set.metadata_json = d["metadata"].dump();
-    if (d.contains("outside_slope") && d["outside_slope"].is_number())
-      set.outside_slope = d["outside_slope"].get<double>();
+    if (d.contains("outside_slope")) {
+      // The runtime's rule (GRID outside_slope finite and >= 0), so no converter writes a file
+      // the vehicle refuses.
+      const auto& s = d["outside_slope"];
+      if (!s.is_number() || !std::isfinite(s.get<double>()) || s.get<double>() < 0)
+        throw format_error(file, "field 'outside_slope' = " + s.dump() +
+                                     ", expected a finite number >= 0");
+      set.outside_slope = s.get<double>();
+    }
+    if (d.contains("metadata") && !d["metadata"].is_object())
+      throw format_error(file, "field 'metadata' is not a JSON object");
     return set;
   } catch (const nlohmann::json::exception& e) {
     throw format_error(file, std::string("hjtab description: ") + e.what());

@@ -28,6 +28,7 @@ struct ConvertOptions {
   bool fortran_order = false;  // .npy
   int compression = 0;         // h5 deflate level; npz/mat: compress when > 0
   std::string command;         // provenance of .hjt output
+  std::uint64_t max_memory = 0;  // read: bytes an input may need (0: the machine's memory)
 };
 
 TableSet read_table_set(const std::filesystem::path& path, const ConvertOptions& o = {});

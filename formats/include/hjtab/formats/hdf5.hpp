@@ -1,6 +1,7 @@
 // HDF5 (libhdf5) <-> TableSet: one dataset per situation (chunked, optionally deflated), the grid
 // and metadata as attributes; readable with h5py. Foreign files: one float dataset by name.
 #pragma once
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -18,6 +19,9 @@ struct H5WriteOptions {
 // grid_min, grid_max, grid_n, grid_periodic, parameter_names (JSON) and hjtab (JSON description).
 void write_h5(const std::filesystem::path& path, const TableSet& set, const H5WriteOptions& o = {});
 // `variable` picks one dataset of a foreign file; empty: situation_<k>, else the only dataset.
-TableSet read_h5(const std::filesystem::path& path, const std::string& variable = "");
+// max_memory: bytes a read may need (0: the machine's memory); a larger declared array is
+// refused before it is allocated.
+TableSet read_h5(const std::filesystem::path& path, const std::string& variable = "",
+                 std::uint64_t max_memory = 0);
 
 }  // namespace hjtab::formats

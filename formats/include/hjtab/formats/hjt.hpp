@@ -29,7 +29,13 @@ struct HjtWriteOptions {
 };
 
 // Writes sections into a container at `path` (temporary file, then rename). Offsets are 64-aligned.
+// Writes what it is given, also what the runtime refuses (tests craft such files with it).
 void write_container(const std::filesystem::path& path, const std::vector<HjtSection>& sections);
+// write_container that first opens the written temporary with the runtime (hjt_open_ex: layout,
+// fields, checksums) and refuses with kInvalidArgument, naming the runtime's detail, before the
+// rename; an existing file at `path` then stays as it was. write_hjt and the CLI use this one.
+void write_checked_container(const std::filesystem::path& path,
+                             const std::vector<HjtSection>& sections);
 
 // For writers that write payloads themselves (MPI-IO, one slab per rank): sets each entry's offset
 // (64-aligned, after the section table, in order) from its length and returns the file size.

@@ -1,6 +1,7 @@
 // MATLAB .mat (matio), v5 and v7.3, in the helperOC/ToolboxLS layout: `data` (N1 x ... x Nd,
 // column-major, situations/time last), `tau`, and the grid struct `g` (dim,min,max,N,dx,vs,bdry).
 #pragma once
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -23,6 +24,8 @@ void write_mat(const std::filesystem::path& path, const TableSet& set,
                const MatWriteOptions& o = {});
 // Reads ours exactly, or a helperOC result: g gives the grid (bdry 'addGhostPeriodic' or a
 // function handle, taken as non-periodic), data's trailing axis the situations, tau their times.
-TableSet read_mat(const std::filesystem::path& path, const std::string& variable = "data");
+// max_memory: as read_h5 (checked on the declared dimensions before matio reads the data).
+TableSet read_mat(const std::filesystem::path& path, const std::string& variable = "data",
+                  std::uint64_t max_memory = 0);
 
 }  // namespace hjtab::formats

@@ -2,6 +2,7 @@
 // TableSet <-> file with the grid as extra arrays (npz) or a JSON sidecar FILE.json (npy).
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <span>
 #include <string>
@@ -52,12 +53,15 @@ struct NpyWriteOptions {
 void write_npy(const std::filesystem::path& path, const TableSet& set,
                const NpyWriteOptions& o = {});
 // Reads the array; the grid comes from the sidecar FILE.json when present, else index axes 0..n-1.
-TableSet read_npy(const std::filesystem::path& path);
+TableSet read_npy(const std::filesystem::path& path, std::uint64_t max_memory = 0);
 
 // npz: value_<k> per situation, coord_<k>, grid_min/max/n/periodic, parameters, hjtab (JSON).
 void write_npz(const std::filesystem::path& path, const TableSet& set,
                const NpyWriteOptions& o = {});
 // `variable` picks one array of a foreign npz; empty: value_<k>, else the only array.
-TableSet read_npz(const std::filesystem::path& path, const std::string& variable = "");
+// An npz without --var must hold only value arrays and grid data (an extra member is refused by
+// name), and a grid_n must equal the values' shape. max_memory as read_h5.
+TableSet read_npz(const std::filesystem::path& path, const std::string& variable = "",
+                  std::uint64_t max_memory = 0);
 
 }  // namespace hjtab::formats
