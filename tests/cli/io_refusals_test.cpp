@@ -80,7 +80,7 @@ TEST_CASE("every writing subcommand refuses an unusable output first", "[cli][io
       {" compress " + src + " --tol 0.01 -o " + d, "d: is a directory"},
       {" convert " + src + " " + d + ".npz", ""},  // placeholder replaced below
       {" sample -o " + d, "d: is a directory"},
-      {" cloud " + src + " -o " + d + " --model integrator2d --horizon 0.5", "d: is a directory"},
+      {" cloud " + src + " -o " + d + " --model integrator2d --horizon 0.5 --levels 2,9", "d: is a directory"},
       {" report " + src + " -o " + src, "exists and is not a folder"},
       {" simulate " + std::string(HJTAB_SOURCE_DIR) + "/examples/fig5_obstacles.toml -o " + src,
        "exists and is not a folder"},

@@ -104,7 +104,7 @@ TEST_CASE("an .h5 that declares 1e6 x 1e6 values is refused with the numbers",
   CHECK(std::filesystem::file_size(dir / "huge.h5") < 10000);
   CHECK_THROWS_WITH(formats::read_table_set(dir / "huge.h5"),
                     Catch::Contains("huge.h5: dataset 'v' (1000000 x 1000000 values) needs about "
-                                    "21.3 PiB, more than the memory limit of") &&
+                                    "21.8 TiB, more than the memory limit of") &&
                         Catch::Contains("(--max-memory)"));
   python("import h5py; f=h5py.File('" + d +
          "/mid.h5','w'); f.create_dataset('v', shape=(2000,2000), dtype='f8', chunks=(16,16))");
