@@ -12,6 +12,7 @@
 
 #include "hjtab/error.hpp"
 #include "hjtab/formats/atomic_file.hpp"
+#include "hjtab/formats/text_checks.hpp"
 
 namespace hjtab::cli {
 
@@ -203,6 +204,8 @@ bool read_part_head(const fs::path& path, const Grid& grid, PartHead& head) {
     Bytes m;
     read_bytes(path, e[0].offset, e[0].length, m);
     if (XXH64(m.data(), m.size(), 0) != e[0].hash) return false;
+    // A checkpoint too deep to parse safely is solved again, like any unreadable one.
+    formats::check_json_depth({reinterpret_cast<const char*>(m.data()), m.size()}, path.string());
     const auto meta = nlohmann::json::parse(m.begin(), m.end());
     head.situation_metadata = meta.at("situations").at(0).at("metadata").dump();
     head.values_offset = e[3].offset;

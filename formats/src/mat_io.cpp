@@ -390,7 +390,7 @@ TableSet read_mat(const std::filesystem::path& path, const std::string& variable
       if (!(ns[k] >= 2 && ns[k] <= 1 << 30))
         fail(file, "g.N(" + std::to_string(k + 1) + ") = " + std::to_string(ns[k]) +
                        ", expected 2 .. 2^30");
-      Axis a{"x" + std::to_string(k + 1),     mins[k], maxs[k],
+      Axis a{detail::axis_name(k + 1),     mins[k], maxs[k],
              static_cast<std::size_t>(ns[k]), false,   ""};
       matvar_t* b = bdry && bdry->class_type == MAT_C_CELL
                         ? Mat_VarGetCell(bdry, static_cast<int>(k))

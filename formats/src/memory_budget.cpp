@@ -22,8 +22,10 @@ std::string format_bytes(double b) {
   int u = 0;
   while (b >= 1024.0 && u < 6) b /= 1024.0, ++u;
   char buf[48];
-  if (u == 0) std::snprintf(buf, sizeof buf, "%.0f bytes", b);
-  else std::snprintf(buf, sizeof buf, "%.3g %s", b, units[u]);
+  if (u == 0)
+    std::snprintf(buf, sizeof buf, "%.0f bytes", b);
+  else
+    std::snprintf(buf, sizeof buf, "%.3g %s", b, units[u]);
   return buf;
 }
 
@@ -44,11 +46,16 @@ std::uint64_t parse_bytes(const std::string& text, const std::string& what) {
   std::string suffix = end ? std::string(end) : std::string();
   if (!suffix.empty() && (suffix.back() == 'B' || suffix.back() == 'b') && suffix.size() > 1)
     suffix.pop_back();
-  if (suffix == "K" || suffix == "k") scale = 1024.0;
-  else if (suffix == "M" || suffix == "m") scale = 1024.0 * 1024;
-  else if (suffix == "G" || suffix == "g") scale = 1024.0 * 1024 * 1024;
-  else if (suffix == "T" || suffix == "t") scale = 1024.0 * 1024 * 1024 * 1024;
-  else if (!suffix.empty()) scale = -1.0;
+  if (suffix == "K" || suffix == "k")
+    scale = 1024.0;
+  else if (suffix == "M" || suffix == "m")
+    scale = 1024.0 * 1024;
+  else if (suffix == "G" || suffix == "g")
+    scale = 1024.0 * 1024 * 1024;
+  else if (suffix == "T" || suffix == "t")
+    scale = 1024.0 * 1024 * 1024 * 1024;
+  else if (!suffix.empty())
+    scale = -1.0;
   const double bytes = v * scale;
   if (end == text.c_str() || scale < 0 || !std::isfinite(bytes) || bytes < 1 || bytes > 1.8e19)
     throw Error(ErrorCode::kInvalidArgument,

@@ -48,8 +48,8 @@ void check_grid_n(const std::map<std::string, NpyArray>& arrays,
   const auto n = arrays.at("grid_n").to_doubles();
   const std::vector<double> want(shape.begin(), shape.end());
   if (n != want)
-    throw format_error(path, "grid_n = " + list(n) + " contradicts the values' shape " +
-                                 list(want));
+    throw format_error(path,
+                       "grid_n = " + list(n) + " contradicts the values' shape " + list(want));
 }
 
 // The grid a foreign npz carries as grid_min/grid_max/grid_n[/grid_periodic], or index axes.

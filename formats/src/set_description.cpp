@@ -77,7 +77,7 @@ std::vector<Axis> axes_from_description_unchecked(const nlohmann::json& d,
         !a["hi"].is_number() || !a.contains("n") || !a["n"].is_number_unsigned())
       throw format_error(file, "field '" + field + "' needs numbers lo, hi and an unsigned n");
     Axis axis;
-    axis.name = a.value("name", "x" + std::to_string(k));
+    axis.name = a.value("name", axis_name(k));
     axis.lo = a["lo"].get<double>();
     axis.hi = a["hi"].get<double>();
     axis.n = a["n"].get<std::size_t>();
@@ -125,8 +125,8 @@ TableSet set_from_description(const nlohmann::json& d, std::vector<std::vector<d
       // the vehicle refuses.
       const auto& s = d["outside_slope"];
       if (!s.is_number() || !std::isfinite(s.get<double>()) || s.get<double>() < 0)
-        throw format_error(file, "field 'outside_slope' = " + s.dump() +
-                                     ", expected a finite number >= 0");
+        throw format_error(
+            file, "field 'outside_slope' = " + s.dump() + ", expected a finite number >= 0");
       set.outside_slope = s.get<double>();
     }
     if (d.contains("metadata") && !d["metadata"].is_object())
@@ -140,11 +140,12 @@ TableSet set_from_description(const nlohmann::json& d, std::vector<std::vector<d
   }
 }
 
+std::string axis_name(std::size_t k) { return std::string("x").append(std::to_string(k)); }
+
 std::vector<Axis> index_axes(const std::vector<std::size_t>& shape) {
   std::vector<Axis> axes;
   for (std::size_t k = 0; k < shape.size(); ++k)
-    axes.push_back(
-        {"x" + std::to_string(k), 0.0, static_cast<double>(shape[k] - 1), shape[k], false, ""});
+    axes.push_back({axis_name(k), 0.0, static_cast<double>(shape[k] - 1), shape[k], false, ""});
   return axes;
 }
 

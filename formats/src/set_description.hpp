@@ -21,6 +21,10 @@ std::vector<Axis> axes_from_description(const nlohmann::json& d, const std::stri
 TableSet set_from_description(const nlohmann::json& d, std::vector<std::vector<double>> values,
                               const std::string& file);
 
+// "x<k>", the name of an axis a file does not name (built by append: GCC 12's -Wrestrict
+// misfires on "x" + std::to_string(k)).
+std::string axis_name(std::size_t k);
+
 // Axes x0, x1, ... over node indices 0 .. n-1, for arrays that arrive without a grid.
 std::vector<Axis> index_axes(const std::vector<std::size_t>& shape);
 

@@ -49,8 +49,8 @@ TEST_CASE("build -o DIR is refused before solving, leaving nothing", "[cli][io]"
   TempDir dir;
   std::ofstream(dir / "s.toml") << kSpec;
   std::filesystem::create_directory(dir / "out");
-  const auto r = run_command(cli() + " build " + (dir / "s.toml").string() + " -o " +
-                             (dir / "out").string());
+  const auto r =
+      run_command(cli() + " build " + (dir / "s.toml").string() + " -o " + (dir / "out").string());
   INFO(r.out);
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.out, Catch::StartsWith("hjtab: error: ") &&
@@ -80,7 +80,8 @@ TEST_CASE("every writing subcommand refuses an unusable output first", "[cli][io
       {" compress " + src + " --tol 0.01 -o " + d, "d: is a directory"},
       {" convert " + src + " " + d + ".npz", ""},  // placeholder replaced below
       {" sample -o " + d, "d: is a directory"},
-      {" cloud " + src + " -o " + d + " --model integrator2d --horizon 0.5 --levels 2,9", "d: is a directory"},
+      {" cloud " + src + " -o " + d + " --model integrator2d --horizon 0.5 --levels 2,9",
+       "d: is a directory"},
       {" report " + src + " -o " + src, "exists and is not a folder"},
       {" simulate " + std::string(HJTAB_SOURCE_DIR) + "/examples/fig5_obstacles.toml -o " + src,
        "exists and is not a folder"},
@@ -152,12 +153,13 @@ TEST_CASE("info refuses deep METADATA and escapes control characters in names", 
   CHECK_THAT(r.out, Catch::Contains("x\\x1b[31m\\x07") && Catch::Contains("m\\x1b"));
 
   auto sections = formats::table_set_sections(set);
-  const std::string deep =
-      "{\"situations\":[{}],\"metadata\":" + std::string(100000, '[') + std::string(100000, ']') + "}";
+  const std::string deep = "{\"situations\":[{}],\"metadata\":" + std::string(100000, '[') +
+                           std::string(100000, ']') + "}";
   sections.front().payload.assign(deep.begin(), deep.end());
   formats::write_container(dir / "deep.hjt", sections);
   for (const char* args : {" info ", " info --json ", " convert "}) {
-    const std::string extra = std::string(args) == " convert " ? " " + (dir / "o.npz").string() : "";
+    const std::string extra =
+        std::string(args) == " convert " ? " " + (dir / "o.npz").string() : "";
     r = run_command(cli() + args + (dir / "deep.hjt").string() + extra);
     INFO(args << r.out);
     CHECK(r.exit_code == 1);

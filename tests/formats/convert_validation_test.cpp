@@ -70,8 +70,10 @@ TEST_CASE("grid_n that contradicts the data is refused showing both",
                                     "of dataset 'v'"));
   // Ours, with a grid_n member rewritten.
   formats::write_table_set(dir / "ours.npz", test::sample_set(5, 2));
-  python("import numpy as np; z=dict(np.load('" + d + "/ours.npz')); z['grid_n']=np.array([5,4,7]);"
-         " np.savez('" + d + "/ours2.npz', **z)");
+  python("import numpy as np; z=dict(np.load('" + d +
+         "/ours.npz')); z['grid_n']=np.array([5,4,7]);"
+         " np.savez('" +
+         d + "/ours2.npz', **z)");
   CHECK_THROWS_WITH(formats::read_table_set(dir / "ours2.npz"),
                     Catch::Contains("grid_n = [5, 4, 7] contradicts the values' shape [5, 4, 6]"));
 }
@@ -80,16 +82,20 @@ TEST_CASE("an extra npz member is refused by name", "[formats][convert_validatio
   test::TempDir dir;
   const auto d = dir.path().string();
   formats::write_table_set(dir / "ours.npz", test::sample_set(5, 2));
-  python("import numpy as np; z=dict(np.load('" + d + "/ours.npz')); z['notes']=np.zeros(3);"
-         " np.savez('" + d + "/extra.npz', **z)");
+  python("import numpy as np; z=dict(np.load('" + d +
+         "/ours.npz')); z['notes']=np.zeros(3);"
+         " np.savez('" +
+         d + "/extra.npz', **z)");
   CHECK_THROWS_WITH(formats::read_table_set(dir / "extra.npz"),
                     Catch::Contains("extra.npz: member 'notes.npy' is neither a value array nor "
                                     "grid data and would be dropped"));
   formats::ConvertOptions pick;
   pick.variable = "value_1";  // --var picks one array: the others are not read
   CHECK(formats::read_table_set(dir / "extra.npz", pick).size() == 1);
-  python("import numpy as np; z=dict(np.load('" + d + "/ours.npz')); z['value_5']=z['value_0'];"
-         " np.savez('" + d + "/gap.npz', **z)");
+  python("import numpy as np; z=dict(np.load('" + d +
+         "/ours.npz')); z['value_5']=z['value_0'];"
+         " np.savez('" +
+         d + "/gap.npz', **z)");
   CHECK_THROWS_WITH(formats::read_table_set(dir / "gap.npz"),
                     Catch::Contains("member 'value_5.npy' is neither"));
 }

@@ -61,7 +61,8 @@ ChildResult write_with_file_limit(const std::filesystem::path& path, const Table
   ChildResult r;
   char buf[512];
   ssize_t n;
-  while ((n = ::read(fds[0], buf, sizeof buf)) > 0) r.message.append(buf, static_cast<std::size_t>(n));
+  while ((n = ::read(fds[0], buf, sizeof buf)) > 0)
+    r.message.append(buf, static_cast<std::size_t>(n));
   ::close(fds[0]);
   int status = 0;
   ::waitpid(pid, &status, 0);
@@ -80,9 +81,9 @@ TEST_CASE("every writer on a full disk throws and keeps the old file", "[formats
   formats::ConvertOptions v5, v73, one;
   v73.mat_version = formats::MatVersion::kV73;
   one.situation = 0;
-  const std::vector<Case> cases = {{"out.mat", v5},  {"out73.mat", v73}, {"out.npy", one},
-                                   {"out.npz", v5},  {"out.h5", v5},     {"out.hjt", v5},
-                                   {"out.xml", v5},  {"out.bin", v5}};
+  const std::vector<Case> cases = {{"out.mat", v5}, {"out73.mat", v73}, {"out.npy", one},
+                                   {"out.npz", v5}, {"out.h5", v5},     {"out.hjt", v5},
+                                   {"out.xml", v5}, {"out.bin", v5}};
   for (const auto& c : cases) {
     test::TempDir dir;
     const std::vector<unsigned char> old = {'o', 'l', 'd', '\n'};

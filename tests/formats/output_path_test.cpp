@@ -32,7 +32,7 @@ TEST_CASE("check_output_path refuses a directory, a missing folder and a file as
                     Catch::Contains("f is not a folder"));
   CHECK_NOTHROW(formats::check_output_path(dir / "t.hjt"));
   CHECK_NOTHROW(formats::check_output_path(dir / "f"));  // an existing file may be replaced
-  CHECK(entries(dir.path()) == 2);  // the probe file is gone
+  CHECK(entries(dir.path()) == 2);                       // the probe file is gone
 }
 
 TEST_CASE("check_output_path refuses a folder where no file can be created",
@@ -44,8 +44,8 @@ TEST_CASE("check_output_path refuses a folder where no file can be created",
   if (::geteuid() != 0) {
     test::TempDir dir;
     std::filesystem::create_directory(dir / "ro");
-    std::filesystem::permissions(dir / "ro", std::filesystem::perms::owner_read |
-                                                 std::filesystem::perms::owner_exec);
+    std::filesystem::permissions(
+        dir / "ro", std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
     CHECK_THROWS_WITH(formats::check_output_path(dir / "ro" / "t.hjt"),
                       Catch::Contains("cannot create files in"));
     std::filesystem::permissions(dir / "ro", std::filesystem::perms::owner_all);

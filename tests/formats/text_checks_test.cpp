@@ -1,13 +1,14 @@
 // Text from files before it is parsed or printed: JSON nesting bounded at 64 levels (a deep
 // METADATA or sidecar is refused, not a stack overflow), names must be UTF-8, control
 // characters are escaped for terminals.
+#include "hjtab/formats/text_checks.hpp"
+
 #include <catch2/catch.hpp>
 #include <cstring>
 
 #include "hjtab/error.hpp"
 #include "hjtab/formats/convert.hpp"
 #include "hjtab/formats/hjt.hpp"
-#include "hjtab/formats/text_checks.hpp"
 #include "hjtab/hjt_layout.h"
 #include "sample_set.hpp"
 #include "support/temp_dir.hpp"
@@ -15,9 +16,7 @@
 using namespace hjtab;
 
 namespace {
-std::string nested(std::size_t depth) {
-  return std::string(depth, '[') + std::string(depth, ']');
-}
+std::string nested(std::size_t depth) { return std::string(depth, '[') + std::string(depth, ']'); }
 std::vector<unsigned char> bytes_of(const std::string& s) { return {s.begin(), s.end()}; }
 }  // namespace
 
@@ -64,10 +63,12 @@ TEST_CASE("metadata nested too deep is refused on write", "[formats][text_checks
 
 TEST_CASE("check_utf8 accepts UTF-8 and names the first bad byte", "[formats][text_checks]") {
   CHECK_NOTHROW(formats::check_utf8("psi \xcf\x88 \xe2\x82\xac \xf0\x9f\x9a\x80", "n"));
-  CHECK_THROWS_WITH(formats::check_utf8("ab\xff", "n"), "n is not UTF-8 text (byte 0xff at offset 2)");
+  CHECK_THROWS_WITH(formats::check_utf8("ab\xff", "n"),
+                    "n is not UTF-8 text (byte 0xff at offset 2)");
   CHECK_THROWS_WITH(formats::check_utf8("\xc0\xaf", "n"), Catch::Contains("byte 0xc0 at offset 0"));
   CHECK_THROWS_WITH(formats::check_utf8("\xed\xa0\x80", "n"), Catch::Contains("offset 0"));
-  CHECK_THROWS_WITH(formats::check_utf8("x\xe2\x82", "n"), Catch::Contains("byte 0xe2 at offset 1"));
+  CHECK_THROWS_WITH(formats::check_utf8("x\xe2\x82", "n"),
+                    Catch::Contains("byte 0xe2 at offset 1"));
 }
 
 TEST_CASE("a .hjt with a non-UTF-8 axis name is refused at read", "[formats][text_checks]") {

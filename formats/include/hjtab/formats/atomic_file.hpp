@@ -1,5 +1,5 @@
-// AtomicFile: write to a temporary name beside the target, then rename, so a crash never leaves a torn file.
-// Without commit() the destructor removes the temporary and the target is untouched.
+// AtomicFile: write to a temporary name beside the target, then rename, so a crash never leaves a
+// torn file. Without commit() the destructor removes the temporary and the target is untouched.
 #pragma once
 #include <cstdio>
 #include <filesystem>
