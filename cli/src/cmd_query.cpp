@@ -27,12 +27,16 @@ std::vector<std::string> split_row(const std::string& line) {
   return fields;
 }
 
-// A header names columns: every field starts with a letter, '_' or a quote (so `1;2` is not one).
+// A header names columns: every field starts with a letter, '_' or a quote and is not a number
+// such as `nan` or `inf` (so `1;2` is not one, nor `inf,2`).
 bool looks_like_header(const std::vector<std::string>& fields) {
   for (const auto& f : fields) {
     const auto c = f.empty() ? '\0' : f[0];
     if (!(std::isalpha(static_cast<unsigned char>(c)) || c == '_' || c == '"' || c == '\''))
       return false;
+    char* end = nullptr;
+    std::strtod(f.c_str(), &end);
+    if (*end == '\0') return false;
   }
   return !fields.empty();
 }

@@ -133,6 +133,9 @@ TEST_CASE("query refuses lines that are not numbers and an input with no point",
   r = q("x,y\n1,2\nx,y\n");
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.out, Catch::Contains("p.csv:3: field 'x' is not a number"));
+  r = q("inf,2\n");  // a number, not a header: the runtime refuses it
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.out, Catch::Contains("p.csv:1: ") && !Catch::Contains("no point read"));
   r = q("# states\nx,y\n1,2\n");
   CHECK(r.exit_code == 0);
   CHECK(lines(r.out) == 1);
