@@ -5,6 +5,8 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <random>
@@ -82,8 +84,16 @@ std::size_t remove_stale_temporaries(const fs::path& target) {
   for (fs::directory_iterator it(parent_of(target), ec), end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
     if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
-    // The rest must be <pid>-<digits>, the pattern AtomicFile makes; anything else is not ours.
-    const std::string rest = name.substr(prefix.size());
+    // The rest must be <pid>-<digits>, the pattern AtomicFile makes, optionally followed by
+    // libzip's own temporary suffix (.XXXXXX, mkstemp) of an npz being closed; else not ours.
+    std::string rest = name.substr(prefix.size());
+    if (const auto dot = rest.find('.'); dot != std::string::npos) {
+      const std::string tail = rest.substr(dot + 1);
+      if (tail.size() != 6 || !std::all_of(tail.begin(), tail.end(),
+                                           [](unsigned char c) { return std::isalnum(c) != 0; }))
+        continue;
+      rest.resize(dot);
+    }
     const auto dash = rest.find('-');
     if (dash == 0 || dash == std::string::npos || dash + 1 == rest.size() ||
         rest.find_first_not_of("0123456789-") != std::string::npos ||

@@ -78,12 +78,17 @@ TEST_CASE("a write removes the temporaries that killed writers of the same targe
   const std::string alive = "t.hjt.tmp" + std::to_string(::getppid()) + "-42";
   const std::string other_target = "u.hjt.tmp" + std::to_string(child) + "-7";
   const std::string not_ours = "t.hjt.tmp" + std::to_string(child) + "-x";
-  for (const auto& n : {dead, alive, other_target, not_ours}) test::write_bytes(dir / n, {1, 2});
+  const std::string libzip = dead + ".Ab12cD";  // libzip's temporary beside ours (npz)
+  const std::string odd_tail = dead + ".toolong7";
+  for (const auto& n : {dead, alive, other_target, not_ours, libzip, odd_tail})
+    test::write_bytes(dir / n, {1, 2});
   formats::write_hjt(dir / "t.hjt", small_table());
   CHECK_FALSE(std::filesystem::exists(dir / dead));
+  CHECK_FALSE(std::filesystem::exists(dir / libzip));
+  CHECK(std::filesystem::exists(dir / odd_tail));
   CHECK(std::filesystem::exists(dir / alive));         // its writer may still be running
   CHECK(std::filesystem::exists(dir / other_target));  // another target's
   CHECK(std::filesystem::exists(dir / not_ours));      // not the pattern AtomicFile makes
   CHECK(std::filesystem::exists(dir / "t.hjt"));
-  CHECK(entries(dir.path()) == 4);
+  CHECK(entries(dir.path()) == 5);
 }
