@@ -8,6 +8,7 @@
 #include "hjtab/formats/archive.hpp"
 #include "hjtab/formats/hdf5.hpp"
 #include "hjtab/formats/npy.hpp"
+#include "hjtab/formats/text_checks.hpp"
 
 namespace hjtab::formats {
 
@@ -77,8 +78,20 @@ const char* format_name(FileFormat f) {
   return "?";
 }
 
-TableSet read_table_set(const std::filesystem::path& path, const ConvertOptions& o) {
-  const FileFormat f = format_from_extension(path);
+namespace {
+// Names go on into JSON (descriptions, sidecars, METADATA), which holds UTF-8 only; an archive
+// can carry any bytes, so every format's names are checked here, at read.
+void check_names(const TableSet& set, const std::filesystem::path& path) {
+  const std::string file = path.string();
+  for (std::size_t k = 0; k < set.grid().ndim(); ++k) {
+    check_utf8(set.grid().axis(k).name, file + ": axis " + std::to_string(k) + " name");
+    check_utf8(set.grid().axis(k).unit, file + ": axis " + std::to_string(k) + " unit");
+  }
+  for (std::size_t j = 0; j < set.parameter_names().size(); ++j)
+    check_utf8(set.parameter_names()[j], file + ": parameter " + std::to_string(j) + " name");
+}
+
+TableSet read_any(const std::filesystem::path& path, FileFormat f, const ConvertOptions& o) {
   return naming(path, [&] {
     switch (f) {
       case FileFormat::kHjt:
@@ -100,6 +113,14 @@ TableSet read_table_set(const std::filesystem::path& path, const ConvertOptions&
     }
     return TableSet{};
   });
+}
+}  // namespace
+
+TableSet read_table_set(const std::filesystem::path& path, const ConvertOptions& o) {
+  const FileFormat f = format_from_extension(path);
+  TableSet set = read_any(path, f, o);
+  check_names(set, path);
+  return set;
 }
 
 void write_table_set(const std::filesystem::path& path, const TableSet& input,

@@ -92,3 +92,15 @@ TEST_CASE("printable escapes control characters, clipped says what it left out",
   CHECK(formats::clipped("abcdef", 4) == "abcd... (2 more bytes)");
   CHECK(formats::clipped("abc", 4) == "abc");
 }
+
+TEST_CASE("an archive with a non-UTF-8 axis name is refused at read, not later in JSON",
+          "[formats][text_checks]") {
+  test::TempDir dir;
+  Grid g({{"\xffx", 0, 1, 3, false, ""}, {"y", 0, 1, 2, false, ""}});
+  TableSet set(g, {});
+  set.add({}, Table(g, std::vector<double>(6, 1.0)));
+  formats::write_table_set(dir / "a.bin", set);
+  CHECK_THROWS_WITH(
+      formats::read_table_set(dir / "a.bin"),
+      Catch::EndsWith("a.bin: axis 0 name is not UTF-8 text (byte 0xff at offset 0)"));
+}
