@@ -27,14 +27,22 @@ fs::path parent_of(const fs::path& p) {
   return parent.empty() ? fs::path(".") : parent;
 }
 
-// Creates and removes a probe file in `dir`; errno is kept on failure.
+// Creates and removes a probe file in `dir`; errno is kept on failure. The name is unique per
+// process and try, so ranks of one job on a shared folder cannot collide.
 bool can_create_in(const fs::path& dir) {
-  const fs::path probe = dir / (".hjtab-probe-" + std::to_string(::getpid()));
-  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);
-  if (fd < 0) return false;
-  ::close(fd);
-  ::unlink(probe.c_str());
-  return true;
+  std::random_device rd;
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    const fs::path probe = dir / (".hjtab-probe-" + std::to_string(::getpid()) + "-" +
+                                  std::to_string(rd() % 1000000000u));
+    const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);
+    if (fd >= 0) {
+      ::close(fd);
+      ::unlink(probe.c_str());
+      return true;
+    }
+    if (errno != EEXIST) return false;
+  }
+  return false;
 }
 
 [[noreturn]] void refuse(const fs::path& p, const std::string& what) {
