@@ -96,10 +96,14 @@ TEST_CASE("every writing subcommand refuses an unusable output first", "[cli][io
     CHECK_THAT(r.out, Catch::Contains(c.expect));
     CHECK(lines(r.out) == 1);
   }
-  const auto r = run_command(cli() + " convert " + src + " " + (dir / "x" / "y.mat").string());
+  auto r = run_command(cli() + " convert " + src + " " + (dir / "x" / "y.mat").string());
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.out, Catch::Contains("does not exist; create it first"));
-  CHECK(entries(dir.path()) == 3);  // s.hjt, d, d.npz: nothing left behind
+  std::filesystem::create_directory(dir / "one.npy.json");  // the sidecar's name
+  r = run_command(cli() + " convert " + src + " --situation 0 " + (dir / "one.npy").string());
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.out, Catch::Contains("one.npy.json: is a directory"));
+  CHECK(entries(dir.path()) == 4);  // s.hjt, d, d.npz, one.npy.json: nothing left behind
 }
 
 TEST_CASE("a build that fails on a full disk leaves no empty .parts folder", "[cli][io]") {
