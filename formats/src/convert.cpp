@@ -95,7 +95,7 @@ TableSet read_any(const std::filesystem::path& path, FileFormat f, const Convert
   return naming(path, [&] {
     switch (f) {
       case FileFormat::kHjt:
-        return read_hjt(path);
+        return read_hjt(path, o.max_memory);
       case FileFormat::kNpy:
         return read_npy(path, o.max_memory);
       case FileFormat::kNpz:

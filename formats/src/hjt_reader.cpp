@@ -5,6 +5,7 @@
 
 #include "hjtab/error.hpp"
 #include "hjtab/formats/hjt.hpp"
+#include "hjtab/formats/memory_budget.hpp"
 #include "hjtab/formats/text_checks.hpp"
 #include "hjtab/hjt_layout.h"
 #include "hjtab/hjtab.h"
@@ -20,7 +21,7 @@ HjtHandle open_hjt(const std::filesystem::path& path) {
   return HjtHandle(t, &hjt_close);
 }
 
-TableSet read_hjt(const std::filesystem::path& path) {
+TableSet read_hjt(const std::filesystem::path& path, std::uint64_t max_memory) {
   const HjtHandle t = open_hjt(path);
   auto fail = [&](const std::string& what) -> Error { return Error(ErrorCode::kFormat, path.string() + ": " + what); };
 
@@ -49,6 +50,13 @@ TableSet read_hjt(const std::filesystem::path& path) {
   if (!situations.is_array() || situations.size() != hjt_situation_count(t.get()))
     throw fail("METADATA 'situations' does not list " + std::to_string(hjt_situation_count(t.get())) + " situations");
 
+  // The decoded values, once as read and once in the set's tables.
+  check_memory(path.string(),
+               "decoding " + std::to_string(hjt_situation_count(t.get())) + " situations of " +
+                   std::to_string(grid.size()) + " nodes",
+               2.0 * sizeof(double) * static_cast<double>(grid.size()) *
+                   static_cast<double>(hjt_situation_count(t.get())),
+               max_memory);
   TableSet set(grid, names);
   set.outside_slope = hjt_outside_slope(t.get());
   if (meta.contains("metadata")) set.metadata_json = meta["metadata"].dump();

@@ -140,3 +140,16 @@ TEST_CASE("npz and mat declared sizes are checked against the limit",
   CHECK_THROWS_WITH(formats::parse_bytes("lots", "--max-memory"),
                     "--max-memory 'lots': expected a size such as 4G, 512M or 1000000 (bytes)");
 }
+
+TEST_CASE(".hjt values are checked against the limit before they are decoded",
+          "[formats][convert_validation]") {
+  test::TempDir dir;
+  formats::write_table_set(dir / "a.hjt", test::sample_set(5, 2));
+  formats::ConvertOptions o;
+  o.max_memory = 1000;
+  CHECK_THROWS_WITH(formats::read_table_set(dir / "a.hjt", o),
+                    Catch::Contains("a.hjt: decoding 2 situations of 120 nodes needs about 3.75 "
+                                    "KiB, more than the memory limit of 1000 bytes"));
+  o.max_memory = 4000;
+  CHECK(formats::read_table_set(dir / "a.hjt", o).size() == 2);
+}

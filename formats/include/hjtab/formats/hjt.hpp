@@ -73,6 +73,8 @@ using HjtHandle = std::unique_ptr<hjt_table, void (*)(hjt_table*)>;
 HjtHandle open_hjt(const std::filesystem::path& path);
 
 // Reads and validates a .hjt (every checksum); throws hjtab::Error naming the file and the field.
-TableSet read_hjt(const std::filesystem::path& path);
+// max_memory: bytes the decoded values may take (0: the machine's memory), checked before they are
+// allocated, so a small compressed file that declares a huge grid is refused with the numbers.
+TableSet read_hjt(const std::filesystem::path& path, std::uint64_t max_memory = 0);
 
 }  // namespace hjtab::formats
