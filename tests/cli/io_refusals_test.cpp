@@ -164,10 +164,12 @@ TEST_CASE("info refuses deep METADATA and escapes control characters in names", 
                            std::string(100000, ']') + "}";
   sections.front().payload.assign(deep.begin(), deep.end());
   formats::write_container(dir / "deep.hjt", sections);
-  for (const char* args : {" info ", " info --json ", " convert "}) {
-    const std::string extra =
-        std::string(args) == " convert " ? " " + (dir / "o.npz").string() : "";
-    r = run_command(cli() + args + (dir / "deep.hjt").string() + extra);
+  const std::string deep_file = (dir / "deep.hjt").string();
+  for (const std::string& args :
+       {" info " + deep_file, " info --json " + deep_file,
+        " convert " + deep_file + " " + (dir / "o.npz").string(),
+        " compress " + deep_file + " --tol 0.1 -o " + (dir / "o.hjt").string()}) {
+    r = run_command(cli() + args);
     INFO(args << r.out);
     CHECK(r.exit_code == 1);
     CHECK_THAT(r.out, Catch::Contains("deep.hjt: METADATA: JSON nested deeper than 64 levels"));
