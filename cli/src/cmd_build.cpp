@@ -4,9 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cctype>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -14,6 +12,8 @@
 #include "build_parts.hpp"
 #include "commands.hpp"
 #include "hjtab/error.hpp"
+#include "hjtab/formats/atomic_file.hpp"
+#include "hjtab/formats/memory_budget.hpp"
 #include "hjtab/hjb/spec.hpp"
 #if HJTAB_HAVE_MPI
 #include "hjtab/distributed/mpi.hpp"
@@ -55,34 +55,8 @@ struct Progress {
   }
 };
 
-// Physical memory: the default --max-memory (a solve beyond it would swap or be killed).
-double physical_memory() {
-  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
-  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
-}
-
-// "24G", "1.5TiB", "512M", "1e9" (bytes): binary units, an optional "iB" / "B".
-double parse_memory(const std::string& text) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  std::string unit = text.substr(used);
-  for (char& c : unit) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  if (unit.size() > 1 && unit.back() == 'B') unit.pop_back();
-  if (unit.size() > 1 && unit.back() == 'I') unit.pop_back();
-  const std::string units = "BKMGTP";
-  const auto u = unit.empty() ? 0 : units.find(unit);
-  if (used == 0 || unit.size() > 1 || u == std::string::npos || !(v > 0) || !std::isfinite(v))
-    throw Error(ErrorCode::kInvalidArgument,
-                "--max-memory '" + text + "': expected a size > 0 such as 24G, 512M or 1.5T");
-  return v * std::pow(1024.0, static_cast<double>(u));
-}
-
 void build(const BuildArgs& a, double max_memory) {
+  formats::check_output_path(a.out);  // before any solving: a directory or unwritable folder
   if (a.threads < 0) throw Error(ErrorCode::kInvalidArgument, "--threads must be >= 1");
   if (a.threads > 0) omp_set_num_threads(a.threads);
 #if HJTAB_HAVE_MPI
@@ -96,6 +70,7 @@ void build(const BuildArgs& a, double max_memory) {
   }
   const hjb::BuildPlan plan = hjb::plan_build(read_text(a.spec), a.spec, a.overrides, max_memory);
   prepare_parts(a);
+  const PartsFolderCleanup cleanup{a};
   Progress progress;
   progress.tty = isatty(fileno(stderr));
   progress.quiet = a.quiet;
@@ -148,7 +123,8 @@ void register_build(CLI::App& app, Action& action) {
                   "machine's physical memory)");
   cmd->callback([&action, a, memory] {
     action = [a, memory] {
-      build(*a, memory->empty() ? physical_memory() : parse_memory(*memory));
+      build(*a, static_cast<double>(memory->empty() ? formats::physical_memory_bytes()
+                                                    : formats::parse_bytes(*memory, "--max-memory")));
     };
   });
 }

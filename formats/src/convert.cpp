@@ -8,6 +8,7 @@
 #include "hjtab/formats/archive.hpp"
 #include "hjtab/formats/hdf5.hpp"
 #include "hjtab/formats/npy.hpp"
+#include "hjtab/formats/text_checks.hpp"
 
 namespace hjtab::formats {
 
@@ -77,20 +78,32 @@ const char* format_name(FileFormat f) {
   return "?";
 }
 
-TableSet read_table_set(const std::filesystem::path& path, const ConvertOptions& o) {
-  const FileFormat f = format_from_extension(path);
+namespace {
+// Names go on into JSON (descriptions, sidecars, METADATA), which holds UTF-8 only; an archive
+// can carry any bytes, so every format's names are checked here, at read.
+void check_names(const TableSet& set, const std::filesystem::path& path) {
+  const std::string file = path.string();
+  for (std::size_t k = 0; k < set.grid().ndim(); ++k) {
+    check_utf8(set.grid().axis(k).name, file + ": axis " + std::to_string(k) + " name");
+    check_utf8(set.grid().axis(k).unit, file + ": axis " + std::to_string(k) + " unit");
+  }
+  for (std::size_t j = 0; j < set.parameter_names().size(); ++j)
+    check_utf8(set.parameter_names()[j], file + ": parameter " + std::to_string(j) + " name");
+}
+
+TableSet read_any(const std::filesystem::path& path, FileFormat f, const ConvertOptions& o) {
   return naming(path, [&] {
     switch (f) {
       case FileFormat::kHjt:
-        return read_hjt(path);
+        return read_hjt(path, o.max_memory);
       case FileFormat::kNpy:
-        return read_npy(path);
+        return read_npy(path, o.max_memory);
       case FileFormat::kNpz:
-        return read_npz(path, o.variable);
+        return read_npz(path, o.variable, o.max_memory);
       case FileFormat::kH5:
-        return read_h5(path, o.variable);
+        return read_h5(path, o.variable, o.max_memory);
       case FileFormat::kMat:
-        return read_mat(path, o.variable.empty() ? "data" : o.variable);
+        return read_mat(path, o.variable.empty() ? "data" : o.variable, o.max_memory);
       case FileFormat::kXml:
         return load_archive(path, ArchiveKind::kXml);
       case FileFormat::kText:
@@ -100,6 +113,14 @@ TableSet read_table_set(const std::filesystem::path& path, const ConvertOptions&
     }
     return TableSet{};
   });
+}
+}  // namespace
+
+TableSet read_table_set(const std::filesystem::path& path, const ConvertOptions& o) {
+  const FileFormat f = format_from_extension(path);
+  TableSet set = read_any(path, f, o);
+  check_names(set, path);
+  return set;
 }
 
 void write_table_set(const std::filesystem::path& path, const TableSet& input,

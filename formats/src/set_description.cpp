@@ -2,11 +2,13 @@
 #include "set_description.hpp"
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
 
 #include "hjtab/error.hpp"
+#include "hjtab/formats/text_checks.hpp"
 
 namespace hjtab::detail {
 
@@ -20,6 +22,7 @@ std::vector<Axis> axes_from_description_unchecked(const nlohmann::json& d, const
 
 nlohmann::json parse_json_object(const std::string& text, const std::string& file,
                                  const std::string& field) {
+  formats::check_json_depth(text, file + ": field '" + field + "'");
   auto j = nlohmann::json::parse(text.empty() ? std::string("{}") : text, nullptr, false);
   if (j.is_discarded() || !j.is_object())
     throw format_error(file,
@@ -74,7 +77,7 @@ std::vector<Axis> axes_from_description_unchecked(const nlohmann::json& d,
         !a["hi"].is_number() || !a.contains("n") || !a["n"].is_number_unsigned())
       throw format_error(file, "field '" + field + "' needs numbers lo, hi and an unsigned n");
     Axis axis;
-    axis.name = a.value("name", "x" + std::to_string(k));
+    axis.name = a.value("name", axis_name(k));
     axis.lo = a["lo"].get<double>();
     axis.hi = a["hi"].get<double>();
     axis.n = a["n"].get<std::size_t>();
@@ -117,8 +120,17 @@ TableSet set_from_description(const nlohmann::json& d, std::vector<std::vector<d
     }
     if (d.contains("metadata") && d["metadata"].is_object())
       set.metadata_json = d["metadata"].dump();
-    if (d.contains("outside_slope") && d["outside_slope"].is_number())
-      set.outside_slope = d["outside_slope"].get<double>();
+    if (d.contains("outside_slope")) {
+      // The runtime's rule (GRID outside_slope finite and >= 0), so no converter writes a file
+      // the vehicle refuses.
+      const auto& s = d["outside_slope"];
+      if (!s.is_number() || !std::isfinite(s.get<double>()) || s.get<double>() < 0)
+        throw format_error(
+            file, "field 'outside_slope' = " + s.dump() + ", expected a finite number >= 0");
+      set.outside_slope = s.get<double>();
+    }
+    if (d.contains("metadata") && !d["metadata"].is_object())
+      throw format_error(file, "field 'metadata' is not a JSON object");
     return set;
   } catch (const nlohmann::json::exception& e) {
     throw format_error(file, std::string("hjtab description: ") + e.what());
@@ -128,11 +140,12 @@ TableSet set_from_description(const nlohmann::json& d, std::vector<std::vector<d
   }
 }
 
+std::string axis_name(std::size_t k) { return std::string("x").append(std::to_string(k)); }
+
 std::vector<Axis> index_axes(const std::vector<std::size_t>& shape) {
   std::vector<Axis> axes;
   for (std::size_t k = 0; k < shape.size(); ++k)
-    axes.push_back(
-        {"x" + std::to_string(k), 0.0, static_cast<double>(shape[k] - 1), shape[k], false, ""});
+    axes.push_back({axis_name(k), 0.0, static_cast<double>(shape[k] - 1), shape[k], false, ""});
   return axes;
 }
 

@@ -89,8 +89,8 @@ TEST_CASE("build refuses a malformed --max-memory", "[cli][build_refusal]") {
   TempDir dir;
   const Refusal f = build(dir, spec(kSmall), "--max-memory 12Q");
   CHECK(f.r.exit_code != 0);
-  CHECK_THAT(f.r.out, Catch::Contains("hjtab: error: --max-memory '12Q': expected a size > 0 "
-                                      "such as 24G, 512M or 1.5T"));
+  CHECK_THAT(f.r.out, Catch::Contains("hjtab: error: --max-memory '12Q': expected a size such as "
+                                      "4G, 512M or 1000000 (bytes)"));
   CHECK(!f.output_exists);
 }
 
