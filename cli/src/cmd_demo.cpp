@@ -20,6 +20,7 @@
 #include "hjtab/formats/atomic_file.hpp"
 #include "hjtab/hjt_controller.h"
 #include "hjtab/hjtab.h"
+#include "hjtab/nan_aware.hpp"
 
 namespace hjtab::cli {
 namespace {
@@ -125,7 +126,7 @@ void run_demo(const DemoArgs& a) {
     double r, err, tol;
     if (std::sscanf(line.c_str(), "%u %31s %llu %llu %lf %lf %lf", &sit, codec, &raw, &bytes, &r,
                     &err, &tol) == 7)
-      worst_err = std::max(worst_err, err), worst_tol = std::max(worst_tol, tol);
+      worst_err = nan_aware_max(worst_err, err), worst_tol = nan_aware_max(worst_tol, tol);
     if (line.rfind("total:", 0) == 0) {
       const auto p = line.find("ratio ");
       if (p != std::string::npos) ratio = std::atof(line.c_str() + p + 6);

@@ -19,6 +19,7 @@
 #include "hjtab/hjb/report/attainable.hpp"
 #include "hjtab/hjb/report/errors.hpp"
 #include "hjtab/hjb/report/refine.hpp"
+#include "hjtab/nan_aware.hpp"
 #include "report_render.hpp"
 
 namespace hjtab::cli {
@@ -63,7 +64,7 @@ json histogram_json(const std::vector<std::vector<double>>& series,
                     const std::vector<std::string>& names, std::size_t bins) {
   double top = 0;
   for (const auto& s : series)
-    for (double v : s) top = std::max(top, v);
+    for (double v : s) top = nan_aware_max(top, v);
   json h = {{"bins", bins}, {"max", top}, {"edges", json::array()}};
   for (std::size_t i = 0; i <= bins; ++i) h["edges"].push_back(top * double(i) / double(bins));
   for (std::size_t k = 0; k < series.size(); ++k)
@@ -234,7 +235,7 @@ json interpolation_section(const TableSet& set, const ReportArgs& a, const Progr
     const rep::InterpolationStudy s =
         rep::interpolation_study(set.grid(), set.table(k).values, ref, pts);
     double bmin = INFINITY, bmax = 0;
-    for (double b : s.bounds) bmin = std::min(bmin, b), bmax = std::max(bmax, b);
+    for (double b : s.bounds) bmin = nan_aware_min(bmin, b), bmax = nan_aware_max(bmax, b);
     out["situations"].push_back(
         {{"situation", k},
          {"parameters", set.parameters(k)},
@@ -251,7 +252,7 @@ json interpolation_section(const TableSet& set, const ReportArgs& a, const Progr
     std::vector<double> xn(set.grid().ndim());
     for (std::size_t i = 0; i < set.grid().size(); ++i) {
       set.grid().node_coordinates(i, xn);
-      node_max = std::max(node_max, std::abs(set.table(k).values[i] - ref(xn)));
+      node_max = nan_aware_max(node_max, std::abs(set.table(k).values[i] - ref(xn)));
     }
     refinement.push_back({{"situation", k},
                           {"factor", a.refine},
@@ -270,8 +271,8 @@ json interpolation_section(const TableSet& set, const ReportArgs& a, const Progr
     for (std::size_t i = 0; i < set.grid().size(); ++i) {
       set.grid().node_coordinates(i, xn);
       const double v2 = finer.grid.interpolate(finer.values, xn);
-      node_max2 = std::max(node_max2, std::abs(set.table(k).values[i] - v2));
-      successive = std::max(successive, std::abs(ref(xn) - v2));
+      node_max2 = nan_aware_max(node_max2, std::abs(set.table(k).values[i] - v2));
+      successive = nan_aware_max(successive, std::abs(ref(xn) - v2));
     }
     json row = {{"situation", k},
                 {"factor", factor2},

@@ -164,6 +164,9 @@ hjt_status value_impl(const hjt_table* t, hjt_cache* cache, uint32_t situation, 
   } else {
     return HJT_ERR_CODEC;
   }
+  // Finite nodes blend finitely (open checks raw values), so only a hostile compressed payload
+  // (e.g. a TILED step near DBL_MAX) lands here: refused rather than served.
+  if (!std::isfinite(v)) return HJT_ERR_LAYOUT;
   if (outside) {
     const double r = v + t->outside_slope * (2.0 * hjtab::detail::scaled_norm(half, t->ndim));
     if (!std::isfinite(r) && std::isfinite(v)) return HJT_ERR_ARGUMENT;  // too far: overflows
@@ -191,7 +194,11 @@ uint64_t hjt_node_count(const hjt_table* t) { return t ? t->node_count : 0; }
 
 hjt_status hjt_decode_values(const hjt_table* t, uint32_t situation, double* out, uint64_t count) {
   if (!t || !out || situation >= t->situation_count || count != t->node_count) return HJT_ERR_ARGUMENT;
-  return hjtab::detail::decode_all(t, t->values[situation], out);
+  const hjt_status st = hjtab::detail::decode_all(t, t->values[situation], out);
+  if (st != HJT_OK) return st;
+  for (std::uint64_t i = 0; i < count; ++i)  // as hjt_value: a non-finite decode is refused
+    if (!std::isfinite(out[i])) return HJT_ERR_LAYOUT;
+  return HJT_OK;
 }
 
 hjt_status hjt_decode_payload(uint32_t codec, const void* payload, uint64_t length, uint32_t ndim,

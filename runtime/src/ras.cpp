@@ -3,25 +3,27 @@
 #include <cmath>
 #include <cstring>
 
+#include "locate.h"
 #include "scan_internal.h"
 
 namespace {
 
 using hjtab::detail::CloudView;
 using hjtab::detail::finite_state;
+using hjtab::detail::scaled_norm;
 using hjtab::detail::transform_point;
 
 // Weighted distance between two states, wrapping the heading of SE(2) clouds.
 double state_distance(const hjt_controller* c, const double* a, const double* b) {
   const CloudView& v = c->cloud;
-  double d2 = 0.0;
+  double h[HJT_MAX_DIMS];  // weighted half differences: neither they nor their norm overflow
   for (std::uint32_t k = 0; k < v.h.state_dim; ++k) {
-    double e = a[k] - b[k];
+    double e = 0.5 * a[k] - 0.5 * b[k];
     if (v.h.flags == HJT_CLOUD_SE2 && static_cast<int>(k) == v.h.se2_axes[2])
-      e = std::remainder(e, 2.0 * M_PI);
-    d2 += c->options.ras_weights[k] * e * e;
+      e = std::remainder(e, M_PI);
+    h[k] = std::sqrt(c->options.ras_weights[k]) * e;
   }
-  return std::sqrt(d2);
+  return 2.0 * scaled_norm(h, v.h.state_dim);
 }
 
 // min over constant controls b of the distance from `target` to w moved by b for k sub-steps.

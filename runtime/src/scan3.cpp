@@ -390,6 +390,9 @@ int fast3_scan(const hjt_controller* c, std::uint32_t cloud, const Frame& f, Bes
       lo = x.a + (p < q ? p : q), hi = x.a + (p < q ? q : p);
     }
     lo -= kMargin, hi += kMargin;
+    // A cloud spread far beyond any grid (a hostile CLOUD section): the general scan, whose
+    // locate stays finite, instead of int64 conversions that overflow below.
+    if (!(std::fabs(lo) < 1e9 && std::fabs(hi) < 1e9)) return kFastNone;
     if (ra.periodic) {
       if (hi > nn - 1 && lo - nn >= 0) x.a -= nn, lo -= nn, hi -= nn;
       if (lo < 0 && hi + nn <= nn - 1) x.a += nn, lo += nn, hi += nn;

@@ -24,7 +24,8 @@ extern "C" const char* hjt_status_message(hjt_status status) {
     case HJT_ERR_HEADER_HASH: return "header or section table is corrupted (hash mismatch)";
     case HJT_ERR_CHECKSUM: return "a section payload is corrupted (checksum mismatch)";
     case HJT_ERR_LAYOUT:
-      return "inconsistent or absurd size, offset, count or shape in the file or payload";
+      return "inconsistent or absurd size, offset, count or shape in the file or payload, or a"
+             " payload that decodes to a non-finite value";
     case HJT_ERR_CODEC:
       return "a section or payload uses a codec this runtime cannot decode, or one its section"
              " type does not allow (ZFP: build the runtime with HJTAB_RUNTIME_ZFP=ON)";

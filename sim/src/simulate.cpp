@@ -13,6 +13,7 @@
 #include "hjtab/hjt_automaton.h"
 #include "hjtab/hjt_controller.h"
 #include "hjtab/sim/formation.hpp"
+#include "hjtab/nan_aware.hpp"
 
 namespace hjtab::sim {
 namespace {
@@ -249,20 +250,20 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
       if (dyn && !v.done) {  // the inner loop's tracking of the command
         const double eu = nu[0] - v.u, er = nu[2] - v.r;
         v.du2 += eu * eu, v.dr2 += er * er;
-        vr.surge_error_max = std::max(vr.surge_error_max, std::abs(eu));
-        vr.yaw_rate_error_max = std::max(vr.yaw_rate_error_max, std::abs(er));
+        vr.surge_error_max = nan_aware_max(vr.surge_error_max, std::abs(eu));
+        vr.yaw_rate_error_max = nan_aware_max(vr.yaw_rate_error_max, std::abs(er));
         ++vr.plant_samples;
       }
       for (const auto& o : sc.obstacles)
         vr.min_clearance =
-            std::min(vr.min_clearance, std::hypot(v.pose[0] - o.x, v.pose[1] - o.y) - o.r);
+            nan_aware_min(vr.min_clearance, std::hypot(v.pose[0] - o.x, v.pose[1] - o.y) - o.r);
       for (std::size_t j = k + 1; j < vs.size(); ++j)
         res.min_vehicle_distance =
-            std::min(res.min_vehicle_distance,
+            nan_aware_min(res.min_vehicle_distance,
                      std::hypot(v.pose[0] - vs[j]->pose[0], v.pose[1] - vs[j]->pose[1]));
       const double to_ref = std::hypot(v.pose[0] - v.slot[0], v.pose[1] - v.slot[1]);
       if (v.spec.role == "follower") {
-        vr.max_formation_error = std::max(vr.max_formation_error, to_ref);
+        vr.max_formation_error = nan_aware_max(vr.max_formation_error, to_ref);
         v.err_sum2 += to_ref * to_ref;
         ++v.err_n;
       }

@@ -44,7 +44,9 @@ struct Tally {
   std::uint64_t cases = 0, opened = 0, controllers = 0;
   // TILED files whose header makes the decode overflow (a step near DBL_MAX): what a tile decodes
   // to is not checked at open (docs/format.md), so these are counted, not failed.
-  std::uint64_t tiled_non_finite = 0;
+  std::uint64_t tiled_non_finite = 0;  // must stay 0: refused instead (query_refused)
+  std::uint64_t query_refused = 0, steps_refused = 0;
+  std::string first_query_refused;
   std::string first_tiled_non_finite;
   std::uint64_t outside_non_finite = 0;  // a non-finite value outside the box (counted)
   std::string first_outside_non_finite;
@@ -96,8 +98,10 @@ void try_file(const std::vector<unsigned char>& bytes, Tally& tally, const std::
         x[k] = lo[k] + f * (hi[k] - lo[k]);
       }
       const hjt_status q = hjt_value(t, s, x, &v);
-      CHECK((q == HJT_OK || q == HJT_OUTSIDE || q == HJT_ERR_CODEC));
-      if (q == HJT_ERR_CODEC) continue;
+      // LAYOUT: a compressed payload that decodes to a non-finite value is refused, not served.
+      CHECK((q == HJT_OK || q == HJT_OUTSIDE || q == HJT_ERR_CODEC || q == HJT_ERR_LAYOUT));
+      if (q == HJT_ERR_LAYOUT && !tally.query_refused++) tally.first_query_refused = what;
+      if (q == HJT_ERR_CODEC || q == HJT_ERR_LAYOUT) continue;
       // Outside the box the penalty's distance is the query's (query.cpp), not open's, concern.
       if (q == HJT_OUTSIDE && !std::isfinite(v) && !tally.outside_non_finite++)
         tally.first_outside_non_finite = what;
@@ -107,23 +111,22 @@ void try_file(const std::vector<unsigned char>& bytes, Tally& tally, const std::
     if (n <= (1u << 22)) {
       std::vector<double> all(n);
       const hjt_status q = hjt_decode_values(t, s, all.data(), n);
-      CHECK((q == HJT_OK || q == HJT_ERR_CODEC));
+      CHECK((q == HJT_OK || q == HJT_ERR_CODEC || q == HJT_ERR_LAYOUT));
       if (q == HJT_OK)
         for (double v : all) finite = finite && std::isfinite(v);
     }
   }
   // A CLOUD section is parsed when a controller is created (cloud.cpp): refused, or created.
-  // HJTAB_HOSTILE_STEP=1 also takes one step (it crashes in the fast scan on a cloud endpoint of
-  // -1e308 along the periodic axis: reported to the controller's owner, not fixed here).
-  static const bool step = std::getenv("HJTAB_HOSTILE_STEP") != nullptr;
+  // Then one step: a cloud endpoint of -1e308 along the periodic axis crashed the fast scan.
   hjt_controller* ctl = hjt_controller_create(t, nullptr, &st);
   if (ctl) ++tally.controllers;
-  if (ctl && step) {
+  if (ctl) {
     double x[HJT_MAX_DIMS] = {0.5, 0.1, 1.0};
     hjt_asmpc_out out{};
     const hjt_status q = hjt_asmpc_step(ctl, x, &out);
-    CHECK((q == HJT_OK || q == HJT_OUTSIDE));
-    if (q == HJT_OK) CHECK(std::isfinite(out.value));
+    // Refused (e.g. a score that overflows) or answered with a finite value: never OK with inf.
+    if (q == HJT_OK || q == HJT_OUTSIDE) CHECK(std::isfinite(out.value));
+    if (q < 0) ++tally.steps_refused;
   }
   if (!ctl) CHECK(st < 0);
   hjt_controller_destroy(ctl);
@@ -224,12 +227,18 @@ TEST_CASE("every header and codec-header field set to hostile values: refused or
                "\nTILED files that opened and decoded non-finite values: %llu (first: %s)\n",
                static_cast<unsigned long long>(tally.tiled_non_finite),
                tally.first_tiled_non_finite.c_str());
-  std::fprintf(stderr, "controllers created from a CLOUD section: %llu\n",
-               static_cast<unsigned long long>(tally.controllers));
+  std::fprintf(stderr, "queries refused as non-finite decodes: %llu (first: %s)\n",
+               static_cast<unsigned long long>(tally.query_refused),
+               tally.first_query_refused.c_str());
+  std::fprintf(stderr, "controllers created from a CLOUD section: %llu, steps refused: %llu\n",
+               static_cast<unsigned long long>(tally.controllers),
+               static_cast<unsigned long long>(tally.steps_refused));
   std::fprintf(stderr, "non-finite values outside the box: %llu (first: %s)\n",
                static_cast<unsigned long long>(tally.outside_non_finite),
                tally.first_outside_non_finite.c_str());
   CHECK(tally.cases > 10000);
+  CHECK(tally.tiled_non_finite == 0);
+  CHECK(tally.outside_non_finite == 0);
   CHECK(tally.opened + [&] {
     std::uint64_t r = 0;
     for (const auto& c : tally.refused) r += c.second;

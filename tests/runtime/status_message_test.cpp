@@ -28,7 +28,8 @@ TEST_CASE("every status has its own text, naming every place that returns it",
         " a cache, a controller, an automaton or a decoder), or the table would need more than the"
         " open's memory budget (hjt_open_options.max_memory)");
   CHECK(message(HJT_ERR_LAYOUT) ==
-        "inconsistent or absurd size, offset, count or shape in the file or payload");
+        "inconsistent or absurd size, offset, count or shape in the file or payload, or a payload"
+        " that decodes to a non-finite value");
   CHECK(message(HJT_ERR_CODEC) ==
         "a section or payload uses a codec this runtime cannot decode, or one its section type"
         " does not allow (ZFP: build the runtime with HJTAB_RUNTIME_ZFP=ON)");
