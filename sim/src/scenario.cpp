@@ -10,6 +10,7 @@
 
 #include "hjtab/error.hpp"
 #include "hjtab/hjb/model_params.hpp"
+#include "hjtab/hjb/toml_limits.hpp"
 
 namespace hjtab::sim {
 namespace {
@@ -53,6 +54,7 @@ const toml::table& sub(const toml::table& root, const char* key) {
 
 Scenario parse_scenario(const std::string& text, const std::filesystem::path& source) {
   toml::table root;
+  hjb::check_toml_depth(text, source.string());
   try {
     root = toml::parse(text, source.string());
   } catch (const toml::parse_error& e) {

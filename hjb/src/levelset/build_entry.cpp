@@ -6,6 +6,7 @@
 #include "build_entry.hpp"
 #include "hjtab/error.hpp"
 #include "hjtab/hjb/spec.hpp"
+#include "hjtab/hjb/toml_limits.hpp"
 
 namespace hjtab::hjb::detail {
 
@@ -13,6 +14,7 @@ levelset::LevelSetSpec read_levelset_situation(const std::string& situation_toml
                                                const std::string& source, const Grid* grid,
                                                SlabComm* slab) {
   toml::table root;
+  check_toml_depth(situation_toml, source);
   try {
     root = toml::parse(situation_toml, source);
   } catch (const toml::parse_error& e) {

@@ -8,6 +8,7 @@
 
 #include "hjtab/error.hpp"
 #include "hjtab/hjb/levelset/solver.hpp"
+#include "hjtab/hjb/toml_limits.hpp"
 
 namespace hjtab::levelset {
 namespace {
@@ -291,6 +292,7 @@ LevelSetSpec parse_levelset_spec(const toml::table& t, const std::string& src,
 
 LevelSetSpec parse_levelset_spec_text(std::string_view text, const std::string& src) {
   toml::table root;
+  hjb::check_toml_depth(text, src);
   try {
     root = toml::parse(text, src);
   } catch (const toml::parse_error& e) {

@@ -13,6 +13,7 @@
 #include "hjtab/hjb/models.hpp"
 #include "hjtab/hjb/semi_lagrangian.hpp"
 #include "hjtab/hjb/spec.hpp"
+#include "hjtab/hjb/toml_limits.hpp"
 
 namespace hjtab::hjb::detail {
 namespace {
@@ -191,6 +192,7 @@ double lipschitz_estimate(const Grid& grid, const std::vector<double>& v) {
 }
 
 toml::table parse(const std::string& text, const std::string& source) {
+  check_toml_depth(text, source);
   try {
     return toml::parse(text, source);
   } catch (const toml::parse_error& e) {

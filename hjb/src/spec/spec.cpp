@@ -8,6 +8,7 @@
 #include <toml++/toml.h>
 
 #include "fields.hpp"
+#include "hjtab/hjb/toml_limits.hpp"
 
 namespace hjtab::hjb {
 
@@ -22,6 +23,7 @@ namespace {
 using detail::Fields;
 
 toml::table parse_toml(const std::string& text, const std::string& source) {
+  check_toml_depth(text, source);
   try {
     return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
@@ -57,6 +59,10 @@ std::vector<Segment> split_path(const std::string& path, const std::string& what
     if (s.key.empty())
       throw Error(ErrorCode::kInvalidSpec, what + ": empty segment in key path '" + path + "'");
     out.push_back(s);
+    if (out.size() > static_cast<std::size_t>(kMaxTomlDepth))  // each part is a nested table
+      throw Error(ErrorCode::kInvalidSpec, what + ": key path '" + path.substr(0, 40) +
+                                               "...' has more than " +
+                                               std::to_string(kMaxTomlDepth) + " parts");
   }
   if (out.empty()) throw Error(ErrorCode::kInvalidSpec, what + ": empty key path");
   return out;
@@ -103,12 +109,14 @@ void apply_override(toml::table& root, const std::string& text) {
                 "--set '" + text + "': expected key.path=value, e.g. model.vmax=1.5");
   const std::string key = text.substr(0, eq), value = text.substr(eq + 1);
   toml::table parsed;
+  check_toml_depth("v = " + value, "--set '" + key + "'");
   try {
     parsed = toml::parse("v = " + value);
   } catch (const toml::parse_error&) {
     parsed = toml::table{{"v", value}};
   }
-  set_path(root, key, *parsed.get("v"), "--set '" + text + "'");
+  const std::string shown = text.size() > 80 ? text.substr(0, 80) + "..." : text;
+  set_path(root, key, *parsed.get("v"), "--set '" + shown + "'");
 }
 
 Grid parse_grid(const toml::table& root, const std::string& source) {
