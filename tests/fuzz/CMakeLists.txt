@@ -1,4 +1,5 @@
-# libFuzzer targets for the readers of untrusted bytes (.hjt, .npy, Boost archives). They need
+# libFuzzer targets for the readers of untrusted bytes (.hjt, .npy, Boost archives, HDF5, MATLAB,
+# build specs and scenarios). They need
 # clang (-fsanitize=fuzzer): as part of the main (g++) build this file registers ctest tests that
 # configure and build this same folder as a separate clang project, then run each target for a
 # bounded time over the seed corpus in corpus/. Run alone, it is that clang project.
@@ -23,12 +24,41 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   target_compile_options(fuzz_code PUBLIC ${san} PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(fuzz_code PUBLIC -fsanitize=address,undefined)
   target_link_libraries(fuzz_code PUBLIC nlohmann_json::nlohmann_json ${BOOST_SERIALIZATION})
-  foreach(t hjt npy archive payload)
+  # The HDF5 and MATLAB readers, with the system libraries (not instrumented; ASan still sees
+  # their heap through its malloc).
+  find_path(HDF5_INCLUDE hdf5.h PATH_SUFFIXES hdf5/serial REQUIRED)
+  find_library(HDF5_LIB NAMES hdf5_serial hdf5 REQUIRED)
+  find_library(MATIO_LIB matio REQUIRED)
+  add_library(fuzz_matrix_files STATIC ${root}/formats/src/hdf5_io.cpp ${root}/formats/src/mat_io.cpp)
+  target_include_directories(fuzz_matrix_files SYSTEM PRIVATE ${HDF5_INCLUDE})
+  target_compile_options(fuzz_matrix_files PRIVATE -fsanitize=fuzzer-no-link)
+  target_link_libraries(fuzz_matrix_files PUBLIC fuzz_code ${HDF5_LIB} ${MATIO_LIB})
+  # The spec readers: hjb without the report and the clouds (plan_build validates with every
+  # solver, so their translation units link in), and the scenario reader. Compiled without
+  # -fopenmp (one thread); the OpenMP runtime only for the omp_get_* calls.
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+  find_package(Eigen3 3.4 CONFIG REQUIRED)
+  find_package(tomlplusplus CONFIG REQUIRED)
+  find_path(SUITESPARSE_INCLUDE umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
+  find_library(UMFPACK_LIB umfpack REQUIRED)
+  file(GLOB_RECURSE hjb_src ${root}/hjb/src/*.cpp)
+  list(FILTER hjb_src EXCLUDE REGEX "/(report/[^/]*|cloud)\\.cpp$")
+  add_library(fuzz_specs STATIC ${hjb_src} ${root}/sim/src/scenario.cpp)
+  target_include_directories(fuzz_specs PUBLIC ${root}/hjb/include ${root}/sim/include
+    PRIVATE ${SUITESPARSE_INCLUDE})
+  target_compile_options(fuzz_specs PRIVATE -fsanitize=fuzzer-no-link -Wno-unknown-pragmas)
+  target_link_libraries(fuzz_specs PUBLIC fuzz_code Eigen3::Eigen tomlplusplus::tomlplusplus
+    ${UMFPACK_LIB} ${OpenMP_CXX_LIBRARIES})
+  foreach(t hjt npy archive payload h5 mat spec scenario)
     add_executable(fuzz_${t} fuzz_${t}.cpp)
     target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
     target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
     target_link_libraries(fuzz_${t} PRIVATE fuzz_code)
   endforeach()
+  target_link_libraries(fuzz_h5 PRIVATE fuzz_matrix_files)
+  target_link_libraries(fuzz_mat PRIVATE fuzz_matrix_files)
+  target_link_libraries(fuzz_spec PRIVATE fuzz_specs)
+  target_link_libraries(fuzz_scenario PRIVATE fuzz_specs)
   return()
 endif()
 
@@ -44,7 +74,7 @@ set(fuzz_build ${CMAKE_BINARY_DIR}/fuzz)
 add_test(NAME fuzz_build COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh build ${fuzz_build}
   ${CMAKE_CURRENT_SOURCE_DIR} ${HJTAB_CLANG} ${HJTAB_CLANGXX})
 set_tests_properties(fuzz_build PROPERTIES FIXTURES_SETUP fuzz LABELS "fuzz;no-sanitize" TIMEOUT 900)
-foreach(t hjt npy archive payload)
+foreach(t hjt npy archive payload h5 mat spec scenario)
   add_test(NAME fuzz_${t} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh run ${fuzz_build}
     ${CMAKE_CURRENT_SOURCE_DIR} ${t} ${HJTAB_FUZZ_SECONDS})
   set_tests_properties(fuzz_${t} PROPERTIES FIXTURES_REQUIRED fuzz LABELS "fuzz;no-sanitize"
