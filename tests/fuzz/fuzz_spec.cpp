@@ -1,6 +1,6 @@
 // libFuzzer target: arbitrary text as a build spec through hjb::plan_build (semi-Lagrangian and
-// level-set validation included). Also checks the pre-parse depth bound against toml++: text the
-// bound lets through never parses into a tree deeper than kMaxTomlDepth.
+// level-set validation included). Also checks the pre-parse depth bound against toml++: it
+// refuses exactly the valid TOML whose tree is deeper than kMaxTomlDepth.
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -31,17 +31,20 @@ long depth(const toml::node& n) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
+  bool refused = false;
   try {
     hjtab::hjb::check_toml_depth(text, "fuzz.toml");
   } catch (const hjtab::Error&) {
-    return 0;
+    refused = true;  // inputs are at most a few KB: toml++ still parses them safely
   }
   try {
     const toml::table root = toml::parse(std::string_view(text), std::string_view("fuzz.toml"));
-    if (depth(root) - 1 > hjtab::hjb::kMaxTomlDepth) std::abort();  // the bound missed a level
+    const bool deep = depth(root) - 1 > hjtab::hjb::kMaxTomlDepth;
+    if (deep != refused) std::abort();  // the bound missed a level, or counted one too many
   } catch (const toml::parse_error&) {
     return 0;
   }
+  if (refused) return 0;
   try {
     const auto plan = hjtab::hjb::plan_build(text, "fuzz.toml");
     if (plan.situations.empty() || plan.grid.size() == 0) std::abort();

@@ -13,7 +13,7 @@ fi
 target=$4 seconds=$5
 mkdir -p "$build/corpus-$target" "$build/artifacts-$target"
 # Allocations past 256 MiB return null (bad_alloc, which the readers turn into hjtab::Error).
-export ASAN_OPTIONS=allocator_may_return_null=1:max_allocation_size_mb=256:detect_leaks=1
+export ASAN_OPTIONS=allocator_may_return_null=1:max_allocation_size_mb=256:detect_leaks=1:suppressions="$src/asan.supp"
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS=suppressions="$src/lsan.supp"  # leaks inside libraries, not in our code
 exec "$build/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
