@@ -109,7 +109,8 @@ void apply_override(toml::table& root, const std::string& text) {
                 "--set '" + text + "': expected key.path=value, e.g. model.vmax=1.5");
   const std::string key = text.substr(0, eq), value = text.substr(eq + 1);
   toml::table parsed;
-  check_toml_depth("v = " + value, "--set '" + key + "'");
+  const std::string shown_key = key.size() > 80 ? key.substr(0, 80) + "..." : key;  // one line
+  check_toml_depth("v = " + value, "--set '" + shown_key + "'");
   try {
     parsed = toml::parse("v = " + value);
   } catch (const toml::parse_error&) {
