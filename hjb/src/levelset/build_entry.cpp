@@ -10,6 +10,7 @@
 
 #include "hjtab/error.hpp"
 #include "hjtab/hjb/spec.hpp"
+#include "hjtab/hjb/toml_limits.hpp"
 
 namespace hjtab::hjb::detail {
 
@@ -17,6 +18,7 @@ levelset::LevelSetSpec read_levelset_situation(const std::string& situation_toml
                                                const std::string& source, const Grid* grid,
                                                SlabComm* slab) {
   toml::table root;
+  check_toml_depth(situation_toml, source);
   try {
     root = toml::parse(situation_toml, source);
   } catch (const toml::parse_error& e) {
