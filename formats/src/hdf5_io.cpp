@@ -157,6 +157,21 @@ std::vector<double> read_dataset(const Ctx& c, hid_t file, const std::string& na
   for (auto s : shape) dims_text += (dims_text.empty() ? "" : " x ") + std::to_string(s);
   check_memory(c.file, "dataset '" + name + "' (" + dims_text + " values)",
                static_cast<double>(n) * sizeof(double) * kConvertCopies, max_memory);
+  {  // a chunked layout whose rank or chunk size disagrees with the dataset made libhdf5 itself
+     // inflate gigabytes from a 15 KB file (fuzz_h5): checked before H5Dread
+    Handle dcpl(c.check(H5Dget_create_plist(d.get()), "dataset '" + name + "' properties"),
+                H5Pclose);
+    if (H5Pget_layout(dcpl.get()) == H5D_CHUNKED) {
+      hsize_t chunk[32];
+      const int crank = H5Pget_chunk(dcpl.get(), 32, chunk);
+      if (crank != rank)
+        c.fail("dataset '" + name + "' has chunks of rank " + std::to_string(crank) +
+               ", its data rank " + std::to_string(rank));
+      double bytes = sizeof(double);
+      for (int k = 0; k < crank; ++k) bytes *= static_cast<double>(chunk[k]);
+      check_memory(c.file, "dataset '" + name + "' chunk", bytes, max_memory);
+    }
+  }
   std::vector<double> v(n);
   c.check(H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()),
           "reading dataset '" + name + "' failed");

@@ -164,7 +164,9 @@ std::string chars(const matvar_t* v, const std::string& file, const std::string&
 
 // A v5 file is a 128-byte header and a sequence of tagged elements that must end at EOF; matio
 // reads a truncated variable without complaint, so the element lengths are checked first.
-void check_v5_structure(const std::filesystem::path& path) {
+// Checks the v5 element chain and returns the most value bytes its elements can hold: their
+// stored bytes, a compressed element's at zlib's maximum ratio (1032:1); 0 for v7.3 (HDF5).
+double check_v5_structure(const std::filesystem::path& path) {
   const std::string file = path.string();
   std::FILE* f = std::fopen(file.c_str(), "rb");
   if (!f) throw Error(ErrorCode::kIo, file + ": cannot open");
@@ -182,7 +184,7 @@ void check_v5_structure(const std::filesystem::path& path) {
     const hid_t h = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     if (h < 0) fail(file, "MAT v7.3 (HDF5) file cannot be opened (truncated or corrupt)");
     H5Fclose(h);
-    return;
+    return 0.0;
   }
   if (version != 0x0100)
     fail(file, "MAT header version " + std::to_string(version) +
@@ -190,6 +192,7 @@ void check_v5_structure(const std::filesystem::path& path) {
   std::fseek(f, 0, SEEK_END);
   const auto size = static_cast<std::uint64_t>(std::ftell(f));
   std::uint64_t at = 128;
+  double capacity = 0.0;
   while (at < size) {
     unsigned char tag[8];
     std::fseek(f, static_cast<long>(at), SEEK_SET);
@@ -211,8 +214,10 @@ void check_v5_structure(const std::filesystem::path& path) {
       fail(file, "variable at offset " + std::to_string(at) + " claims " + std::to_string(bytes) +
                      " bytes, the file ends after " + std::to_string(size - at - 8) +
                      " (truncated)");
+    capacity += static_cast<double>(bytes) * (type == 15 ? 1032.0 : 1.0);
     at = std::min(next, size);
   }
+  return capacity;
 }
 
 bool is_time_name(const std::string& s) { return s == "t" || s == "time" || s == "tau"; }
@@ -333,7 +338,7 @@ TableSet read_mat(const std::filesystem::path& path, const std::string& variable
                   std::uint64_t max_memory) {
   const std::string file = path.string();
   if (!std::filesystem::exists(path)) throw Error(ErrorCode::kIo, file + ": no such file");
-  check_v5_structure(path);
+  const double capacity = check_v5_structure(path);
   std::unique_ptr<mat_t, MatClose> mat(Mat_Open(file.c_str(), MAT_ACC_RDONLY));
   if (!mat) fail(file, "not a MATLAB .mat file (v5 or v7.3) that matio can open");
   const std::string var = variable.empty() ? "data" : variable;
@@ -348,6 +353,12 @@ TableSet read_mat(const std::filesystem::path& path, const std::string& variable
     }
     check_memory(file, "variable '" + var + "' (" + dims_text + " values)",
                  n * sizeof(double) * (1.0 + kConvertCopies), max_memory);
+    // A v5 value takes at least one stored byte (MATLAB may store doubles as int8): dimensions
+    // beyond what the file holds would be read as zeros.
+    if (capacity > 0 && n > capacity)
+      fail(file, "variable '" + var + "' declares " + dims_text + " values, more than the " +
+                     std::to_string(static_cast<std::uint64_t>(capacity)) +
+                     " the file's elements can hold");
     Mat_Rewind(mat.get());
   }
   Var data(Mat_VarRead(mat.get(), var.c_str()));
@@ -373,10 +384,32 @@ TableSet read_mat(const std::filesystem::path& path, const std::string& variable
   }
 
   std::vector<Axis> axes;
+  {  // g's declared shape before matio allocates its fields (a hostile one asked for ~1 GB)
+    Mat_Rewind(mat.get());
+    Var info(Mat_VarReadInfo(mat.get(), "g"));
+    if (info && (info->class_type != MAT_C_STRUCT || numel(info.get()) != 1))
+      fail(file, "variable 'g' is not a 1 x 1 struct");
+    Mat_Rewind(mat.get());
+  }
   Var gv(Mat_VarRead(mat.get(), "g"));
   if (gv) {
     if (gv->class_type != MAT_C_STRUCT) fail(file, "variable 'g' is not a struct");
-    auto field = [&](const char* name) { return Mat_VarGetStructFieldByName(gv.get(), name, 0); };
+    // matio leaves the field array null on a struct whose fields it could not read, and
+    // Mat_VarGetStructFieldByName then dereferences it
+    if (numel(gv.get()) != 1 || !gv->data || Mat_VarGetNumberOfFields(gv.get()) == 0)
+      fail(file, "variable 'g' is not a 1 x 1 struct with fields");
+    // By index after our own name lookup: matio's by-name lookup strcmp's every field name,
+    // which a hostile file leaves null.
+    const unsigned nfields = Mat_VarGetNumberOfFields(gv.get());
+    char* const* names = Mat_VarGetStructFieldnames(gv.get());
+    if (!names || gv->nbytes < nfields * sizeof(matvar_t*))
+      fail(file, "variable 'g' is a struct whose fields matio could not read");
+    auto field = [&](const char* name) -> matvar_t* {
+      for (unsigned i = 0; i < nfields; ++i)
+        if (names[i] && std::strcmp(names[i], name) == 0)
+          return Mat_VarGetStructFieldByIndex(gv.get(), i, 0);
+      return nullptr;
+    };
     const auto mins = numbers(field("min"), file, "g.min"),
                maxs = numbers(field("max"), file, "g.max");
     const auto ns = numbers(field("N"), file, "g.N");
