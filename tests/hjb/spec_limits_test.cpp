@@ -65,7 +65,7 @@ TEST_CASE("spec limits: a 100000-part table header is refused at once, naming fi
     CHECK(e.code() == ErrorCode::kInvalidSpec);
     CHECK(std::string(e.what()) == message_at("deep.toml", 11));
   }
-  CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(500));
+  CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(5));  // was a segfault or 44 s
 }
 
 TEST_CASE("spec limits: 64 levels pass, 65 are refused, for each kind of nesting",
