@@ -2,6 +2,7 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cstdio>
 
 #include "hjtab/error.hpp"
 #include "hjtab/formats/atomic_file.hpp"
@@ -303,7 +304,11 @@ TableSet read_h5(const std::filesystem::path& path, const std::string& variable,
     if (n != want) {
       auto list = [](const std::vector<double>& v) {
         std::string s;
-        for (double x : v) s += (s.empty() ? "" : ", ") + std::to_string(static_cast<long long>(x));
+        for (double x : v) {  // any double: a hostile grid_n is no integer (UB as long long)
+          char b[32];
+          std::snprintf(b, sizeof b, "%.17g", x);
+          s += (s.empty() ? "" : ", ") + std::string(b);
+        }
         return "[" + s + "]";
       };
       c.fail("attribute grid_n = " + list(n) + " contradicts the shape " + list(want) +

@@ -46,6 +46,9 @@ TEST_CASE("hostile .h5 files found by fuzz_h5 are refused before H5Dread",
   // rank-3 chunks on a rank-2 dataset: libhdf5 inflated 7 GB
   CHECK_THROWS_WITH(read_h5(corpus("h5/bomb_7gb_from_15kb.h5"), "", kLimit),
                     Catch::Contains("dataset 'situation_0' has chunks of rank 3, its data rank 2"));
+  // a grid_n near 1e79 was printed through a long long cast (UB)
+  CHECK_THROWS_WITH(read_h5(corpus("h5/grid_n_8e78.h5"), "", kLimit),
+                    Catch::Contains("contradicts the shape [3, 3, 4]"));
   CHECK(read_h5(corpus("h5/plain.h5"), "", kLimit).size() >= 1);
   CHECK(read_h5(corpus("h5/deflate.h5"), "", kLimit).size() >= 1);
 }
