@@ -92,7 +92,10 @@ bool build_mpi(const BuildArgs& a) {
   if (session.size() < 2 && !a.decompose) return false;
   try {
     // Every rank plans (cheap, deterministic); a bad spec fails identically everywhere.
-    const hjb::BuildPlan plan = hjb::plan_build(read_text(a.spec), a.spec, a.overrides);
+    // --max-memory per rank: a rank solves whole situations, or with --decompose about
+    // 1 / ranks of each (the estimate is for a whole situation).
+    const double limit = a.decompose ? a.max_memory * session.size() : a.max_memory;
+    const hjb::BuildPlan plan = hjb::plan_build(read_text(a.spec), a.spec, a.overrides, limit);
     if (!a.decompose) {
       build_queue(a, plan, session);
       return true;

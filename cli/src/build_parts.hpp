@@ -21,6 +21,7 @@ struct BuildArgs {
   bool quiet = false;
   bool float32 = false;
   bool decompose = false;
+  double max_memory = 0;  // bytes one situation's solve may need (--max-memory; 0: unchecked)
 };
 
 std::string read_text(const std::string& path);

@@ -15,6 +15,7 @@
 #include "hjtab/formats/atomic_file.hpp"
 #include "hjtab/formats/memory_budget.hpp"
 #include "hjtab/hjb/spec.hpp"
+#include "hjtab/hjt_layout.h"
 #if HJTAB_HAVE_MPI
 #include "hjtab/distributed/mpi.hpp"
 #endif
@@ -55,7 +56,10 @@ struct Progress {
   }
 };
 
-void build(const BuildArgs& a, double max_memory) {
+static_assert(hjb::kMaxSituations == HJT_MAX_SITUATIONS,
+              "the spec's situation limit is the .hjt reader's");
+
+void build(const BuildArgs& a) {
   formats::check_output_path(a.out);  // before any solving: a directory or unwritable folder
   if (a.threads < 0) throw Error(ErrorCode::kInvalidArgument, "--threads must be >= 1");
   if (a.threads > 0) omp_set_num_threads(a.threads);
@@ -63,12 +67,14 @@ void build(const BuildArgs& a, double max_memory) {
   if (distributed::launched_by_mpirun() && build_mpi(a)) return;
 #endif
   if (a.decompose) {  // one process: the slab drivers with the periodic halo wrapping onto itself
-    const hjb::BuildPlan plan = hjb::plan_build(read_text(a.spec), a.spec, a.overrides, max_memory);
+    const hjb::BuildPlan plan =
+        hjb::plan_build(read_text(a.spec), a.spec, a.overrides, a.max_memory);
     hjb::SerialSlabComm comm;
     build_decomposed(a, plan, comm, open_serial_slab_file);
     return;
   }
-  const hjb::BuildPlan plan = hjb::plan_build(read_text(a.spec), a.spec, a.overrides, max_memory);
+  const hjb::BuildPlan plan =
+      hjb::plan_build(read_text(a.spec), a.spec, a.overrides, a.max_memory);
   prepare_parts(a);
   const PartsFolderCleanup cleanup{a};
   Progress progress;
@@ -123,8 +129,10 @@ void register_build(CLI::App& app, Action& action) {
                   "machine's physical memory)");
   cmd->callback([&action, a, memory] {
     action = [a, memory] {
-      build(*a, static_cast<double>(memory->empty() ? formats::physical_memory_bytes()
-                                                    : formats::parse_bytes(*memory, "--max-memory")));
+      a->max_memory = static_cast<double>(memory->empty()
+                                              ? formats::physical_memory_bytes()
+                                              : formats::parse_bytes(*memory, "--max-memory"));
+      build(*a);
     };
   });
 }

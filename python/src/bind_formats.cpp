@@ -59,16 +59,10 @@ std::vector<formats::HjtSection> sections_of(const Store& s, std::size_t only,
   return sections;
 }
 
-// Writes the container and opens it through the runtime (every checksum and codec header, as the
-// vehicle will see them); a file the runtime refuses is removed.
+// Writes the container after the runtime opened its temporary (every checksum and codec header,
+// as the vehicle will see them): a file the runtime refuses never replaces the one at `path`.
 void write_checked(const std::string& path, const std::vector<formats::HjtSection>& sections) {
-  formats::write_container(path, sections);
-  try {
-    formats::open_hjt(path);
-  } catch (const Error&) {
-    std::filesystem::remove(path);
-    throw;
-  }
+  formats::write_checked_container(path, sections);
 }
 
 PySet add_cloud(py::handle obj, py::handle path_obj, const std::string& model, double horizon,

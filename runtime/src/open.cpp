@@ -19,7 +19,7 @@ namespace {
 using hjtab::detail::xxh64;
 
 constexpr std::uint64_t kMaxNodes = 1ULL << 40;  // far beyond any table that fits in memory
-constexpr std::uint32_t kMaxSituations = 1u << 24;
+constexpr std::uint32_t kMaxSituations = HJT_MAX_SITUATIONS;
 constexpr std::uint32_t kMaxParams = 64;
 
 struct Report {

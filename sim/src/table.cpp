@@ -55,7 +55,7 @@ std::filesystem::path prepare_table(const Scenario& sc, const std::filesystem::p
   s.codec = HJT_CODEC_NONE;
   s.payload = std::move(cloud);
   sections.push_back(std::move(s));
-  formats::write_container(path, sections);
+  formats::write_checked_container(path, sections);  // the runtime opens it before the rename
   if (seconds)
     *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return path;

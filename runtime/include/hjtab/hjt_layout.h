@@ -22,6 +22,7 @@ extern "C" {
 #define HJT_NAME_SIZE 32
 #define HJT_UNIT_SIZE 16
 #define HJT_NO_SITUATION 0xFFFFFFFFu
+#define HJT_MAX_SITUATIONS (1u << 24) /* situations a reader accepts; writers refuse more */
 
 /* File header, at offset 0. header_hash covers these 64 bytes (with header_hash read as zero)
  * followed by the whole section table, so any flipped byte in either is detected. */

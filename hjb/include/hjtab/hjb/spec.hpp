@@ -10,7 +10,8 @@
 
 namespace hjtab::hjb {
 
-// The most situations a set may hold: the .hjt reader's limit (runtime/src/open.cpp).
+// The most situations a set may hold: the .hjt reader's HJT_MAX_SITUATIONS (hjb does not include
+// the runtime; cli/src/cmd_build.cpp asserts the two agree).
 inline constexpr std::size_t kMaxSituations = std::size_t{1} << 24;
 
 // One typified situation: its sweep parameters and its complete spec (TOML text, sweeps applied).
