@@ -117,6 +117,23 @@ std::string read_attr_string(const Ctx& c, hid_t obj, const char* name) {
   return buf;
 }
 
+// A number type libhdf5 converts safely: IEEE float32/64 or a whole-byte integer. A hostile
+// float layout (odd precision or bit offsets) smashed the stack in H5T__bit_get_d (fuzz_h5).
+bool plain_number_type(hid_t type) {
+  switch (H5Tget_class(type)) {
+    case H5T_FLOAT:
+      return H5Tequal(type, H5T_IEEE_F64LE) > 0 || H5Tequal(type, H5T_IEEE_F64BE) > 0 ||
+             H5Tequal(type, H5T_IEEE_F32LE) > 0 || H5Tequal(type, H5T_IEEE_F32BE) > 0;
+    case H5T_INTEGER: {
+      const std::size_t size = H5Tget_size(type);
+      return (size == 1 || size == 2 || size == 4 || size == 8) &&
+             H5Tget_precision(type) == 8 * size && H5Tget_offset(type) == 0;
+    }
+    default:
+      return false;
+  }
+}
+
 std::vector<double> read_attr_doubles(const Ctx& c, hid_t obj, const char* name) {
   Handle a(c.check(H5Aopen(obj, name, H5P_DEFAULT),
                    std::string("attribute '") + name + "' cannot be opened"),
@@ -124,6 +141,9 @@ std::vector<double> read_attr_doubles(const Ctx& c, hid_t obj, const char* name)
   Handle space(c.check(H5Aget_space(a.get()), "attribute space"), H5Sclose);
   const hssize_t n = H5Sget_simple_extent_npoints(space.get());
   if (n < 0 || n > 1 << 20) c.fail(std::string("attribute '") + name + "' has an implausible size");
+  Handle type(c.check(H5Aget_type(a.get()), "attribute type"), H5Tclose);
+  if (!plain_number_type(type.get()))
+    c.fail(std::string("attribute '") + name + "' is not an IEEE float or whole-byte integer");
   std::vector<double> v(static_cast<std::size_t>(n));
   if (n > 0)
     c.check(H5Aread(a.get(), H5T_NATIVE_DOUBLE, v.data()),
@@ -139,6 +159,8 @@ std::vector<double> read_dataset(const Ctx& c, hid_t file, const std::string& na
       H5Dclose);
   Handle type(c.check(H5Dget_type(d.get()), "dataset type"), H5Tclose);
   if (H5Tget_class(type.get()) != H5T_FLOAT) c.fail("dataset '" + name + "' is not floating point");
+  if (!plain_number_type(type.get()))
+    c.fail("dataset '" + name + "' is not IEEE float32 or float64");
   Handle space(c.check(H5Dget_space(d.get()), "dataset space"), H5Sclose);
   const int rank = H5Sget_simple_extent_ndims(space.get());
   if (rank < 1 || rank > static_cast<int>(kMaxDims))
@@ -169,7 +191,15 @@ std::vector<double> read_dataset(const Ctx& c, hid_t file, const std::string& na
         c.fail("dataset '" + name + "' has chunks of rank " + std::to_string(crank) +
                ", its data rank " + std::to_string(rank));
       double bytes = sizeof(double);
-      for (int k = 0; k < crank; ++k) bytes *= static_cast<double>(chunk[k]);
+      for (int k = 0; k < crank; ++k) {
+        // a chunk wider than the data read past libhdf5's own buffers in H5Dread (fuzz_h5);
+        // no writer makes one for a fixed-size dataset
+        if (chunk[k] > dims[k])
+          c.fail("dataset '" + name + "' has chunks of " + std::to_string(chunk[k]) +
+                 " along axis " + std::to_string(k) + ", wider than its " +
+                 std::to_string(dims[k]) + " nodes");
+        bytes *= static_cast<double>(chunk[k]);
+      }
       check_memory(c.file, "dataset '" + name + "' chunk", bytes, max_memory);
     }
   }

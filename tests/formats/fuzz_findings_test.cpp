@@ -46,9 +46,13 @@ TEST_CASE("hostile .h5 files found by fuzz_h5 are refused before H5Dread",
   // rank-3 chunks on a rank-2 dataset: libhdf5 inflated 7 GB
   CHECK_THROWS_WITH(read_h5(corpus("h5/bomb_7gb_from_15kb.h5"), "", kLimit),
                     Catch::Contains("dataset 'situation_0' has chunks of rank 3, its data rank 2"));
-  // a grid_n near 1e79 was printed through a long long cast (UB)
+  // a grid_n of a hostile float layout: read as ~1e79 and cast to long long (UB)
   CHECK_THROWS_WITH(read_h5(corpus("h5/grid_n_8e78.h5"), "", kLimit),
-                    Catch::Contains("contradicts the shape [3, 3, 4]"));
+                    Catch::Contains("attribute 'grid_n' is not an IEEE float or whole-byte "
+                                    "integer"));
+  // chunks of 524292 along a 4-node axis: libhdf5 read past its buffer (ASan SEGV in H5Dread)
+  CHECK_THROWS_WITH(read_h5(corpus("h5/chunk_wider_than_data.h5"), "", kLimit),
+                    Catch::Contains("has chunks of 524292 along axis 2, wider than its 4 nodes"));
   CHECK(read_h5(corpus("h5/plain.h5"), "", kLimit).size() >= 1);
   CHECK(read_h5(corpus("h5/deflate.h5"), "", kLimit).size() >= 1);
 }
