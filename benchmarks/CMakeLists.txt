@@ -16,6 +16,7 @@ function(hjtab_benchmark name)
 endfunction()
 
 hjtab_benchmark(sl_benchmark LIBS hjtab::hjb benchmark::benchmark)
+hjtab_benchmark(sl_order2_benchmark LIBS hjtab::hjb benchmark::benchmark)
 hjtab_benchmark(levelset_benchmark LIBS hjtab::hjb benchmark::benchmark)
 hjtab_benchmark(formats_benchmark LIBS hjtab::formats benchmark::benchmark)
 hjtab_benchmark(make_fields LIBS hjtab::formats)

@@ -17,6 +17,7 @@
 #include "hjtab/compress/codec.hpp"
 #include "hjtab/formats/hjt.hpp"
 #include "hjtab/hjb/cloud.hpp"
+#include "hjtab/hjb/situation_cloud.hpp"
 #include "hjtab/hjb/models.hpp"
 #include "hjtab/hjtab.h"
 #include "scan_internal.h"  // fast3_simd_level: HJTAB_BENCH_SIMD_LEVEL picks the kernel
@@ -44,18 +45,32 @@ const char* const kStorageName[] = {"raw f64", "raw f32", "tiled", "blockq"};
 constexpr double kTolerance = 1e-3;  // absolute, for the compressed tables (V spans 0..17)
 constexpr std::uint32_t kTile = 8, kBlock = 4;
 
-// The unicycle pose table (101 x 101 x 64) with one cloud of lv x lw points, stored as `storage`.
-Fixture make_fixture(std::size_t lv, std::size_t lw, int storage, double* ratio = nullptr) {
-  static std::filesystem::path dir = [] {
+// This process's scratch folder for the benchmark tables.
+const std::filesystem::path& bench_dir() {
+  static const std::filesystem::path dir = [] {
     auto d = std::filesystem::temp_directory_path() / ("hjtab-bench-" + std::to_string(getpid()));
     std::filesystem::create_directories(d);
     return d;
   }();
-  Grid g({{"x", -10.0, 10.0, 101, false, "m"}, {"y", -10.0, 10.0, 101, false, "m"},
-          {"psi", -M_PI, M_PI, 64, true, "rad"}});
-  std::vector<double> v(g.size());
-  std::vector<double> x(3);
+  return dir;
+}
+
+Grid pose_grid() {
+  return Grid({{"x", -10.0, 10.0, 101, false, "m"}, {"y", -10.0, 10.0, 101, false, "m"},
+               {"psi", -M_PI, M_PI, 64, true, "rad"}});
+}
+
+std::vector<double> pose_values(const Grid& g) {
+  std::vector<double> v(g.size()), x(3);
   for (std::size_t i = 0; i < g.size(); ++i) g.node_coordinates(i, x), v[i] = turn_then_go(x.data());
+  return v;
+}
+
+// The unicycle pose table (101 x 101 x 64) with one cloud of lv x lw points, stored as `storage`.
+Fixture make_fixture(std::size_t lv, std::size_t lw, int storage, double* ratio = nullptr) {
+  const std::filesystem::path& dir = bench_dir();
+  const Grid g = pose_grid();
+  std::vector<double> v = pose_values(g);
   TableSet set(g, {});
   set.add({}, Table(g, std::move(v)));
   set.outside_slope = 1.0;
@@ -135,6 +150,56 @@ void BM_asmpc_step(benchmark::State& state) {
   hjt_close(f.table);
 }
 BENCHMARK(BM_asmpc_step)->ArgsProduct({{0, 1, 2}, {kRawF64, kRawF32, kTiled, kBlockq}})->Unit(benchmark::kMicrosecond);
+
+// Today's step against steps on a table of 4 currents whose cloud carries each situation's drift
+// (issue 20): mode 0 one situation, no drift; 1 the nearest of 4 situations with its drift; 2 a
+// blend of the 4 (interpolated values and drift). 1000-point cloud, raw f64, the walk's states.
+void BM_asmpc_step_situations(benchmark::State& state) {
+  const int mode = static_cast<int>(state.range(0));
+  const std::filesystem::path& dir = bench_dir();
+  const Grid g = pose_grid();
+  std::vector<double> v = pose_values(g);
+  const std::size_t situations = mode == 0 ? 1 : 4;
+  TableSet set(g, {"current"});
+  std::vector<hjb::AnyModel> models;
+  for (std::size_t k = 0; k < situations; ++k) {
+    set.add({0.1 * double(k)}, Table(g, v));
+    hjb::AuvKinematic m;
+    m.current = {0.1 * double(k), 0.0};
+    models.emplace_back(m);
+  }
+  set.outside_slope = 1.0;
+  hjb::CloudOptions co;
+  co.horizon = 0.5;
+  co.levels = {40, 25};
+  auto sections = formats::table_set_sections(set, {formats::ValueType::kFloat64, "benchmark"});
+  formats::HjtSection cloud;
+  cloud.type = HJT_SECTION_CLOUD;
+  cloud.payload = hjb::make_situation_cloud(models, co);
+  sections.push_back(std::move(cloud));
+  const auto path = dir / ("s" + std::to_string(mode) + ".hjt");
+  formats::write_container(path, sections);
+  hjt_status st;
+  hjt_table* t = hjt_open(path.c_str(), &st);
+  hjt_controller_options o;
+  hjt_controller_default_options(&o);
+  o.situation_mode = mode == 2 ? HJT_SITUATION_INTERPOLATED : HJT_SITUATION_NEAREST;
+  hjt_controller* c = t ? hjt_controller_create(t, &o, &st) : nullptr;
+  if (!c) std::abort();
+  const double sensed = mode == 0 ? 0.0 : 0.17;  // between the 2nd and 3rd current
+  if (hjt_controller_set_params(c, &sensed) != HJT_OK) std::abort();
+  const auto states = walk_states(4096);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    hjt_asmpc_out out;
+    hjt_asmpc_step(c, &states[3 * (i++ & 4095)], &out);
+    benchmark::DoNotOptimize(out.value);
+  }
+  state.SetLabel(mode == 0 ? "1 situation, no drift" : mode == 1 ? "nearest of 4, drift" : "blend of 4, drift");
+  hjt_controller_destroy(c);
+  hjt_close(t);
+}
+BENCHMARK(BM_asmpc_step_situations)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 
 struct Percentiles {
   double median, p99, p999, p9995, max;

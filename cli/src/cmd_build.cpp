@@ -14,6 +14,7 @@
 #include "hjtab/error.hpp"
 #include "hjtab/formats/atomic_file.hpp"
 #include "hjtab/formats/memory_budget.hpp"
+#include "hjtab/hjb/levelset/build.hpp"
 #include "hjtab/hjb/spec.hpp"
 #include "hjtab/hjt_layout.h"
 #if HJTAB_HAVE_MPI
@@ -56,8 +57,105 @@ struct Progress {
   }
 };
 
+// Progress of one level-set solve: time to go t / T, steps and an ETA from the fraction of T done
+// (the step is fixed, so time is proportional to t); redrawn on a TTY, a log line every 5 s else.
+struct LevelSetProgress {
+  bool tty = false, quiet = false;
+  std::size_t k = 0, total = 0;
+  std::chrono::steady_clock::time_point start, last;
+
+  static void on_step(void* self, double tau, double final_time, std::size_t steps) {
+    static_cast<LevelSetProgress*>(self)->show(tau, final_time, steps);
+  }
+  void show(double tau, double final_time, std::size_t steps) {
+    if (quiet) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last).count() < (tty ? 0.1 : 5.0)) return;
+    last = now;
+    const double elapsed = std::chrono::duration<double>(now - start).count();
+    const double eta = tau > 0 ? elapsed * (final_time - tau) / tau : 0.0;
+    if (tty)
+      std::fprintf(stderr, "\r\033[Ksituation %zu/%zu  t %.4g / %.4g  step %zu  %.1f s  ETA %.0f s",
+                   k + 1, total, tau, final_time, steps, elapsed, eta);
+    else
+      std::fprintf(stderr, "situation %zu/%zu: t %.4g / %.4g, step %zu, %.1f s, ETA %.0f s\n",
+                   k + 1, total, tau, final_time, steps, elapsed, eta);
+  }
+};
+
 static_assert(hjb::kMaxSituations == HJT_MAX_SITUATIONS,
               "the spec's situation limit is the .hjt reader's");
+
+// The level-set build: each situation solved once, every output time kept. With output_times
+// the set gains a last parameter "t" (the times of every situation alike); each (situation, t)
+// is one checkpoint, so --resume works per time as well.
+void build_levelset(const BuildArgs& a, const hjb::BuildPlan& plan) {
+  std::vector<double> times;
+  for (std::size_t k = 0; k < plan.situations.size(); ++k) {
+    const std::vector<double> t = levelset::situation_output_times(plan.situations[k].toml, plan.source);
+    if (k == 0) times = t;
+    if (t != times)
+      throw Error(ErrorCode::kInvalidSpec,
+                  plan.source + ": field 'levelset.output_times': situation " + std::to_string(k + 1) +
+                      " keeps other times than situation 1; a time axis needs the same times in "
+                      "every situation (sweep final_time without output_times)");
+  }
+  hjb::BuildPlan timed = plan;
+  const std::size_t nt = times.empty() ? 1 : times.size();
+  if (!times.empty()) {
+    if (plan.situations.size() * nt > hjb::kMaxSituations)
+      throw Error(ErrorCode::kInvalidSpec, plan.source + ": the sweeps times the " +
+                                               std::to_string(nt) + " output times exceed " +
+                                               std::to_string(hjb::kMaxSituations) + " situations");
+    timed.parameter_names.push_back("t");
+    timed.situations.clear();
+    for (const hjb::SituationSpec& s : plan.situations)
+      for (double t : times) {
+        hjb::SituationSpec e = s;
+        e.parameters.push_back(t);
+        char tag[64];
+        std::snprintf(tag, sizeof tag, "\n# output time %.17g\n", t);
+        e.hash = hjb::fnv1a64(s.toml + tag);  // one checkpoint per kept time
+        timed.situations.push_back(std::move(e));
+      }
+  }
+  prepare_parts(a);
+  const PartsFolderCleanup cleanup{a};
+  LevelSetProgress progress;
+  progress.tty = isatty(fileno(stderr));
+  progress.quiet = a.quiet;
+  progress.total = plan.situations.size();
+  std::vector<Table> tables(timed.situations.size());
+  std::size_t resumed = 0;
+  for (std::size_t k = 0; k < plan.situations.size(); ++k) {
+    bool have = a.resume;
+    for (std::size_t j = 0; j < nt && have; ++j)
+      have = load_part(part_path(parts_dir(a), k * nt + j), timed, k * nt + j, tables[k * nt + j]);
+    if (have) {
+      resumed += nt;
+      continue;
+    }
+    progress.k = k;
+    progress.start = progress.last = std::chrono::steady_clock::now();
+    maybe_inject_failure(k);
+    levelset::SituationTables solved = levelset::solve_situation_tables(
+        plan.situations[k].toml, plan.source, plan.grid, {&progress, &LevelSetProgress::on_step});
+    for (std::size_t j = 0; j < nt; ++j) {
+      tables[k * nt + j] = std::move(solved.tables[j]);
+      store_part(a, timed, k * nt + j, tables[k * nt + j]);
+    }
+    if (!a.quiet) {
+      const levelset::LevelSetSummary& s = solved.summary;
+      if (progress.tty) std::fprintf(stderr, "\r\033[K");
+      std::fprintf(stderr,
+                   "situation %zu/%zu: %zu steps to t = %.6g (%zu times kept), %.2f s, min %.6f, "
+                   "%zu negative nodes\n",
+                   k + 1, progress.total, s.steps, solved.times.back(), solved.times.size(),
+                   s.wall_seconds, s.min_value, s.negative_nodes);
+    }
+  }
+  write_table_set(a, timed, std::move(tables), resumed, "{}");
+}
 
 void build(const BuildArgs& a) {
   formats::check_output_path(a.out);  // before any solving: a directory or unwritable folder
@@ -75,6 +173,7 @@ void build(const BuildArgs& a) {
   }
   const hjb::BuildPlan plan =
       hjb::plan_build(read_text(a.spec), a.spec, a.overrides, a.max_memory);
+  if (plan.solver == "levelset") return build_levelset(a, plan);
   prepare_parts(a);
   const PartsFolderCleanup cleanup{a};
   Progress progress;

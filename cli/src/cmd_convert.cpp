@@ -1,9 +1,11 @@
 // `hjtab convert IN OUT`: any supported format to any other, chosen by extension; the output is
-// written atomically, and what OUT cannot hold is reported on stderr.
+// written atomically, and what OUT cannot hold is reported on stderr. A .hjt input may use any
+// codec `hjtab compress` writes; foreign arrays need a grid (sidecar or --grid).
 #include <cstdio>
 #include <memory>
 
 #include "commands.hpp"
+#include "hjtab/compress/codec.hpp"
 #include "hjtab/error.hpp"
 #include "hjtab/formats/atomic_file.hpp"
 #include "hjtab/formats/convert.hpp"
@@ -18,6 +20,7 @@ struct ConvertArgs {
   formats::ConvertOptions options;
   bool quiet = false;
   std::string max_memory;  // empty: the machine's physical memory
+  std::string grid, periodic;  // foreign arrays: --grid 'x:lo:hi:n,...', --periodic NAME[,NAME]
 };
 
 void register_convert(CLI::App& app, Action& action) {
@@ -39,12 +42,19 @@ void register_convert(CLI::App& app, Action& action) {
   cmd->add_option("--npy-version", a->options.npy_version, "npy format version 1, 2 or 3")
       ->check(CLI::Range(1, 3));
   cmd->add_flag("--fortran", a->options.fortran_order, "npy: store column-major (Fortran order)");
+  cmd->add_flag("--mat-xs", a->options.mat_grid_xs,
+                "mat: also write g.xs, the node coordinates per axis (helperOC reads it)");
   cmd->add_option("--compress", a->options.compression,
                   "h5: deflate level 0-9; npz/mat: compress when > 0")
       ->check(CLI::Range(0, 9));
   cmd->add_option("--max-memory", a->max_memory,
                   "refuse inputs that need more memory than this (e.g. 8G; default: the "
                   "machine's physical memory)");
+  cmd->add_option("--grid", a->grid,
+                  "grid of a foreign .npy/.npz/.h5/.mat: 'NAME:LO:HI:N,...' (periodic: HI = the "
+                  "period end); replaces the file's or sidecar's grid");
+  cmd->add_option("--periodic", a->periodic,
+                  "foreign arrays: make these axes periodic (comma-separated names)");
   cmd->add_flag("--quiet", a->quiet, "do not report what the output format cannot hold");
   cmd->callback([&action, a] {
     action = [a] {
@@ -63,6 +73,8 @@ void register_convert(CLI::App& app, Action& action) {
       formats::ConvertOptions read_options;
       read_options.variable = a->options.variable;
       read_options.max_memory = a->options.max_memory;
+      read_options.grid = formats::parse_foreign_grid(a->grid, a->periodic);
+      read_options.decode_archival = compress::decode;  // zfp / zstd .hjt (tools side only)
       const TableSet set = formats::read_table_set(a->in, read_options);
       formats::write_table_set(a->out, set, a->options);
       if (!a->quiet)

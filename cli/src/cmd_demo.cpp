@@ -2,6 +2,7 @@
 // (examples/auv_currents.toml by value iteration, about a minute on 2 cores), compresses it with a
 // verified bound, adds a cloud and times AS-MPC steps on the compressed table, flies the Fig. 5
 // scenarios and the Fig. 6 formation, and prints one short summary.
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -21,6 +22,7 @@
 #include "hjtab/hjt_controller.h"
 #include "hjtab/hjtab.h"
 #include "hjtab/nan_aware.hpp"
+#include "hjtab/sim/simulate.hpp"
 
 namespace hjtab::cli {
 namespace {
@@ -36,7 +38,9 @@ struct DemoArgs {
 std::string quote(const std::string& s) { return "'" + s + "'"; }
 
 // Runs this executable with `args`; its output goes to `log` and, on failure, into the error.
-std::string self_run(const std::string& args, const fs::path& log) {
+// `allowed`: another exit status that is not a failure here (a simulate's failed mission, which
+// the summary reports vehicle by vehicle).
+std::string self_run(const std::string& args, const fs::path& log, int allowed = 0) {
   char exe[4096];
   const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
   if (n <= 0) throw Error(ErrorCode::kIo, "demo: cannot find its own executable (/proc/self/exe)");
@@ -46,7 +50,8 @@ std::string self_run(const std::string& args, const fs::path& log) {
   std::ifstream in(log);
   std::stringstream s;
   s << in.rdbuf();
-  if (rc != 0) throw Error(ErrorCode::kNumerical, "demo: `hjtab " + args + "` failed:\n" + s.str());
+  if (rc != 0 && !(WIFEXITED(rc) && WEXITSTATUS(rc) == allowed))
+    throw Error(ErrorCode::kNumerical, "demo: `hjtab " + args + "` failed:\n" + s.str());
   return s.str();
 }
 
@@ -162,7 +167,7 @@ void run_demo(const DemoArgs& a) {
   for (const auto& r : runs) {
     self_run("simulate " + quote((ex / r.file).string()) + " -o " + quote((out / r.name).string()) +
                  " --tables " + quote((out / "tables").string()) + " -q",
-             out / (std::string(r.name) + ".log"));
+             out / (std::string(r.name) + ".log"), sim::kExitMissionFailed);
     std::ifstream in(out / r.name / "summary.json");
     sums.push_back(nlohmann::json::parse(in));
   }

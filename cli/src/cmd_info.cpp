@@ -42,10 +42,9 @@ const char* codec_name(std::uint32_t codec) {
 nlohmann::json describe(const std::string& path, const hjt_table* t) {
   nlohmann::json j;
   j["file"] = path;
-  std::size_t meta_len = 0;
-  const char* meta_text = hjt_metadata(t, &meta_len);
-  formats::check_json_depth({meta_text, meta_len}, path + ": METADATA");
-  auto meta = nlohmann::json::parse(meta_text, meta_text + meta_len, nullptr, false);
+  const std::string meta_text = formats::metadata_text(t, path);
+  formats::check_json_depth(meta_text, path + ": METADATA");
+  auto meta = nlohmann::json::parse(meta_text, nullptr, false);
   if (meta.is_discarded()) throw Error(ErrorCode::kFormat, path + ": METADATA section is not valid JSON");
   j["format"] = meta.value("format", nlohmann::json::object());
   nlohmann::json axes = nlohmann::json::array();
@@ -74,7 +73,6 @@ nlohmann::json describe(const std::string& path, const hjt_table* t) {
     if (s < meta_situations.size() && meta_situations[s].contains("metadata")) entry["metadata"] = meta_situations[s]["metadata"];
     situations.push_back(entry);
   }
-  j["situations"] = situations;
   nlohmann::json sections = nlohmann::json::array();
   std::uint64_t bytes = 0;
   for (std::uint32_t i = 0; i < hjt_section_count(t); ++i) {
@@ -85,7 +83,21 @@ nlohmann::json describe(const std::string& path, const hjt_table* t) {
     if (v.situation != HJT_NO_SITUATION) e["situation"] = v.situation;
     sections.push_back(e);
     bytes += v.length;
+    // Each situation's storage: the codec of its VALUES section, and the tolerance and error
+    // that `hjtab compress` measured over every node (its "compression" record).
+    if (v.type == HJT_SECTION_VALUES && v.situation < situations.size()) {
+      nlohmann::json c = {{"codec", codec_name(v.codec)}, {"bytes", v.length}, {"raw_bytes", v.decoded_length}};
+      const auto record = meta.contains("compression") && meta["compression"].is_object()
+                              ? meta["compression"].value("situations", nlohmann::json::array())
+                              : nlohmann::json::array();
+      for (const auto& r : record)
+        if (r.is_object() && r.value("situation", -1LL) == static_cast<long long>(v.situation))
+          for (const char* key : {"tolerance", "measured_max_error"})
+            if (r.contains(key) && r[key].is_number()) c[key] = r[key];
+      situations[v.situation]["storage"] = c;
+    }
   }
+  j["situations"] = situations;
   j["sections"] = sections;
   j["payload_bytes"] = bytes;
   j["value_type"] = meta.value("value_type", "");
@@ -111,7 +123,26 @@ void print_human(const nlohmann::json& j) {
                 static_cast<unsigned long long>(a["n"].get<std::uint64_t>()), a["spacing"].get<double>(),
                 shown(a["unit"].get<std::string>()).c_str());
   std::printf("situations: %zu\n", j["situations"].size());
-  for (const auto& s : j["situations"]) std::printf("  #%llu %s\n", static_cast<unsigned long long>(s["index"].get<std::uint64_t>()), shown(s["parameters"].dump(), 4096).c_str());
+  for (const auto& s : j["situations"]) {
+    std::string storage;
+    if (s.contains("storage")) {
+      const auto& c = s["storage"];
+      char b[160];
+      const double bytes = c["bytes"].get<double>();
+      std::snprintf(b, sizeof b, "  %s, %.0f bytes (ratio %.2f)", c["codec"].get<std::string>().c_str(), bytes,
+                    bytes > 0 ? c["raw_bytes"].get<double>() / bytes : 0.0);
+      storage = b;
+      if (c.contains("tolerance")) {
+        std::snprintf(b, sizeof b, ", tolerance %.6g, measured max error %.6g", c["tolerance"].get<double>(),
+                      c.value("measured_max_error", 0.0));
+        storage += b;
+      } else if (c["codec"] == "raw-f64" || c["codec"] == "raw-f32") {
+        storage += ", uncompressed";
+      }
+    }
+    std::printf("  #%llu %s%s\n", static_cast<unsigned long long>(s["index"].get<std::uint64_t>()),
+                shown(s["parameters"].dump(), 4096).c_str(), storage.c_str());
+  }
   std::printf("sections: %zu, %llu payload bytes\n", j["sections"].size(), static_cast<unsigned long long>(j["payload_bytes"].get<std::uint64_t>()));
   // JSON dumps escape control characters; long metadata is clipped (--json prints it whole).
   if (!j["metadata"].empty()) std::printf("metadata: %s\n", shown(j["metadata"].dump(), 4096).c_str());

@@ -20,6 +20,8 @@
 #include "hjtab/hjb/report/errors.hpp"
 #include "hjtab/hjb/report/refine.hpp"
 #include "hjtab/nan_aware.hpp"
+#include "report_budget.hpp"
+#include "report_closed_loop.hpp"
 #include "report_render.hpp"
 
 namespace hjtab::cli {
@@ -39,6 +41,10 @@ struct ReportArgs {
   std::size_t reference_levels = 17, reference_sequences = 20000, reference_switches = 3;
   std::uint64_t seed = 1;
   bool quiet = false;
+  std::string model;              // --model: for a table whose metadata has no [model] spec
+  std::vector<std::string> sets;  // --set key=value: model parameters over the metadata's/--model's
+  bool closed_loop = false;       // --closed-loop: the Proposition 1 section
+  ClosedLoopArgs loop;
 };
 
 class Progress {
@@ -72,32 +78,74 @@ json histogram_json(const std::vector<std::vector<double>>& series,
   return h;
 }
 
-std::string model_name(const TableSet& set) {
-  if (set.size() == 0) return "";
-  const json t = json::parse(set.table(0).metadata_json, nullptr, false);
-  if (t.is_object() && t.contains("model") && t["model"].is_string()) return t["model"];
-  const json s = json::parse(set.metadata_json, nullptr, false);
-  if (s.is_object() && s.contains("model") && s["model"].is_object())
-    return s["model"].value("name", "");
-  return "";
+// The model the studies use and where its parameters come from: the spec's [model] object kept in
+// the set's metadata (with situation 0's "model.*" sweep values), else --model, with --set on top;
+// a table that only names its model uses that model's defaults. Empty name: no model known.
+struct ReportModel {
+  std::string name, parameters;   // parameters: "as built (situation 0)", "model defaults", ...
+  std::optional<hjb::AnyModel> built;
+};
+
+json parse_set_value(const std::string& text) {
+  const json v = json::parse(text, nullptr, false);
+  return v.is_discarded() ? json(text) : v;  // numbers and booleans as such, else a string
 }
 
-// The model of situation 0 with the parameters it was built with: the spec's [model] object from
-// the set's metadata with that situation's "model.*" sweep values applied. Empty when the
-// metadata has none (a converted table): the caller falls back to the model's defaults.
-std::optional<hjb::AnyModel> situation_model(const TableSet& set, const std::string& source) {
+ReportModel resolve_model(const TableSet& set, const ReportArgs& a) {
+  ReportModel r;
+  json model;  // {"name": ..., parameter: value}
   const json s = json::parse(set.metadata_json, nullptr, false);
-  if (!s.is_object() || !s.contains("model") || !s["model"].is_object()) return std::nullopt;
-  json model = s["model"];
-  const json sweeps = s.value("sweep", json::array());
-  for (std::size_t j = 0; j < sweeps.size() && j < set.parameters(0).size(); ++j) {
-    const std::string key = sweeps[j].is_object() ? sweeps[j].value("key", "") : "";
-    if (key.rfind("model.", 0) == 0) model[key.substr(6)] = set.parameters(0)[j];
+  if (s.is_object() && s.contains("model") && s["model"].is_object()) {
+    model = s["model"];
+    const json sweeps = s.value("sweep", json::array());
+    for (std::size_t j = 0; sweeps.is_array() && j < sweeps.size() && j < set.parameters(0).size(); ++j) {
+      const std::string key = sweeps[j].is_object() ? sweeps[j].value("key", "") : "";
+      if (key.rfind("model.", 0) == 0) model[key.substr(6)] = set.parameters(0)[j];
+    }
+    r.parameters = "as built (situation 0)";
   }
-  return hjb::model_from_json(model, source + " (stored spec)");
+  if (!a.model.empty() && (!model.is_object() || model.value("name", std::string()) != a.model)) {
+    model = {{"name", a.model}};
+    r.parameters = "--model " + a.model;
+  }
+  if (model.is_null()) {  // a converted table may still name its model
+    const json t = json::parse(set.table(0).metadata_json, nullptr, false);
+    if (t.is_object() && t.contains("model") && t["model"].is_string() &&
+        hjb::is_model_name(t["model"].get<std::string>())) {
+      model = {{"name", t["model"]}};
+      r.parameters = "model defaults";
+    }
+  }
+  if (model.is_null()) {
+    if (!a.sets.empty())
+      throw Error(ErrorCode::kInvalidArgument,
+                  a.in + ": --set needs a model: the metadata holds no [model] spec, give --model NAME");
+    return r;
+  }
+  for (const std::string& kv : a.sets) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw Error(ErrorCode::kInvalidArgument, "--set '" + kv + "': expected key=value, e.g. --set vmax=2");
+    std::string key = kv.substr(0, eq);
+    if (key.rfind("model.", 0) == 0) key = key.substr(6);
+    model[key] = parse_set_value(kv.substr(eq + 1));
+  }
+  for (std::size_t i = 0; i < a.sets.size(); ++i) r.parameters += (i ? ", " : " with --set ") + a.sets[i];
+  r.name = model.value("name", std::string());
+  if (!hjb::is_model_name(r.name))
+    throw Error(ErrorCode::kInvalidArgument, a.in + ": model '" + r.name + "' is not a known model");
+  r.built = hjb::model_from_json(model, a.model.empty() && a.sets.empty() ? a.in + " (stored spec)"
+                                                                           : "--model/--set");
+  return r;
 }
 
-json attainable_section(const TableSet& set, const ReportArgs& a, const std::string& model,
+// The spec `hjtab build` keeps in the metadata, from which the refined reference is solved.
+bool has_build_spec(const TableSet& set) {
+  const json s = json::parse(set.metadata_json, nullptr, false);
+  return s.is_object() && s.contains("model") && s["model"].is_object();
+}
+
+json attainable_section(const TableSet& set, const ReportArgs& a, const ReportModel& model,
                         const Progress& progress) {
   rep::AttainableOptions o;
   o.horizons = a.horizons;
@@ -106,11 +154,9 @@ json attainable_section(const TableSet& set, const ReportArgs& a, const std::str
   o.reference_sequences = a.reference_sequences;
   o.reference_switches = a.reference_switches;
   o.seed = a.seed;
-  progress("attainable sets: " + model + ", " + std::to_string(a.horizons.size()) + " horizons x " +
+  progress("attainable sets: " + model.name + ", " + std::to_string(a.horizons.size()) + " horizons x " +
            std::to_string(a.levels.size()) + " alphabets");
-  const std::optional<hjb::AnyModel> built = situation_model(set, a.in);
-  const rep::AttainableStudy s =
-      built ? rep::attainable_study(*built, o) : rep::attainable_study(model, o);
+  const rep::AttainableStudy s = rep::attainable_study(*model.built, o);
   json rows = json::array();
   for (const auto& r : s.rows)
     rows.push_back({{"horizon", r.horizon},
@@ -122,7 +168,7 @@ json attainable_section(const TableSet& set, const ReportArgs& a, const std::str
                     {"points", r.points},
                     {"reference_points", r.reference_points}});
   json out = {{"model", s.model},
-              {"parameters", built ? "as built (situation 0)" : "model defaults"},
+              {"parameters", model.parameters},
               {"lipschitz_bound", s.lipschitz_bound},
               {"speed_bound", s.speed_bound},
               {"state", "0"},
@@ -141,12 +187,12 @@ json attainable_section(const TableSet& set, const ReportArgs& a, const std::str
     out["note"] = "the table's model has K_f = " + std::to_string(kf) + ", K = " +
                   std::to_string(k) + "; this study's model has K_f = " +
                   std::to_string(s.lipschitz_bound) + ", K = " + std::to_string(s.speed_bound) +
-                  (built ? "" : " (the model's default parameters)");
+                  " (" + model.parameters + ")";
   return out;
 }
 
 // Value isolines on the first two axes at the state, with the clouds from that state (Fig. 1).
-json value_slice(const TableSet& set, const ReportArgs& a, const std::string& model) {
+json value_slice(const TableSet& set, const ReportArgs& a, const ReportModel& model) {
   const Grid& g = set.grid();
   std::vector<double> x(g.ndim());
   for (std::size_t k = 0; k < g.ndim(); ++k)
@@ -191,10 +237,7 @@ json value_slice(const TableSet& set, const ReportArgs& a, const std::string& mo
         }
     add(ref_xy, seq, 2);
   };
-  if (const std::optional<hjb::AnyModel> built = situation_model(set, a.in))
-    std::visit(slice, *built);
-  else
-    hjb::visit_model_type(model, slice);
+  if (model.built) std::visit(slice, *model.built);  // without a model: the values, no clouds
   return {{"situation", 0},
           {"axes", {ax.name, ay.name}},
           {"state", x},
@@ -214,6 +257,11 @@ json interpolation_section(const TableSet& set, const ReportArgs& a, const Progr
               {"situations", json::array()}};
   if (a.refine < 2) {
     out["note"] = "--refine < 2: no reference solve, interpolation study skipped";
+    return out;
+  }
+  if (!has_build_spec(set)) {
+    out["note"] = "the metadata holds no build spec ([model], [problem]; a converted table): no "
+                  "refined reference solve, interpolation study and grid refinement skipped";
     return out;
   }
   const std::size_t fine_nodes = rep::refined_grid(set.grid(), a.refine).size();
@@ -287,7 +335,8 @@ json interpolation_section(const TableSet& set, const ReportArgs& a, const Progr
   return out;
 }
 
-json compression_section(const TableSet& set, const ReportArgs& a, const Progress& progress) {
+json compression_section(const TableSet& set, const json& file_meta, const ReportArgs& a,
+                         const Progress& progress) {
   const std::vector<double> pts = rep::random_points(set.grid(), a.points, a.seed + 1);
   json out = {{"codec", a.codec},
               {"tolerance_relative", a.tol},
@@ -314,9 +363,10 @@ json compression_section(const TableSet& set, const ReportArgs& a, const Progres
          {"random_points", stats_json(s.points)},
          {"histogram", histogram_json({s.point_errors}, {"points"}, a.bins)}});
   }
-  const json meta = json::parse(set.metadata_json, nullptr, false);
-  if (meta.is_object() && meta.contains("compression"))
-    out["file_compression"] = meta["compression"];
+  // `hjtab compress` records its measurements at the top of the file's METADATA (not in the set's
+  // "metadata" object that TableSet keeps), with each VALUES section's codec and size.
+  if (file_meta.is_object() && file_meta.contains("compression"))
+    out["file_compression"] = file_meta["compression"];
   return out;
 }
 
@@ -343,26 +393,49 @@ void run_report(const ReportArgs& a) {
   progress("reading " + a.in);
   const TableSet set = formats::read_hjt(a.in);
   if (set.size() == 0) throw Error(ErrorCode::kFormat, a.in + ": no situations to report on");
+  const json file_meta = json::parse(formats::read_metadata_text(a.in), nullptr, false);
   json r = {{"table", a.in},
             {"grid_nodes", set.grid().size()},
             {"situations", set.size()},
             {"parameter_names", set.parameter_names()}};
-  const std::string model = model_name(set);
-  r["model"] = model;
-  if (hjb::is_model_name(model)) {
+  const ReportModel model = resolve_model(set, a);  // before the studies: --model/--set errors
+  r["model"] = model.name;
+  json skipped = json::array();
+  if (model.built) {
     r["attainable"] = attainable_section(set, a, model, progress);
-    r["value_slice"] = value_slice(set, a, model);
   } else {
-    r["attainable"] = {{"note", "no known model in the metadata: attainable-set study skipped"},
-                       {"rows", json::array()}};
+    const std::string why =
+        "no [model] spec in the metadata and no --model NAME [--set key=value ...]";
+    r["attainable"] = {{"note", why + ": attainable-set study skipped"}, {"rows", json::array()}};
+    skipped.push_back({{"section", "attainable sets"}, {"reason", why}});
+    skipped.push_back({{"section", "attainable-set clouds of the value figure"}, {"reason", why}});
   }
+  r["value_slice"] = value_slice(set, a, model);
   json refinement = json::array();
   r["interpolation"] = interpolation_section(set, a, progress, refinement);
-  r["compression"] = compression_section(set, a, progress);
+  if (r["interpolation"]["situations"].empty())
+    skipped.push_back({{"section", "interpolation and grid refinement"},
+                       {"reason", r["interpolation"]["note"]}});
+  r["compression"] = compression_section(set, file_meta, a, progress);
   r["convergence"] = {{"situations", convergence_section(set)}, {"refinement", refinement}};
+  if (r["convergence"]["situations"].empty())
+    skipped.push_back({{"section", "solver convergence"},
+                       {"reason", "the metadata holds no residual history (not solved by hjtab build)"}});
+  r["budget"] = budget_section(set, r, [&progress](const std::string& m) { progress(m); });
+  if (a.closed_loop) {
+    ClosedLoopArgs loop = a.loop;
+    loop.seed = a.seed;  // --seed also draws the random starts
+    r["closed_loop"] = closed_loop_section(a.in, set, loop, a.out, progress);
+    if (r["closed_loop"].contains("note"))
+      skipped.push_back({{"section", "closed loop (Proposition 1)"}, {"reason", r["closed_loop"]["note"]}});
+  }
+  r["skipped"] = skipped;
   progress("writing " + a.out + " (plots by /usr/bin/python3)");
   write_report(a.out, r);
   std::printf("wrote %s/report.md, report.html, report.json\n", a.out.c_str());
+  for (const auto& k : skipped)
+    std::printf("skipped %s: %s\n", k["section"].get<std::string>().c_str(),
+                k["reason"].get<std::string>().c_str());
 }
 
 void register_report(CLI::App& app, Action& action) {
@@ -396,7 +469,24 @@ void register_report(CLI::App& app, Action& action) {
                   "state of the value/attainable-set figure (default: grid centre)")
       ->delimiter(',');
   cmd->add_option("--seed", a->seed, "random seed (default 1)");
+  cmd->add_option("--model", a->model,
+                  "model of the attainable-set study when the metadata has no [model] spec "
+                  "(a converted table), e.g. unicycle");
+  cmd->add_option("--set", a->sets, "model parameter key=value over the stored or --model "
+                                    "defaults (repeatable), e.g. --set vmax=2");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress lines");
+  cmd->add_flag("--closed-loop", a->closed_loop,
+                "add the Proposition 1 section: closed-loop AS-MPC cost vs V(x0) per Delta");
+  cmd->add_option("--closed-loop-deltas", a->loop.deltas, "horizons Delta [s] (default 1,0.5,0.25,0.125)")
+      ->delimiter(',');
+  cmd->add_option("--closed-loop-starts", a->loop.starts,
+                  "start states, flattened (x,y,psi,x,y,psi,...; default: --closed-loop-runs random)")
+      ->delimiter(',');
+  cmd->add_option("--closed-loop-runs", a->loop.runs, "random starts when none are given (default 5)");
+  cmd->add_option("--closed-loop-levels", a->loop.levels,
+                  "cloud levels per control axis (default: the spec's solver controls)")
+      ->delimiter(',');
+  cmd->add_option("--closed-loop-situation", a->loop.situation, "situation flown (default 0)");
   cmd->callback([&action, a] { action = [a] { run_report(*a); }; });
 }
 

@@ -1,7 +1,9 @@
 // `hjtab simulate SCENARIO.toml -o DIR`: solves the scenario's table (cached in DIR or --tables),
 // flies the closed loop and writes trajectory.csv, events.csv, obstacles.csv, summary.json,
-// plot.png.
+// plot.png. Exit status: 0 every mission accomplished, 5 (sim::kExitMissionFailed) a vehicle
+// collided or missed its goal (outputs still written), 1 an error.
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 
 #include "commands.hpp"
@@ -59,10 +61,24 @@ void run_simulate(const SimulateArgs& a) {
   if (!a.quiet) print_result(sc, r);
   std::printf("wrote %s/{trajectory.csv,events.csv,obstacles.csv,detections.csv,summary.json%s}\n",
               a.out.c_str(), a.no_plot ? "" : ",plot.png");
+  if (r.mission_failed(sc.vehicle_radius)) {
+    std::fprintf(stderr, "hjtab simulate: mission failed: %s (exit %d)\n",
+                 !r.all_reached() && r.any_collision(sc.vehicle_radius)
+                     ? "a goal missed and a collision"
+                 : r.all_reached() ? "a collision"
+                                   : "a goal missed",
+                 sim::kExitMissionFailed);
+    std::fflush(nullptr);
+    std::exit(sim::kExitMissionFailed);  // not an error: main's catch would make it 1
+  }
 }
 
 void register_simulate(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand("simulate", "Fly a closed-loop scenario (docs/simulation.md)");
+  cmd->footer(
+      "Exit status: 0 when every vehicle reached its goal without a collision; 5 when a vehicle\n"
+      "collided or missed its goal (the outputs and summary.json are still written); 1 on an\n"
+      "error (a bad scenario field, a --table that does not fit the scenario, I/O).");
   auto a = std::make_shared<SimulateArgs>();
   cmd->add_option("SCENARIO", a->scenario, "a scenario .toml (examples/fig5_obstacles.toml)")
       ->required();
@@ -70,7 +86,8 @@ void register_simulate(CLI::App& app, Action& action) {
   cmd->add_option("--tables", a->tables,
                   "folder where solved tables are cached (default: the output folder)");
   cmd->add_option("--table", a->table,
-                  "fly this .hjt (with a CLOUD section) instead of solving [table]");
+                  "fly this .hjt (with a CLOUD section) instead of solving [table]; refused unless "
+                  "its model, axes, units and cloud are the scenario's");
   cmd->add_flag("--no-plot", a->no_plot, "skip plot.png");
   cmd->add_flag("-q,--quiet", a->quiet, "no summary");
   cmd->callback([&action, a] { action = [a] { run_simulate(*a); }; });

@@ -2,6 +2,7 @@
 #pragma once
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
 
 namespace hjtab::cli {
 
@@ -16,6 +17,13 @@ struct CommandRegistrar {
   CommandRegistrar(const char* name, RegisterFn fn);
 };
 void register_all(CLI::App& app, Action& action);
+
+// Thrown by a subcommand that ends with a status other than 0 or 1 and a message (not an error:
+// e.g. `trajectory` stopping at its time limit); main prints "hjtab: MESSAGE" and returns code.
+struct ExitStatus {
+  int code;
+  std::string message;
+};
 
 // The command line as typed, recorded in the provenance of files we write.
 const std::string& command_line();

@@ -40,6 +40,9 @@ int main(int argc, char** argv) {
   }
   try {
     if (action) action();
+  } catch (const hjtab::cli::ExitStatus& e) {
+    std::fprintf(stderr, "hjtab: %s\n", e.message.c_str());
+    return e.code;
   } catch (const hjtab::Error& e) {
     std::fprintf(stderr, "hjtab: error: %s\n", e.what());
     return 1;

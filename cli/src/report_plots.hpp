@@ -87,6 +87,29 @@ if any(q["residuals"] for q in conv):
     ax.set_xlabel("sweep"); ax.set_ylabel("sup-norm change"); ax.set_title("solver convergence")
     ax.legend(fontsize=7)
     save(fig, "fig_convergence.png")
+
+cl = r.get("closed_loop", {})
+if cl.get("rows"):
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    rows = sorted(cl["rows"], key=lambda q: q["delta"])
+    d = [q["delta"] for q in rows]
+    per = {g["delta"]: g["runs"] for g in cl["runs"]}
+    for i in range(cl["starts"]):  # one thin line per start
+        a1.semilogx(d, [per[x][i]["ratio"] if per[x][i]["reached"] else np.nan for x in d], "-", color="0.7", lw=0.8)
+    a1.semilogx(d, [q["mean_ratio"] for q in rows], "o-", color="tab:blue", label="mean over starts")
+    a1.axhline(1.0, color="k", ls="--", lw=0.8, label="V(x0)")
+    a1.set_xlabel("Delta [s]"); a1.set_ylabel("sum J_k / V(x0)"); a1.set_title("Prop. 1 (i): closed-loop cost")
+    a1.legend(fontsize=7)
+    worst = max(range(cl["starts"]), key=lambda i: per[d[-1]][i]["ratio"] or 0)  # at the largest Delta
+    for x in d:  # that start: per-step cost and value drop per second of the step
+        run = per[x][worst]
+        t = np.arange(len(run["step_costs"])) * x
+        l, = a2.plot(t, np.array(run["value_drops"]) / x, "-", lw=0.8, label="V drop / Delta, Delta = %g" % x)
+        a2.plot(t, np.array(run["step_costs"]) / x, ".", ms=3, color=l.get_color())
+    a2.set_xlabel("t [s]"); a2.set_ylabel("per second of the step")
+    a2.set_title("Prop. 1 (ii), start %d: J_k (dots), V(x_k) - V(x_k+1) (lines)" % worst, fontsize=9)
+    a2.legend(fontsize=6)
+    save(fig, "fig_closed_loop.png")
 )PY";
 
 }  // namespace hjtab::cli

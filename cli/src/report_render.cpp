@@ -154,9 +154,17 @@ void write_report(const std::string& out, const json& r) {
   run_plots(dir);
   Doc d(dir);
   d.heading(1, "hjtab error-bound report: " + r.value("table", std::string()));
-  d.para("Model " + r.value("model", std::string("?")) + ", " + num(r["grid_nodes"]) +
-         " grid nodes, " + num(r["situations"]) +
+  const std::string model = r.value("model", std::string());
+  d.para((model.empty() ? std::string("No model known (none in the metadata, no --model)")
+                        : "Model " + model) +
+         ", " + num(r["grid_nodes"]) + " grid nodes, " + num(r["situations"]) +
          " situations. Every number and figure below is in report.json.");
+  if (r.contains("skipped") && !r["skipped"].empty()) {
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& k : r["skipped"]) rows.push_back({num(k["section"]), num(k["reason"])});
+    d.para("Skipped (report.json \"skipped\"):");
+    d.table({"section", "why"}, rows);
+  }
 
   d.heading(2, "1. Attainable sets (Proposition 2)");
   const json& at = r["attainable"];
@@ -213,6 +221,19 @@ void write_report(const std::string& out, const json& r) {
                      num(q["random_points"]["max"]),
                      num(q["raw_bytes"].get<double>() / q["bytes"].get<double>())});
   d.table({"situation", "codec", "tolerance", "node max", "random-point max", "ratio"}, crows);
+  if (co.contains("file_compression") && co["file_compression"].contains("situations")) {
+    // The file's own record, written by `hjtab compress` when it encoded this file's VALUES.
+    std::vector<std::vector<std::string>> frows;
+    for (const auto& q : co["file_compression"]["situations"])
+      frows.push_back({num(q.value("situation", json())), num(q.value("codec", json())),
+                       num(q.value("tolerance", json())), num(q.value("measured_max_error", json())),
+                       num(q.value("bytes", json())),
+                       q.value("bytes", 0.0) > 0 ? num(q.value("raw_bytes", 0.0) / q.value("bytes", 0.0))
+                                                 : "-"});
+    d.para("This file's own compression (hjtab compress, measured over every node when it was "
+           "written):");
+    d.table({"situation", "codec", "tolerance", "measured max error", "bytes", "ratio"}, frows);
+  }
   d.figure("fig_compression.png", "Compression error histogram at random points");
 
   d.heading(2, "4. Solver convergence");
@@ -232,6 +253,53 @@ void write_report(const std::string& out, const json& r) {
              "observed order"},
             frows);
   d.figure("fig_convergence.png", "Residual history (sup-norm change per sweep)");
+  if (r.contains("budget")) {
+    // One row per situation: every error of the chain, in the units of V (d_H in state units).
+    d.heading(2, "5. Error budget");
+    d.para(num(r["budget"]["note"]) + ".");
+    const auto get = [](const json& o, const char* a, const char* b) {
+      return o.contains(a) && o[a].is_object() && o[a].contains(b) ? num(o[a][b]) : std::string("-");
+    };
+    std::vector<std::vector<std::string>> brows;
+    for (const auto& q : r["budget"]["situations"])
+      brows.push_back({num(q["situation"]),
+                       q["solve"].contains("estimate") ? num(q["solve"]["estimate"]) : "-",
+                       get(q, "solve", "order"), get(q, "interpolation", "multilinear_max"),
+                       get(q, "interpolation", "simplex_max"), get(q, "interpolation", "bound_max"),
+                       get(q, "compression_file", "tolerance"), get(q, "compression_file", "measured_max_error"),
+                       get(q, "compression_study", "tolerance"), get(q, "compression_study", "node_max"),
+                       get(q, "attainable", "hausdorff"), get(q, "attainable", "bound")});
+    d.table({"situation", "solve error (est.)", "order", "interp. multilinear max", "interp. simplex max",
+             "Prop. 3 bound", "file tolerance", "file measured", "study tolerance", "study node max",
+             "d_H measured", "Prop. 2 bound"},
+            brows);
+    for (const auto& q : r["budget"]["situations"])
+      if (q["solve"].contains("note"))
+        d.para("Situation " + num(q["situation"]) + ": no solve-error estimate: " + num(q["solve"]["note"]));
+  }
+  if (r.contains("closed_loop")) {  // `--closed-loop`: the seed's Proposition 1
+    d.heading(2, "6. Closed loop (Proposition 1)");
+    const json& cl = r["closed_loop"];
+    if (cl.contains("note")) d.para(cl["note"]);
+    if (!cl["rows"].empty())
+      d.para("AS-MPC (runtime controller, cloud of constant controls, levels " + num(cl["levels"]) +
+             ") on situation " + num(cl["situation"]) + " from " + num(cl["starts"]) +
+             " starts, the plant the model's RK4 dynamics, until the target " + num(cl["target"]) +
+             " is reached (the last step cut at the crossing). Ratio: sum_k J_k / V(x0), which "
+             "Proposition 1 (i) says tends to 1 as Delta shrinks; step gap: mean "
+             "|J_k - (V(x_k) - V(x_k+1))| / Delta, the per-step distance to the optimal process's "
+             "cost as the table measures it (ii).");
+    std::vector<std::vector<std::string>> lrows;
+    for (const auto& q : cl["rows"])
+      lrows.push_back({num(q["delta"]), num(q["cloud_points"]),
+                       num(q["reached"]) + "/" + num(q["runs"]), num(q["mean_ratio"]),
+                       num(q["min_ratio"]), num(q["max_ratio"]), num(q["mean_step_gap"])});
+    d.table({"Delta [s]", "cloud points", "reached", "mean ratio", "min ratio", "max ratio",
+             "step gap"},
+            lrows);
+    d.figure("fig_closed_loop.png",
+             "Closed-loop cost / V(x0) vs Delta, and per-step costs against the table's value drops");
+  }
   write_file(dir / "report.md", d.md());
   write_file(dir / "report.html", d.html("hjtab report"));
 }

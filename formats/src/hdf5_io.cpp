@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 
 #include "hjtab/error.hpp"
 #include "hjtab/formats/atomic_file.hpp"
@@ -184,6 +185,13 @@ std::vector<double> read_dataset(const Ctx& c, hid_t file, const std::string& na
      // inflate gigabytes from a 15 KB file (fuzz_h5): checked before H5Dread
     Handle dcpl(c.check(H5Dget_create_plist(d.get()), "dataset '" + name + "' properties"),
                 H5Pclose);
+    // a compact dataset holding fewer bytes than its extent made H5Dread copy from a null
+    // buffer (SEGV in H5D__contig_read, fuzz_h5): its storage must be the whole array
+    if (H5Pget_layout(dcpl.get()) == H5D_COMPACT &&
+        H5Dget_storage_size(d.get()) != static_cast<hsize_t>(n) * H5Tget_size(type.get()))
+      c.fail("dataset '" + name + "' is compact with " +
+             std::to_string(H5Dget_storage_size(d.get())) + " bytes of data for " +
+             std::to_string(n) + " values");
     if (H5Pget_layout(dcpl.get()) == H5D_CHUNKED) {
       hsize_t chunk[32];
       const int crank = H5Pget_chunk(dcpl.get(), 32, chunk);
@@ -273,7 +281,7 @@ void write_h5(const std::filesystem::path& path, const TableSet& set, const H5Wr
       write_attr_string(c, d.get(), "name", a.name);
       write_attr_string(c, d.get(), "unit", a.unit);
       lo.push_back(a.lo);
-      hi.push_back(a.hi);
+      hi.push_back(x.back());  // the last node, as helperOC's grid_max
       n.push_back(static_cast<long long>(a.n));
       periodic.push_back(a.periodic ? 1 : 0);
     }
@@ -291,7 +299,7 @@ void write_h5(const std::filesystem::path& path, const TableSet& set, const H5Wr
 }
 
 TableSet read_h5(const std::filesystem::path& path, const std::string& variable,
-                 std::uint64_t max_memory) {
+                 std::uint64_t max_memory, const ForeignGrid& grid) {
   silence_hdf5();
   const Ctx c{path.string()};
   if (!std::filesystem::exists(path)) c.fail("no such file", ErrorCode::kIo);
@@ -346,14 +354,17 @@ TableSet read_h5(const std::filesystem::path& path, const std::string& variable,
     }
   }
   if (ours) {
+    detail::refuse_grid_option(grid, c.file);
     const auto d =
         detail::parse_json_object(read_attr_string(c, f.get(), "hjtab"), c.file, "hjtab");
     if (Grid(detail::axes_from_description(d, c.file)).shape() != shape)
       c.fail("attribute 'hjtab' axes do not match dataset 'situation_0'");
     return detail::set_from_description(d, std::move(values), c.file);
   }
-  std::vector<Axis> axes = detail::index_axes(shape);
-  if (has_attr(f.get(), "grid_min") && has_attr(f.get(), "grid_max")) {
+  std::optional<std::vector<detail::NativeAxis>> native;
+  const bool has_min = has_attr(f.get(), "grid_min"), has_max = has_attr(f.get(), "grid_max");
+  if (has_min != has_max) c.fail("has only one of the attributes grid_min and grid_max; store both");
+  if (has_min) {
     const auto lo = read_attr_doubles(c, f.get(), "grid_min"),
                hi = read_attr_doubles(c, f.get(), "grid_max");
     std::vector<double> per(shape.size(), 0.0);
@@ -361,13 +372,13 @@ TableSet read_h5(const std::filesystem::path& path, const std::string& variable,
     if (lo.size() != shape.size() || hi.size() != shape.size() || per.size() != shape.size())
       c.fail("attributes grid_min/grid_max/grid_periodic do not have one entry per axis of '" +
              value_names[0] + "'");
-    for (std::size_t k = 0; k < shape.size(); ++k) {
-      axes[k].lo = lo[k];
-      axes[k].hi = hi[k];
-      axes[k].periodic = per[k] != 0;
-    }
+    native.emplace();
+    for (std::size_t k = 0; k < shape.size(); ++k)
+      native->push_back({detail::axis_name(k), lo[k], hi[k], shape[k], per[k] != 0});
   }
-  return detail::single_table_set(Grid(axes), std::move(values[0]), c.file);
+  const auto g =
+      detail::foreign_axes(path, shape, native, "attributes grid_min/grid_max", grid);
+  return detail::foreign_set(g, std::move(values), c.file);
 }
 
 }  // namespace hjtab::formats

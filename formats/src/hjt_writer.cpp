@@ -1,5 +1,6 @@
 // Writing .hjt containers: section payloads, 64-byte alignment, XXH64 hashes, the metadata JSON.
 #include <xxhash.h>
+#include <zstd.h>
 
 #include <chrono>
 #include <cstring>
@@ -12,6 +13,7 @@
 #include "hjtab/formats/text_checks.hpp"
 #include "hjtab/hjt_layout.h"
 #include "hjtab/version.hpp"
+#include "metadata_dictionary.hpp"
 
 namespace hjtab::formats {
 
@@ -213,6 +215,31 @@ std::vector<HjtSection> table_set_sections(const TableSet& set, const HjtWriteOp
     }
   }
   return sections;
+}
+
+void pack_metadata(HjtSection& metadata) {
+  if (metadata.type != HJT_SECTION_METADATA || metadata.codec != HJT_CODEC_NONE) return;
+  const std::unique_ptr<ZSTD_CCtx, decltype(&ZSTD_freeCCtx)> cctx(ZSTD_createCCtx(), &ZSTD_freeCCtx);
+  if (!cctx) throw Error(ErrorCode::kIo, "METADATA: cannot allocate a zstd context");
+  Bytes packed(ZSTD_compressBound(metadata.payload.size()));
+  // The frame records its content size (the reader checks it against decoded_length) and no
+  // dictionary ID (a raw-content dictionary, as the text lacks the zstd dictionary magic, has
+  // none: the codec names it).
+  ZSTD_CCtx_setParameter(cctx.get(), ZSTD_c_compressionLevel, 19);
+  ZSTD_CCtx_setParameter(cctx.get(), ZSTD_c_contentSizeFlag, 1);
+  ZSTD_CCtx_setParameter(cctx.get(), ZSTD_c_checksumFlag, 0);  // the section hash covers it
+  ZSTD_CCtx_setParameter(cctx.get(), ZSTD_c_dictIDFlag, 0);
+  const auto& dict = detail::kMetadataDictionary;
+  if (ZSTD_isError(ZSTD_CCtx_loadDictionary(cctx.get(), dict.data(), dict.size())))
+    throw Error(ErrorCode::kInvalidArgument, "METADATA: zstd refused the metadata dictionary");
+  const std::size_t n = ZSTD_compress2(cctx.get(), packed.data(), packed.size(), metadata.payload.data(),
+                                       metadata.payload.size());
+  if (ZSTD_isError(n)) throw Error(ErrorCode::kInvalidArgument, std::string("METADATA: zstd: ") + ZSTD_getErrorName(n));
+  if (n >= metadata.payload.size()) return;  // tiny metadata: the text itself is smaller
+  packed.resize(n);
+  metadata.decoded_length = metadata.payload.size();
+  metadata.payload = std::move(packed);
+  metadata.codec = HJT_CODEC_ZSTD;
 }
 
 void write_hjt(const std::filesystem::path& path, const TableSet& set, const HjtWriteOptions& options) {

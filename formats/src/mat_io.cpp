@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <optional>
 
 #include "hjtab/error.hpp"
 #include "hjtab/formats/atomic_file.hpp"
@@ -248,9 +249,9 @@ void write_mat(const std::filesystem::path& path, const TableSet& set, const Mat
     vs.push_back(column(nullptr, a.coordinates()));
     bdry.push_back(text(nullptr, a.periodic ? "addGhostPeriodic" : "addGhostExtrapolate"));
   }
-  const char* fields[] = {"dim", "min", "max", "N", "dx", "vs", "bdry"};
+  const char* fields[] = {"dim", "min", "max", "N", "dx", "vs", "bdry", "xs"};
   std::size_t one[2] = {1, 1};
-  Var gv(Mat_VarCreateStruct("g", 2, one, fields, 7));
+  Var gv(Mat_VarCreateStruct("g", 2, one, fields, o.grid_xs ? 8 : 7));
   const double dim = static_cast<double>(d);
   Mat_VarSetStructFieldByName(
       gv.get(), "dim", 0,
@@ -261,6 +262,24 @@ void write_mat(const std::filesystem::path& path, const TableSet& set, const Mat
   Mat_VarSetStructFieldByName(gv.get(), "dx", 0, column(nullptr, dxs));
   Mat_VarSetStructFieldByName(gv.get(), "vs", 0, cell(nullptr, vs));
   Mat_VarSetStructFieldByName(gv.get(), "bdry", 0, cell(nullptr, bdry));
+  if (o.grid_xs) {  // helperOC's g.xs{k}: ndgrid's k-th array, in the grid's shape (column-major)
+    std::vector<std::size_t> shape = g.shape();
+    if (shape.size() == 1) shape.push_back(1);
+    std::vector<matvar_t*> xs;
+    std::vector<double> node(d);
+    for (std::size_t k = 0; k < d; ++k) {
+      std::vector<double> c(g.size());
+      for (std::size_t f = 0; f < g.size(); ++f) {
+        g.node_coordinates(f, node);
+        c[f] = node[k];
+      }
+      const std::vector<double> col = detail::c_to_fortran(c, g.shape());
+      // MAT_F_DONT_COPY_DATA is not set: matio copies `col` before it goes out of scope.
+      xs.push_back(Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, static_cast<int>(shape.size()),
+                                 shape.data(), const_cast<double*>(col.data()), 0));
+    }
+    Mat_VarSetStructFieldByName(gv.get(), "xs", 0, cell(nullptr, xs));
+  }
 
   std::vector<Var> vars;
   vars.emplace_back(Mat_VarCreate(o.variable.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE,
@@ -335,7 +354,7 @@ void write_mat(const std::filesystem::path& path, const TableSet& set, const Mat
 }
 
 TableSet read_mat(const std::filesystem::path& path, const std::string& variable,
-                  std::uint64_t max_memory) {
+                  std::uint64_t max_memory, const ForeignGrid& grid) {
   const std::string file = path.string();
   if (!std::filesystem::exists(path)) throw Error(ErrorCode::kIo, file + ": no such file");
   const double capacity = check_v5_structure(path);
@@ -367,6 +386,7 @@ TableSet read_mat(const std::filesystem::path& path, const std::string& variable
 
   Var hj(Mat_VarRead(mat.get(), "hjtab"));
   if (hj) {
+    detail::refuse_grid_option(grid, file);
     const auto d = detail::parse_json_object(chars(hj.get(), file, "hjtab"), file, "hjtab");
     const Grid g(detail::axes_from_description(d, file));
     const std::size_t s = d.value("parameters", nlohmann::json::array()).size();
@@ -383,7 +403,7 @@ TableSet read_mat(const std::filesystem::path& path, const std::string& variable
     return detail::set_from_description(d, std::move(per), file);
   }
 
-  std::vector<Axis> axes;
+  std::optional<std::vector<detail::NativeAxis>> native;
   {  // g's declared shape before matio allocates its fields (a hostile one asked for ~1 GB)
     Mat_Rewind(mat.get());
     Var info(Mat_VarReadInfo(mat.get(), "g"));
@@ -419,30 +439,32 @@ TableSet read_mat(const std::filesystem::path& path, const std::string& variable
                      std::to_string(maxs.size()) + " and " + std::to_string(d) +
                      " entries, expected one per dimension (1 .. 8)");
     matvar_t* bdry = field("bdry");
+    native.emplace();
     for (std::size_t k = 0; k < d; ++k) {
       if (!(ns[k] >= 2 && ns[k] <= 1 << 30))
         fail(file, "g.N(" + std::to_string(k + 1) + ") = " + std::to_string(ns[k]) +
                        ", expected 2 .. 2^30");
-      Axis a{detail::axis_name(k + 1),     mins[k], maxs[k],
-             static_cast<std::size_t>(ns[k]), false,   ""};
       matvar_t* b = bdry && bdry->class_type == MAT_C_CELL
                         ? Mat_VarGetCell(bdry, static_cast<int>(k))
                         : nullptr;
-      if (b && b->class_type == MAT_C_CHAR &&
-          chars(b, file, "g.bdry").find("Periodic") != std::string::npos) {
-        a.periodic = true;
-        a.hi = a.lo + (maxs[k] - mins[k]) / (ns[k] - 1) * ns[k];  // helperOC's max is the last node
-      }
-      axes.push_back(a);
+      // helperOC's g.max is the last node also on a periodic axis (detail::NativeAxis)
+      const bool periodic = b && b->class_type == MAT_C_CHAR &&
+                            chars(b, file, "g.bdry").find("Periodic") != std::string::npos;
+      native->push_back({detail::axis_name(k), mins[k], maxs[k],
+                         static_cast<std::size_t>(ns[k]), periodic});
     }
-  } else {
-    std::vector<std::size_t> shape(data->dims, data->dims + data->rank);
-    while (shape.size() > 1 && shape.back() == 1) shape.pop_back();
-    axes = detail::index_axes(shape);
   }
+  std::vector<std::size_t> shape(data->dims, data->dims + data->rank);
+  while (shape.size() > 1 && shape.back() == 1) shape.pop_back();
+  // g states the grid itself; data's dimensions must then hold it (a trailing situation axis).
+  if (native) {
+    shape.clear();
+    for (const auto& a : *native) shape.push_back(a.n);
+  }
+  const auto fg = detail::foreign_axes(path, shape, native, "variable g", grid, true);
   Grid g;
   try {
-    g = Grid(axes);
+    g = Grid(fg.axes);
   } catch (const Error& e) {
     fail(file, std::string("variable 'g': ") + e.what());
   }
@@ -450,6 +472,15 @@ TableSet read_mat(const std::filesystem::path& path, const std::string& variable
     fail(file, "variable '" + var + "' has " + std::to_string(values.size()) +
                    " elements, not a multiple of the " + std::to_string(g.size()) + " grid nodes");
   const std::size_t s = values.size() / g.size();
+  if (!fg.sidecar.is_null()) {  // the sidecar's parameters and metadata
+    std::vector<std::vector<double>> per;
+    for (std::size_t k = 0; k < s; ++k)
+      per.push_back(
+          detail::fortran_to_c({values.begin() + static_cast<std::ptrdiff_t>(k * g.size()),
+                                values.begin() + static_cast<std::ptrdiff_t>((k + 1) * g.size())},
+                               g.shape()));
+    return detail::foreign_set(fg, std::move(per), file);
+  }
   std::vector<double> tau;
   if (Var t{Mat_VarRead(mat.get(), "tau")}) tau = numbers(t.get(), file, "tau");
   const bool timed = !tau.empty() && tau.size() == s;

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "hjtab/error.hpp"
 #include "hjtab/formats/atomic_file.hpp"
@@ -52,11 +53,14 @@ void check_grid_n(const std::map<std::string, NpyArray>& arrays,
                        "grid_n = " + list(n) + " contradicts the values' shape " + list(want));
 }
 
-// The grid a foreign npz carries as grid_min/grid_max/grid_n[/grid_periodic], or index axes.
-std::vector<Axis> grid_from_arrays(const std::map<std::string, NpyArray>& arrays,
-                                   const std::vector<std::size_t>& shape,
-                                   const std::filesystem::path& path) {
-  if (!arrays.count("grid_min") || !arrays.count("grid_max")) return detail::index_axes(shape);
+// The grid a foreign npz carries as grid_min/grid_max/grid_n[/grid_periodic] (grid_max the last
+// node, as helperOC), or none.
+std::optional<std::vector<detail::NativeAxis>> grid_from_arrays(
+    const std::map<std::string, NpyArray>& arrays, const std::vector<std::size_t>& shape,
+    const std::filesystem::path& path) {
+  if (!arrays.count("grid_min") && !arrays.count("grid_max")) return std::nullopt;
+  if (!arrays.count("grid_min") || !arrays.count("grid_max"))
+    throw format_error(path, "has only one of grid_min and grid_max; store both");
   const auto lo = arrays.at("grid_min").to_doubles(), hi = arrays.at("grid_max").to_doubles();
   std::vector<double> periodic(shape.size(), 0.0);
   if (arrays.count("grid_periodic")) periodic = arrays.at("grid_periodic").to_doubles();
@@ -65,12 +69,9 @@ std::vector<Axis> grid_from_arrays(const std::map<std::string, NpyArray>& arrays
                                  "/" + std::to_string(hi.size()) + "/" +
                                  std::to_string(periodic.size()) + " entries, the values " +
                                  std::to_string(shape.size()) + " axes");
-  std::vector<Axis> axes = detail::index_axes(shape);
-  for (std::size_t k = 0; k < shape.size(); ++k) {
-    axes[k].lo = lo[k];
-    axes[k].hi = hi[k];
-    axes[k].periodic = periodic[k] != 0;
-  }
+  std::vector<detail::NativeAxis> axes;
+  for (std::size_t k = 0; k < shape.size(); ++k)
+    axes.push_back({detail::axis_name(k), lo[k], hi[k], shape[k], periodic[k] != 0});
   return axes;
 }
 
@@ -127,7 +128,8 @@ void write_npy(const std::filesystem::path& path, const TableSet& set, const Npy
   out.commit();
 }
 
-TableSet read_npy(const std::filesystem::path& path, std::uint64_t max_memory) {
+TableSet read_npy(const std::filesystem::path& path, std::uint64_t max_memory,
+                  const ForeignGrid& grid) {
   std::error_code ec;
   const auto file_size = std::filesystem::file_size(path, ec);
   if (!ec)  // the bytes, then float64 copies of at most as many values
@@ -136,23 +138,11 @@ TableSet read_npy(const std::filesystem::path& path, std::uint64_t max_memory) {
   const auto bytes = detail::read_file(path);
   const NpyArray a = parse_npy(bytes, path.string());
   const auto shape = check_value_array(a, path.string());
-  std::vector<double> values = a.to_doubles();
-  const auto side = sidecar_path(path);
-  if (!std::filesystem::exists(side))
-    return detail::single_table_set(Grid(detail::index_axes(shape)), std::move(values),
-                                    path.string());
-  const auto text = detail::read_file(side);
-  const auto d =
-      detail::parse_json_object(std::string(text.begin(), text.end()), side.string(), "sidecar");
-  const Grid g(detail::axes_from_description(d, side.string()));
-  if (g.shape() != shape)
-    throw format_error(side, "sidecar grid does not match the shape of " + path.string());
-  std::vector<std::vector<double>> vs;
-  vs.push_back(std::move(values));
-  auto desc = d;
-  if (!desc.contains("parameters"))
-    desc["parameters"] = nlohmann::json::array({nlohmann::json::array()});
-  return detail::set_from_description(desc, std::move(vs), side.string());
+  std::vector<std::vector<double>> values;
+  values.push_back(a.to_doubles());
+  // A .npy holds no grid: the sidecar beside it (which write_npy writes) or --grid states it.
+  const auto g = detail::foreign_axes(path, shape, std::nullopt, "", grid);
+  return detail::foreign_set(g, std::move(values), path.string());
 }
 
 void write_npz(const std::filesystem::path& path, const TableSet& set, const NpyWriteOptions& o) {
@@ -170,7 +160,7 @@ void write_npz(const std::filesystem::path& path, const TableSet& set, const Npy
     entries.emplace_back("coord_" + std::to_string(k),
                          encode_npy(a.coordinates(), {a.n}, ValueType::kFloat64));
     lo.push_back(a.lo);
-    hi.push_back(a.hi);
+    hi.push_back(a.coordinates().back());  // the last node, as helperOC's grid_max
     n.push_back(static_cast<long long>(a.n));
     periodic.push_back(a.periodic);
   }
@@ -210,7 +200,7 @@ void write_npz(const std::filesystem::path& path, const TableSet& set, const Npy
 }
 
 TableSet read_npz(const std::filesystem::path& path, const std::string& variable,
-                  std::uint64_t max_memory) {
+                  std::uint64_t max_memory, const ForeignGrid& grid) {
   if (!std::filesystem::exists(path)) throw Error(ErrorCode::kIo, path.string() + ": no such file");
   int err = 0;
   std::unique_ptr<zip_t, ZipCloser> z(zip_open(path.c_str(), ZIP_RDONLY | ZIP_CHECKCONS, &err));
@@ -289,17 +279,15 @@ TableSet read_npz(const std::filesystem::path& path, const std::string& variable
   if (variable.empty()) check_members(arrays, value_names, shape.size(), path);
   check_grid_n(arrays, shape, path);
   if (variable.empty() && arrays.count("hjtab")) {
+    detail::refuse_grid_option(grid, path.string());
     const auto d = detail::parse_json_object(arrays.at("hjtab").to_text(), path.string(), "hjtab");
     if (Grid(detail::axes_from_description(d, path.string())).shape() != shape)
       throw format_error(path, "field 'hjtab' axes do not match the shape of value_0");
     return detail::set_from_description(d, std::move(values), path.string());
   }
-  Grid g(grid_from_arrays(arrays, shape, path));
-  if (values.size() == 1) return detail::single_table_set(g, std::move(values[0]), path.string());
-  TableSet set(g, {"situation"});
-  for (std::size_t k = 0; k < values.size(); ++k)
-    set.add({static_cast<double>(k)}, Table(g, std::move(values[k])));
-  return set;
+  const auto g = detail::foreign_axes(path, shape, grid_from_arrays(arrays, shape, path),
+                                      "arrays grid_min/grid_max", grid);
+  return detail::foreign_set(g, std::move(values), path.string());
 }
 
 }  // namespace hjtab::formats

@@ -30,18 +30,17 @@ nlohmann::json parse_json_object(const std::string& text, const std::string& fil
   return j;
 }
 
+nlohmann::json describe_axes(const std::vector<Axis>& axes) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const Axis& a : axes)
+    out.push_back({{"name", a.name}, {"lo", a.lo}, {"hi", a.hi}, {"n", a.n}, {"periodic", a.periodic}, {"unit", a.unit}});
+  return out;
+}
+
 nlohmann::json describe_set(const TableSet& set) {
   nlohmann::json d;
   d["hjtab_layout"] = 1;
-  nlohmann::json axes = nlohmann::json::array();
-  for (const Axis& a : set.grid().axes())
-    axes.push_back({{"name", a.name},
-                    {"lo", a.lo},
-                    {"hi", a.hi},
-                    {"n", a.n},
-                    {"periodic", a.periodic},
-                    {"unit", a.unit}});
-  d["axes"] = axes;
+  d["axes"] = describe_axes(set.grid().axes());
   d["parameter_names"] = set.parameter_names();
   nlohmann::json params = nlohmann::json::array();
   nlohmann::json sm = nlohmann::json::array();
@@ -65,17 +64,71 @@ std::vector<Axis> axes_from_description(const nlohmann::json& d, const std::stri
   }
 }
 
+namespace {
+// Keys a description may hold: anything else (a typo such as "periodc") would be silently ignored.
+constexpr const char* kTopKeys[] = {"hjtab_layout",       "axes",         "parameter_names",
+                                    "parameters",         "metadata",     "situation_metadata",
+                                    "outside_slope"};
+constexpr const char* kAxisKeys[] = {"name", "lo", "hi", "n", "periodic", "unit"};
+
+template <std::size_t N>
+void check_keys(const nlohmann::json& o, const char* const (&allowed)[N], const std::string& file,
+                const std::string& where) {
+  for (const auto& [key, value] : o.items()) {
+    bool known = false;
+    std::string list;
+    for (const char* a : allowed) {
+      known = known || key == a;
+      list += (list.empty() ? "" : ", ") + std::string(a);
+    }
+    if (!known)
+      throw format_error(file, "unknown key '" + key + "'" + where + "; allowed: " + list);
+  }
+}
+
+void check_type(const nlohmann::json& o, const char* key, bool ok, const char* expected,
+                const std::string& file, const std::string& field) {
+  if (o.contains(key) && !ok)
+    throw format_error(file, "field '" + field + key + "' = " + o[key].dump().substr(0, 60) +
+                                 ", expected " + expected);
+}
+}  // namespace
+
 std::vector<Axis> axes_from_description_unchecked(const nlohmann::json& d,
                                                   const std::string& file) {
   if (!d.is_object() || !d.contains("axes") || !d["axes"].is_array())
     throw format_error(file, "hjtab description has no 'axes' array");
+  check_keys(d, kTopKeys, file, "");
+  check_type(d, "hjtab_layout", d.value("hjtab_layout", nlohmann::json(1)) == 1, "1", file, "");
+  check_type(d, "parameter_names", d.value("parameter_names", nlohmann::json()).is_array(),
+             "a list of strings", file, "");
+  check_type(d, "parameters", d.value("parameters", nlohmann::json()).is_array(),
+             "a list of lists of numbers (one per situation)", file, "");
+  check_type(d, "situation_metadata", d.value("situation_metadata", nlohmann::json()).is_array(),
+             "a list of JSON objects", file, "");
+  if (d["axes"].empty() || d["axes"].size() > kMaxDims)
+    throw format_error(file, "field 'axes' lists " + std::to_string(d["axes"].size()) +
+                                 " axes, expected 1 .. " + std::to_string(kMaxDims));
   std::vector<Axis> axes;
   for (std::size_t k = 0; k < d["axes"].size(); ++k) {
     const auto& a = d["axes"][k];
     const std::string field = "axes[" + std::to_string(k) + "]";
-    if (!a.is_object() || !a.contains("lo") || !a["lo"].is_number() || !a.contains("hi") ||
-        !a["hi"].is_number() || !a.contains("n") || !a["n"].is_number_unsigned())
-      throw format_error(file, "field '" + field + "' needs numbers lo, hi and an unsigned n");
+    if (!a.is_object())
+      throw format_error(file, "field '" + field + "' is not a JSON object {\"lo\", \"hi\", \"n\"}");
+    check_keys(a, kAxisKeys, file, " in " + field);
+    for (const char* key : {"lo", "hi", "n"})
+      if (!a.contains(key)) throw format_error(file, "field '" + field + "' has no '" + key + "'");
+    const std::string f = field + ".";
+    check_type(a, "lo", a["lo"].is_number() && std::isfinite(a["lo"].get<double>()),
+               "a finite number", file, f);
+    check_type(a, "hi", a["hi"].is_number() && std::isfinite(a["hi"].get<double>()),
+               "a finite number", file, f);
+    check_type(a, "n", a["n"].is_number_unsigned() && a["n"].get<std::uint64_t>() >= 2,
+               "a whole number >= 2", file, f);
+    check_type(a, "periodic", a.value("periodic", nlohmann::json(false)).is_boolean(),
+               "true or false", file, f);
+    check_type(a, "name", a.value("name", nlohmann::json("")).is_string(), "a string", file, f);
+    check_type(a, "unit", a.value("unit", nlohmann::json("")).is_string(), "a string", file, f);
     Axis axis;
     axis.name = a.value("name", axis_name(k));
     axis.lo = a["lo"].get<double>();

@@ -3,9 +3,11 @@
 #pragma once
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "hjtab/formats/foreign_grid.hpp"
 #include "hjtab/tables/table.hpp"
 
 namespace hjtab::detail {
@@ -14,7 +16,11 @@ namespace hjtab::detail {
 //  "metadata", "situation_metadata", "outside_slope"}
 nlohmann::json describe_set(const TableSet& set);
 
-// Axes from a description; throws hjtab::Error naming `file` and the field.
+// The "axes" array of a description: [{name, lo, hi, n, periodic, unit}, ...].
+nlohmann::json describe_axes(const std::vector<Axis>& axes);
+
+// Axes from a description, strictly: unknown keys (named, with the allowed ones), wrong types and
+// ranges are refused; throws hjtab::Error naming `file` and the field.
 std::vector<Axis> axes_from_description(const nlohmann::json& d, const std::string& file);
 
 // Rebuilds the set from a description and one value vector per situation (each grid.size()).
@@ -43,5 +49,39 @@ std::vector<unsigned char> read_file(const std::filesystem::path& path);
 
 // A set with one situation and no parameters.
 TableSet single_table_set(Grid grid, std::vector<double> values, const std::string& file);
+
+// One axis as a foreign file's own grid fields state it (npz/h5 grid_min/grid_max, mat g.min/g.max):
+// `max` is the LAST NODE, also on a periodic axis (helperOC's createGrid convention).
+struct NativeAxis {
+  std::string name;
+  double min = 0, max = 0;
+  std::size_t n = 0;
+  bool periodic = false;
+};
+
+// The grid of a foreign array, and where it came from (foreign_grid.cpp).
+struct ForeignAxes {
+  std::vector<Axis> axes;
+  nlohmann::json sidecar;  // the sidecar's description when it gave the grid, else null
+  std::string source;      // "--grid", the sidecar's path, or the native fields' name
+};
+
+// The grid of a foreign array of `shape` from, first that applies: --grid, the sidecar FILE.json,
+// the file's own fields `native` (named `native_field` in messages); --periodic on top. Refuses,
+// showing the sidecar to write for `shape`, when there is none; refuses a sidecar beside a file
+// with grid fields, and a periodic axis whose bound reads as the other convention (both readings
+// shown). trailing_situations: the shape may have one more (situation) axis than the grid.
+ForeignAxes foreign_axes(const std::filesystem::path& file, const std::vector<std::size_t>& shape,
+                         const std::optional<std::vector<NativeAxis>>& native,
+                         const std::string& native_field, const formats::ForeignGrid& option,
+                         bool trailing_situations = false);
+
+// The set of values on a foreign grid: the sidecar's parameters, names and metadata when it gave
+// the grid; else one situation, or several numbered by parameter 'situation'.
+TableSet foreign_set(const ForeignAxes& g, std::vector<std::vector<double>> values,
+                     const std::string& file);
+
+// Throws when --grid/--periodic are given for a file that carries hjtab's own description.
+void refuse_grid_option(const formats::ForeignGrid& option, const std::string& file);
 
 }  // namespace hjtab::detail

@@ -105,6 +105,18 @@ std::vector<unsigned char> build_cloud_section(const void* model, TrajectoryFn f
     clouds *= a.n;
   }
   h.cloud_count = static_cast<std::uint32_t>(clouds);
+  if (o.drifts.size() > HJT_MAX_SITUATIONS) bad("more drifts than a table has situations");
+  for (std::size_t d = 0; d < o.drifts.size(); ++d) {
+    const auto& w = o.drifts[d];
+    const std::string at = "drift " + std::to_string(d);
+    if (w.size() != n) bad(at + " has " + std::to_string(w.size()) + " rates, expected " + std::to_string(n));
+    for (double r : w)
+      if (!std::isfinite(r)) bad(at + " is not finite");
+    if (L.flags == HJT_CLOUD_SE2 && w[L.se2_axes[2]] != 0.0) bad(at + " turns the heading (a current moves positions only)");
+    for (const auto& a : fam)
+      if (w[a.state_index] != 0.0) bad(at + " moves the family axis " + std::to_string(a.state_index));
+  }
+  h.drift_count = static_cast<std::uint32_t>(o.drifts.size());
 
   std::vector<unsigned char> out;
   put(out, &h, 1);
@@ -167,7 +179,25 @@ std::vector<unsigned char> build_cloud_section(const void* model, TrajectoryFn f
     put(out, seq.data(), seq.size());
     put(out, paths.data(), paths.size());
   }
+  for (const auto& w : o.drifts) put(out, w.data(), w.size());
   return out;
+}
+
+void check_drift_is_additive(const void* model, const void* still,
+                             void (*f)(const void*, const double*, const double*, double*),
+                             std::size_t n, const std::vector<double>& drift,
+                             const std::vector<std::vector<double>>& alphabet, const double* state,
+                             std::string_view name) {
+  double a[HJT_MAX_DIMS], b[HJT_MAX_DIMS];
+  for (const auto& u : alphabet) {
+    f(model, state, u.data(), a);
+    f(still, state, u.data(), b);
+    for (std::size_t k = 0; k < n; ++k)
+      if (std::abs(a[k] - b[k] - drift[k]) > 1e-12 * (1.0 + std::abs(a[k])))
+        throw Error(ErrorCode::kUnsupported,
+                    "cloud: the current of model '" + std::string(name) + "' does not add a uniform drift to state " +
+                        std::to_string(k) + "; its clouds cannot carry the current as a shift");
+  }
 }
 
 }  // namespace detail

@@ -10,6 +10,7 @@
 #include "hjtab/error.hpp"
 #include "hjtab/formats/convert.hpp"
 #include "hjtab/hjb/cloud.hpp"
+#include "hjtab/hjb/situation_cloud.hpp"
 #include "hjtab/hjt_layout.h"
 
 namespace hjtab::python {
@@ -87,7 +88,13 @@ PySet add_cloud(py::handle obj, py::handle path_obj, const std::string& model, d
     formats::HjtSection c;
     c.type = HJT_SECTION_CLOUD;
     c.codec = HJT_CODEC_NONE;
-    c.payload = hjb::make_cloud_section(model, o);
+    // The table's own stored model and situations (their currents as drifts), as `hjtab cloud`.
+    std::vector<std::vector<double>> params;
+    for (std::size_t k = 0; k < t.store->size(); ++k)
+      if (t.situation == static_cast<std::size_t>(-1) || t.situation == k)
+        params.push_back(t.store->set.parameters(k));
+    c.payload = hjb::make_table_cloud(t.store->set.metadata_json, params, model, o,
+                                      t.store->source.empty() ? "the table" : t.store->source);
     sections.push_back(std::move(c));
     write_checked(path, sections);
   }
@@ -167,14 +174,15 @@ void register_formats(py::module_& m) {
         "Writes a Table or TableSet in the format named by the extension (atomically, as `hjtab "
         "convert`).\n"
         "A table from hjtab.compress keeps its verified payload in .hjt.");
-  m.def("add_cloud", &add_cloud, py::arg("table"), py::arg("path"), py::kw_only(), py::arg("model"),
+  m.def("add_cloud", &add_cloud, py::arg("table"), py::arg("path"), py::kw_only(), py::arg("model") = "",
         py::arg("horizon"), py::arg("levels"), py::arg("switches") = 0, py::arg("ras_steps") = 0,
         py::arg("max_step") = 0.0, py::arg("time_weight") = 1.0,
         py::arg("control_weights") = std::vector<double>{},
         py::arg("reference") = std::vector<double>{},
-        "Writes the table(s) to a .hjt with an attainable-set CLOUD section for `model` (its "
-        "default\n"
-        "parameters), as `hjtab cloud`, and returns the file loaded (ready for hjtab.Controller).");
+        "Writes the table(s) to a .hjt with an attainable-set CLOUD section for the table's own\n"
+        "stored model and situations (each situation's current a drift), as `hjtab cloud`, and\n"
+        "returns the file loaded (ready for hjtab.Controller). `model` is checked against the\n"
+        "stored one, and names the model (its default parameters) for a table without a spec.");
   m.def(
       "format_of",
       [](py::handle p) {

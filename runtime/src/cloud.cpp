@@ -40,6 +40,8 @@ hjt_status parse_cloud(const hjt_table* t, std::uint32_t index, CloudView* v) {
     return HJT_ERR_LAYOUT;
   if (h.reserved != 0)
     return HJT_ERR_LAYOUT;  // reserved: 0 (a later version may give it a meaning)
+  // One drift for all situations or one per situation of this table.
+  if (h.drift_count > 1 && h.drift_count != t->situation_count) return HJT_ERR_LAYOUT;
   if (!(std::isfinite(h.horizon) && h.horizon > 0) || !all_finite(h.reference, HJT_MAX_DIMS))
     return HJT_ERR_LAYOUT;
   if (h.flags == HJT_CLOUD_SE2) {
@@ -82,10 +84,16 @@ hjt_status parse_cloud(const hjt_table* t, std::uint32_t index, CloudView* v) {
   v->cloud_bytes = v->path_offset + std::uint64_t{h.alphabet_size} * h.ras_steps * h.state_dim * 8;
   // The bounds above keep every product under 2^57; the total is still computed without wrapping.
   std::uint64_t clouds_bytes = 0;
+  const std::uint64_t drift_bytes = std::uint64_t{h.drift_count} * h.state_dim * 8;
   if (__builtin_mul_overflow(v->cloud_bytes, std::uint64_t{h.cloud_count}, &clouds_bytes) ||
-      clouds_bytes > s.length || s.length - clouds_bytes != off)
+      clouds_bytes > s.length || s.length - clouds_bytes < off ||
+      s.length - clouds_bytes - off != drift_bytes)
     return HJT_ERR_LAYOUT;
   v->clouds = p + off;
+  v->drift = h.drift_count ? reinterpret_cast<const double*>(p + off + clouds_bytes) : nullptr;
+  if (!all_finite(v->drift, drift_bytes / 8)) return HJT_ERR_LAYOUT;
+  for (std::uint32_t d = 0; d < h.drift_count; ++d)
+    if (!drift_allowed(*v, v->drift + std::uint64_t{d} * h.state_dim)) return HJT_ERR_LAYOUT;
   if (!all_finite(v->alphabet, alphabet_bytes / 8)) return HJT_ERR_LAYOUT;
   for (std::uint32_t c = 0; c < h.cloud_count; ++c) {
     if (!all_finite(v->endpoints(c, 0), P * (h.state_dim + 1))) return HJT_ERR_LAYOUT;
@@ -97,6 +105,15 @@ hjt_status parse_cloud(const hjt_table* t, std::uint32_t index, CloudView* v) {
       return HJT_ERR_LAYOUT;
   }
   return HJT_OK;
+}
+
+bool drift_allowed(const CloudView& v, const double* drift) {
+  // A drift moves positions only: the SE(2) heading and the family (body) coordinates pick the
+  // cloud and rotate it, so they must not move with the current.
+  if (v.h.flags == HJT_CLOUD_SE2 && drift[v.h.se2_axes[2]] != 0.0) return false;
+  for (std::uint32_t k = 0; k < v.h.family_dim; ++k)
+    if (drift[v.family[k].state_index] != 0.0) return false;
+  return true;
 }
 
 std::uint32_t pick_cloud(const CloudView& v, const double* state) {

@@ -16,6 +16,7 @@ struct CloudView {
   const unsigned char* clouds;   // cloud_count blocks of cloud_bytes
   std::uint64_t cloud_bytes;
   std::uint64_t cost_offset, sequence_offset, path_offset;
+  const double* drift;  // h.drift_count vectors of state_dim (null when none)
 
   const double* endpoints(std::uint32_t c, std::uint32_t dim) const {
     return reinterpret_cast<const double*>(clouds + c * cloud_bytes) + std::uint64_t{dim} * h.point_count;
@@ -35,6 +36,9 @@ struct CloudView {
 
 // Parses and checks the index-th CLOUD section of the table; writes a reason on failure.
 hjt_status parse_cloud(const hjt_table* table, std::uint32_t index, CloudView* view);
+
+// Whether `drift` (state_dim values) moves only what a uniform current may move.
+bool drift_allowed(const CloudView& view, const double* drift);
 
 // The family member whose reference is nearest to the state's family coordinates (clamped).
 std::uint32_t pick_cloud(const CloudView& view, const double* state);
@@ -61,4 +65,9 @@ struct hjt_controller {
   double* scratch_distance;
   hjtab::detail::Fast3* fast3;     // null when the fast path does not apply
   std::uint64_t blend_generation;  // bumped when the situation blend changes (patch reuse key)
+  // The uniform drift velocity the steps add (the blend of the cloud's per-situation drifts, or
+  // hjt_controller_set_drift's); drifting is false when it is zero, so steps skip the shift.
+  double drift[HJT_MAX_DIMS];
+  bool drifting;
+  bool drift_from_user;
 };

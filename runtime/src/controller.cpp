@@ -7,6 +7,27 @@
 
 using hjtab::detail::kMaxBlend;
 
+namespace {
+
+// The drift of the present blend: the weighted per-situation drifts (one for all when the cloud
+// stores one); the user's drift, once set, wins until it is cleared.
+void update_drift(hjt_controller* c) {
+  if (c->drift_from_user) return;
+  const hjtab::detail::CloudView& v = c->cloud;
+  const std::uint32_t n = v.h.state_dim;
+  c->drifting = false;
+  for (std::uint32_t k = 0; k < HJT_MAX_DIMS; ++k) c->drift[k] = 0.0;
+  if (v.h.drift_count == 0) return;
+  for (std::uint32_t i = 0; i < c->blend_count; ++i) {
+    const std::uint32_t s = v.h.drift_count == 1 ? 0 : c->blend_situation[i];
+    for (std::uint32_t k = 0; k < n; ++k)
+      c->drift[k] += c->blend_weight[i] * v.drift[std::uint64_t{s} * n + k];
+  }
+  for (std::uint32_t k = 0; k < n; ++k) c->drifting = c->drifting || c->drift[k] != 0.0;
+}
+
+}  // namespace
+
 extern "C" {
 
 void hjt_controller_default_options(hjt_controller_options* o) {
@@ -85,7 +106,31 @@ hjt_controller* hjt_controller_create(const hjt_table* t, const hjt_controller_o
   }
   st = hjtab::detail::fast3_create(c);
   if (st != HJT_OK) return hjt_controller_destroy(c), nullptr;
+  update_drift(c);
   return c;
+}
+
+hjt_status hjt_controller_set_drift(hjt_controller* c, const double* velocity) {
+  if (!c) return HJT_ERR_ARGUMENT;
+  if (!velocity) {
+    c->drift_from_user = false;
+    update_drift(c);
+    return HJT_OK;
+  }
+  const std::uint32_t n = c->cloud.h.state_dim;
+  if (!hjtab::detail::finite_state(velocity, n) || !hjtab::detail::drift_allowed(c->cloud, velocity))
+    return HJT_ERR_ARGUMENT;
+  c->drift_from_user = true;
+  c->drifting = false;
+  for (std::uint32_t k = 0; k < HJT_MAX_DIMS; ++k) c->drift[k] = k < n ? velocity[k] : 0.0;
+  for (std::uint32_t k = 0; k < n; ++k) c->drifting = c->drifting || c->drift[k] != 0.0;
+  return HJT_OK;
+}
+
+hjt_status hjt_controller_drift(const hjt_controller* c, double* velocity) {
+  if (!c || !velocity) return HJT_ERR_ARGUMENT;
+  for (std::uint32_t k = 0; k < c->cloud.h.state_dim; ++k) velocity[k] = c->drift[k];
+  return HJT_OK;
 }
 
 hjt_status hjt_controller_set_situation(hjt_controller* c, uint32_t situation) {
@@ -94,6 +139,7 @@ hjt_status hjt_controller_set_situation(hjt_controller* c, uint32_t situation) {
   c->blend_count = 1;
   c->blend_situation[0] = situation;
   c->blend_weight[0] = 1.0;
+  update_drift(c);
   return HJT_OK;
 }
 
@@ -139,6 +185,7 @@ hjt_status hjt_controller_set_params(hjt_controller* c, const double* params) {
     c->blend_situation[i] = c->scratch_index[i];
     c->blend_weight[i] = (1.0 / c->scratch_distance[i]) / sum;
   }
+  update_drift(c);
   return HJT_OK;
 }
 

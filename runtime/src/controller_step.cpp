@@ -362,8 +362,9 @@ namespace hjtab::detail {
 int asmpc_fast_scores(const hjt_controller* c, const double* state, double* scores) {
   if (!c || !state || !scores || !finite_state(state, c->cloud.h.state_dim)) return kFastNone;
   const std::uint32_t cloud = pick_cloud(c->cloud, state);
+  double moved[HJT_MAX_DIMS];
   Frame f;
-  make_frame(c, cloud, state, f);
+  make_frame(c, cloud, hjtab::detail::drifted(c, state, c->cloud.h.horizon, moved), f);
   Best best;
   return fast3_scan(c, cloud, f, best, scores);
 }
@@ -378,8 +379,10 @@ hjt_status hjt_asmpc_step(const hjt_controller* c, const double* state, hjt_asmp
   const std::uint32_t n = v.h.state_dim;
   if (!finite_state(state, n)) return HJT_ERR_ARGUMENT;
   const std::uint32_t cloud = hjtab::detail::pick_cloud(v, state);
+  double moved[HJT_MAX_DIMS];
+  const double* base = hjtab::detail::drifted(c, state, v.h.horizon, moved);  // the current's share
   Frame f;
-  make_frame(c, cloud, state, f);
+  make_frame(c, cloud, base, f);
   const int px = pose_axis(v, 0), py = pose_axis(v, 1);
   AxisFast ax[HJT_MAX_DIMS];
   fast_axes(c->table, ax);
@@ -401,7 +404,7 @@ hjt_status hjt_asmpc_step(const hjt_controller* c, const double* state, hjt_asmp
   const std::uint32_t j = best.index;
   double p[HJT_MAX_DIMS], predicted[HJT_MAX_DIMS] = {};
   for (std::uint32_t k = 0; k < n; ++k) p[k] = v.endpoints(cloud, k)[j];
-  transform_point(v, state, p, predicted);
+  transform_point(v, base, p, predicted);
   double q[HJT_MAX_DIMS];
   for (std::uint32_t k = 0; k < c->table_ndim; ++k) q[k] = predicted[c->table_axes[k]];
   bool outside = best.outside;
@@ -450,10 +453,11 @@ hjt_status hjt_controller_attainable(const hjt_controller* c, const double* stat
   const std::uint32_t n = v.h.state_dim;
   if (!finite_state(state, n) || capacity < std::uint64_t{v.h.point_count} * n) return HJT_ERR_ARGUMENT;
   const std::uint32_t cloud = hjtab::detail::pick_cloud(v, state);
-  double p[HJT_MAX_DIMS];
+  double p[HJT_MAX_DIMS], moved[HJT_MAX_DIMS];
+  const double* base = hjtab::detail::drifted(c, state, v.h.horizon, moved);
   for (std::uint32_t j = 0; j < v.h.point_count; ++j) {
     for (std::uint32_t k = 0; k < n; ++k) p[k] = v.endpoints(cloud, k)[j];
-    transform_point(v, state, p, out + std::uint64_t{j} * n);
+    transform_point(v, base, p, out + std::uint64_t{j} * n);
   }
   return HJT_OK;
 }

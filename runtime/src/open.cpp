@@ -260,9 +260,22 @@ hjt_table* open_validated(const unsigned char* data, std::size_t size, void* map
     const std::uint64_t hash = xxh64(data + s.offset, s.length, 0);
     if (hash != s.hash) return bail(r.fail(HJT_ERR_CHECKSUM, "section %u (%s) checksum mismatch", i, section_name(s.type)));
     if (s.flags != 0) return bail(r.fail(HJT_ERR_LAYOUT, "section %u (%s) flags = 0x%x, expected 0 (reserved)", i, section_name(s.type), s.flags));
-    if (s.type == HJT_SECTION_METADATA || s.type == HJT_SECTION_GRID || s.type == HJT_SECTION_SITUATIONS) {
+    // METADATA may be a zstd frame (hjtab compress): checked here for its size and frame magic,
+    // decompressed by the tools only (the runtime never parses the metadata).
+    const bool packed_meta = s.type == HJT_SECTION_METADATA && s.codec == HJT_CODEC_ZSTD;
+    if (packed_meta) {
+      static const unsigned char kZstdMagic[4] = {0x28, 0xB5, 0x2F, 0xFD};
+      if (s.situation != HJT_NO_SITUATION || s.length < 4 || std::memcmp(data + s.offset, kZstdMagic, 4) != 0 ||
+          s.decoded_length < 2 || s.decoded_length > HJT_MAX_METADATA_BYTES)
+        return bail(r.fail(HJT_ERR_LAYOUT, "section %u (METADATA, zstd) has situation = %u, %llu bytes, decoded_length = %llu: "
+                           "expected 0x%x, a zstd frame and 2 .. %llu decoded bytes", i, s.situation,
+                           static_cast<unsigned long long>(s.length), static_cast<unsigned long long>(s.decoded_length),
+                           HJT_NO_SITUATION, static_cast<unsigned long long>(HJT_MAX_METADATA_BYTES)));
+    }
+    if (!packed_meta && (s.type == HJT_SECTION_METADATA || s.type == HJT_SECTION_GRID || s.type == HJT_SECTION_SITUATIONS)) {
       if (s.codec != HJT_CODEC_NONE)
-        return bail(r.fail(HJT_ERR_CODEC, "section %u (%s) has codec %u, expected 0 (NONE)", i, section_name(s.type), s.codec));
+        return bail(r.fail(HJT_ERR_CODEC, "section %u (%s) has codec %u, expected 0 (NONE)%s", i, section_name(s.type), s.codec,
+                           s.type == HJT_SECTION_METADATA ? " or 20 (ZSTD)" : ""));
       if (s.situation != HJT_NO_SITUATION || s.decoded_length != s.length)
         return bail(r.fail(HJT_ERR_LAYOUT, "section %u (%s) has situation = %u, decoded_length = %llu, expected 0x%x and its length %llu", i,
                            section_name(s.type), s.situation, static_cast<unsigned long long>(s.decoded_length), HJT_NO_SITUATION,
@@ -282,8 +295,10 @@ hjt_table* open_validated(const unsigned char* data, std::size_t size, void* map
   if (!parse_grid(t, data + gs.offset, gs.length, r)) return bail(nullptr);
   const auto& ss = t->sections[situations];
   if (!parse_situations(t, data + ss.offset, ss.length, budget, r)) return bail(nullptr);
-  t->metadata = reinterpret_cast<const char*>(data + t->sections[metadata].offset);
-  t->metadata_length = t->sections[metadata].length;
+  // Compressed metadata is not text: hjt_metadata answers NULL, the tools decompress the section.
+  const bool meta_text = t->sections[metadata].codec == HJT_CODEC_NONE;
+  t->metadata = meta_text ? reinterpret_cast<const char*>(data + t->sections[metadata].offset) : nullptr;
+  t->metadata_length = meta_text ? t->sections[metadata].length : 0;
 
   // Every VALUES section is checked, with what decoding it needs at open summed, before any of
   // it is allocated or decoded.

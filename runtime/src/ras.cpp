@@ -9,6 +9,7 @@
 namespace {
 
 using hjtab::detail::CloudView;
+using hjtab::detail::drifted;
 using hjtab::detail::finite_state;
 using hjtab::detail::scaled_norm;
 using hjtab::detail::transform_point;
@@ -26,13 +27,17 @@ double state_distance(const hjt_controller* c, const double* a, const double* b)
   return 2.0 * scaled_norm(h, v.h.state_dim);
 }
 
+double substep_time(const hjt_controller* c) { return c->cloud.h.horizon / c->cloud.h.ras_steps; }
+
 // min over constant controls b of the distance from `target` to w moved by b for k sub-steps.
 double forward_miss(const hjt_controller* c, std::uint32_t cloud, const double* w, std::uint32_t k,
                     const double* target) {
   double miss = INFINITY;
+  double moved[HJT_MAX_DIMS];
+  const double* base = drifted(c, w, k * substep_time(c), moved);
   for (std::uint32_t b = 0; b < c->cloud.h.alphabet_size; ++b) {
     double z[HJT_MAX_DIMS];
-    transform_point(c->cloud, w, c->cloud.path(cloud, b, k), z);
+    transform_point(c->cloud, base, c->cloud.path(cloud, b, k), z);
     const double d = state_distance(c, z, target);
     if (d < miss) miss = d;
   }
@@ -54,9 +59,11 @@ hjt_status hjt_rasmpc_substep(const hjt_controller* c, const hjt_asmpc_out* plan
   double best = INFINITY;
   std::uint32_t best_a = 0;
   double best_target[HJT_MAX_DIMS] = {0};
+  double moved[HJT_MAX_DIMS];
+  const double* base = drifted(c, state, substep_time(c), moved);  // the current's share
   for (std::uint32_t a = 0; a < K; ++a) {
     double w[HJT_MAX_DIMS];
-    transform_point(v, state, v.path(cloud, a, 1), w);
+    transform_point(v, base, v.path(cloud, a, 1), w);
     double miss;
     if (remaining == 0) {
       miss = state_distance(c, w, plan->predicted);
@@ -68,8 +75,8 @@ hjt_status hjt_rasmpc_substep(const hjt_controller* c, const hjt_asmpc_out* plan
       // stored sub-step samples compose by the cloud's transform, exact for invariant models).
       for (std::uint32_t m = 1; c->options.ras_switches && m < remaining; ++m)
         for (std::uint32_t b = 0; b < K; ++b) {
-          double y[HJT_MAX_DIMS];
-          transform_point(v, w, v.path(cloud, b, m), y);
+          double y[HJT_MAX_DIMS], wm[HJT_MAX_DIMS];
+          transform_point(v, drifted(c, w, m * substep_time(c), wm), v.path(cloud, b, m), y);
           const double d = forward_miss(c, cloud, y, remaining - m, plan->predicted);
           if (d < miss) miss = d;
         }

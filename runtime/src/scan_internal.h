@@ -62,6 +62,14 @@ inline void transform_point(const CloudView& v, const double* state, const doubl
   out[ax[2]] = state[ax[2]] + p[ax[2]];
 }
 
+// `state` carried by the controller's uniform drift for time t (a current moves the whole
+// attainable set); `state` itself when there is no drift.
+inline const double* drifted(const hjt_controller* c, const double* state, double t, double* out) {
+  if (!c->drifting) return state;
+  for (std::uint32_t k = 0; k < c->cloud.h.state_dim; ++k) out[k] = state[k] + c->drift[k] * t;
+  return out;
+}
+
 inline bool finite_state(const double* x, std::uint32_t n) {
   for (std::uint32_t k = 0; k < n; ++k)
     if (!std::isfinite(x[k])) return false;

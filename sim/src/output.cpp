@@ -1,6 +1,7 @@
 // Simulation outputs: CSV files and a JSON summary through AtomicFile, and the matplotlib plot.
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
@@ -73,6 +74,7 @@ void write_outputs(const Scenario& sc, const Result& r, const std::filesystem::p
   j["table_seconds"] = r.table_seconds;
   j["safety_distance"] = sc.safety_distance;
   j["plant"] = sc.plant;
+  j["controller_current"] = sc.controller_current;
   j["all_reached"] = r.all_reached();
   j["collision"] = r.any_collision(sc.vehicle_radius);
   j["step_us"] = {{"median", r.step_median_us},
@@ -93,6 +95,14 @@ void write_outputs(const Scenario& sc, const Result& r, const std::filesystem::p
       x["max_formation_error"] = v.max_formation_error;
       x["rms_formation_error"] = v.rms_formation_error;
       x["formation_bound"] = sc.formation_bound;
+    }
+    if (!v.misses.empty()) {  // z* against the pose one horizon later, and the drift planned with
+      double sum = 0, top = 0;
+      for (const auto& m : v.misses) sum += m.miss, top = std::max(top, m.miss);
+      x["prediction_miss"] = {{"mean", sum / static_cast<double>(v.misses.size())},
+                              {"max", top},
+                              {"plans", v.misses.size()},
+                              {"last_drift", v.misses.back().drift}};
     }
     if (v.plant_samples)
       x["inner_loop"] = {{"surge_error_rms", v.surge_error_rms},

@@ -12,7 +12,9 @@
 #include "hjtab/error.hpp"
 #include "hjtab/hjt_automaton.h"
 #include "hjtab/hjt_controller.h"
+#include "hjtab/sim/current.hpp"
 #include "hjtab/sim/formation.hpp"
+#include "hjtab/sim/table_check.hpp"
 #include "hjtab/nan_aware.hpp"
 
 namespace hjtab::sim {
@@ -36,6 +38,11 @@ struct Vehicle {
   std::size_t err_n = 0;
   std::array<double, 3> nu{0, 0, 0};  // auv3dof plant: body velocities u, v, r (starts at rest)
   double du2 = 0, dr2 = 0;            // auv3dof: sums of squared inner-loop errors
+  hjt_asmpc_out plan{};               // the last step's output, in the frame of `plan_origin`
+  bool planned = false;
+  std::array<double, 2> plan_origin{0, 0};
+  std::array<double, 2> plan_drift{0, 0};
+  double plan_t = 0;
   ~Vehicle() {
     hjt_automaton_destroy(automaton);
     hjt_controller_destroy(ctrl);
@@ -51,6 +58,10 @@ struct Vehicle {
 bool Result::all_reached() const {
   return std::all_of(vehicles.begin(), vehicles.end(),
                      [](const VehicleResult& v) { return v.reached; });
+}
+
+bool Result::mission_failed(double vehicle_radius) const {
+  return !all_reached() || any_collision(vehicle_radius);
 }
 
 bool Result::any_collision(double vehicle_radius) const {
@@ -76,6 +87,12 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
   std::unique_ptr<hjt_table, void (*)(hjt_table*)> table(hjt_open(res.table_path.c_str(), &st),
                                                          hjt_close);
   if (!table) runtime_fail(res.table_path.string(), st);
+  check_table(sc, table.get(), res.table_path.string());  // before anything flies
+  // A measured or estimated current reaches the controller as situation parameters and drift.
+  const bool told = sc.controller_current != "table";
+  const bool estimated = sc.controller_current == "estimated";
+  std::unique_ptr<SituationParams> params;
+  if (told) params = std::make_unique<SituationParams>(sc, table.get(), res.table_path.string());
 
   const bool relative = sc.frame == "relative";
   const double delta_max = sc.delta_max_deg * M_PI / 180;
@@ -92,6 +109,8 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
     co.max_obstacles = 64;
     co.obstacle_weight = sc.penalty_weight;
     co.safety_distance = sc.penalty_distance;
+    co.situation_mode =
+        sc.situation == "interpolated" ? HJT_SITUATION_INTERPOLATED : HJT_SITUATION_NEAREST;
     v->ctrl = hjt_controller_create(table.get(), &co, &st);
     if (!v->ctrl) runtime_fail(res.table_path.string() + ": controller", st);
     {  // every vehicle senses; a follower's automaton only feeds its own penalties (merged below)
@@ -221,6 +240,33 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
         double state[3] = {v.pose[0] + sc.position_noise * gauss(rng) - origin[0],
                            v.pose[1] + sc.position_noise * gauss(rng) - origin[1],
                            v.pose[2] + sc.heading_noise * gauss(rng)};
+        if (v.planned)  // the last plan's z* against the true pose now
+          res.vehicles[k].misses.push_back(
+              {v.plan_t,
+               std::hypot(v.plan.predicted[0] + v.plan_origin[0] - v.pose[0],
+                          v.plan.predicted[1] + v.plan_origin[1] - v.pose[1]),
+               v.plan_drift});
+        // "estimated" tells nothing before its first plan: the table's drift stands until then.
+        if (told && (!estimated || v.planned)) {
+          std::array<double, 2> w = current_at(sc, t);
+          if (estimated) {  // the sensed state in the frame the last z* was planned in
+            const double seen[3] = {state[0] + origin[0] - v.plan_origin[0],
+                                    state[1] + origin[1] - v.plan_origin[1], state[2]};
+            double e[HJT_MAX_DIMS] = {0};
+            const hjt_status es =
+                hjt_controller_estimate_drift(v.ctrl, &v.plan, seen, sc.estimator_gain, e);
+            if (es < 0) runtime_fail("current estimate", es);
+            w = {e[0], e[1]};
+          }
+          if (params->any()) {
+            const std::vector<double> p = (*params)(w);
+            const hjt_status ps = hjt_controller_set_params(v.ctrl, p.data());
+            if (ps < 0) runtime_fail("situation parameters", ps);
+          }
+          const double drift[HJT_MAX_DIMS] = {w[0], w[1]};
+          const hjt_status ds = hjt_controller_set_drift(v.ctrl, drift);
+          if (ds < 0) runtime_fail("current as drift", ds);
+        }
         hjt_asmpc_out out;
         const auto t0 = std::chrono::steady_clock::now();
         const hjt_status s = hjt_asmpc_step(v.ctrl, state, &out);
@@ -233,6 +279,13 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
         } else {
           v.u = out.control[0], v.r = out.control[1];
         }
+        v.planned = s >= 0;
+        v.plan = out;
+        v.plan_origin = {origin[0], origin[1]};
+        v.plan_t = t;
+        double drift[HJT_MAX_DIMS] = {0};
+        hjt_controller_drift(v.ctrl, drift);
+        v.plan_drift = {drift[0], drift[1]};
       }
     }
     // Record, check, integrate.
@@ -284,14 +337,17 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
         }
       }
       if (v.done) continue;
+      const std::array<double, 2> w = current_at(sc, t);
       if (sc.plant == "auv3dof") {
+        hjb::Auv3dof plant = sc.auv;
+        plant.current = w;
         const Auv3dofState x = auv3dof_step(
-            sc.auv, sc.inner, {v.pose[0], v.pose[1], v.pose[2], v.nu[0], v.nu[1], v.nu[2]}, v.u,
+            plant, sc.inner, {v.pose[0], v.pose[1], v.pose[2], v.nu[0], v.nu[1], v.nu[2]}, v.u,
             v.r, sc.dt);
         v.pose = {x[0], x[1], x[2]};
         v.nu = {x[3], x[4], x[5]};
       } else {
-        v.pose = rk4_step(v.pose, v.u, v.r, sc.current, sc.dt);
+        v.pose = rk4_step(v.pose, v.u, v.r, w, sc.dt);
       }
     }
     if (res.all_reached()) break;

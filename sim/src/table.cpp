@@ -1,16 +1,48 @@
 // Scenario tables: the [table] spec solved with hjb, plus the controller's CLOUD section, cached
-// by a hash of the spec text and the cloud options so test cases and reruns solve once.
+// by a hash of the spec text and the cloud options so test cases and reruns solve once. The cloud's
+// model is the scenario's, as hjb's model reader parsed it from [table.model].
 #include <chrono>
 #include <cstdio>
+#include <type_traits>
+#include <variant>
 
 #include "hjtab/error.hpp"
 #include "hjtab/formats/hjt.hpp"
 #include "hjtab/hjb/cloud.hpp"
+#include "hjtab/hjb/situation_cloud.hpp"
 #include "hjtab/hjb/models.hpp"
 #include "hjtab/hjb/spec.hpp"
 #include "hjtab/sim/simulate.hpp"
 
 namespace hjtab::sim {
+
+namespace {
+hjb::CloudOptions cloud_options(const Scenario& sc) {
+  hjb::CloudOptions co;
+  co.horizon = sc.horizon;
+  co.levels = sc.levels;
+  return co;
+}
+
+// The table models the controller flies (their plants exist); others are refused.
+void check_flown(const Scenario& sc) {
+  std::visit(
+      [&](const auto& m) {
+        using M = std::decay_t<decltype(m)>;
+        if constexpr (!std::is_same_v<M, hjb::Unicycle> && !std::is_same_v<M, hjb::AuvKinematic>)
+          throw Error(ErrorCode::kInvalidSpec,
+                      sc.source.string() + ": model '" + std::string(M::kName) + "' is not flown");
+      },
+      sc.model);
+}
+}  // namespace
+
+std::vector<unsigned char> scenario_cloud(const Scenario& sc) {
+  check_flown(sc);
+  const hjb::CloudOptions co = cloud_options(sc);
+  // A current in [table.model] becomes the cloud's drift (the cloud itself is still-water).
+  return std::visit([&](const auto& m) { return hjb::make_cloud_section(m, co); }, sc.model);
+}
 
 std::filesystem::path prepare_table(const Scenario& sc, const std::filesystem::path& dir,
                                     bool quiet, double* seconds) {
@@ -35,19 +67,16 @@ std::filesystem::path prepare_table(const Scenario& sc, const std::filesystem::p
   }
   set.metadata_json = plan.metadata_json;
   set.outside_slope = hjb::set_outside_slope(plan, set);
-  hjb::CloudOptions co;
-  co.horizon = sc.horizon;
-  co.levels = sc.levels;
   std::vector<unsigned char> cloud;
-  if (sc.model == "unicycle") {
-    hjb::Unicycle m;
-    m.vmin = sc.umin, m.vmax = sc.umax, m.wmax = sc.rmax;
-    cloud = hjb::make_cloud_section(m, co);
-  } else {
-    hjb::AuvKinematic m;  // the cloud is current-free (SE(2)); the current acts on the plant
-    m.umin = sc.umin, m.umax = sc.umax, m.rmax = sc.rmax;
-    cloud = hjb::make_cloud_section(m, co);
+  if (plan.situations.size() > 1) {  // swept currents: each situation's current its drift
+    std::vector<std::vector<double>> params;
+    for (const auto& p : plan.situations) params.push_back(p.parameters);
+    if (const auto models = hjb::situation_models(plan.metadata_json, params, sc.source.string() + " [table]")) {
+      check_flown(sc);
+      cloud = hjb::make_situation_cloud(*models, cloud_options(sc));
+    }
   }
+  if (cloud.empty()) cloud = scenario_cloud(sc);
   auto sections =
       formats::table_set_sections(set, {formats::ValueType::kFloat64, "hjtab simulate"});
   formats::HjtSection s;

@@ -83,12 +83,12 @@ TEST_CASE("errors are one clear line and a non-zero exit", "[cli]") {
   CHECK_THAT(r.out, Catch::Contains("checksum"));
 
   std::ofstream(dir / "p.csv") << "1,2\n1,2,3\n";
-  r = run_command(cli() + " query " + file + " --points " + (dir / "p.csv").string());
+  r = run_command(cli() + " query " + file + " --points " + (dir / "p.csv").string() + " --situation 0");
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.out, Catch::Contains("p.csv:2") && Catch::Contains("3 columns"));
 
   std::ofstream(dir / "q.csv") << "1,abc\n";
-  r = run_command(cli() + " query " + file + " --points " + (dir / "q.csv").string());
+  r = run_command(cli() + " query " + file + " --points " + (dir / "q.csv").string() + " --situation 0");
   CHECK(r.exit_code == 1);
 
   r = run_command(cli() + " query " + file + " --points " + (dir / "p.csv").string() + " --situation 9");

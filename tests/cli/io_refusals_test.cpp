@@ -125,7 +125,7 @@ TEST_CASE("query refuses lines that are not numbers and an input with no point",
   const auto src = sample(dir);
   const auto q = [&](const std::string& csv) {
     std::ofstream(dir / "p.csv") << csv;
-    return run_command(cli() + " query " + src + " --points " + (dir / "p.csv").string());
+    return run_command(cli() + " query " + src + " --points " + (dir / "p.csv").string() + " --situation 0");
   };
   auto r = q("1;2\n3;4\n");
   CHECK(r.exit_code == 1);

@@ -119,6 +119,7 @@ TEST_CASE("an .h5 that declares 1e6 x 1e6 values is refused with the numbers",
   CHECK_THROWS_WITH(formats::read_table_set(dir / "mid.h5", o),
                     Catch::Contains("needs about 91.6 MiB, more than the memory limit of 64 MiB"));
   o.max_memory = 128 << 20;
+  o.grid = formats::parse_foreign_grid("x:0:1:2000,y:0:1:2000", "");
   CHECK(formats::read_table_set(dir / "mid.h5", o).grid().size() == 4000000);
 }
 

@@ -53,6 +53,9 @@ TEST_CASE("hostile .h5 files found by fuzz_h5 are refused before H5Dread",
   // chunks of 524292 along a 4-node axis: libhdf5 read past its buffer (ASan SEGV in H5Dread)
   CHECK_THROWS_WITH(read_h5(corpus("h5/chunk_wider_than_data.h5"), "", kLimit),
                     Catch::Contains("has chunks of 524292 along axis 2, wider than its 4 nodes"));
+  // a compact dataset with no data bytes: H5Dread copied from a null buffer (ASan SEGV)
+  CHECK_THROWS_WITH(read_h5(corpus("h5/compact_without_data.h5"), "", kLimit),
+                    Catch::Contains("dataset 'situation_1' is compact with 0 bytes of data for 36 values"));
   CHECK(read_h5(corpus("h5/plain.h5"), "", kLimit).size() >= 1);
   CHECK(read_h5(corpus("h5/deflate.h5"), "", kLimit).size() >= 1);
 }

@@ -97,7 +97,10 @@ TEST_CASE("a .npy holds one situation and its sidecar restores the grid", "[form
   formats::write_npy(dir / "a.npy", one, {formats::ValueType::kFloat64, 1, true});
   CHECK(test::same_bits(formats::read_npy(dir / "a.npy"), one));
   std::filesystem::remove(dir / "a.npy.json");
-  const TableSet bare = formats::read_npy(dir / "a.npy");  // no sidecar: index axes
+  // no sidecar: refused (docs/formats.md), unless --grid states the grid
+  CHECK_THROWS_WITH(formats::read_npy(dir / "a.npy"), Catch::Contains("has no grid"));
+  const TableSet bare =
+      formats::read_npy(dir / "a.npy", 0, formats::parse_foreign_grid("a:0:5:5,b:0:5:4,c:0:5:6", ""));
   CHECK(bare.grid().axis(2).hi == 5.0);
   CHECK(std::memcmp(bare.table(0).values.data(), one.table(0).values.data(),
                     one.grid().size() * 8) == 0);

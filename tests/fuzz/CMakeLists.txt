@@ -20,7 +20,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   file(GLOB runtime_src ${root}/runtime/src/*.cpp)
   add_library(fuzz_code STATIC ${tables_src} ${runtime_src} ${root}/formats/src/npy.cpp
     ${root}/formats/src/archive.cpp ${root}/formats/src/set_description.cpp ${root}/formats/src/atomic_file.cpp
-    ${root}/formats/src/text_checks.cpp ${root}/formats/src/memory_budget.cpp)
+    ${root}/formats/src/text_checks.cpp ${root}/formats/src/memory_budget.cpp ${root}/formats/src/foreign_grid.cpp)
   target_include_directories(fuzz_code PUBLIC ${root}/tables/include ${root}/runtime/include ${root}/formats/include)
   target_compile_options(fuzz_code PUBLIC ${san} PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(fuzz_code PUBLIC -fsanitize=address,undefined)

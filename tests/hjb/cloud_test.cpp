@@ -185,10 +185,12 @@ TEST_CASE("cloud options are checked", "[hjb][cloud]") {
   o.levels = {3, 3};
   o.horizon = -1;
   CHECK_THROWS_AS(hjb::make_cloud_section(hjb::Unicycle{}, o), Error);
-  hjb::AuvKinematic drifting;
-  drifting.current = {0.2, 0.0};
   o.horizon = 1;
-  CHECK_THROWS_AS(hjb::make_cloud_section(drifting, o), Error);  // current breaks SE(2)
+  o.drifts = {{0.2, 0.0, 0.1}};  // a current cannot turn the heading of an SE(2) cloud
+  CHECK_THROWS_AS(hjb::make_cloud_section(hjb::Unicycle{}, o), Error);
+  o.drifts = {{0.2, 0.0}};  // one rate per state
+  CHECK_THROWS_AS(hjb::make_cloud_section(hjb::Unicycle{}, o), Error);
+  o.drifts.clear();
   CHECK_THROWS_AS(hjb::make_cloud_section("no_such_model", o), Error);
   CHECK(hjb::make_cloud_section("unicycle", o).size() > sizeof(hjt_cloud_header));
 }

@@ -49,23 +49,31 @@ LevelSetResult air3d(Scheme scheme, Integrator integrator, Dissipation dissipati
 
 }  // namespace
 
-// The published numbers are reproduced exactly with local Lax-Friedrichs (alpha and the CFL
-// bound per node, ToolboxLS artificialDissipationLLF): same minimum to 5 digits, same negative
-// count to the node. Tolerances: 1e-4 on the minimum (its 5th digit) and 5 nodes on the count,
-// room for round-off flipping a node within 1e-15 of zero after a different operation order.
-// Global LF (alpha from the grid-wide max) gives -4.64879 / 22646 and -4.75095 / 26446: the
-// larger dissipation shrinks the set a little; those runs are checked against these values.
+// ToolboxLS's air3D.m (GLF, WENO5/TVD-RK3, CFL 0.75, 9 plot times) gives min -4.817860 and 26460
+// negative nodes in 392 steps; its first-order variant -4.648793 and 24732. hjtab's defaults
+// (global = GLF: alpha at each node; the step bound sums the axes' grid maxima) reproduce them.
+// air3D's bound ignores the costate (air3DpartialFunc), so GLF, LLF and LLLF coincide to the bit;
+// global_max (the grid-wide alpha as one constant) dissipates more. Tolerances: 1e-4 on the
+// minimum (its 5th digit) and 5 nodes on the count, room for round-off flipping a node within
+// 1e-15 of zero after a different operation order.
 TEST_CASE("air3D, first order / Euler, matches the reference", "[hjb][levelset][air3d]") {
-  const LevelSetResult r = air3d(Scheme::kUpwind1, Integrator::kEuler, Dissipation::kLocal);
+  const LevelSetResult r = air3d(Scheme::kUpwind1, Integrator::kEuler, Dissipation::kGlobal);
   CHECK(r.summary.nodes == 102000);
-  CHECK(r.summary.min_value == Approx(-4.6488).margin(1e-4));
+  CHECK(r.summary.min_value == Approx(-4.648793).margin(1e-4));
   CHECK(std::abs(static_cast<double>(r.summary.negative_nodes) - 24732.0) <= 5.0);
+  CHECK(r.summary.steps == 392);
   CHECK(r.times.size() == 8);
   // The tube only shrinks V: every kept time is below the one before.
   for (std::size_t k = 1; k < r.values.size(); ++k)
     for (std::size_t i = 0; i < r.values[k].size(); i += 97)
       REQUIRE(r.values[k][i] <= r.values[k - 1][i]);
-  const LevelSetResult g = air3d(Scheme::kUpwind1, Integrator::kEuler, Dissipation::kGlobal);
+  for (Dissipation d : {Dissipation::kLocal, Dissipation::kLocalLocal}) {
+    const LevelSetResult l = air3d(Scheme::kUpwind1, Integrator::kEuler, d);
+    CHECK(l.summary.steps == 392);
+    CHECK(l.values.back() == r.values.back());  // a costate-free bound: the same numbers
+  }
+  const LevelSetResult g = air3d(Scheme::kUpwind1, Integrator::kEuler, Dissipation::kGlobalMax);
+  CHECK(g.summary.steps == 392);
   CHECK(g.summary.min_value == Approx(-4.64879).margin(1e-4));
   CHECK(std::abs(static_cast<double>(g.summary.negative_nodes) - 22646.0) <= 5.0);
   // Optimal controls from the gradient: a pursuer dead ahead and closing (psi = pi, x = 8) turns
@@ -81,15 +89,17 @@ TEST_CASE("air3D, first order / Euler, matches the reference", "[hjb][levelset][
 }
 
 TEST_CASE("air3D, WENO5 / TVD-RK3, matches the reference", "[hjb][levelset][air3d][slow]") {
-  const LevelSetResult r = air3d(Scheme::kWeno5, Integrator::kRk3, Dissipation::kLocal);
-  CHECK(r.summary.min_value == Approx(-4.8179).margin(1e-4));
+  const LevelSetResult r = air3d(Scheme::kWeno5, Integrator::kRk3, Dissipation::kGlobal);
+  CHECK(r.summary.min_value == Approx(-4.817860).margin(1e-4));
   CHECK(std::abs(static_cast<double>(r.summary.negative_nodes) - 26460.0) <= 5.0);
-  const LevelSetResult g = air3d(Scheme::kWeno5, Integrator::kRk3, Dissipation::kGlobal);
+  CHECK(r.summary.steps == 392);
+  const LevelSetResult g = air3d(Scheme::kWeno5, Integrator::kRk3, Dissipation::kGlobalMax);
+  CHECK(g.summary.steps == 392);
   CHECK(g.summary.min_value == Approx(-4.75095).margin(1e-4));
   CHECK(std::abs(static_cast<double>(g.summary.negative_nodes) - 26446.0) <= 5.0);
   // float: same sets up to nodes within float round-off (1e-6) of zero.
   const LevelSetResult f =
-      air3d(Scheme::kWeno5, Integrator::kRk3, Dissipation::kLocal, Precision::kFloat);
+      air3d(Scheme::kWeno5, Integrator::kRk3, Dissipation::kGlobal, Precision::kFloat);
   CHECK(f.summary.min_value == Approx(r.summary.min_value).margin(1e-4));
   CHECK(std::abs(static_cast<double>(f.summary.negative_nodes) - 26460.0) <= 20.0);
 }

@@ -61,5 +61,5 @@ def built_hjt(workdir, spec_file):
 def clouded_hjt(workdir, built_hjt):
     """The built table with an integrator2d cloud (`hjtab cloud`): 2 speeds x 9 headings."""
     out = workdir / "disk_cloud.hjt"
-    run_cli("cloud", built_hjt, "-o", out, "--model", "integrator2d", "--horizon", "0.2", "--levels", "2,9")
+    run_cli("cloud", built_hjt, "-o", out, "--situation", "1", "--horizon", "0.2", "--levels", "2,9")
     return out

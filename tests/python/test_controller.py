@@ -118,8 +118,14 @@ def test_controller_misuse_refused(clouded_hjt, built_hjt):
 
 def test_add_cloud_equals_cli_cloud(built_hjt, clouded_hjt, tmp_path):
     s = hjtab.load(built_hjt)
-    mine = hjtab.add_cloud(s, tmp_path / "c.hjt", model="integrator2d", horizon=0.2, levels=[2, 9])
-    a, b = hjtab.Controller(mine[1]), hjtab.Controller(hjtab.load(clouded_hjt)[1])
+    # The two situations sweep vmax: one cloud cannot serve both, as `hjtab cloud` refuses too.
+    with pytest.raises(hjtab.Error, match="situation 1 differs from situation 0 in more than its current"):
+        hjtab.add_cloud(s, tmp_path / "c.hjt", horizon=0.2, levels=[2, 9])
+    with pytest.raises(hjtab.Error, match="model .unicycle. but"):
+        hjtab.add_cloud(s[1], tmp_path / "c.hjt", model="unicycle", horizon=0.2, levels=[2, 9])
+    # Situation 1 alone, from its stored model (vmax 1.0), equals `hjtab cloud --situation 1`.
+    mine = hjtab.add_cloud(s[1], tmp_path / "c.hjt", horizon=0.2, levels=[2, 9])
+    a, b = hjtab.Controller(mine[0]), hjtab.Controller(hjtab.load(clouded_hjt)[1])
     for x in np.random.default_rng(9).uniform(-1, 1, (20, 2)):
         sa, sb = a.step(x), b.step(x)
         assert sa.value == sb.value and np.array_equal(sa.predicted, sb.predicted)

@@ -8,6 +8,7 @@ if(TARGET hjtab::hjb)
   hjtab_add_test(test_runtime_controller SOURCES controller_test.cpp closed_loop_test.cpp closed_loop_solved_test.cpp
     attainable_test.cpp
     ras_switch_test.cpp
+    cloud_drift_test.cpp
     LIBS hjtab::runtime hjtab::formats hjtab::hjb)
   # The fast scan against a reference, on raw and compressed tables (internal entry points).
   if(TARGET hjtab::compress)
@@ -47,4 +48,10 @@ if(TARGET hjtab::hjb AND TARGET hjtab::compress)
   target_compile_definitions(test_runtime_reliability PRIVATE
     HJTAB_EMBEDDED_EXAMPLE="$<TARGET_FILE:hjtab_embedded_example>")
   add_dependencies(test_runtime_reliability hjtab_embedded_example)
+endif()
+
+# Issue 20 item 3: the Proposition 1 study (hjb/report/closed_loop) flown with the runtime controller.
+if(TARGET hjtab::hjb)
+  hjtab_add_test(test_runtime_prop1 SOURCES prop1_closed_loop_test.cpp
+    LIBS hjtab::runtime hjtab::formats hjtab::hjb)
 endif()

@@ -376,9 +376,9 @@ TEST_CASE("the CLOUD header's reserved field must be 0", "[runtime][hostile]") {
   h.flags = HJT_CLOUD_TRANSLATE;
   h.se2_axes[0] = h.se2_axes[1] = h.se2_axes[2] = -1;
   h.horizon = 0.1;
-  auto with_reserved = [&](std::uint64_t reserved) {
+  auto with_reserved = [&](std::uint64_t reserved) {  // the last 8 bytes: drift_count, reserved
     hjt_cloud_header c = h;
-    c.reserved = reserved;
+    std::memcpy(reinterpret_cast<unsigned char*>(&c) + 120, &reserved, 8);
     std::vector<unsigned char> p(sizeof c + 4 * 8, 0);
     std::memcpy(p.data(), &c, sizeof c);
     const double alphabet = 1.0, endpoint = 0.05, cost = 0.1;

@@ -3,4 +3,11 @@ if(TARGET hjtab::sim)
     LIBS hjtab::sim)
   # Closed loops on solved tables: each case solves (or reuses) a small table, a few seconds.
   hjtab_add_test(test_sim_closed_loop SOURCES closed_loop_test.cpp LIBS hjtab::sim)
+  # Tables that do not fit their scenario: small solves (9 x 9 x 8) and hand-written files.
+  hjtab_add_test(test_sim_table_check SOURCES table_check_test.cpp
+    LIBS hjtab::sim hjtab::formats hjtab::hjb)
+endif()
+if(TARGET hjtab::sim)
+  # A current switching mid-mission (4 small situations solved once) and the new keys' refusals.
+  hjtab_add_test(test_sim_current SOURCES current_test.cpp LIBS hjtab::sim)
 endif()

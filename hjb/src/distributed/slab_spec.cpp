@@ -33,7 +33,7 @@ SlabTable solve_levelset_slab_spec(const std::string& text, const std::string& s
   if (spec.options.time_to_reach) {  // as LevelSetResult::time_to_reach_table, node by node
     t.owned = std::move(r.time_to_reach);
     for (double& x : t.owned)
-      if (!std::isfinite(x)) x = spec.options.final_time;
+      if (!std::isfinite(x)) x = spec.unreached;
   } else {
     t.owned = std::move(r.values.back());
   }

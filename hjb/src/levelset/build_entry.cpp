@@ -9,6 +9,8 @@
 #include <sstream>
 
 #include "hjtab/error.hpp"
+#include "hjtab/hjb/levelset/build.hpp"
+#include "hjtab/hjb/levelset/solver.hpp"
 #include "hjtab/hjb/spec.hpp"
 #include "hjtab/hjb/toml_limits.hpp"
 
@@ -42,31 +44,54 @@ levelset::LevelSetSpec read_levelset_situation(const std::string& situation_toml
     nodes = l.owned() * l.slab;
   }
   levelset::LevelSetSpec spec = levelset::parse_levelset_spec(*section, source, first, nodes);
+  // A decomposed solve keeps the final time only (the time axis is the one-process build's).
+  if (slab && !(spec.options.output_times.empty() ||
+                (spec.options.output_times.size() == 1 &&
+                 spec.options.output_times[0] == spec.options.final_time)))
+    throw Error(ErrorCode::kInvalidSpec,
+                source + ": field 'levelset.output_times': --decompose stores the final time "
+                         "only; leave output_times out or build without --decompose");
   if (grid && !(spec.problem.grid == *grid))
     throw Error(ErrorCode::kInvalidSpec, source + ": field 'levelset.axes': differs from [grid]; "
                                                   "leave it out to use the [grid] axes");
   return spec;
 }
 
-std::string levelset_metadata(const levelset::LevelSetSpec& spec,
-                              const levelset::LevelSetResult& r) {
+namespace {
+
+std::string metadata_at(const levelset::LevelSetSpec& spec, const levelset::LevelSetResult& r,
+                        double time) {
   nlohmann::json meta = nlohmann::json::parse(r.summary.to_json());
   meta["solver"] = "levelset";
+  meta["time"] = time;
+  meta["dissipation"] = std::string(levelset::to_string(spec.options.dissipation));
   if (spec.options.time_to_reach) {
     meta["stored"] = "time_to_reach";
+    meta["unreached"] = spec.unreached;
   } else {
     meta["stored"] = "value";
-    meta["time"] = r.times.back();
   }
   return meta.dump();
 }
 
+// The time to reach within horizon `time`: nodes first reached later (or never) read unreached.
+Table time_to_reach_at(const levelset::LevelSetSpec& spec, const levelset::LevelSetResult& r,
+                       double time) {
+  std::vector<double> v(r.time_to_reach);
+  for (double& t : v)
+    if (!(t <= time)) t = spec.unreached;
+  return Table(r.grid, std::move(v), metadata_at(spec, r, time));
+}
+
+}  // namespace
+
+std::string levelset_metadata(const levelset::LevelSetSpec& spec,
+                              const levelset::LevelSetResult& r) {
+  return metadata_at(spec, r, r.times.back());
+}
+
 Table levelset_table(const levelset::LevelSetSpec& spec, const levelset::LevelSetResult& r) {
-  if (spec.options.time_to_reach) {
-    Table t = r.time_to_reach_table(spec.options.final_time);
-    t.metadata_json = levelset_metadata(spec, r);
-    return t;
-  }
+  if (spec.options.time_to_reach) return time_to_reach_at(spec, r, r.times.back());
   return Table(r.grid, r.values.back(), levelset_metadata(spec, r));
 }
 
@@ -106,11 +131,44 @@ void validate_levelset(const std::string& situation_toml, const std::string& sou
 }
 
 // One table a situation: V at the final time, or the time to reach (not reached within
-// final_time reads final_time) when the section asks for time_to_reach.
+// final_time reads `unreached`) when the section asks for time_to_reach. A time axis needs
+// levelset::solve_situation_tables (the one-process `hjtab build` calls it).
 Table solve_levelset_spec(const std::string& situation_toml, const std::string& source, const Grid& grid,
                           const SolveObserver& /*observer: one solve, no sweeps to report*/) {
   const levelset::LevelSetSpec spec = read_levelset_situation(situation_toml, source, &grid);
+  if (levelset::detail::march_times(spec.options).size() > 1)
+    throw Error(ErrorCode::kInvalidSpec,
+                source + ": field 'levelset.output_times': several times are stored by the "
+                         "one-process `hjtab build` only; leave output_times out here");
   return levelset_table(spec, levelset::run_levelset_spec(spec));
 }
 
 }  // namespace hjtab::hjb::detail
+
+namespace hjtab::levelset {
+
+std::vector<double> situation_output_times(const std::string& situation_toml,
+                                           const std::string& source) {
+  const LevelSetSpec spec = hjb::detail::read_levelset_situation(situation_toml, source, nullptr);
+  if (spec.options.output_times.empty()) return {};
+  return detail::march_times(spec.options);
+}
+
+SituationTables solve_situation_tables(const std::string& situation_toml, const std::string& source,
+                                       const Grid& grid, const SituationProgress& progress) {
+  LevelSetSpec spec = hjb::detail::read_levelset_situation(situation_toml, source, &grid);
+  spec.options.progress_context = progress.context;
+  spec.options.progress = progress.on_step;
+  LevelSetResult r = run_levelset_spec(spec);
+  SituationTables out;
+  out.times = r.times;
+  out.summary = r.summary;
+  for (std::size_t k = 0; k < r.times.size(); ++k)
+    out.tables.push_back(spec.options.time_to_reach
+                             ? hjb::detail::time_to_reach_at(spec, r, r.times[k])
+                             : Table(r.grid, std::move(r.values[k]),  // no second copy of V
+                                     hjb::detail::metadata_at(spec, r, r.times[k])));
+  return out;
+}
+
+}  // namespace hjtab::levelset

@@ -35,8 +35,11 @@ constexpr std::array<std::pair<Scheme, std::string_view>, 5> kSchemes{
      {Scheme::kEno3, "eno3"},
      {Scheme::kWeno5, "weno5"},
      {Scheme::kUpwind1, "eno1"}}};
-constexpr std::array<std::pair<Dissipation, std::string_view>, 2> kDissipations{
-    {{Dissipation::kGlobal, "global"}, {Dissipation::kLocal, "local"}}};
+constexpr std::array<std::pair<Dissipation, std::string_view>, 4> kDissipations{
+    {{Dissipation::kGlobal, "global"},
+     {Dissipation::kLocal, "local"},
+     {Dissipation::kLocalLocal, "local_local"},
+     {Dissipation::kGlobalMax, "global_max"}}};
 constexpr std::array<std::pair<Integrator, std::string_view>, 3> kIntegrators{
     {{Integrator::kEuler, "euler"}, {Integrator::kRk2, "rk2"}, {Integrator::kRk3, "rk3"}}};
 constexpr std::array<std::pair<Boundary, std::string_view>, 3> kBoundaries{
@@ -45,6 +48,8 @@ constexpr std::array<std::pair<Boundary, std::string_view>, 3> kBoundaries{
      {Boundary::kExtrapolateAway, "extrapolate_away"}}};
 constexpr std::array<std::pair<SetKind, std::string_view>, 2> kSets{
     {{SetKind::kReachSet, "brs"}, {SetKind::kReachTube, "brt"}}};
+constexpr std::array<std::pair<TubeMethod, std::string_view>, 2> kTubeMethods{
+    {{TubeMethod::kRestrictUpdate, "restrict_update"}, {TubeMethod::kMinOverTime, "min_over_time"}}};
 constexpr std::array<std::pair<Precision, std::string_view>, 2> kPrecisions{
     {{Precision::kDouble, "double"}, {Precision::kFloat, "float"}}};
 
@@ -55,6 +60,7 @@ std::string_view to_string(Dissipation v) { return name_of(kDissipations, v); }
 std::string_view to_string(Integrator v) { return name_of(kIntegrators, v); }
 std::string_view to_string(Boundary v) { return name_of(kBoundaries, v); }
 std::string_view to_string(SetKind v) { return name_of(kSets, v); }
+std::string_view to_string(TubeMethod v) { return name_of(kTubeMethods, v); }
 std::string_view to_string(Precision v) { return name_of(kPrecisions, v); }
 Scheme parse_scheme(std::string_view s, std::string_view f) { return parse_of(kSchemes, s, f); }
 Dissipation parse_dissipation(std::string_view s, std::string_view f) {
@@ -67,6 +73,9 @@ Boundary parse_boundary(std::string_view s, std::string_view f) {
   return parse_of(kBoundaries, s, f);
 }
 SetKind parse_set_kind(std::string_view s, std::string_view f) { return parse_of(kSets, s, f); }
+TubeMethod parse_tube_method(std::string_view s, std::string_view f) {
+  return parse_of(kTubeMethods, s, f);
+}
 Precision parse_precision(std::string_view s, std::string_view f) {
   return parse_of(kPrecisions, s, f);
 }

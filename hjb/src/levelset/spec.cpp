@@ -199,8 +199,8 @@ LevelSetSpec parse_levelset_spec(const toml::table& t, const std::string& src,
                                  std::size_t slab_first, std::size_t slab_nodes) {
   reject_unknown(t, src, "",
                  {"model", "model_params", "axes", "target", "obstacles", "scheme", "dissipation",
-                  "integrator", "set", "precision", "cfl", "final_time", "output_times",
-                  "time_to_reach", "threads"});
+                  "integrator", "set", "brt_method", "precision", "cfl", "final_time",
+                  "output_times", "time_to_reach", "unreached", "threads"});
   LevelSetSpec spec;
   spec.source = src;
   const toml::array* axes = t.get_as<toml::array>("axes");
@@ -274,6 +274,10 @@ LevelSetSpec parse_levelset_spec(const toml::table& t, const std::string& src,
   });
   o.set =
       in_spec([&] { return parse_set_kind(get_string(t, src, "", "set", "brt"), pre + "set"); });
+  o.tube = in_spec([&] {
+    return parse_tube_method(get_string(t, src, "", "brt_method", "restrict_update"),
+                             pre + "brt_method");
+  });
   o.precision = in_spec([&] {
     return parse_precision(get_string(t, src, "", "precision", "double"), pre + "precision");
   });
@@ -284,6 +288,7 @@ LevelSetSpec parse_levelset_spec(const toml::table& t, const std::string& src,
     if (!n->is_boolean()) bad(src, "time_to_reach", "expected true or false");
     o.time_to_reach = n->value_or(false);
   }
+  spec.unreached = get_number(t, src, "", "unreached", -1.0);  // finite: get_number checks
   const double threads = get_number(t, src, "", "threads", 0.0);
   if (!(threads >= 0 && threads == std::floor(threads) && threads < 4096))
     bad(src, "threads", "expected an integer >= 0");

@@ -49,7 +49,24 @@ Grid refined_grid(const Grid& grid, std::size_t factor) {
   return Grid(axes);
 }
 
+Grid coarsened_grid(const Grid& grid, std::size_t factor) {
+  std::vector<Axis> axes = grid.axes();
+  for (Axis& a : axes) {
+    const std::size_t cells = a.periodic ? a.n : a.n - 1;
+    if (factor < 1 || cells % factor != 0 || cells / factor < (a.periodic ? 3u : 1u))
+      throw Error(ErrorCode::kUnsupported, "axis " + a.name + " has " + std::to_string(cells) +
+                                               " cells: not coarsened by " + std::to_string(factor));
+    a.n = a.periodic ? cells / factor : cells / factor + 1;
+  }
+  return Grid(axes);
+}
+
 Table solve_refined(const TableSet& set, std::size_t k, std::size_t factor,
+                    const SolveObserver& observer) {
+  return solve_on_grid(set, k, refined_grid(set.grid(), factor), observer);
+}
+
+Table solve_on_grid(const TableSet& set, std::size_t k, const Grid& fine,
                     const SolveObserver& observer) {
   nlohmann::json meta;
   try {
@@ -64,7 +81,6 @@ Table solve_refined(const TableSet& set, std::size_t k, std::size_t factor,
   for (const char* key :
        {"sweep", "source", "situations", "threads", "grid", "hjtab", "provenance"})
     meta.erase(key);
-  const Grid fine = refined_grid(set.grid(), factor);
   nlohmann::json axes = nlohmann::json::array();
   for (const Axis& a : fine.axes())
     axes.push_back({{"name", a.name},

@@ -1,10 +1,11 @@
-// model_from_json: the stored [model] object back into TOML, then the spec's own model readers.
+// model_from_json: the stored [model] object back into TOML, then the spec's own model readers
+// (read_any_model, also what sim's scenario reader calls).
 #include "hjtab/hjb/model_params.hpp"
 
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
-#include "fields.hpp"
+#include "hjtab/hjb/spec_fields.hpp"
 #include "model_reader.hpp"
 
 namespace hjtab::hjb {
@@ -44,6 +45,13 @@ void insert_value(toml::table& t, const std::string& key, const nlohmann::json& 
 
 }  // namespace
 
+AnyModel read_any_model(Fields& f, const std::string& name) {
+  AnyModel out;
+  if (!visit_model_type(name, [&](auto tag) { out = detail::read_model(f, tag); }))
+    f.fail("name", "\"" + name + "\"", "a model of the semi-Lagrangian solver");
+  return out;
+}
+
 AnyModel model_from_json(const nlohmann::json& model, const std::string& source) {
   if (!model.is_object())
     throw Error(ErrorCode::kInvalidSpec,
@@ -51,10 +59,7 @@ AnyModel model_from_json(const nlohmann::json& model, const std::string& source)
   toml::table t;
   for (const auto& [k, v] : model.items()) insert_value(t, k, v, source);
   detail::Fields f(t, "model", source);
-  const std::string name = f.string("name", "");
-  AnyModel out;
-  if (!visit_model_type(name, [&](auto tag) { out = detail::read_model(f, tag); }))
-    f.fail("name", "\"" + name + "\"", "a model of the semi-Lagrangian solver");
+  const AnyModel out = read_any_model(f, f.string("name", ""));
   f.finish();
   return out;
 }

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <string>
 
-#include "fields.hpp"
+#include "hjtab/hjb/spec_fields.hpp"
 #include "hjtab/hjb/models.hpp"
 
 namespace hjtab::hjb::detail {

@@ -2,11 +2,15 @@
 // the model type, Problem and SolverOptions, then solved and stored with the solve summary.
 #include <toml++/toml.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
-#include "fields.hpp"
+#include "hjtab/hjb/spec_fields.hpp"
 #include "hjtab/hjb/distributed/sl_slab.hpp"
 #include "hjtab/hjb/distributed/slab_spec.hpp"
 #include "model_reader.hpp"
@@ -25,6 +29,33 @@ std::size_t state_axis(Fields& f, const std::string& key, const std::string& nam
   std::string list;
   for (auto n : M::kStateNames) list += (list.empty() ? "\"" : ", \"") + std::string(n) + "\"";
   f.fail(key, "\"" + name + "\"", "a state of " + std::string(M::kName) + ": " + list);
+}
+
+std::string short_number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+// A target disk that misses the grid's box is never reached from any node (every value would
+// be the time cap): refuse it, showing the box. Periodic axes wrap, so they never miss.
+void check_target_in_box(const Grid& grid, const Problem& p, const std::string& source) {
+  if (p.target_center.empty() || p.kind != ProblemKind::kMinimumTime) return;  // a terminal-cost target may lie anywhere
+  double d2 = 0;
+  std::string center, box;
+  for (std::size_t k = 0; k < p.target_center.size() && k < grid.ndim(); ++k) {
+    const Axis& a = grid.axis(k);
+    const double c = p.target_center[k];
+    if (!a.periodic) d2 += std::pow(std::max({a.lo - c, c - a.hi, 0.0}), 2);
+    center += (k ? ", " : "") + short_number(c);
+    box += (k ? "x[" : "[") + short_number(a.lo) + "," + short_number(a.hi) + (a.periodic ? ")" : "]");
+  }
+  if (std::sqrt(d2) > p.target_radius)
+    throw Error(ErrorCode::kInvalidSpec,
+                source + ": field 'problem.target.center': target center (" + center +
+                    ") lies outside the grid box " + box +
+                    (p.target_radius > 0 ? " (radius " + short_number(p.target_radius) + ")" : "") +
+                    ": no node reaches it");
 }
 
 struct Settings {
@@ -119,11 +150,25 @@ Settings read_settings(const toml::table& root, const std::string& source, const
   SolverOptions& o = s.options;
   if (const toml::table* t = top.table("solver_options")) {
     Fields sf(*t, "solver_options", source);
-    o.scheme = static_cast<Scheme>(sf.choice("scheme", {"value_iteration", "policy_iteration"}, 1));
+    // order = 2: value iteration with Heun feet and cfl 2 unless set (docs/spec.md).
+    o.order = static_cast<int>(sf.count("order", 1, 1));
+    if (o.order > 2) sf.fail("order", std::to_string(o.order), "1 or 2");
+    const bool order2 = o.order == 2;
+    if (order2 && M::kStateDim > 4)
+      sf.fail("order", "2 for " + std::string(M::kName) + " (" + std::to_string(M::kStateDim) +
+                           " states)",
+              "1: order 2's 4^d-node stencils are for models of up to 4 states");
+    o.scheme = static_cast<Scheme>(
+        sf.choice("scheme", {"value_iteration", "policy_iteration"}, order2 ? 0 : 1));
     o.gauss_seidel = sf.choice("sweeps", {"gauss_seidel", "jacobi"}, 0) == 0;
-    o.foot = static_cast<FootScheme>(sf.choice("foot", {"euler", "heun"}, 0));
+    o.foot = static_cast<FootScheme>(sf.choice("foot", {"euler", "heun"}, order2 ? 1 : 0));
+    if (order2 && o.scheme == Scheme::kPolicyIteration)
+      sf.fail("scheme", "\"policy_iteration\"",
+              "\"value_iteration\" with order = 2 (its limited cubic is not linear in the values)");
+    if (order2 && o.foot != FootScheme::kHeun)
+      sf.fail("foot", "\"euler\"", "\"heun\" with order = 2");
     o.dt = sf.number("dt", 0.0, 0.0);
-    o.cfl = sf.number("cfl", o.cfl, 0.0, INFINITY, true);
+    o.cfl = sf.number("cfl", order2 ? 2.0 : o.cfl, 0.0, INFINITY, true);
     if (const toml::node* n = sf.node("controls")) {
       const toml::array* a = n->as_array();
       if (!a || a->size() != nc)
@@ -153,6 +198,7 @@ Settings read_settings(const toml::table& root, const std::string& source, const
                                              std::to_string(grid.ndim()) + " axes, expected " +
                                              std::to_string(nd) + " for model " +
                                              std::string(M::kName));
+  check_target_in_box(grid, p, source);
   return s;
 }
 
@@ -208,12 +254,23 @@ void validate_semi_lagrangian(const std::string& text, const std::string& source
     using M = std::decay_t<decltype(model)>;
     (void)model;
     std::size_t nd = 0;
+    const toml::array* grid_axes = nullptr;
     if (const toml::node* g = root.get("grid"))
       if (const toml::node* a = g->as_table() ? g->as_table()->get("axes") : nullptr)
-        nd = a->as_array() ? a->as_array()->size() : 0;
+        grid_axes = a->as_array(), nd = grid_axes ? grid_axes->size() : 0;
+    // The axes' box as the spec gives it (plan_build has checked it), so that the target is
+    // checked against it before any situation is solved; 2 nodes stand for any n.
     std::vector<Axis> axes(nd);
-    for (std::size_t k = 0; k < nd; ++k)
+    for (std::size_t k = 0; k < nd; ++k) {
       axes[k] = Axis{"a" + std::to_string(k), 0, 1, 2, false, ""};
+      const toml::table* t = grid_axes->get(k)->as_table();
+      const std::optional<double> lo = t ? t->get("lo") ? t->get("lo")->value<double>() : std::nullopt : std::nullopt;
+      const std::optional<double> hi = t ? t->get("hi") ? t->get("hi")->value<double>() : std::nullopt : std::nullopt;
+      if (lo && hi && *hi > *lo && std::isfinite(*hi - *lo)) {
+        axes[k].lo = *lo, axes[k].hi = *hi;
+        axes[k].periodic = t->get("periodic") && t->get("periodic")->value<bool>().value_or(false);
+      }
+    }
     read_settings<M>(root, source, nd ? Grid(axes) : Grid());
   });
 }
@@ -237,6 +294,7 @@ MemoryEstimate memory_semi_lagrangian(const std::string& text, const std::string
     if (s.problem.kind != ProblemKind::kFiniteHorizon &&
         s.options.scheme == Scheme::kPolicyIteration)
       per_node += 8 + 16 * (corners + 1) + 8;
+    if (s.options.order == 2) per_node += 16;  // the target extension and per-node penalty
     double controls = 1;
     for (std::size_t k = 0; k < M::kControlDim; ++k)
       controls *= s.options.control_samples.empty()
@@ -298,6 +356,7 @@ std::string sl_metadata(const M& model, const Grid& grid, const Settings& s,
       {"outside_slope", slope},
   };
   if (s.store == "time") meta["time_cap"] = s.time_cap;
+  if (s.options.order != 1) meta["order"] = s.options.order;  // order-1 metadata unchanged
   return meta.dump();
 }
 

@@ -3,11 +3,12 @@
 #include "hjtab/hjb/spec.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <toml++/toml.h>
 
-#include "fields.hpp"
+#include "hjtab/hjb/spec_fields.hpp"
 #include "hjtab/hjb/toml_limits.hpp"
 
 namespace hjtab::hjb {
@@ -178,6 +179,12 @@ std::string format_bytes(double bytes) {
 
 BuildPlan plan_build(const std::string& text, const std::string& source,
                      const std::vector<std::string>& overrides, double max_memory_bytes) {
+  // An ifstream reads a directory as empty text: say what it is, not which field is missing.
+  std::error_code ec;
+  if (text.empty() && std::filesystem::is_directory(source, ec))
+    throw Error(ErrorCode::kInvalidSpec,
+                source + " is a directory, not a spec file: give the .toml file (e.g. " +
+                    (std::filesystem::path(source) / "spec.toml").string() + ")");
   toml::table root = parse_toml(text, source);
   for (const auto& o : overrides) apply_override(root, o);
   BuildPlan plan;
@@ -186,6 +193,11 @@ BuildPlan plan_build(const std::string& text, const std::string& source,
     Fields top(root, "", source);
     plan.solver = top.string("solver", "semi_lagrangian");
   }
+  // A level-set spec read by the default solver would fail on its missing [model]: say why.
+  if (plan.solver != "levelset" && root.get("levelset") && !root.get("model"))
+    throw Error(ErrorCode::kInvalidSpec,
+                source + ": field 'model': found nothing, but a [levelset] table (solver = \"" +
+                    plan.solver + "\" reads [model] and [problem]): no solver = \"levelset\" line?");
   const SolverEntry& solver = find_solver(plan.solver, source);
   plan.grid = parse_grid(root, source);
 

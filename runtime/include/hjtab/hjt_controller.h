@@ -60,6 +60,15 @@ void hjt_controller_destroy(hjt_controller* controller);
  * step on the same controller runs in another thread. */
 hjt_status hjt_controller_set_params(hjt_controller* controller, const double* params);
 hjt_status hjt_controller_set_situation(hjt_controller* controller, uint32_t situation);
+/* A uniform world-frame drift (a current), state_dim rates, that every step adds to the states
+ * it reaches: z* = transform(x, z) + drift * Delta, RAS samples + drift * k Delta / N_T. By
+ * default the drift follows the situation blend (the cloud's per-situation drifts, written by
+ * hjtab cloud from the table's own model); a measured or estimated current set here overrides
+ * that until hjt_controller_set_drift(controller, NULL). The heading of SE(2) clouds and family
+ * axes must not drift (HJT_ERR_ARGUMENT). hjt_controller_drift reads the drift in use. */
+hjt_status hjt_controller_set_drift(hjt_controller* controller, const double* velocity);
+hjt_status hjt_controller_drift(const hjt_controller* controller, double* velocity);
+
 
 typedef struct hjt_obstacle {
   double x, y, radius;
@@ -89,6 +98,14 @@ typedef struct hjt_asmpc_out {
  * a fixed function of the cloud size; it reads the controller only, so concurrent steps on one
  * controller are safe. Returns HJT_OK, HJT_OUTSIDE (z* outside the grid) or an error. */
 hjt_status hjt_asmpc_step(const hjt_controller* controller, const double* state, hjt_asmpc_out* out);
+
+/* A current estimate from the observed drift: `plan` is the last step's output (z* predicted with
+ * the drift in use), `measured` the state observed one horizon later. Writes
+ * drift + gain * (measured - z*) / Delta to `estimate` (state_dim values; zero on the heading and
+ * family axes), a first-order filter with gain in (0, 1]; pass it to hjt_controller_set_drift.
+ * Measured states lag or noise pass into the estimate scaled by gain / Delta. */
+hjt_status hjt_controller_estimate_drift(const hjt_controller* controller, const hjt_asmpc_out* plan,
+                                         const double* measured, double gain, double* estimate);
 
 typedef struct hjt_ras_out {
   double control[HJT_CLOUD_MAX_CONTROLS]; /* to apply over [t + (i-1) D/N_T, t + i D/N_T] */

@@ -23,6 +23,7 @@ extern "C" {
 #define HJT_UNIT_SIZE 16
 #define HJT_NO_SITUATION 0xFFFFFFFFu
 #define HJT_MAX_SITUATIONS (1u << 24) /* situations a reader accepts; writers refuse more */
+#define HJT_MAX_METADATA_BYTES (1ull << 30) /* decoded size a zstd METADATA section may declare */
 
 /* File header, at offset 0. header_hash covers these 64 bytes (with header_hash read as zero)
  * followed by the whole section table, so any flipped byte in either is detected. */
@@ -48,7 +49,7 @@ typedef struct hjt_file_header {
 
 /* Section types. */
 enum {
-  HJT_SECTION_METADATA = 1,   /* UTF-8 JSON, codec NONE */
+  HJT_SECTION_METADATA = 1,   /* UTF-8 JSON, codec NONE, or ZSTD (a frame of it, docs/format.md) */
   HJT_SECTION_GRID = 2,       /* hjt_grid_header + ndim hjt_axis_record, codec NONE */
   HJT_SECTION_SITUATIONS = 3, /* hjt_situations_header + names + values, codec NONE */
   HJT_SECTION_VALUES = 4,     /* one per situation: the value table, codec says how it is stored */
@@ -173,7 +174,7 @@ typedef struct hjt_situations_header {
  * (state_dim * point_count f64, state-major), running cost (point_count f64), the alphabet index of
  * every segment (point_count * segment_count u32, padded to 8 bytes), and when ras_steps > 0 the
  * constant-control states at k * horizon / ras_steps, k = 1..ras_steps (alphabet_size * ras_steps *
- * state_dim f64, alphabet-major). Codec NONE. */
+ * state_dim f64, alphabet-major), then drift_count drift vectors (state_dim f64 each). Codec NONE. */
 #define HJT_CLOUD_MAX_CONTROLS 4
 #define HJT_CLOUD_MAX_SEGMENTS 8
 #define HJT_CLOUD_MAX_FAMILY 4
@@ -193,7 +194,10 @@ typedef struct hjt_cloud_header {
   int32_t se2_axes[3];    /* state indices of x, y, psi (SE2), -1 otherwise */
   double horizon;         /* Delta [s] */
   double reference[HJT_MAX_DIMS]; /* reference state; family coordinates vary per cloud */
-  uint64_t reserved;
+  /* Uniform drifts (a current): 0 none, 1 for every situation, or the table's situation count.
+   * The controller adds drift * t to every state reached after time t (docs/format.md). */
+  uint32_t drift_count;
+  uint32_t reserved;
 } hjt_cloud_header;
 
 /* A family axis: cloud c's reference has state[state_index] = lo + i (hi - lo) / (n - 1). Clouds

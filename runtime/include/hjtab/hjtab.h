@@ -77,7 +77,9 @@ uint32_t hjt_situation_count(const hjt_table* table);
 uint32_t hjt_param_count(const hjt_table* table);
 const char* hjt_param_name(const hjt_table* table, uint32_t param); /* NULL when out of range */
 hjt_status hjt_situation_params(const hjt_table* table, uint32_t situation, double* params);
-/* The metadata JSON text (not NUL-terminated), for tools; the runtime itself never parses it. */
+/* The metadata JSON text (not NUL-terminated), for tools; the runtime itself never parses it.
+ * NULL (length 0) when the METADATA section is zstd-compressed (codec HJT_CODEC_ZSTD, written by
+ * `hjtab compress`): tools decompress it from hjt_section (hjtab::formats::metadata_text). */
 const char* hjt_metadata(const hjt_table* table, size_t* length);
 
 /* Raw view of a section, for tools that decode further (formats/, compress/). */

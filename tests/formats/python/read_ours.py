@@ -13,6 +13,7 @@ import scipy.io
 d = sys.argv[1]
 shape = (5, 4, 6)
 lo, hi, n, per = [-1.5, 0.0, 0.0], [2.5, 10.0, 2 * np.pi], [5, 4, 6], [False, False, True]
+last = [2.5, 10.0, 2 * np.pi * 5 / 6]  # grid_max: the last node also on a periodic axis (helperOC)
 exp = [np.fromfile(f"{d}/expected_{k}.f64", dtype="<f8").reshape(shape) for k in range(3)]
 checks = 0
 
@@ -38,7 +39,8 @@ z = np.load(f"{d}/a.npz")
 for k in range(3):
     check(same(z[f"value_{k}"], exp[k]), f"npz value_{k}")
 check(list(z["grid_n"]) == n and list(z["grid_periodic"]) == per, "npz grid_n / grid_periodic")
-check(np.array_equal(z["grid_min"], lo) and np.array_equal(z["grid_max"], hi), "npz grid_min / grid_max")
+check(np.array_equal(z["grid_min"], lo) and np.allclose(z["grid_max"], last, rtol=0, atol=1e-15),
+      "npz grid_min / grid_max (last node)")
 check(np.allclose(z["coord_0"], np.linspace(-1.5, 2.5, 5), rtol=0, atol=1e-15), "npz coord_0")
 check(np.allclose(z["coord_2"], np.arange(6) * 2 * np.pi / 6, rtol=0, atol=1e-15), "npz coord_2 periodic")
 check(np.array_equal(z["parameters"], [[0.0], [0.25], [0.5]]), "npz parameters")
@@ -53,7 +55,7 @@ with h5py.File(f"{d}/a.h5", "r") as f:
         check(ds.chunks is not None and ds.compression == "gzip", f"h5 situation_{k} chunked + gzip")
         check(np.array_equal(ds.attrs["parameters"], [0.25 * k]), f"h5 situation_{k} parameters")
     check(list(f.attrs["grid_n"]) == n and list(f.attrs["grid_periodic"]) == [0, 0, 1], "h5 grid attributes")
-    check(np.array_equal(f.attrs["grid_max"], hi), "h5 grid_max")
+    check(np.allclose(f.attrs["grid_max"], last, rtol=0, atol=1e-15), "h5 grid_max (last node)")
     check(np.allclose(f["coord_1"][...], np.linspace(0, 10, 4), rtol=0, atol=1e-15), "h5 coord_1")
 
 m = scipy.io.loadmat(f"{d}/a.mat", squeeze_me=False)

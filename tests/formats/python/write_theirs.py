@@ -22,11 +22,21 @@ np.save(f"{d}/s.npy", V.astype(np.float32))
 for version in [(1, 0), (2, 0), (3, 0)]:
     with open(f"{d}/v{version[0]}.npy", "wb") as fh:
         np.lib.format.write_array(fh, V, version=version)
-np.savez(f"{d}/u.npz", V=V, grid_min=np.array([-1.0, 0.0]), grid_max=np.array([2.0, 2 * np.pi]),
+# grid_max the last node also on the periodic axis, as helperOC's createGrid stores g.max
+last = 4 * 2 * np.pi / 5
+np.savez(f"{d}/u.npz", V=V, grid_min=np.array([-1.0, 0.0]), grid_max=np.array([2.0, last]),
          grid_n=np.array([7, 5]), grid_periodic=np.array([False, True]))
+# the other convention (grid_max = the period end): refused with both readings
+np.savez(f"{d}/end.npz", V=V, grid_min=np.array([-1.0, 0.0]), grid_max=np.array([2.0, 2 * np.pi]),
+         grid_periodic=np.array([False, True]))
 np.savez_compressed(f"{d}/one.npz", values=V)
 with h5py.File(f"{d}/u.h5", "w") as f:
     ds = f.create_dataset("value", data=V, chunks=(7, 5), compression="gzip")
+    f.attrs["grid_min"] = [-1.0, 0.0]
+    f.attrs["grid_max"] = [2.0, last]
+    f.attrs["grid_periodic"] = [0, 1]
+with h5py.File(f"{d}/end.h5", "w") as f:
+    f.create_dataset("value", data=V)
     f.attrs["grid_min"] = [-1.0, 0.0]
     f.attrs["grid_max"] = [2.0, 2 * np.pi]
     f.attrs["grid_periodic"] = [0, 1]

@@ -3,9 +3,12 @@
 #pragma once
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <optional>
+#include <span>
 #include <string>
 
+#include "hjtab/formats/foreign_grid.hpp"
 #include "hjtab/formats/hjt.hpp"
 #include "hjtab/formats/mat.hpp"
 #include "hjtab/tables/table.hpp"
@@ -27,8 +30,15 @@ struct ConvertOptions {
   int npy_version = 1;
   bool fortran_order = false;  // .npy
   int compression = 0;         // h5 deflate level; npz/mat: compress when > 0
+  bool mat_grid_xs = false;    // mat: also write g.xs (helperOC's ndgrid coordinates)
   std::string command;         // provenance of .hjt output
   std::uint64_t max_memory = 0;  // read: bytes an input may need (0: the machine's memory)
+  ForeignGrid grid;              // read: --grid / --periodic of a foreign .npy .npz .h5 .mat
+  // read .hjt: decodes the archival codecs (zfp, zstd) the runtime does not; the tools pass
+  // hjtab::compress::decode (formats stays free of the codecs). Unset: such files are refused.
+  std::function<std::vector<double>(const Grid&, std::uint32_t codec,
+                                    std::span<const unsigned char> payload)>
+      decode_archival;
 };
 
 TableSet read_table_set(const std::filesystem::path& path, const ConvertOptions& o = {});

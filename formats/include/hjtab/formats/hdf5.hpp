@@ -6,6 +6,7 @@
 #include <string>
 
 #include "hjtab/formats/hjt.hpp"
+#include "hjtab/formats/foreign_grid.hpp"
 #include "hjtab/tables/table.hpp"
 
 namespace hjtab::formats {
@@ -20,8 +21,10 @@ struct H5WriteOptions {
 void write_h5(const std::filesystem::path& path, const TableSet& set, const H5WriteOptions& o = {});
 // `variable` picks one dataset of a foreign file; empty: situation_<k>, else the only dataset.
 // max_memory: bytes a read may need (0: the machine's memory); a larger declared array is
-// refused before it is allocated.
+// refused before it is allocated. A foreign file's grid: `grid`, else the root attributes
+// grid_min/grid_max (max = the last node, helperOC's convention), else the sidecar FILE.json;
+// none is refused with the sidecar to write.
 TableSet read_h5(const std::filesystem::path& path, const std::string& variable = "",
-                 std::uint64_t max_memory = 0);
+                 std::uint64_t max_memory = 0, const ForeignGrid& grid = {});
 
 }  // namespace hjtab::formats

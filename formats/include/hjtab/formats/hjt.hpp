@@ -64,6 +64,11 @@ struct HjtSetHead {
 std::vector<HjtSection> table_set_head_sections(const HjtSetHead& head,
                                                 const HjtWriteOptions& options = {});
 
+// Replaces a METADATA section's JSON text by its zstd frame (codec HJT_CODEC_ZSTD, level 19, the
+// "hjt-metadata-1" dictionary; docs/format.md), kept only when smaller. For compressed files,
+// whose metadata would otherwise be a sizeable part of the file; metadata_text reads it back.
+void pack_metadata(HjtSection& metadata);
+
 void write_hjt(const std::filesystem::path& path, const TableSet& set, const HjtWriteOptions& options = {});
 void write_hjt(const std::filesystem::path& path, const Table& table, const HjtWriteOptions& options = {});
 
@@ -71,6 +76,16 @@ void write_hjt(const std::filesystem::path& path, const Table& table, const HjtW
 // runtime's status and detail, naming the file.
 using HjtHandle = std::unique_ptr<hjt_table, void (*)(hjt_table*)>;
 HjtHandle open_hjt(const std::filesystem::path& path);
+
+// Copies of an open .hjt's sections as they are stored (payload bytes, codec, situation), in
+// file order; `type` != 0 keeps that section type only (e.g. HJT_SECTION_CLOUD).
+std::vector<HjtSection> copy_sections(const hjt_table* table, std::uint32_t type = 0);
+
+// The METADATA JSON text of an open .hjt, the whole of it (docs/format.md "METADATA payload"),
+// where read_hjt keeps only its "metadata" object; `name` names the file in errors.
+std::string metadata_text(const hjt_table* table, const std::string& name);
+// metadata_text of the file at `path` (opened with open_hjt).
+std::string read_metadata_text(const std::filesystem::path& path);
 
 // Reads and validates a .hjt (every checksum); throws hjtab::Error naming the file and the field.
 // max_memory: bytes the decoded values may take (0: the machine's memory), checked before they are

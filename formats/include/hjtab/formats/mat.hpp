@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "hjtab/formats/foreign_grid.hpp"
 #include "hjtab/tables/table.hpp"
 
 namespace hjtab::formats {
@@ -16,6 +17,7 @@ struct MatWriteOptions {
   std::string variable = "data";
   bool compress = false;
   std::string time_parameter;  // written as tau; empty: the one parameter if named t/time/tau
+  bool grid_xs = false;        // also g.xs: per axis the node coordinates in the grid's shape
 };
 
 // Writes data, g, tau (when the one parameter is a time t/time/tau) or parameters +
@@ -25,7 +27,8 @@ void write_mat(const std::filesystem::path& path, const TableSet& set,
 // Reads ours exactly, or a helperOC result: g gives the grid (bdry 'addGhostPeriodic' or a
 // function handle, taken as non-periodic), data's trailing axis the situations, tau their times.
 // max_memory: as read_h5 (checked on the declared dimensions before matio reads the data).
+// Without g: `grid` (--grid) or the sidecar FILE.json, else refused with the sidecar to write.
 TableSet read_mat(const std::filesystem::path& path, const std::string& variable = "data",
-                  std::uint64_t max_memory = 0);
+                  std::uint64_t max_memory = 0, const ForeignGrid& grid = {});
 
 }  // namespace hjtab::formats

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "hjtab/formats/hjt.hpp"
+#include "hjtab/formats/foreign_grid.hpp"
 #include "hjtab/tables/table.hpp"
 
 namespace hjtab::formats {
@@ -52,16 +53,20 @@ struct NpyWriteOptions {
 // .npy holds one situation: a set with several is refused (kInvalidArgument) naming the count.
 void write_npy(const std::filesystem::path& path, const TableSet& set,
                const NpyWriteOptions& o = {});
-// Reads the array; the grid comes from the sidecar FILE.json when present, else index axes 0..n-1.
-TableSet read_npy(const std::filesystem::path& path, std::uint64_t max_memory = 0);
+// Reads the array; the grid comes from `grid` (--grid) or the strict sidecar FILE.json, and an
+// array with neither is refused with the sidecar to write (docs/formats.md).
+TableSet read_npy(const std::filesystem::path& path, std::uint64_t max_memory = 0,
+                  const ForeignGrid& grid = {});
 
 // npz: value_<k> per situation, coord_<k>, grid_min/max/n/periodic, parameters, hjtab (JSON).
 void write_npz(const std::filesystem::path& path, const TableSet& set,
                const NpyWriteOptions& o = {});
 // `variable` picks one array of a foreign npz; empty: value_<k>, else the only array.
 // An npz without --var must hold only value arrays and grid data (an extra member is refused by
-// name), and a grid_n must equal the values' shape. max_memory as read_h5.
+// name), and a grid_n must equal the values' shape. max_memory as read_h5. A foreign npz's grid:
+// `grid`, else grid_min/grid_max (max = the last node, helperOC's convention), else the sidecar
+// FILE.json; none is refused with the sidecar to write.
 TableSet read_npz(const std::filesystem::path& path, const std::string& variable = "",
-                  std::uint64_t max_memory = 0);
+                  std::uint64_t max_memory = 0, const ForeignGrid& grid = {});
 
 }  // namespace hjtab::formats

@@ -31,7 +31,36 @@ struct CloudOptions {
   std::vector<CloudFamilyAxis> family;        // clouds over body velocities (auv3dof)
   double time_weight = 1.0;
   std::vector<double> control_weights;        // R, one per control (empty: zeros)
+  // Uniform world-frame drifts (a current), one state-sized rate vector for every situation or one
+  // per situation of the table: the controller adds drift * t to the states it reaches. Filled
+  // from the model's `current` by make_cloud_section / make_situation_cloud.
+  std::vector<std::vector<double>> drifts;
 };
+
+// Models whose dynamics are f0(x, u) + (current, 0, ...): a uniform current on the first axes.
+template <class M>
+concept HasCurrent = requires(M m) {
+  m.current.size();
+  m.current[0] = 0.0;
+};
+
+// The drift of `model` as a state-sized rate vector (zeros for models without a current).
+template <Model M>
+std::vector<double> model_drift(const M& model) {
+  std::vector<double> d(M::kStateDim, 0.0);
+  if constexpr (HasCurrent<M>)
+    for (std::size_t i = 0; i < model.current.size() && i < d.size(); ++i) d[i] = model.current[i];
+  return d;
+}
+
+// `model` without its current: what the cloud stores, the current being added as a drift.
+template <Model M>
+M still_water(const M& model) {
+  M m = model;
+  if constexpr (HasCurrent<M>)
+    for (auto& c : m.current) c = 0.0;
+  return m;
+}
 
 // The alphabet Omega_eps the options describe (uniform levels include both box ends).
 std::vector<std::vector<double>> cloud_alphabet(const std::vector<double>& lower,
@@ -90,10 +119,33 @@ void integrate(const void* mp, const double* x0, const double* controls, std::si
 
 }  // namespace detail
 
-// The CLOUD section payload (codec NONE) for `model`: SE(2) clouds when the model is invariant
-// under planar motions now, translation clouds when f does not depend on the state (K_f = 0).
 template <Model M>
-std::vector<unsigned char> make_cloud_section(const M& model, const CloudOptions& options) {
+std::vector<unsigned char> make_cloud_section(const M& model, const CloudOptions& options);
+
+namespace detail {
+// Throws unless f(model) - f(still_water(model)) is the model's drift (the shift is exact only
+// then), checked at `state` for every alphabet control.
+void check_drift_is_additive(const void* model, const void* still, void (*f)(const void*, const double*, const double*, double*),
+                             std::size_t n, const std::vector<double>& drift,
+                             const std::vector<std::vector<double>>& alphabet, const double* state,
+                             std::string_view name);
+template <Model M>
+void dynamics_of(const void* m, const double* x, const double* u, double* dx) {
+  static_cast<const M*>(m)->dynamics(x, u, dx);
+}
+}  // namespace detail
+
+// The CLOUD section payload (codec NONE) for `model`: SE(2) clouds when the model is invariant
+// under planar motions now, translation clouds when f does not depend on the state (K_f = 0). A
+// model's uniform current is not integrated into the endpoints but stored as a drift.
+template <Model M>
+std::vector<unsigned char> make_cloud_section(const M& current_model, const CloudOptions& given) {
+  const M model = still_water(current_model);
+  CloudOptions options = given;
+  const std::vector<double> drift = model_drift(current_model);
+  bool drifting = false;
+  for (double d : drift) drifting = drifting || d != 0.0;
+  if (options.drifts.empty() && drifting) options.drifts = {drift};
   detail::CloudLayout layout;
   layout.state_dim = static_cast<std::uint32_t>(M::kStateDim);
   layout.control_dim = static_cast<std::uint32_t>(M::kControlDim);
@@ -105,12 +157,18 @@ std::vector<unsigned char> make_cloud_section(const M& model, const CloudOptions
   } else {
     throw Error(ErrorCode::kUnsupported, std::string("cloud: model '") + std::string(M::kName) +
                                              "' is neither SE(2)- nor translation-invariant with "
-                                             "these parameters (a current breaks rotation invariance)");
+                                             "these parameters");
   }
   const double kf = model.lipschitz_bound();
   layout.rk4_step = options.max_step > 0 ? options.max_step : (kf > 0 ? 0.5 / kf : options.horizon);
   const auto lo = model.control_lower(), hi = model.control_upper();
   const auto alphabet = cloud_alphabet({lo.begin(), lo.end()}, {hi.begin(), hi.end()}, options);
+  if (drifting) {
+    std::vector<double> at(M::kStateDim, 0.0);
+    for (std::size_t k = 0; k < options.reference.size() && k < at.size(); ++k) at[k] = options.reference[k];
+    detail::check_drift_is_additive(&current_model, &model, &detail::dynamics_of<M>, M::kStateDim,
+                                    drift, alphabet, at.data(), M::kName);
+  }
   return detail::build_cloud_section(&model, &detail::integrate<M>, layout, alphabet, options);
 }
 

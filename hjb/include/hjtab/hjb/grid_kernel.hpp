@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "hjtab/error.hpp"
+#include "hjtab/hjb/grid_axes.hpp"
 #include "hjtab/tables/grid.hpp"
 
 namespace hjtab::hjb {
@@ -16,20 +17,7 @@ class GridKernel {
  public:
   static constexpr std::size_t kCorners = std::size_t{1} << D;
 
-  explicit GridKernel(const Grid& grid) {
-    if (grid.ndim() != D)
-      throw Error(ErrorCode::kInvalidArgument, "grid has " + std::to_string(grid.ndim()) +
-                                                   " axes, the model has " + std::to_string(D) +
-                                                   " states");
-    for (std::size_t k = 0; k < D; ++k) {
-      const Axis& a = grid.axis(k);
-      lo_[k] = a.lo;
-      inv_h_[k] = 1.0 / a.spacing();
-      n_[k] = a.n;
-      periodic_[k] = a.periodic;
-      stride_[k] = grid.stride(k);
-    }
-  }
+  explicit GridKernel(const Grid& grid) : g_(grid) {}
 
   // Corner indices and weights of y. A coordinate beyond a non-periodic axis is clamped when
   // `clamp`, otherwise the function returns false (y outside the domain) and fills nothing. A NaN
@@ -39,43 +27,21 @@ class GridKernel {
     std::array<std::size_t, D> i0, i1;
     std::array<double, D> t;
     for (std::size_t k = 0; k < D; ++k) {
-      double s = (y[k] - lo_[k]) * inv_h_[k];
-      const double n = static_cast<double>(n_[k]);
-      if (std::isnan(s) || (periodic_[k] && std::isinf(s))) {
+      if (g_.unlocatable(k, y[k])) {
         i0[k] = 0;
-        i1[k] = n_[k] > 1 ? 1 : 0;
+        i1[k] = g_.n[k] > 1 ? 1 : 0;
         t[k] = std::numeric_limits<double>::quiet_NaN();
         continue;
       }
-      if (periodic_[k]) {
-        s -= n * std::floor(s / n);
-        std::size_t i = static_cast<std::size_t>(s);
-        if (i >= n_[k]) i = n_[k] - 1;  // s rounded up to n
-        i0[k] = i;
-        i1[k] = i + 1 == n_[k] ? 0 : i + 1;
-        t[k] = s - static_cast<double>(i);
-      } else {
-        constexpr double kSlack = 1e-9;  // feet on the boundary up to rounding are inside
-        if (s < 0.0) {
-          if (!clamp && s < -kSlack) return false;
-          s = 0.0;
-        } else if (s > n - 1.0) {
-          if (!clamp && s > n - 1.0 + kSlack) return false;
-          s = n - 1.0;
-        }
-        std::size_t i = static_cast<std::size_t>(s);
-        if (i > n_[k] - 2) i = n_[k] - 2;
-        i0[k] = i;
-        i1[k] = i + 1;
-        t[k] = s - static_cast<double>(i);
-      }
+      if (!g_.locate(k, y[k], clamp, i0[k], t[k])) return false;
+      i1[k] = g_.next(k, i0[k]);
     }
     for (std::size_t c = 0; c < kCorners; ++c) {
       std::size_t flat = 0;
       double weight = 1.0;
       for (std::size_t k = 0; k < D; ++k) {
         const bool up = (c >> (D - 1 - k)) & 1u;
-        flat += (up ? i1[k] : i0[k]) * stride_[k];
+        flat += (up ? i1[k] : i0[k]) * g_.stride[k];
         weight *= up ? t[k] : 1.0 - t[k];
       }
       idx[c] = flat;
@@ -95,13 +61,11 @@ class GridKernel {
     return true;
   }
 
-  bool periodic(std::size_t k) const { return periodic_[k]; }
-  double period(std::size_t k) const { return static_cast<double>(n_[k]) / inv_h_[k]; }
+  bool periodic(std::size_t k) const { return g_.periodic[k]; }
+  double period(std::size_t k) const { return static_cast<double>(g_.n[k]) / g_.inv_h[k]; }
 
  private:
-  std::array<double, D> lo_{}, inv_h_{};
-  std::array<std::size_t, D> n_{}, stride_{};
-  std::array<bool, D> periodic_{};
+  GridAxes<D> g_;
 };
 
 }  // namespace hjtab::hjb

@@ -12,6 +12,13 @@ namespace hjtab::hjb {
 using AnyModel = std::variant<Integrator2, Integrator3, Unicycle, Dubins, DoubleIntegrator,
                               Auv3dof, AuvKinematic>;
 
+class Fields;  // hjtab/hjb/spec_fields.hpp
+
+// The parameters of the model called `name`, read from `f` by the spec's own readers (the same
+// defaults and ranges as `hjtab build`); keys other than the model's are left for f.finish().
+// An unknown `name` fails on f's field "name". For readers of other files (sim's scenarios).
+AnyModel read_any_model(Fields& f, const std::string& name);
+
 // `model` is {"name": ..., parameter: value, ...} as in the spec's [model] table. The same checks
 // as `hjtab build` apply (ranges, unknown keys); errors name `source` and the field.
 AnyModel model_from_json(const nlohmann::json& model, const std::string& source);

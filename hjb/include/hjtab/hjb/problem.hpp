@@ -59,6 +59,9 @@ struct SolverOptions {
   FootScheme foot = FootScheme::kEuler;
   double dt = 0.0;   // time step h [s]; 0: cfl x (smallest spacing) / K
   double cfl = 1.0;
+  // 1: multilinear feet (above). 2: limited cubic interpolation, Heun feet, exact target entry
+  // (cubic_kernel.hpp, target_crossing.hpp); value iteration only (docs/spec.md).
+  int order = 1;
   std::vector<std::size_t> control_samples;  // per control dimension; empty: 5 each
   double tolerance = 1e-6;                   // sup-norm change that stops the iteration
   std::size_t max_iterations = 100000;

@@ -1,5 +1,6 @@
 // Semi-Lagrangian (Falcone-Ferretti) solver templated over the model: value iteration (in-place
-// Gauss-Seidel or Jacobi, OpenMP) and Howard policy iteration, Euler or Heun feet, multilinear.
+// Gauss-Seidel or Jacobi, OpenMP) and Howard policy iteration, Euler or Heun feet, multilinear;
+// or (SolverOptions::order = 2) limited cubic feet, Heun, exact target entry, value iteration.
 #pragma once
 #include <omp.h>
 
@@ -12,11 +13,13 @@
 #include <numbers>
 #include <vector>
 
+#include "hjtab/hjb/cubic_kernel.hpp"
 #include "hjtab/hjb/foot_table.hpp"
 #include "hjtab/hjb/grid_kernel.hpp"
 #include "hjtab/hjb/linear_solve.hpp"
 #include "hjtab/hjb/model.hpp"
 #include "hjtab/hjb/problem.hpp"
+#include "hjtab/hjb/target_crossing.hpp"
 #include "hjtab/nan_aware.hpp"
 #include "hjtab/tables/grid.hpp"
 
@@ -67,7 +70,8 @@ class SlSolver {
   static constexpr std::size_t K = GridKernel<D>::kCorners;
 
   SlSolver(const M& model, const Grid& grid, const Problem& p, const SolverOptions& o)
-      : model_(model), grid_(grid), kernel_(grid), p_(p), o_(o), n_(grid.size()) {
+      : model_(model), grid_(grid), kernel_(grid), cubic_(grid), p_(p), o_(o), n_(grid.size()) {
+    check_order();
     const auto lo = model.control_lower(), hi = model.control_upper();
     std::vector<std::size_t> counts = o.control_samples;
     if (counts.empty()) counts.assign(C, 5);
@@ -103,7 +107,7 @@ class SlSolver {
   std::vector<double> initial_values() const {
     std::vector<double> v(n_, 0.0);
     if (p_.kind == ProblemKind::kMinimumTime)
-      for (std::size_t i = 0; i < n_; ++i) v[i] = fixed_[i] ? 0.0 : 1.0;
+      for (std::size_t i = 0; i < n_; ++i) v[i] = fixed_[i] ? (order2_ ? ghost_[i] : 0.0) : 1.0;
     if (p_.kind == ProblemKind::kFiniteHorizon) v = terminal_;
     return v;
   }
@@ -137,8 +141,19 @@ class SlSolver {
     return change;
   }
 
-  // Whether gauss_seidel_sweep can run: it needs the foot table's reach along axis 0.
-  bool gauss_seidel_ready() const { return table_.enabled() && translation_axes<M>()[0]; }
+  // Whether gauss_seidel_sweep can run: it needs the foot table's reach along axis 0 (order 2:
+  // the speed bound's reach plus the cubic stencil's, see reach0()).
+  bool gauss_seidel_ready() const {
+    return order2_ || (table_.enabled() && translation_axes<M>()[0]);
+  }
+
+  // Order 2 keeps the target's extension (ghost_) in its nodes while iterating; the table stores
+  // 0 there, as order 1 does.
+  void restore_target(std::vector<double>& v) const {
+    if (order2_ && p_.kind == ProblemKind::kMinimumTime)
+      for (std::size_t i = 0; i < n_; ++i)
+        if (fixed_[i]) v[i] = 0.0;
+  }
 
   // One in-place Gauss-Seidel sweep of v (needs gauss_seidel_ready()); bits 0, 1, 2 of `k` reverse
   // axis 0, axis 1 and the axes after it, so consecutive sweeps cycle through 8 orderings. Slabs
@@ -148,8 +163,7 @@ class SlSolver {
   double gauss_seidel_sweep(std::vector<double>& values, std::size_t k) {
     const std::size_t n0 = grid_.axis(0).n, slab = grid_.stride(0);
     const std::size_t n1 = D > 1 ? grid_.axis(1).n : 1, row = D > 1 ? grid_.stride(1) : 1;
-    const auto reach = static_cast<std::size_t>(
-        std::max<std::int64_t>({table_.reach_hi(0), -table_.reach_lo(0), 1}));
+    const std::size_t reach = reach0();
     std::size_t blocks = std::min<std::size_t>(kGaussSeidelBlocks, n0 / reach) & ~std::size_t{1};
     if (blocks < 2) blocks = 1;
     const bool down0 = k & 1u, down1 = (k >> 1) & 1u, down2 = (k >> 2) & 1u;
@@ -169,7 +183,7 @@ class SlSolver {
             for (std::size_t r = 0; r < row; ++r) {
               const std::size_t i = i1 + (down2 ? row - 1 - r : r);
               if (fixed_[i]) continue;
-              const double best = update_in_place(i, v);
+              const double best = order2_ ? update2(i, v, nullptr) : update_in_place(i, v);
               if (std::isnan(best)) first_nan = std::min(first_nan, i);
               change = std::max(change, step_change(best, v[i]));
               v[i] = best;
@@ -229,6 +243,20 @@ class SlSolver {
   static constexpr double kInf = std::numeric_limits<double>::infinity();
 
   bool clamp() const { return p_.out_of_domain == OutOfDomain::kClamp; }
+  // Cells along axis 0 a node's update reads at most: the foot table's reach, or for order 2 the
+  // foot's largest move along axis 0 (from disp_, else h K) in cells plus the cubic stencil's 2.
+  std::size_t reach0() const {
+    if (order2_) {
+      double move = h_ * model_.speed_bound();
+      if (!disp_.empty()) {
+        move = 0.0;
+        for (std::size_t e = 0; e < disp_.size(); e += D) move = std::max(move, std::abs(disp_[e]));
+      }
+      return static_cast<std::size_t>(std::ceil(move / grid_.axis(0).spacing() - 1e-9)) + 2;
+    }
+    return static_cast<std::size_t>(
+        std::max<std::int64_t>({table_.reach_hi(0), -table_.reach_lo(0), 1}));
+  }
   // |new - old|, 0 when both are the same infinity (inf - inf is NaN, but nothing changed).
   static double step_change(double now, double before) {
     return now == before ? 0.0 : std::abs(now - before);
@@ -249,6 +277,7 @@ class SlSolver {
   // min_j [c(i, j) + beta(i) I[v](y_ij)] and its argmin (when arg != nullptr): the foot table
   // where node i has a layer, the per-node foot and kernel otherwise.
   double update(std::size_t i, const double* v, int* arg) const {
+    if (order2_) return update2(i, v, arg);
     const double b = discount(i);
     const bool exit = p_.out_of_domain == OutOfDomain::kExitCost;
     const std::size_t nc = controls_.size();
@@ -369,6 +398,120 @@ class SlSolver {
     return std::min(std::min(m0, m1), std::min(m2, m3));
   }
 
+  void check_order() {
+    if (o_.order != 1 && o_.order != 2)
+      throw Error(ErrorCode::kInvalidArgument,
+                  "solver order " + std::to_string(o_.order) + ": expected 1 or 2");
+    order2_ = o_.order == 2;
+    if (!order2_) return;
+    o_.foot = FootScheme::kHeun;
+    if (D > 4)
+      throw Error(ErrorCode::kInvalidArgument,
+                  "order 2 interpolates on 4^D-node stencils, for models of up to 4 states; " +
+                      std::string(M::kName) + " has " + std::to_string(D));
+    if (p_.kind != ProblemKind::kFiniteHorizon && o_.scheme == Scheme::kPolicyIteration)
+      throw Error(ErrorCode::kInvalidArgument,
+                  "order 2: its limited cubic interpolation is not linear in the values, so "
+                  "policy iteration cannot solve it; use scheme = value_iteration");
+  }
+
+  // The order-2 update: min_j over the Heun foot y_j of the limited cubic value, the stage cost
+  // by the trapezoid rule; a minimum-time foot inside the target costs its exact entry time.
+  double update2(std::size_t i, const double* v, int* arg) const {
+    const bool exit = p_.out_of_domain == OutOfDomain::kExitCost;
+    const bool min_time = p_.kind == ProblemKind::kMinimumTime;
+    const double* x = &coords_[i * D];
+    const std::size_t nc = controls_.size(), m = p_.target_center.size();
+    double best = kInf;
+    const double* disp = disp_.empty() ? nullptr : &disp_[disp_layer(i) * nc * D];
+    for (std::size_t j = 0; j < nc; ++j) {
+      double y[D];
+      if (disp)
+        for (std::size_t k = 0; k < D; ++k) y[k] = x[k] + disp[j * D + k];
+      else
+        foot(x, controls_[j].data(), y);
+      double q, val;
+      if (min_time && target_distance(y) <= 0.0) {
+        double pc[D], qc[D];
+        for (std::size_t k = 0; k < m && k < D; ++k) {
+          pc[k] = wrapped(k, x[k] - p_.target_center[k]);
+          qc[k] = wrapped(k, y[k] - x[k]);
+        }
+        const double tau = h_ * ball_entry_fraction(pc, qc, std::min(m, D), p_.target_radius);
+        q = 1.0 - std::exp(-tau * (1.0 + node_pen_[i]));
+      } else if (min_time) {
+        const double b = has_penalty_ ? std::exp(-h_ * (1.0 + 0.5 * (node_pen_[i] +
+                                                                    state_penalty(p_, y, D))))
+                                      : node_beta_[i];
+        if (!cubic_.interpolate(v, y, !exit, val)) val = p_.exit_cost;
+        q = 1.0 - b + b * val;
+      } else {
+        const double b = discount(i), cj = control_cost_[j];
+        const bool in = cubic_.interpolate(v, y, !exit, val);
+        const double ly = in ? quadratic_state(y, p_.q) + state_penalty(p_, y, D) : node_cost_[i];
+        if (!in) val = p_.exit_cost;
+        q = 0.5 * h_ * (node_cost_[i] + cj) + b * (0.5 * h_ * (ly + cj) + val);
+      }
+      if (q < best || std::isnan(q)) {  // a NaN control's value sticks
+        best = q;
+        if (arg) *arg = static_cast<int>(j);
+      }
+    }
+    return best;
+  }
+
+  // Order 2: where f ignores the translation axes, a foot's displacement depends only on the
+  // other states (a "layer"); disp_ holds it per (layer, control), so the hot loop skips the
+  // dynamics. Not built above 64 MB.
+  void precompute_displacements() {
+    constexpr auto free = translation_axes<M>();
+    std::size_t layers = 1, nfree = 0;
+    for (std::size_t k = 0; k < D; ++k) free[k] ? ++nfree : layers *= grid_.axis(k).n;
+    const double bytes = 8.0 * D * static_cast<double>(layers * controls_.size());
+    if (nfree == 0 || bytes > 64e6) return;
+    disp_.assign(layers * controls_.size() * D, 0.0);
+    std::vector<unsigned char> done(layers, 0);
+    double y[D];
+    for (std::size_t i = 0; i < n_; ++i) {
+      const std::size_t l = disp_layer(i);
+      if (done[l]) continue;
+      done[l] = 1;
+      const double* x = &coords_[i * D];
+      for (std::size_t j = 0; j < controls_.size(); ++j) {
+        foot(x, controls_[j].data(), y);
+        for (std::size_t k = 0; k < D; ++k) disp_[(l * controls_.size() + j) * D + k] = y[k] - x[k];
+      }
+    }
+  }
+  // The layer of node i: its index on the grid of the non-translation axes.
+  std::size_t disp_layer(std::size_t i) const {
+    constexpr auto free = translation_axes<M>();
+    std::size_t l = 0;
+    for (std::size_t k = 0; k < D; ++k)
+      if (!free[k]) l = l * grid_.axis(k).n + (i / grid_.stride(k)) % grid_.axis(k).n;
+    return l;
+  }
+
+  // Order 2, minimum time: each target node's Kruzkov value of T = -t, t its shortest time to
+  // leave the target backwards along a straight step of some control (0 where none leaves).
+  void precompute_ghosts() {
+    ghost_.assign(n_, 0.0);
+    const std::size_t m = std::min(p_.target_center.size(), D);
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (!fixed_[i]) continue;
+      const double* z = &coords_[i * D];
+      double pc[D], qc[D], dz[D], t = kInf;
+      for (std::size_t k = 0; k < m; ++k) pc[k] = wrapped(k, z[k] - p_.target_center[k]);
+      for (const auto& u : controls_) {
+        model_.dynamics(z, u.data(), dz);
+        for (std::size_t k = 0; k < m; ++k) qc[k] = -h_ * dz[k];
+        const double s = ball_exit_steps(pc, qc, m, p_.target_radius);
+        if (std::isfinite(s)) t = std::min(t, s * h_);
+      }
+      if (std::isfinite(t)) ghost_[i] = 1.0 - std::exp(t);
+    }
+  }
+
   void foot(const double* x, const double* u, double* y) const {
     double k1[D];
     model_.dynamics(x, u, k1);
@@ -418,6 +561,7 @@ class SlSolver {
       grid_.node_coordinates(i, x);
       std::copy(x.begin(), x.end(), &coords_[i * D]);
       const double pen = state_penalty(p_, x.data(), D);
+      if (order2_) node_pen_.push_back(pen);
       if (p_.kind == ProblemKind::kMinimumTime) {
         fixed_[i] = target_distance(x.data()) <= 0.0;
         fixed_count_ += fixed_[i];
@@ -441,9 +585,13 @@ class SlSolver {
     }
     for (std::size_t j = 0; j < controls_.size(); ++j)
       step_control_cost_.push_back(control_cost(j));
-    table_.build(
-        grid_, translation_axes<M>(), controls_.size(), clamp(),
-        [&](const double* z, std::size_t j, double* y) { foot(z, controls_[j].data(), y); });
+    has_penalty_ = !p_.circles.empty() || !p_.boxes.empty() || !p_.constraints.empty();
+    if (order2_ && p_.kind == ProblemKind::kMinimumTime) precompute_ghosts();
+    if (order2_) precompute_displacements();
+    if (!order2_)  // the table holds multilinear weights, which order 2 does not use
+      table_.build(
+          grid_, translation_axes<M>(), controls_.size(), clamp(),
+          [&](const double* z, std::size_t j, double* y) { foot(z, controls_[j].data(), y); });
     beta0_ = p_.kind == ProblemKind::kMinimumTime ? std::exp(-h_) : discount(0);
     table_.set_discount(beta0_);
   }
@@ -451,6 +599,7 @@ class SlSolver {
   M model_;
   const Grid& grid_;
   GridKernel<D> kernel_;
+  CubicKernel<D> cubic_;
   Problem p_;
   SolverOptions o_;
   std::size_t n_;
@@ -462,6 +611,9 @@ class SlSolver {
   std::vector<unsigned char> fixed_;
   std::size_t fixed_count_ = 0;
   double updates_ = 0.0;
+  bool order2_ = false, has_penalty_ = false;
+  std::vector<double> node_pen_, ghost_;  // order 2: penalty per node, target extension
+  std::vector<double> disp_;              // order 2: foot displacements per (layer, control)
 };
 
 }  // namespace detail
@@ -533,6 +685,7 @@ std::vector<double> solve_semi_lagrangian(const M& model, const Grid& grid, cons
       policy.assign(v.size(), 0);
     }
   }
+  s.restore_target(v);
   summary.node_control_updates = s.updates();
   summary.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "hjtab/hjb/model_params.hpp"
 #include "hjtab/hjb/models/auv3dof.hpp"
 #include "hjtab/sim/auv3dof_plant.hpp"
 
@@ -18,6 +19,12 @@ struct TrueObstacle {
 };
 
 // The leader's reference: a point moving along a sinusoid about a straight line.
+// The current from time t on (world frame, m/s): one entry of [disturbance] current_schedule.
+struct CurrentChange {
+  double t = 0;
+  std::array<double, 2> current{0, 0};
+};
+
 struct SinusoidPath {
   std::array<double, 2> origin{0, 0};
   double direction = 90.0;   // degrees from +x of the line
@@ -40,8 +47,9 @@ struct Scenario {
   std::string title;
   std::filesystem::path source;
   std::string table_toml;          // [table]: a complete build spec (docs/spec.md), as TOML text
-  std::string model = "unicycle";  // from [table.model]
-  double umin = 0, umax = 1, rmax = 1;
+  // [table.model] read by hjb's own model reader (its defaults and ranges): a Unicycle or an
+  // AuvKinematic, the models whose controls (speed, turn rate) the plants fly.
+  hjb::AnyModel model = hjb::Unicycle{};
   // Plant: "kinematic" (the table's model, x' = u cos psi + c_x, ..., psi' = r) or "auv3dof" (the
   // full 3-DOF dynamics; the controller's (u, r) is a command the inner loop tracks by thrust).
   std::string plant = "kinematic";
@@ -52,12 +60,19 @@ struct Scenario {
   double horizon = 0.5;
   std::vector<std::size_t> levels{3, 7};
   double penalty_weight = 50, penalty_distance = 0.5;
+  // How the controller learns the current: "table" (the table's situation 0 and its drift),
+  // "measured" (the plant's current each step: situation parameters and drift) or "estimated"
+  // (hjt_controller_estimate_drift from z* misses, gain `estimator_gain`, used likewise).
+  std::string controller_current = "table";
+  double estimator_gain = 0.5;
+  std::string situation = "nearest";  // or "interpolated": how set_params picks situations
   // Automaton.
   double delta_max_deg = 60, safety_distance = 0.3, association_gap = 0.5, clear_distance = 2.5;
   // Range finder: beam sweeping +-delta_max at `rate_deg` deg/s, one sample each dt.
   double max_range = 2.0, rate_deg = 240, range_noise = 0.0;
   // Disturbances: current (world frame) in the plant only, Gaussian noise on the sensed pose.
   std::array<double, 2> current{0, 0};
+  std::vector<CurrentChange> current_schedule;  // non-empty: replaces `current` (sim/current.hpp)
   double position_noise = 0, heading_noise = 0;
   std::uint64_t seed = 1;
   double duration = 60, dt = 0.02, goal_radius = 0.4;
@@ -73,7 +88,12 @@ struct Scenario {
   std::vector<VehicleSpec> vehicles;
 };
 
-// Reads and validates a scenario; throws hjtab::Error naming the file and the field.
+// "unicycle" or "auv_kinematic": the spec name of sc.model.
+std::string model_name(const Scenario& sc);
+
+// Reads and validates a scenario with hjb's strict field reader (hjtab/hjb/spec_fields.hpp):
+// unknown keys, wrong types and out-of-range values throw hjtab::Error (kInvalidSpec) naming the
+// file, the field, the value found and what is allowed, as build specs do.
 Scenario load_scenario(const std::filesystem::path& path);
 Scenario parse_scenario(const std::string& text, const std::filesystem::path& source);
 

@@ -13,6 +13,10 @@
 
 namespace hjtab::sim {
 
+// `hjtab simulate`'s exit status when the flight ran but a vehicle collided or missed its goal
+// (the outputs are written); 1 stays for errors (bad scenario, table that does not fit, I/O).
+inline constexpr int kExitMissionFailed = 5;
+
 struct Sample {
   double t;
   std::uint32_t vehicle;
@@ -33,6 +37,14 @@ struct EventRecord {
   double margin, gap;
 };
 
+// One AS-MPC plan's prediction against what the plant did: |z* - pose one horizon later| in x, y
+// (the true pose), with the drift (current) the controller planned with.
+struct PredictionMiss {
+  double t;     // when the plan was made
+  double miss;  // m
+  std::array<double, 2> drift;
+};
+
 struct VehicleResult {
   std::string name, role;
   bool reached = false;
@@ -45,6 +57,7 @@ struct VehicleResult {
   // [rad/s] over every plant step (the command changes stepwise each horizon).
   double surge_error_rms = 0, surge_error_max = 0, yaw_rate_error_rms = 0, yaw_rate_error_max = 0;
   std::size_t plant_samples = 0;
+  std::vector<PredictionMiss> misses;  // every plan followed by another one
   std::vector<hjt_circle> estimated;  // automaton's circles at the end
   std::vector<hjt_circle> penalties;  // circles penalised at the end (bridges included)
   std::vector<std::array<double, 2>> detections;
@@ -61,15 +74,21 @@ struct Result {
   double table_seconds = 0;  // solve + cloud, 0 when reused
   bool all_reached() const;
   bool any_collision(double vehicle_radius) const;
+  bool mission_failed(double vehicle_radius) const;  // a goal missed or a collision
   // "mode -cause-> mode ..." of vehicle k's automaton.
   std::string transitions(std::uint32_t vehicle) const;
 };
 
 struct SimOptions {
   std::filesystem::path table_dir;  // where the solved table (with its cloud) is written / reused
-  std::filesystem::path table;      // use this .hjt (it must hold a CLOUD section) instead
+  std::filesystem::path table;      // use this .hjt (it must hold a CLOUD section) instead; it
+                                    // is refused unless it fits the scenario (table_check.hpp)
   bool quiet = true;
 };
+
+// The CLOUD section for the scenario's [controller], from its model as hjb read it (current-free:
+// the current acts on the plant only).
+std::vector<unsigned char> scenario_cloud(const Scenario& sc);
 
 // Solves the scenario's [table] spec and adds a cloud for its controller (reused when the same
 // spec and cloud options were solved into table_dir before). Returns the .hjt path.

@@ -66,6 +66,8 @@ class SlabEngine : private ::hjtab::detail::LineDispatch<SlabEngine<Kernel, D>, 
     scratch_.assign(scratch * static_cast<std::size_t>(threads_), R(0));
     phi_.assign(l_.window() * l_.slab, R(0));
     stage_.assign(phi_.size(), R(0));
+    if (opt.set == SetKind::kReachTube && opt.tube == TubeMethod::kMinOverTime)
+      before_.assign(own_, R(0));
     // The problem holds the whole grid, or (slab_nodes > 0) exactly this rank's slabs.
     const std::size_t from = prob.slab_nodes ? 0 : first_;
     if (prob.slab_nodes && (prob.slab_first != first_ || prob.slab_nodes != own_))
@@ -97,6 +99,7 @@ class SlabEngine : private ::hjtab::detail::LineDispatch<SlabEngine<Kernel, D>, 
   }
 
   void step(R h) {
+    if (!before_.empty()) std::copy(phi_.begin() + off_, phi_.begin() + off_ + own_, before_.begin());
     switch (opt_.integrator) {
       case Integrator::kEuler:
         stage(phi_.data(), phi_.data(), phi_.data(), R(0), R(1), h);
@@ -111,6 +114,8 @@ class SlabEngine : private ::hjtab::detail::LineDispatch<SlabEngine<Kernel, D>, 
         stage(stage_.data(), phi_.data(), phi_.data(), R(1.0 / 3), R(2.0 / 3), h);
         break;
     }
+    if (!before_.empty())  // helperOC minVOverTime, as detail::Engine::step
+      for (std::size_t i = 0; i < own_; ++i) phi_[off_ + i] = std::min(phi_[off_ + i], before_[i]);
     if (!neg_obstacle_.empty()) apply_obstacle();
   }
 
@@ -132,20 +137,16 @@ class SlabEngine : private ::hjtab::detail::LineDispatch<SlabEngine<Kernel, D>, 
 
   void compute_alpha() {
     alpha_.fill(R(0));
-    double worst = 0.0;
     std::array<std::size_t, D> idx{};
     std::array<R, D> x{}, a{};
     std::size_t nan_node = grid_size_;
     for (std::size_t f = 0; f < own_; ++f) {
       locate(f, idx.data(), x.data());
       k_.alpha(x.data(), idx.data(), a.data());
-      double local = 0.0;
       for (std::size_t d = 0; d < D; ++d) {
         if (std::isnan(a[d]) && nan_node == grid_size_) nan_node = first_ + f;
         alpha_[d] = std::max(alpha_[d], a[d]);
-        local += static_cast<double>(a[d]) / static_cast<double>(dx_[d]);
       }
-      worst = std::max(worst, local);
     }
     // std::max drops a NaN bound; every rank learns of one anywhere and refuses together.
     const std::size_t first_nan = hjb::lowest_node(comm_, nan_node, grid_size_);
@@ -154,11 +155,8 @@ class SlabEngine : private ::hjtab::detail::LineDispatch<SlabEngine<Kernel, D>, 
                   "levelset: the model's dissipation bound |dH/dp| at node " +
                       std::to_string(first_nan) + " is NaN");
     for (std::size_t d = 0; d < D; ++d) alpha_[d] = comm_.max(alpha_[d]);
-    worst = comm_.max(worst);
-    if (opt_.dissipation == Dissipation::kGlobal) {
-      worst = 0.0;
-      for (std::size_t d = 0; d < D; ++d) worst += static_cast<double>(alpha_[d] / dx_[d]);
-    }
+    double worst = 0.0;  // ToolboxLS's step bound: the axes' grid maxima summed (detail::Engine)
+    for (std::size_t d = 0; d < D; ++d) worst += static_cast<double>(alpha_[d] / dx_[d]);
     dt_ = worst > 0.0 ? opt_.cfl / worst : opt_.final_time;
   }
 
@@ -274,7 +272,12 @@ class SlabEngine : private ::hjtab::detail::LineDispatch<SlabEngine<Kernel, D>, 
     for (std::size_t i = 0; i < n; ++i) {
       idx[D - 1] = i;
       x[D - 1] = xl[i];
-      if constexpr (kLocal) k_.alpha(x.data(), idx.data(), a.data());
+      if constexpr (kLocal) {
+        if constexpr (kCostate)
+          costate_alpha(x.data(), idx.data(), pl, pr, i, a.data());
+        else
+          k_.alpha(x.data(), idx.data(), a.data());
+      }
       R diss = R(0);
       for (std::size_t d = 0; d < D; ++d) {
         const R lo = pl[d][i], hi = pr[d][i];
@@ -289,14 +292,39 @@ class SlabEngine : private ::hjtab::detail::LineDispatch<SlabEngine<Kernel, D>, 
   }
 
 
+  // As detail::Engine::costate_alpha.
+  void costate_alpha(const R* x, const std::size_t* idx, const std::array<const R*, D>& pl,
+                     const std::array<const R*, D>& pr, std::size_t i, R* a) const {
+    costate_alpha_at(k_, opt_.dissipation, lo_, hi_, x, idx, pl, pr, i, a);
+  }
+
+  // The whole grid's range of D- and D+ per axis, reduced over the ranks (GLF, LLF).
+  void costate_range() {
+    for (std::size_t d = 0; d < D; ++d) {
+      R lo = std::numeric_limits<R>::infinity(), hi = -lo;
+      for (std::size_t i = 0; i < own_; ++i) {
+        lo = std::min(lo, std::min(dl_[d][i], dr_[d][i]));
+        hi = std::max(hi, std::max(dl_[d][i], dr_[d][i]));
+      }
+      lo_[d] = -comm_.max(-lo);
+      hi_[d] = comm_.max(hi);
+    }
+  }
+
   void stage(R* in, const R* base, R* out, R wa, R wb, R h) {
     comm_.exchange(in, l_);
-    const bool tube = opt_.set == SetKind::kReachTube;
-    const bool local = opt_.dissipation == Dissipation::kLocal;
+    const bool tube = opt_.set == SetKind::kReachTube && opt_.tube == TubeMethod::kRestrictUpdate;
+    const bool local = opt_.dissipation != Dissipation::kGlobalMax;
+    const bool range = kCostate && local && opt_.dissipation != Dissipation::kLocalLocal;
+    if (range) {  // the range is reduced over the ranks between the two passes
+#pragma omp parallel num_threads(threads_) if (own_ >= kParallelMinNodes)
+      derivatives(in, scratch_.data() + static_cast<std::size_t>(omp_get_thread_num()) * scratch_size_);
+      costate_range();
+    }
 #pragma omp parallel num_threads(threads_) if (own_ >= kParallelMinNodes)
     {
       R* scratch = scratch_.data() + static_cast<std::size_t>(omp_get_thread_num()) * scratch_size_;
-      derivatives(in, scratch);
+      if (!range) derivatives(in, scratch);
       const std::size_t lines = own_ / n_[D - 1];
 #pragma omp for schedule(static)
       for (std::size_t l = 0; l < lines; ++l) {
@@ -315,6 +343,7 @@ class SlabEngine : private ::hjtab::detail::LineDispatch<SlabEngine<Kernel, D>, 
     }
   }
 
+  static constexpr bool kCostate = CostateAlpha<Kernel, R>;
   Kernel k_;
   LevelSetOptions opt_;
   std::vector<Boundary> bc_;
@@ -323,9 +352,9 @@ class SlabEngine : private ::hjtab::detail::LineDispatch<SlabEngine<Kernel, D>, 
   int threads_ = 1;
   std::size_t own_ = 0, first_ = 0, off_ = 0, scratch_size_ = 0, grid_size_ = 0;
   std::array<std::size_t, D> n_{}, stride_{};
-  std::array<R, D> dx_{}, alpha_{};
+  std::array<R, D> dx_{}, alpha_{}, lo_{}, hi_{};  // lo_/hi_: the stage's costate range
   std::array<std::vector<R>, D> xs_, dl_, dr_;
-  std::vector<R> phi_, stage_, scratch_, neg_obstacle_;
+  std::vector<R> phi_, stage_, scratch_, neg_obstacle_, before_;
   double dt_ = 0.0;
 };
 
@@ -375,6 +404,7 @@ LevelSetResult solve_levelset_slab(const Model& model, const LevelSetProblem& pr
       tau = (goal - tau - h <= 0.0) ? goal : tau + h;
       ++steps;
       if (ttr) record_ttr(tau, h);
+      if (opt.progress) opt.progress(opt.progress_context, tau, opt.final_time, steps);
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

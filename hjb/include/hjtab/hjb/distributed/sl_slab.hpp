@@ -12,6 +12,7 @@
 
 #include "hjtab/error.hpp"
 #include "hjtab/hjb/distributed/slab.hpp"
+#include "hjtab/hjb/grid_axes.hpp"
 #include "hjtab/hjb/model.hpp"
 #include "hjtab/hjb/problem.hpp"
 #include "hjtab/hjb/semi_lagrangian.hpp"
@@ -40,19 +41,7 @@ class SlabSl {
   static constexpr std::size_t K = std::size_t{1} << D;
 
   SlabSl(const M& model, const Grid& grid, const Problem& p, const SolverOptions& o, SlabComm& comm)
-      : model_(model), grid_(grid), p_(p), o_(o), comm_(comm) {
-    if (grid.ndim() != D)
-      throw Error(ErrorCode::kInvalidArgument, "grid has " + std::to_string(grid.ndim()) +
-                                                   " axes, the model has " + std::to_string(D) +
-                                                   " states");
-    for (std::size_t k = 0; k < D; ++k) {
-      const Axis& a = grid.axis(k);
-      lo_[k] = a.lo;
-      inv_h_[k] = 1.0 / a.spacing();
-      n_[k] = a.n;
-      periodic_[k] = a.periodic;
-      stride_[k] = grid.stride(k);
-    }
+      : model_(model), grid_(grid), p_(p), o_(o), comm_(comm), g_(grid) {
     const auto lo = model.control_lower(), hi = model.control_upper();
     std::vector<std::size_t> counts = o.control_samples;
     if (counts.empty()) counts.assign(C, 5);
@@ -76,11 +65,11 @@ class SlabSl {
       h_ = p.horizon / static_cast<double>(steps_);
     }
     beta_ = std::exp(-p.discount_rate * h_);
-    l_ = partition_slabs(n_[0], stride_[0], comm.rank(), comm.size(), periodic_[0]);
+    l_ = partition_slabs(g_.n[0], g_.stride[0], comm.rank(), comm.size(), g_.periodic[0]);
     precompute_nodes();
     set_halo(l_, measure_halo(), "semi_lagrangian");
     base_ = static_cast<long>(l_.begin) - static_cast<long>(l_.halo);
-    n0_ = static_cast<long>(n_[0]);
+    n0_ = static_cast<long>(g_.n[0]);
   }
 
   const SlabLayout& layout() const { return l_; }
@@ -168,38 +157,15 @@ class SlabSl {
   // A foot no cell holds: a NaN coordinate, or an infinite one on a periodic axis.
   bool unlocatable(const double* y) const {
     bool bad = false;
-    for (std::size_t k = 0; k < D; ++k)
-      bad |= std::isnan(y[k]) || (periodic_[k] && std::isinf(y[k]));
+    for (std::size_t k = 0; k < D; ++k) bad |= g_.unlocatable(k, y[k]);
     return bad;
   }
 
   // GridKernel::corners per axis (global cell indices), false when outside and not clamped.
   bool cells(const double* y, std::size_t* i0, std::size_t* i1, double* t) const {
     for (std::size_t k = 0; k < D; ++k) {
-      double s = (y[k] - lo_[k]) * inv_h_[k];
-      const double n = static_cast<double>(n_[k]);
-      if (periodic_[k]) {
-        s -= n * std::floor(s / n);
-        std::size_t i = static_cast<std::size_t>(s);
-        if (i >= n_[k]) i = n_[k] - 1;
-        i0[k] = i;
-        i1[k] = i + 1 == n_[k] ? 0 : i + 1;
-        t[k] = s - static_cast<double>(i);
-      } else {
-        constexpr double kSlack = 1e-9;
-        if (s < 0.0) {
-          if (!clamp() && s < -kSlack) return false;
-          s = 0.0;
-        } else if (s > n - 1.0) {
-          if (!clamp() && s > n - 1.0 + kSlack) return false;
-          s = n - 1.0;
-        }
-        std::size_t i = static_cast<std::size_t>(s);
-        if (i > n_[k] - 2) i = n_[k] - 2;
-        i0[k] = i;
-        i1[k] = i + 1;
-        t[k] = s - static_cast<double>(i);
-      }
+      if (!g_.locate(k, y[k], clamp(), i0[k], t[k])) return false;
+      i1[k] = g_.next(k, i0[k]);
     }
     return true;
   }
@@ -217,7 +183,7 @@ class SlabSl {
       double weight = 1.0;
       for (std::size_t k = 0; k < D; ++k) {
         const bool up = (c >> (D - 1 - k)) & 1u;
-        flat += (up ? i1[k] : i0[k]) * stride_[k];
+        flat += (up ? i1[k] : i0[k]) * g_.stride[k];
         weight *= up ? t[k] : 1.0 - t[k];
       }
       s += weight * values[flat];
@@ -240,7 +206,7 @@ class SlabSl {
     std::size_t need = 0;
     const long n = static_cast<long>(owned_nodes());
     const long b = static_cast<long>(l_.begin), e = static_cast<long>(l_.end);
-    const long n0 = static_cast<long>(n_[0]);
+    const long n0 = static_cast<long>(g_.n[0]);
 #pragma omp parallel for schedule(static) reduction(max : need)
     for (long li = 0; li < n; ++li) {
       const std::size_t i = static_cast<std::size_t>(li);
@@ -267,8 +233,8 @@ class SlabSl {
   }
 
   double wrapped(std::size_t k, double d) const {
-    if (!periodic_[k]) return d;
-    const double per = static_cast<double>(n_[k]) / inv_h_[k];
+    if (!g_.periodic[k]) return d;
+    const double per = static_cast<double>(g_.n[k]) / g_.inv_h[k];
     return d - per * std::round(d / per);
   }
   double quadratic_state(const double* x, const std::vector<double>& weights) const {
@@ -331,11 +297,9 @@ class SlabSl {
   Problem p_;
   SolverOptions o_;
   SlabComm& comm_;
+  GridAxes<D> g_;
   SlabLayout l_;
   std::size_t sweeps_ = 0;  // sweeps done, for messages
-  std::array<double, D> lo_{}, inv_h_{};
-  std::array<std::size_t, D> n_{}, stride_{};
-  std::array<bool, D> periodic_{};
   std::vector<std::array<double, C>> controls_;
   long base_ = 0, n0_ = 0;
   double h_ = 0.0, beta_ = 1.0, fixed_total_ = 0.0;
@@ -352,6 +316,10 @@ std::vector<double> solve_semi_lagrangian_slab(const M& model, const Grid& grid,
                                                SlabComm& comm, SolveSummary& summary,
                                                SlabLayout* layout_out,
                                                const SolveObserver& observer) {
+  if (options.order != 1)
+    throw Error(ErrorCode::kInvalidArgument,
+                "--decompose: solver_options.order = 2 is not in the slab solver (multilinear "
+                "feet only); drop --decompose or use order = 1");
   if (problem.kind != ProblemKind::kFiniteHorizon && options.scheme != Scheme::kValueIteration)
     throw Error(ErrorCode::kInvalidArgument,
                 "--decompose: policy iteration needs a distributed sparse solve, which hjtab does "

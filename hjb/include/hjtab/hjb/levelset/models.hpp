@@ -124,6 +124,21 @@ struct Unicycle {
       a[1] = v_abs * std::abs(h.s[idx[2]]);
       a[2] = w_max;
     }
+    // Over the costate box: the optimal speed is v_min or v_max by the sign of q = p . heading;
+    // a box on which q keeps one sign admits one speed only (GLF/LLF/LLLF then differ).
+    void alpha_range(const R*, const std::size_t* idx, const R* lo, const R* hi, R* a) const {
+      const R c = h.c[idx[2]], s = h.s[idx[2]];
+      const R qlo = (c >= 0 ? c * lo[0] : c * hi[0]) + (s >= 0 ? s * lo[1] : s * hi[1]);
+      const R qhi = (c >= 0 ? c * hi[0] : c * lo[0]) + (s >= 0 ? s * hi[1] : s * lo[1]);
+      // q > 0: the minimiser takes v_min, the maximiser v_max; q < 0 the other one.
+      const R v_pos = sign < 0 ? v_min : v_max, v_neg = sign < 0 ? v_max : v_min;
+      R v = R(0);
+      if (qhi >= 0) v = std::fmax(v, std::abs(v_pos));
+      if (qlo <= 0) v = std::fmax(v, std::abs(v_neg));
+      a[0] = v * std::abs(c);
+      a[1] = v * std::abs(s);
+      a[2] = w_max;
+    }
   };
   template <class R>
   Kernel<R> kernel(const Grid& g) const {

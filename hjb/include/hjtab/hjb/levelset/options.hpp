@@ -9,10 +9,16 @@
 namespace hjtab::levelset {
 
 enum class Scheme { kUpwind1, kEno2, kEno3, kWeno5 };  // one-sided spatial derivatives
-enum class Dissipation { kGlobal, kLocal };            // Lax-Friedrichs alpha: grid max or per node
+// Lax-Friedrichs alpha as ToolboxLS's artificialDissipation*: GLF (at each node, over the costate
+// range of the whole grid), LLF (the range of p_i local to the node), LLLF (all of p local), and
+// the grid maximum of alpha as one constant per axis (more dissipative than any of them).
+enum class Dissipation { kGlobal, kLocal, kLocalLocal, kGlobalMax };
 enum class Integrator { kEuler, kRk2, kRk3 };          // TVD Runge-Kutta
 enum class Boundary { kPeriodic, kExtrapolate, kExtrapolateAway };  // ghost cells per axis
 enum class SetKind { kReachSet, kReachTube };  // BRS, or BRT (value only decreases)
+// How a BRT keeps V from rising: ToolboxLS termRestrictUpdate (the rate clipped at 0 in every
+// stage, air3D.m) or helperOC HJIPDE_solve's minVOverTime (V = min(V, V before) after each step).
+enum class TubeMethod { kRestrictUpdate, kMinOverTime };
 enum class Precision { kDouble, kFloat };
 
 std::string_view to_string(Scheme v);
@@ -20,15 +26,19 @@ std::string_view to_string(Dissipation v);
 std::string_view to_string(Integrator v);
 std::string_view to_string(Boundary v);
 std::string_view to_string(SetKind v);
+std::string_view to_string(TubeMethod v);
 std::string_view to_string(Precision v);
-// Parsers accept the names above ("weno5", "eno2", "upwind1"/"eno1", "global"/"local", "euler",
-// "rk2", "rk3", "periodic", "extrapolate", "extrapolate_away", "brs", "brt", "double", "float")
+// Parsers accept the names above ("weno5", "eno2", "upwind1"/"eno1", "global"/"local"/"local_local"/
+// "global_max", "euler",
+// "rk2", "rk3", "periodic", "extrapolate", "extrapolate_away", "brs", "brt", "restrict_update",
+// "min_over_time", "double", "float")
 // and throw hjtab::Error(kInvalidArgument) naming `field` and the accepted values otherwise.
 Scheme parse_scheme(std::string_view s, std::string_view field = "scheme");
 Dissipation parse_dissipation(std::string_view s, std::string_view field = "dissipation");
 Integrator parse_integrator(std::string_view s, std::string_view field = "integrator");
 Boundary parse_boundary(std::string_view s, std::string_view field = "boundary");
 SetKind parse_set_kind(std::string_view s, std::string_view field = "set");
+TubeMethod parse_tube_method(std::string_view s, std::string_view field = "brt_method");
 Precision parse_precision(std::string_view s, std::string_view field = "precision");
 
 struct LevelSetOptions {
@@ -36,12 +46,16 @@ struct LevelSetOptions {
   Dissipation dissipation = Dissipation::kGlobal;
   Integrator integrator = Integrator::kRk3;
   SetKind set = SetKind::kReachTube;
+  TubeMethod tube = TubeMethod::kRestrictUpdate;
   Precision precision = Precision::kDouble;
-  double cfl = 0.75;                 // dt = cfl / max_x sum_k alpha_k(x) / dx_k
+  double cfl = 0.75;                 // dt = cfl / sum_k max_x alpha_k(x) / dx_k (ToolboxLS)
   double final_time = 1.0;           // horizon T (time to go); the solve runs tau from 0 to T
-  std::vector<double> output_times;  // times to go to keep, ascending in (0, T]; empty: only T
+  std::vector<double> output_times;  // times to go to keep, ascending in [0, T]; empty: only T
   bool time_to_reach = false;        // also record the first tau at which V(x) <= 0
   int threads = 0;                   // OpenMP threads; 0: the OpenMP default
+  // Called after every step (tau, T, steps so far); not part of the solve's result.
+  void* progress_context = nullptr;
+  void (*progress)(void* context, double tau, double final_time, std::size_t steps) = nullptr;
 
   // Ceres-style check: false with a message naming the field, the value and what is expected.
   bool is_valid(std::string* why) const;

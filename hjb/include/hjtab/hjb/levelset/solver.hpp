@@ -22,6 +22,35 @@ namespace detail {
 int stages_of(Integrator integrator);
 std::vector<double> march_times(const LevelSetOptions& opt);  // kept times, ascending
 
+// A kernel whose bound depends on the costate: alpha_range(x, idx, pmin, pmax, a) writes per axis
+// the max of |dH/dp_d| over the box pmin <= p <= pmax (ToolboxLS's partialFunc with derivMin/Max).
+template <class K, class R>
+concept CostateAlpha = requires(const K& k, const R* x, const std::size_t* i, R* a) {
+  k.alpha_range(x, i, x, x, a);
+};
+
+// alpha at node i of a line for a costate-dependent bound (the engine and its slab version share
+// it): GLF over the grid-wide range [grid_lo, grid_hi], LLF with p_d's range narrowed to the
+// node's [D-, D+] for axis d, LLLF with all of p local.
+template <class K, class R, std::size_t D>
+void costate_alpha_at(const K& k, Dissipation mode, const std::array<R, D>& grid_lo,
+                      const std::array<R, D>& grid_hi, const R* x, const std::size_t* idx,
+                      const std::array<const R*, D>& pl, const std::array<const R*, D>& pr,
+                      std::size_t i, R* a) {
+  std::array<R, D> lo = grid_lo, hi = grid_hi, t{};
+  if (mode == Dissipation::kGlobal) return k.alpha_range(x, idx, lo.data(), hi.data(), a);
+  for (std::size_t d = 0; d < D; ++d) {
+    if (mode == Dissipation::kLocal) lo = grid_lo, hi = grid_hi;
+    lo[d] = std::min(pl[d][i], pr[d][i]);
+    hi[d] = std::max(pl[d][i], pr[d][i]);
+    if (mode == Dissipation::kLocal) {
+      k.alpha_range(x, idx, lo.data(), hi.data(), t.data());
+      a[d] = t[d];
+    }
+  }
+  if (mode == Dissipation::kLocalLocal) k.alpha_range(x, idx, lo.data(), hi.data(), a);
+}
+
 // Below this many nodes a stage is a few microseconds: a thread team would cost more than it saves.
 inline constexpr std::size_t kParallelMinNodes = 16384;
 
@@ -52,6 +81,9 @@ class Engine : private ::hjtab::detail::LineDispatch<Engine<Kernel, R, D>, R> {
     phi_.resize(n_total_);
     for (std::size_t i = 0; i < n_total_; ++i) phi_[i] = static_cast<R>(prob.target[i]);
     stage_.assign(n_total_, R(0));
+    if (opt.set == SetKind::kReachTube && opt.tube == TubeMethod::kMinOverTime)
+      before_.assign(n_total_, R(0));
+    if constexpr (kCostate) ranges_.assign(2 * D * static_cast<std::size_t>(threads_), R(0));
     if (!prob.obstacle.empty()) {
       neg_obstacle_.resize(n_total_);
       for (std::size_t i = 0; i < n_total_; ++i)
@@ -66,8 +98,10 @@ class Engine : private ::hjtab::detail::LineDispatch<Engine<Kernel, R, D>, R> {
   int threads() const { return threads_; }
   const std::vector<R>& phi() const { return phi_; }
 
-  // One full time step of length h with the configured integrator; tube: rate only decreases V.
+  // One full time step of length h with the configured integrator; tube: rate only decreases V
+  // (restrict_update) or V is the minimum with the values before the step (min_over_time).
   void step(R h) {
+    if (!before_.empty()) std::copy(phi_.begin(), phi_.end(), before_.begin());
     switch (opt_.integrator) {
       case Integrator::kEuler:
         stage(phi_.data(), phi_.data(), phi_.data(), R(0), R(1), h);
@@ -82,6 +116,8 @@ class Engine : private ::hjtab::detail::LineDispatch<Engine<Kernel, R, D>, R> {
         stage(stage_.data(), phi_.data(), phi_.data(), R(1.0 / 3), R(2.0 / 3), h);
         break;
     }
+    if (!before_.empty())
+      for (std::size_t i = 0; i < n_total_; ++i) phi_[i] = std::min(phi_[i], before_[i]);
     if (!neg_obstacle_.empty()) apply_obstacle();
   }
 
@@ -99,16 +135,15 @@ class Engine : private ::hjtab::detail::LineDispatch<Engine<Kernel, R, D>, R> {
     }
   }
 
-  // Global alpha: max over the grid of the model's bound; the CFL step from the chosen kind.
+  // alpha_: per axis the grid max of the model's bound (global_max's constant alpha); the CFL step
+  // sums these over the axes (ToolboxLS's stepBound for every dissipation).
   void compute_alpha() {
     alpha_.fill(R(0));
-    double worst = 0.0;
     std::array<std::size_t, D> idx{};
     std::array<R, D> x{}, a{};
     for (std::size_t f = 0; f < n_total_; ++f) {
       locate(f, idx.data(), x.data());
       k_.alpha(x.data(), idx.data(), a.data());
-      double local = 0.0;
       for (std::size_t d = 0; d < D; ++d) {
         // std::max would drop a NaN bound, and the CFL step would then ignore this node.
         if (std::isnan(static_cast<double>(a[d])))
@@ -116,14 +151,11 @@ class Engine : private ::hjtab::detail::LineDispatch<Engine<Kernel, R, D>, R> {
                                                  std::to_string(d) + "| at node " +
                                                  std::to_string(f) + " is NaN");
         alpha_[d] = std::max(alpha_[d], a[d]);
-        local += static_cast<double>(a[d]) / static_cast<double>(dx_[d]);
       }
-      worst = std::max(worst, local);
     }
-    if (opt_.dissipation == Dissipation::kGlobal) {
-      worst = 0.0;
-      for (std::size_t d = 0; d < D; ++d) worst += static_cast<double>(alpha_[d] / dx_[d]);
-    }
+    double worst = 0.0;
+    for (std::size_t d = 0; d < D; ++d)
+      worst += static_cast<double>(alpha_[d]) / static_cast<double>(dx_[d]);
     dt_ = worst > 0.0 ? opt_.cfl / worst : opt_.final_time;
   }
 
@@ -229,7 +261,12 @@ class Engine : private ::hjtab::detail::LineDispatch<Engine<Kernel, R, D>, R> {
     for (std::size_t i = 0; i < n; ++i) {
       idx[D - 1] = i;
       x[D - 1] = xl[i];
-      if constexpr (kLocal) k_.alpha(x.data(), idx.data(), a.data());
+      if constexpr (kLocal) {
+        if constexpr (kCostate)
+          costate_alpha(x.data(), idx.data(), pl, pr, i, a.data());
+        else
+          k_.alpha(x.data(), idx.data(), a.data());
+      }
       R diss = R(0);
       for (std::size_t d = 0; d < D; ++d) {
         const R lo = pl[d][i], hi = pr[d][i];
@@ -243,14 +280,51 @@ class Engine : private ::hjtab::detail::LineDispatch<Engine<Kernel, R, D>, R> {
   }
 
 
+  // alpha at node i of a line for a costate-dependent bound: GLF over the stage's grid-wide range,
+  // LLF with p_d's range narrowed to the node's [D-, D+] for axis d, LLLF with all of p local.
+  void costate_alpha(const R* x, const std::size_t* idx, const std::array<const R*, D>& pl,
+                     const std::array<const R*, D>& pr, std::size_t i, R* a) const {
+    costate_alpha_at(k_, opt_.dissipation, lo_, hi_, x, idx, pl, pr, i, a);
+  }
+
+  // The grid-wide range of D- and D+ per axis (GLF, LLF); called by every thread of the team.
+  void costate_range() {
+    R* mine = ranges_.data() + 2 * D * static_cast<std::size_t>(omp_get_thread_num());
+    for (std::size_t d = 0; d < D; ++d) {
+      mine[d] = std::numeric_limits<R>::infinity();
+      mine[D + d] = -std::numeric_limits<R>::infinity();
+    }
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n_total_; ++i)
+      for (std::size_t d = 0; d < D; ++d) {
+        mine[d] = std::min(mine[d], std::min(dl_[d][i], dr_[d][i]));
+        mine[D + d] = std::max(mine[D + d], std::max(dl_[d][i], dr_[d][i]));
+      }
+#pragma omp single
+    {
+      const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
+      for (std::size_t d = 0; d < D; ++d) {
+        lo_[d] = ranges_[d];
+        hi_[d] = ranges_[D + d];
+        for (std::size_t t = 1; t < team; ++t) {
+          lo_[d] = std::min(lo_[d], ranges_[2 * D * t + d]);
+          hi_[d] = std::max(hi_[d], ranges_[2 * D * t + D + d]);
+        }
+      }
+    }
+  }
+
   // out = wa * base + wb * (in + h * rate(in)); in == out or base == out is allowed.
   void stage(const R* in, const R* base, R* out, R wa, R wb, R h) {
-    const bool tube = opt_.set == SetKind::kReachTube;
-    const bool local = opt_.dissipation == Dissipation::kLocal;
+    const bool tube = opt_.set == SetKind::kReachTube && opt_.tube == TubeMethod::kRestrictUpdate;
+    const bool local = opt_.dissipation != Dissipation::kGlobalMax;
+    const bool range = kCostate && local && opt_.dissipation != Dissipation::kLocalLocal;
 #pragma omp parallel num_threads(threads_) if (n_total_ >= kParallelMinNodes)
     {
       R* scratch = scratch_.data() + static_cast<std::size_t>(omp_get_thread_num()) * scratch_size_;
       derivatives(in, scratch);
+      if constexpr (kCostate)
+        if (range) costate_range();
       const std::size_t n = n_[D - 1], lines = n_total_ / n;
 #pragma omp for schedule(static)
       for (std::size_t l = 0; l < lines; ++l) {
@@ -269,15 +343,16 @@ class Engine : private ::hjtab::detail::LineDispatch<Engine<Kernel, R, D>, R> {
     }
   }
 
+  static constexpr bool kCostate = CostateAlpha<Kernel, R>;
   Kernel k_;
   LevelSetOptions opt_;
   std::vector<Boundary> bc_;
   int threads_ = 1;
   std::size_t n_total_ = 0, scratch_size_ = 0;
   std::array<std::size_t, D> n_{}, stride_{};
-  std::array<R, D> dx_{}, alpha_{};
+  std::array<R, D> dx_{}, alpha_{}, lo_{}, hi_{};  // lo_/hi_: the stage's costate range
   std::array<std::vector<R>, D> xs_, dl_, dr_;
-  std::vector<R> phi_, stage_, scratch_, neg_obstacle_;
+  std::vector<R> phi_, stage_, scratch_, neg_obstacle_, before_, ranges_;
   double dt_ = 0.0;
 };
 
@@ -342,6 +417,7 @@ LevelSetResult solve(const Model& model, const LevelSetProblem& prob, const Leve
       tau = (goal - tau - h <= 0.0) ? goal : tau + h;
       ++steps;
       if (ttr) record_ttr(tau, h);
+      if (opt.progress) opt.progress(opt.progress_context, tau, opt.final_time, steps);
     }
     keep();
   }

@@ -32,6 +32,9 @@ struct LevelSetSpec {
   LevelSetProblem problem;
   LevelSetOptions options;
   std::string source;  // where it came from, for messages
+  // The stored time to reach of nodes never reached within final_time: tables hold finite values
+  // only, so not +inf (LevelSetResult::time_to_reach has +inf); -1 by default, never a real time.
+  double unreached = -1.0;
 };
 
 // `section` is the [levelset] table; `source` names the file in error messages (kInvalidSpec).

@@ -1,5 +1,6 @@
 // Strict reading of one TOML table: typed getters that name the field, the value found and what
-// is allowed, and a final check that rejects unknown keys (typos never pass silently).
+// is allowed, and a final check that rejects unknown keys (typos never pass silently). One reader
+// for build specs (hjb/src/spec) and scenario files (sim/src/scenario.cpp), so both refuse alike.
 #pragma once
 #include <cmath>
 #include <set>
@@ -10,7 +11,7 @@
 
 #include "hjtab/error.hpp"
 
-namespace hjtab::hjb::detail {
+namespace hjtab::hjb {
 
 class Fields {
  public:
@@ -149,4 +150,8 @@ class Fields {
   std::set<std::string> used_;
 };
 
-}  // namespace hjtab::hjb::detail
+namespace detail {
+using hjb::Fields;  // the spec readers' spelling
+}  // namespace detail
+
+}  // namespace hjtab::hjb
