@@ -22,6 +22,9 @@ namespace hjtab::hjb {
 //                              rotation part (translation invariance still holds)
 //   kTranslationAxes (optional) std::array<bool, kStateDim>: true for states f does not depend
 //                              on; the solver then precomputes feet per layer of the other states
+//   kDisturbanceDim (optional, 0 when absent) with disturbance_lower(), disturbance_upper() and
+//                              dynamics(x, u, d, dx): a game; the SL solver takes the upper value
+//                              min_u max_d over the control and disturbance samples
 // Models whose speed is not bounded by the dynamics alone (double integrator, AUV body
 // velocities) carry the state-domain bounds that K_f and K are computed on.
 template <class M>
