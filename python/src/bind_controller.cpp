@@ -78,7 +78,7 @@ std::unique_ptr<Controller> make(
     const std::string& situation_mode, std::optional<std::vector<std::uint32_t>> table_axes,
     double value_weight, double cost_weight, std::uint32_t max_obstacles, double obstacle_weight,
     double safety_distance, std::optional<std::vector<double>> ras_weights,
-    std::optional<std::vector<std::vector<double>>> obstacles) {
+    std::optional<std::vector<std::vector<double>>> obstacles, double ras_dead_band) {
   const Target t = target_of(table, "Controller");
   if (!t.store->runtime)
     throw Error(ErrorCode::kInvalidArgument,
@@ -101,6 +101,7 @@ std::unique_ptr<Controller> make(
   o.max_obstacles = max_obstacles;
   o.obstacle_weight = obstacle_weight;
   o.safety_distance = safety_distance;
+  o.ras_dead_band = ras_dead_band;
   if (ras_weights) {
     if (ras_weights->size() > HJT_MAX_DIMS)
       throw py::value_error("ras_weights: more than 8 entries");
@@ -165,6 +166,7 @@ void register_controller(py::module_& m) {
            py::arg("cost_weight") = 1.0, py::arg("max_obstacles") = 16,
            py::arg("obstacle_weight") = 10.0, py::arg("safety_distance") = 0.5,
            py::arg("ras_weights") = py::none(), py::arg("obstacles") = py::none(),
+           py::arg("ras_dead_band") = 0.0,
            "table: a Table (its situation is used) or TableSet from hjtab.load of a .hjt with a "
            "cloud")
       .def(

@@ -64,6 +64,7 @@ hjt_controller* hjt_controller_create(const hjt_table* t, const hjt_controller_o
       !(std::isfinite(o.value_weight) && std::isfinite(o.cost_weight)) ||
       !(std::isfinite(o.obstacle_weight) && o.obstacle_weight >= 0) ||
       !(std::isfinite(o.safety_distance) && o.safety_distance > 0) ||
+      !(std::isfinite(o.ras_dead_band) && o.ras_dead_band >= 0) ||
       o.max_obstacles > (1u << 16) || o.ras_switches > 1 || o.tile_cache_tiles > (1u << 16)) {
     st = HJT_ERR_ARGUMENT;
     return nullptr;

@@ -91,6 +91,10 @@ void write_outputs(const Scenario& sc, const Result& r, const std::filesystem::p
                      {"min_clearance", v.min_clearance},
                      {"controller_errors", v.controller_errors},
                      {"transitions", r.transitions(static_cast<std::uint32_t>(k))}};
+    if (sc.ras_steps > 0)
+      x["ras"] = {{"steps_per_horizon", sc.ras_steps},
+                  {"substeps", v.ras_substeps},
+                  {"corrections", v.ras_corrections}};
     if (v.role == "follower") {
       x["max_formation_error"] = v.max_formation_error;
       x["rms_formation_error"] = v.rms_formation_error;

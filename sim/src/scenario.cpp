@@ -123,6 +123,17 @@ void read_controller(Fields f, Scenario& sc) {
   sc.estimator_gain = f.number("estimator_gain", sc.estimator_gain, 0, 1, true);
   const std::vector<std::string> situations{"nearest", "interpolated"};
   sc.situation = situations[f.choice("situation", situations, 0)];
+  sc.ras_steps = f.count("ras_steps", 0);
+  if (sc.ras_steps > 64) f.fail("ras_steps", std::to_string(sc.ras_steps), "an integer 0..64");
+  const auto per_horizon = static_cast<std::int64_t>(std::llround(sc.horizon / sc.dt));
+  if (sc.ras_steps > 0 && per_horizon % static_cast<std::int64_t>(sc.ras_steps) != 0)
+    f.fail("ras_steps", std::to_string(sc.ras_steps),
+           "a divisor of horizon / simulation.dt (" + std::to_string(per_horizon) +
+               " plant steps per horizon)");
+  if (f.has("ras_dead_band") && sc.ras_steps == 0)
+    f.fail("ras_dead_band", Fields::show(*f.node("ras_dead_band")),
+           "none: the dead band is for controller.ras_steps > 0 only");
+  sc.ras_dead_band = f.number("ras_dead_band", -1.0, 0.0);
   f.finish();
 }
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <variant>
 
 #include "hjtab/error.hpp"
 #include "hjtab/hjt_automaton.h"
@@ -55,6 +56,33 @@ struct Vehicle {
 
 }  // namespace
 
+namespace {
+// The table model's largest speed (its first control).
+double top_speed(const Scenario& sc) {
+  return std::visit(
+      [](const auto& m) {
+        const auto hi = m.control_upper();
+        const auto lo = m.control_lower();
+        return std::max(std::abs(hi[0]), std::abs(lo[0]));
+      },
+      sc.model);
+}
+}  // namespace
+
+double ras_dead_band(const Scenario& sc) {
+  if (sc.ras_dead_band >= 0) return sc.ras_dead_band;
+  // Position noise shifts a predicted endpoint by |n| (rms sigma sqrt 2); heading noise turns a
+  // path of length <= vmax horizon about the vehicle: the rms effect of both on one prediction.
+  return std::sqrt(2.0) * sc.position_noise + sc.heading_noise * top_speed(sc) * sc.horizon;
+}
+
+double ras_heading_weight(const Scenario& sc) {
+  // A heading error e moves a horizon's endpoint by about vmax horizon e. Without the heading in
+  // the metric, sub-steps undo a plan that turns in place against a current (the vehicle stalls).
+  const double lever = top_speed(sc) * sc.horizon;
+  return lever * lever;
+}
+
 bool Result::all_reached() const {
   return std::all_of(vehicles.begin(), vehicles.end(),
                      [](const VehicleResult& v) { return v.reached; });
@@ -98,6 +126,10 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
   const double delta_max = sc.delta_max_deg * M_PI / 180;
   std::mt19937_64 rng(sc.seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
+  // RAS sub-steps sense from their own stream, so a flight whose sub-steps change nothing sees
+  // the same noise as one without them (a distribution of its own: one caches a spare draw).
+  std::mt19937_64 ras_rng(sc.seed * 104729 + 17);
+  std::normal_distribution<double> ras_gauss(0.0, 1.0);
   std::vector<std::unique_ptr<Vehicle>> vs;
   int leader = -1;
   for (std::size_t k = 0; k < sc.vehicles.size(); ++k) {
@@ -111,6 +143,10 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
     co.safety_distance = sc.penalty_distance;
     co.situation_mode =
         sc.situation == "interpolated" ? HJT_SITUATION_INTERPOLATED : HJT_SITUATION_NEAREST;
+    if (sc.ras_steps > 0) {  // position metric, heading by its lever over a horizon
+      co.ras_weights[2] = ras_heading_weight(sc);
+      co.ras_dead_band = ras_dead_band(sc);
+    }
     v->ctrl = hjt_controller_create(table.get(), &co, &st);
     if (!v->ctrl) runtime_fail(res.table_path.string() + ": controller", st);
     {  // every vehicle senses; a follower's automaton only feeds its own penalties (merged below)
@@ -288,6 +324,24 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
         v.plan_drift = {drift[0], drift[1]};
       }
     }
+    // RAS-MPC sub-steps 2..N_T of the current plan, from the pose sensed then (sub-step 1 starts
+    // where the plan was made).
+    const std::size_t phase = step % per_control;
+    const std::size_t sub = sc.ras_steps > 0 ? per_control / sc.ras_steps : 0;
+    if (sub > 0 && phase != 0 && phase % sub == 0)
+      for (std::size_t k = 0; k < vs.size(); ++k) {
+        Vehicle& v = *vs[k];
+        if (v.done || !v.planned) continue;
+        const double state[3] = {v.pose[0] + sc.position_noise * ras_gauss(ras_rng) - v.plan_origin[0],
+                                 v.pose[1] + sc.position_noise * ras_gauss(ras_rng) - v.plan_origin[1],
+                                 v.pose[2] + sc.heading_noise * ras_gauss(ras_rng)};
+        hjt_ras_out ro;
+        const auto i = static_cast<uint32_t>(phase / sub + 1);
+        if (hjt_rasmpc_substep(v.ctrl, &v.plan, i, state, &ro) < 0) continue;  // keep the plan
+        ++res.vehicles[k].ras_substeps;
+        if (ro.control[0] != v.u || ro.control[1] != v.r) ++res.vehicles[k].ras_corrections;
+        v.u = ro.control[0], v.r = ro.control[1];
+      }
     // Record, check, integrate.
     for (std::size_t k = 0; k < vs.size(); ++k) {
       Vehicle& v = *vs[k];

@@ -21,6 +21,7 @@ hjb::CloudOptions cloud_options(const Scenario& sc) {
   hjb::CloudOptions co;
   co.horizon = sc.horizon;
   co.levels = sc.levels;
+  co.ras_steps = sc.ras_steps;
   return co;
 }
 
@@ -51,6 +52,7 @@ std::filesystem::path prepare_table(const Scenario& sc, const std::filesystem::p
   const hjb::BuildPlan plan = hjb::plan_build(sc.table_toml, sc.source.string() + " [table]");
   std::string key = sc.table_toml + "\ncloud " + std::to_string(sc.horizon);
   for (auto l : sc.levels) key += " " + std::to_string(l);
+  if (sc.ras_steps > 0) key += " ras " + std::to_string(sc.ras_steps);  // old keys unchanged
   char name[64];
   std::snprintf(name, sizeof name, "table-%016llx.hjt",
                 static_cast<unsigned long long>(hjb::fnv1a64(key)));

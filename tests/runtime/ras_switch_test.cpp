@@ -159,3 +159,45 @@ TEST_CASE("RAS-MPC with one switch tracks z* in a current at least as well", "[r
   CHECK(err[0] < 0.8 * std::hypot(wx, wy) * kHorizon);
   CHECK(err[1] <= err[0] * 1.05);
 }
+
+TEST_CASE("RAS-MPC dead band keeps the plan's control unless another misses z* by more less",
+          "[runtime][ras]") {
+  test::TempDir dir;
+  const auto path = write_table(dir, 3, 5);
+  Handle free = controller(path, 0, 0.0);
+  hjt_controller_options o;
+  hjt_controller_default_options(&o);
+  o.ras_weights[2] = 0.0;
+  const double band = 0.04;
+  o.ras_dead_band = band;
+  Handle banded = open_controller(path, &o);
+  o.ras_dead_band = -0.1;  // refused
+  hjt_status st;
+  CHECK(hjt_controller_create(banded.table, &o, &st) == nullptr);
+  CHECK(st == HJT_ERR_ARGUMENT);
+  const std::vector<double> u = alphabet(banded);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> ux(-5, 5), up(-M_PI, M_PI), un(-0.05, 0.05);
+  int kept = 0, overridden = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const double s[3] = {ux(rng), ux(rng), up(rng)};
+    hjt_asmpc_out plan;
+    REQUIRE(hjt_asmpc_step(banded.ctrl, s, &plan) >= 0);
+    for (std::uint32_t i = 1; i <= kSteps; ++i) {
+      const double sensed[3] = {s[0] + un(rng), s[1] + un(rng), s[2] + un(rng)};
+      hjt_ras_out rf, rb;
+      REQUIRE(hjt_rasmpc_substep(free.ctrl, &plan, i, sensed, &rf) == HJT_OK);
+      REQUIRE(hjt_rasmpc_substep(banded.ctrl, &plan, i, sensed, &rb) == HJT_OK);
+      // The plan's control (one segment: the same for every sub-step).
+      const bool planned = rb.control[0] == plan.control[0] && rb.control[1] == plan.control[1];
+      INFO("trial " << trial << " sub-step " << i);
+      CHECK(rb.miss >= rf.miss);               // never better than the free choice ...
+      CHECK(rb.miss <= rf.miss + band + 1e-12);  // ... and within the band of it
+      if (!planned) CHECK(rb.alphabet_index == rf.alphabet_index);  // overridden: the best one
+      (planned ? kept : overridden) += 1;
+    }
+  }
+  INFO(kept << " kept, " << overridden << " overridden");
+  CHECK(kept > 0);
+  CHECK(u.size() >= 2);
+}

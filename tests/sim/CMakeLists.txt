@@ -11,3 +11,7 @@ if(TARGET hjtab::sim)
   # A current switching mid-mission (4 small situations solved once) and the new keys' refusals.
   hjtab_add_test(test_sim_current SOURCES current_test.cpp LIBS hjtab::sim)
 endif()
+if(TARGET hjtab::sim)
+  # RAS-MPC sub-steps in the closed loop: one small still-water table, four short flights.
+  hjtab_add_test(test_sim_ras SOURCES ras_test.cpp LIBS hjtab::sim)
+endif()

@@ -42,10 +42,15 @@ typedef struct hjt_controller_options {
    * step needs. More keeps a region's tiles across revisits (a long mission in one area) at the
    * cost of memory. */
   uint32_t tile_cache_tiles;
+  /* RAS-MPC dead band (weighted distance, >= 0; 0 = off): a sub-step keeps the plan's own
+   * control unless another one is predicted to miss z* by more than this much less. Set it to
+   * the sensing noise's scale (a few sigma of the weighted state noise) so the sub-steps correct
+   * drifts and disturbances but do not steer at the noise. */
+  double ras_dead_band;
 } hjt_controller_options;
 
 /* Defaults: first cloud, multilinear, nearest, situation 0, identity axes, weights 1, no
- * obstacles (capacity 16, weight 10, d_s = 0.5), RAS weights 1. */
+ * obstacles (capacity 16, weight 10, d_s = 0.5), RAS weights 1, no RAS dead band. */
 void hjt_controller_default_options(hjt_controller_options* options);
 
 /* Validates the cloud against the table and allocates everything the controller will ever use.
@@ -118,8 +123,10 @@ typedef struct hjt_ras_out {
  * picks the alphabet control whose sub-step endpoint z_i lies closest to the backward attainable
  * set of z* (the distance from z* to the forward set of z_i over the remaining time, under
  * constant controls or, with options.ras_switches = 1, also controls switching once at a
- * sub-step boundary); at i = ras_steps it is the endpoint closest to z*. Work: alphabet_size^2
- * per call (times 1 + alphabet_size (ras_steps - i - 1) with one switch). */
+ * sub-step boundary); at i = ras_steps it is the endpoint closest to z*. With
+ * options.ras_dead_band > 0 the plan's own control for sub-step i (its segment's) is kept unless
+ * the best one misses z* by more than the band less. Work: alphabet_size^2 per call (times
+ * 1 + alphabet_size (ras_steps - i - 1) with one switch). */
 hjt_status hjt_rasmpc_substep(const hjt_controller* controller, const hjt_asmpc_out* plan,
                               uint32_t i, const double* state, hjt_ras_out* out);
 

@@ -66,6 +66,11 @@ struct Scenario {
   std::string controller_current = "table";
   double estimator_gain = 0.5;
   std::string situation = "nearest";  // or "interpolated": how set_params picks situations
+  // RAS-MPC sub-steps per horizon (0 = off): from sub-step 2 on, re-steer toward z* from the
+  // sensed pose, keeping the plan's control inside `ras_dead_band` [m] (negative = automatic:
+  // the sensing noise's rms effect on a prediction).
+  std::size_t ras_steps = 0;
+  double ras_dead_band = -1;
   // Automaton.
   double delta_max_deg = 60, safety_distance = 0.3, association_gap = 0.5, clear_distance = 2.5;
   // Range finder: beam sweeping +-delta_max at `rate_deg` deg/s, one sample each dt.

@@ -53,6 +53,8 @@ struct VehicleResult {
   double max_formation_error = 0;  // followers: |position - reference|
   double rms_formation_error = 0;
   std::size_t controller_errors = 0;
+  // RAS-MPC (controller.ras_steps > 0): sub-steps taken, and those that changed the plan's control.
+  std::size_t ras_substeps = 0, ras_corrections = 0;
   // auv3dof plant: the inner loop's error |actual - commanded| in surge [m/s] and yaw rate
   // [rad/s] over every plant step (the command changes stepwise each horizon).
   double surge_error_rms = 0, surge_error_max = 0, yaw_rate_error_rms = 0, yaw_rate_error_max = 0;
@@ -96,6 +98,12 @@ std::filesystem::path prepare_table(const Scenario& sc, const std::filesystem::p
                                     bool quiet, double* seconds);
 
 Result simulate(const Scenario& sc, const SimOptions& options);
+
+// The RAS-MPC dead band the controller uses [m]: controller.ras_dead_band, or when not given
+// sqrt 2 position_noise + heading_noise vmax horizon, the noise's rms effect on a prediction.
+double ras_dead_band(const Scenario& sc);
+// The RAS metric's heading weight [m^2/rad^2]: (vmax horizon)^2 (position weights are 1).
+double ras_heading_weight(const Scenario& sc);
 
 // trajectory.csv, events.csv, obstacles.csv, detections.csv, summary.json in `dir`.
 void write_outputs(const Scenario& sc, const Result& r, const std::filesystem::path& dir);
