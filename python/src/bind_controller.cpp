@@ -224,9 +224,13 @@ void register_controller(py::module_& m) {
               throw py::value_error("set_params: " + std::to_string(p.size()) +
                                     " values, the table has " + std::to_string(want) +
                                     " parameters");
-            c.check(hjt_controller_set_params(c.ctrl.get(), p.data()), "set_params");
+            const hjt_status s = hjt_controller_set_params(c.ctrl.get(), p.data());
+            c.check(s, "set_params");
+            return s == HJT_OK;
           },
-          py::arg("parameters"), "Picks (or blends) situations for sensed parameters")
+          py::arg("parameters"),
+          "Picks (or blends) situations for sensed parameters; False when a parameter lay outside "
+          "the swept range and was clamped to it")
       .def(
           "set_situation",
           [](Controller& c, std::uint32_t k) {

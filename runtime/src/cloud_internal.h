@@ -63,6 +63,7 @@ struct hjt_controller {
   std::uint32_t obstacle_count;
   std::uint32_t* scratch_index;  // situation_count entries, for set_params
   double* scratch_distance;
+  double* param_box;  // 2 * param_count: per parameter the swept [lo, hi], set_params clamps to it
   hjtab::detail::Fast3* fast3;     // null when the fast path does not apply
   std::uint64_t blend_generation;  // bumped when the situation blend changes (patch reuse key)
   // The uniform drift velocity the steps add (the blend of the cloud's per-situation drifts, or

@@ -1,4 +1,5 @@
 // Controller lifetime and settings: everything is allocated and validated in create, once.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -49,6 +50,7 @@ void hjt_controller_destroy(hjt_controller* c) {
   std::free(c->obstacles);
   std::free(c->scratch_index);
   std::free(c->scratch_distance);
+  std::free(c->param_box);
   std::free(c);
 }
 
@@ -101,9 +103,18 @@ hjt_controller* hjt_controller_create(const hjt_table* t, const hjt_controller_o
   c->scratch_index =
       static_cast<std::uint32_t*>(std::calloc(t->situation_count, sizeof(std::uint32_t)));
   c->scratch_distance = static_cast<double*>(std::calloc(t->situation_count, sizeof(double)));
-  if (!c->obstacles || !c->scratch_index || !c->scratch_distance) {
+  c->param_box = static_cast<double*>(std::calloc(2 * std::size_t{t->param_count} + 1, sizeof(double)));
+  if (!c->obstacles || !c->scratch_index || !c->scratch_distance || !c->param_box) {
     st = HJT_ERR_NO_MEMORY;
     return hjt_controller_destroy(c), nullptr;
+  }
+  for (std::uint32_t k = 0; k < t->param_count; ++k) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (std::uint32_t s = 0; s < t->situation_count; ++s) {
+      const double v = t->params[std::size_t{s} * t->param_count + k];
+      lo = std::min(lo, v), hi = std::max(hi, v);
+    }
+    c->param_box[2 * k] = lo, c->param_box[2 * k + 1] = hi;
   }
   st = hjtab::detail::fast3_create(c);
   if (st != HJT_OK) return hjt_controller_destroy(c), nullptr;
@@ -152,11 +163,18 @@ hjt_status hjt_controller_set_params(hjt_controller* c, const double* params) {
   if (!params) return HJT_ERR_ARGUMENT;
   for (std::uint32_t k = 0; k < p; ++k)
     if (!std::isfinite(params[k])) return HJT_ERR_ARGUMENT;
+  // Outside the swept range a parameter is clamped to it (no extrapolation): HJT_OUTSIDE says so.
+  bool clamped = false;
+  const auto clamp = [&](std::uint32_t k) {
+    const double lo = c->param_box[2 * k], hi = c->param_box[2 * k + 1];
+    return params[k] < lo ? lo : params[k] > hi ? hi : params[k];
+  };
+  for (std::uint32_t k = 0; k < p; ++k) clamped = clamped || clamp(k) != params[k];
   // Partial selection sort of the k nearest: situation_count * k work, no allocation.
   for (std::uint32_t s = 0; s < s_count; ++s) {
     double d2 = 0;
     for (std::uint32_t k = 0; k < p; ++k) {
-      const double e = params[k] - t->params[std::size_t{s} * p + k];
+      const double e = clamp(k) - t->params[std::size_t{s} * p + k];
       d2 += e * e;
     }
     c->scratch_index[s] = s;
@@ -176,8 +194,11 @@ hjt_status hjt_controller_set_params(hjt_controller* c, const double* params) {
     c->scratch_distance[best] = d;
     c->scratch_index[best] = x;
   }
-  if (want == 1 || c->scratch_distance[0] == 0.0)
-    return hjt_controller_set_situation(c, c->scratch_index[0]);
+  const hjt_status done = clamped ? HJT_OUTSIDE : HJT_OK;
+  if (want == 1 || c->scratch_distance[0] == 0.0) {
+    const hjt_status st = hjt_controller_set_situation(c, c->scratch_index[0]);
+    return st == HJT_OK ? done : st;
+  }
   double sum = 0;
   for (std::uint32_t i = 0; i < want; ++i) sum += 1.0 / c->scratch_distance[i];
   ++c->blend_generation;
@@ -187,7 +208,7 @@ hjt_status hjt_controller_set_params(hjt_controller* c, const double* params) {
     c->blend_weight[i] = (1.0 / c->scratch_distance[i]) / sum;
   }
   update_drift(c);
-  return HJT_OK;
+  return done;
 }
 
 hjt_status hjt_controller_set_obstacles(hjt_controller* c, const hjt_obstacle* obstacles,

@@ -345,3 +345,46 @@ TEST_CASE("create refuses missing or malformed clouds and bad options", "[runtim
   CHECK(try_create({cloud, cloud}, nullptr));
   CHECK(st == HJT_OK);
 }
+
+TEST_CASE("situation interpolation: a current between two swept gives a step between theirs; "
+          "outside the range it is clamped with a status",
+          "[runtime][controller]") {
+  test::TempDir dir;
+  Grid g({{"x", -2.0, 2.0, 21, false, "m"}, {"y", -2.0, 2.0, 21, false, "m"}});
+  TableSet set(g, {"current"});
+  for (double c : {0.0, 0.4})  // the value rises toward +x more steeply in the stronger current
+    set.add({c}, test::table_of(g, [c](const double* x) { return (1.0 + c) * x[0] + 0.1 * x[1]; }));
+  test::write_with_clouds(dir / "s.hjt", set, {hjb::make_cloud_section(hjb::Integrator2{}, [] {
+                            hjb::CloudOptions o;
+                            o.horizon = 0.2;
+                            o.levels = {2, 16};
+                            return o;
+                          }())});
+  hjt_controller_options o;
+  hjt_controller_default_options(&o);
+  o.situation_mode = HJT_SITUATION_INTERPOLATED;
+  Handle h = open_controller(dir / "s.hjt", &o);
+  const double x[2] = {0.5, 0.5};
+  const auto step_at = [&](double current, hjt_status want) {
+    REQUIRE(hjt_controller_set_params(h.ctrl, &current) == want);
+    hjt_asmpc_out out;
+    REQUIRE(hjt_asmpc_step(h.ctrl, x, &out) == HJT_OK);
+    return out;
+  };
+  const hjt_asmpc_out a = step_at(0.0, HJT_OK), b = step_at(0.4, HJT_OK), m = step_at(0.2, HJT_OK);
+  CHECK(m.table_value > std::min(a.table_value, b.table_value));
+  CHECK(m.table_value < std::max(a.table_value, b.table_value));
+  double v0, v1, vm;
+  REQUIRE(hjt_controller_value(h.ctrl, x, &vm) == HJT_OK);
+  CHECK(vm == Approx(1.2 * 0.5 + 0.05));  // the blend is linear between the two situations
+  // Beyond the swept range: clamped to the edge situation (not extrapolated), with HJT_OUTSIDE.
+  const hjt_asmpc_out hi = step_at(0.9, HJT_OUTSIDE);
+  REQUIRE(hjt_controller_value(h.ctrl, x, &v1) == HJT_OK);
+  CHECK(v1 == Approx(1.4 * 0.5 + 0.05));
+  CHECK(hi.table_value == Approx(b.table_value));
+  const hjt_asmpc_out lo = step_at(-0.3, HJT_OUTSIDE);
+  REQUIRE(hjt_controller_value(h.ctrl, x, &v0) == HJT_OK);
+  CHECK(v0 == Approx(1.0 * 0.5 + 0.05));
+  CHECK(lo.table_value == Approx(a.table_value));
+  CHECK(std::string(hjt_status_message(HJT_OUTSIDE)).size() > 0);
+}

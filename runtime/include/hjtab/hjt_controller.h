@@ -61,7 +61,9 @@ void hjt_controller_destroy(hjt_controller* controller);
 
 /* Picks the situation (or blend of situations) for sensed parameters (hjt_param_count values):
  * NEAREST takes the closest situation in parameter space; INTERPOLATED blends the
- * min(param_count + 1, situation_count) closest by inverse distance. Not to be called while a
+ * min(param_count + 1, situation_count) closest by inverse distance. A parameter outside the
+ * swept range is clamped to it first (the edge situations, no extrapolation) and HJT_OUTSIDE
+ * (a warning: the selection is made) says so. Not to be called while a
  * step on the same controller runs in another thread. */
 hjt_status hjt_controller_set_params(hjt_controller* controller, const double* params);
 hjt_status hjt_controller_set_situation(hjt_controller* controller, uint32_t situation);
