@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -25,6 +26,8 @@ namespace hjtab::cli {
 namespace {
 
 // Progress of one situation: a redrawn line on a TTY, a log line every few seconds otherwise.
+// The line shows the sweep, the error bound in the table's units against the tolerance, and an
+// ETA from the observed contraction (sweeps to go x time per sweep, plus the situations left).
 struct Progress {
   bool tty = false, quiet = false;
   std::size_t k = 0, total = 0;
@@ -32,30 +35,55 @@ struct Progress {
   std::size_t done_before = 0;  // situations solved in this run before this one
   double solved_seconds = 0.0;
 
-  static void on_sweep(void* self, std::size_t sweep, double residual) {
-    static_cast<Progress*>(self)->show(sweep, residual);
+  static void on_progress(void* self, const hjb::SweepProgress& p) {
+    static_cast<Progress*>(self)->show(p);
   }
-  void show(std::size_t sweep, double residual) {
+  void show(const hjb::SweepProgress& p) {
     if (quiet) return;
     const auto now = std::chrono::steady_clock::now();
     const double since = std::chrono::duration<double>(now - last).count();
     if (since < (tty ? 0.1 : 5.0)) return;
     last = now;
     const double elapsed = std::chrono::duration<double>(now - start).count();
-    std::string eta = "?";
-    if (done_before > 0) {
-      const double per = solved_seconds / static_cast<double>(done_before);
-      const double left = per * static_cast<double>(total - k) - elapsed;
-      eta = std::to_string(static_cast<long>(std::max(left, 0.0))) + " s";
-    }
-    if (tty)
-      std::fprintf(stderr, "\r\033[Ksituation %zu/%zu  iteration %zu  residual %.3e  %.1f s  ETA %s",
-                   k + 1, total, sweep, residual, elapsed, eta.c_str());
+    const std::string eta = eta_text(p, elapsed);
+    char bound[96];
+    if (*p.unit)
+      std::snprintf(bound, sizeof bound, "bound %.3e %s (tol %.1e)", p.bound, p.unit, p.tolerance);
     else
-      std::fprintf(stderr, "situation %zu/%zu: iteration %zu, residual %.3e, %.1f s, ETA %s\n",
-                   k + 1, total, sweep, residual, elapsed, eta.c_str());
+      std::snprintf(bound, sizeof bound, "change %.3e", p.change);
+    char rate[32] = "";
+    if (std::isfinite(p.rate)) std::snprintf(rate, sizeof rate, "  rate %.3f", p.rate);
+    if (tty)
+      std::fprintf(stderr, "\r\033[Ksituation %zu/%zu  sweep %zu  %s%s  %.1f s  ETA %s", k + 1,
+                   total, p.sweep, bound, rate, elapsed, eta.c_str());
+    else
+      std::fprintf(stderr, "situation %zu/%zu: sweep %zu, %s%s, %.1f s, ETA %s\n", k + 1, total,
+                   p.sweep, bound, rate, elapsed, eta.c_str());
+  }
+  // "?" while the contraction rate is unknown; the situations after this one take the mean of
+  // those solved in this run, or this one's projected time.
+  std::string eta_text(const hjb::SweepProgress& p, double elapsed) const {
+    if (!std::isfinite(p.sweeps_left) || p.sweep == 0) return "?";
+    const double here = p.sweeps_left * elapsed / static_cast<double>(p.sweep);
+    const double per = done_before > 0 ? solved_seconds / static_cast<double>(done_before)
+                                       : elapsed + here;
+    const double left = here + per * static_cast<double>(total - k - 1);
+    return std::to_string(static_cast<long>(std::max(left, 0.0) + 0.5)) + " s";
   }
 };
+
+// ", error bound B s (tolerance t s)" from a solved situation's stop-rule record, "" without one.
+std::string stop_rule_text(const nlohmann::json& meta) {
+  const auto it = meta.find("stop_rule");
+  if (it == meta.end() || !it->is_object()) return "";
+  const std::string unit = it->value("unit", "");
+  const auto b = it->find("error_bound");
+  char bound[32] = "unknown", text[128];
+  if (b != it->end() && b->is_number()) std::snprintf(bound, sizeof bound, "%.3g", b->get<double>());
+  std::snprintf(text, sizeof text, ", error bound %s %s (tolerance %.3g %s)", bound, unit.c_str(),
+                it->value("tolerance", 0.0), unit.c_str());
+  return text;
+}
 
 // Progress of one level-set solve: time to go t / T, steps and an ETA from the fraction of T done
 // (the step is fixed, so time is proportional to t); redrawn on a TTY, a log line every 5 s else.
@@ -193,7 +221,7 @@ void build(const BuildArgs& a) {
     progress.k = k;
     progress.start = progress.last = std::chrono::steady_clock::now();
     maybe_inject_failure(k);
-    table = hjb::solve_situation(plan, k, {&progress, &Progress::on_sweep});
+    table = hjb::solve_situation(plan, k, {&progress, nullptr, &Progress::on_progress});
     store_part(a, plan, k, table);
     progress.solved_seconds +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - progress.start).count();
@@ -201,10 +229,10 @@ void build(const BuildArgs& a) {
     if (!a.quiet) {
       const auto meta = nlohmann::json::parse(table.metadata_json);
       if (progress.tty) std::fprintf(stderr, "\r\033[K");
-      std::fprintf(stderr, "situation %zu/%zu: %s after %s iterations, %.2f s\n", k + 1,
+      std::fprintf(stderr, "situation %zu/%zu: %s after %s iterations%s, %.2f s\n", k + 1,
                    progress.total, meta.value("termination", "").c_str(),
                    std::to_string(meta.value("iterations", 0)).c_str(),
-                   meta.value("wall_seconds", 0.0));
+                   stop_rule_text(meta).c_str(), meta.value("wall_seconds", 0.0));
     }
   }
   write_table_set(a, plan, std::move(tables), resumed, "{}");

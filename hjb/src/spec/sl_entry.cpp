@@ -148,6 +148,7 @@ Settings read_settings(const toml::table& root, const std::string& source, const
   f.finish();
 
   SolverOptions& o = s.options;
+  o.tolerance_horizon = s.time_cap;  // minimum time: the seconds bound covers the stored range
   if (const toml::table* t = top.table("solver_options")) {
     Fields sf(*t, "solver_options", source);
     // order = 2: value iteration with Heun feet and cfl 2 unless set (docs/spec.md).
@@ -182,6 +183,7 @@ Settings read_settings(const toml::table& root, const std::string& source, const
       }
     }
     o.tolerance = sf.number("tolerance", o.tolerance, 0.0, INFINITY, true);
+    o.tolerance_horizon = sf.number("tolerance_horizon", o.tolerance_horizon, 0.0, INFINITY, true);
     o.max_iterations = sf.count("max_iterations", o.max_iterations, 1);
     o.warm_sweeps = sf.count("warm_sweeps", o.warm_sweeps);
     o.linear_solver =
@@ -319,6 +321,28 @@ void to_stored_unit(const Settings& s, std::vector<double>& v) {
     for (double& x : v) x = kruzkov_to_time(x, s.time_cap);
 }
 
+// The stop rule's record (docs/spec.md "Stop rule"): tolerance and achieved bound in the table's
+// units; null for the finite horizon, which does not iterate. A non-finite bound is null too.
+nlohmann::json stop_rule_metadata(const SolveSummary& sum) {
+  if (sum.tolerance_unit.empty()) return nullptr;
+  auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  nlohmann::json bounds = nlohmann::json::array();
+  for (double b : sum.error_bounds) bounds.push_back(num(b));
+  nlohmann::json j = {
+      {"unit", sum.tolerance_unit},
+      {"tolerance", sum.tolerance},
+      {"error_bound", num(sum.error_bound)},
+      {"error_bounds", bounds},
+      {"contraction", sum.contraction},
+      {"rigorous", sum.bound_rigorous},
+  };
+  if (sum.tolerance_unit == "s") {
+    j["horizon"] = sum.bound_horizon;
+    j["nodes_beyond_horizon"] = sum.nodes_beyond_horizon;
+  }
+  return j;
+}
+
 // The metadata of a solved situation; `lipschitz` is the stored values' (cost tables only).
 template <class M>
 std::string sl_metadata(const M& model, const Grid& grid, const Settings& s,
@@ -356,6 +380,8 @@ std::string sl_metadata(const M& model, const Grid& grid, const Settings& s,
       {"outside_slope", slope},
   };
   if (s.store == "time") meta["time_cap"] = s.time_cap;
+  meta["converged"] = sum.converged;
+  meta["stop_rule"] = stop_rule_metadata(sum);
   if (s.options.order != 1) meta["order"] = s.options.order;  // order-1 metadata unchanged
   return meta.dump();
 }

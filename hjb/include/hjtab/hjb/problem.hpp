@@ -63,7 +63,12 @@ struct SolverOptions {
   // (cubic_kernel.hpp, target_crossing.hpp); value iteration only (docs/spec.md).
   int order = 1;
   std::vector<std::size_t> control_samples;  // per control dimension; empty: 5 each
-  double tolerance = 1e-6;                   // sup-norm change that stops the iteration
+  // The accuracy that stops the iteration, in the table's units: seconds of T for minimum time,
+  // cost units otherwise; the a-posteriori bound of stop_rule.hpp must be at most this.
+  double tolerance = 1e-6;
+  // Minimum time [s]: the seconds bound is asked for nodes with T up to this (the spec passes its
+  // time_cap); it is lowered to the largest T double precision resolves to `tolerance`.
+  double tolerance_horizon = INFINITY;
   std::size_t max_iterations = 100000;
   std::size_t warm_sweeps = 10;              // value iterations before the first policy solve
   LinearSolver linear_solver = LinearSolver::kAuto;
@@ -75,11 +80,24 @@ struct SolverOptions {
 struct SolveSummary {
   std::string scheme;                 // "value_iteration" or "policy_iteration"
   std::string sweeps = "jacobi";      // value iterations: "gauss_seidel" or "jacobi"
-  std::string termination;            // "converged", "max_iterations", "policy_stable", "horizon"
+  // "converged", "policy_stable" (both: the bound holds), "max_iterations", "precision_limit"
+  // (the change at the rounding floor, the bound not met), "horizon" (finite horizon)
+  std::string termination;
   std::size_t iterations = 0;         // Bellman sweeps (value iterations and policy improvements)
   std::size_t linear_solves = 0;      // policy evaluations
   std::vector<std::string> linear_solvers;  // per policy evaluation: "umfpack" or "bicgstab"
-  std::vector<double> residuals;      // sup-norm change after each sweep
+  std::vector<double> residuals;      // sup-norm change after each sweep (Kruzkov for min time)
+  // The stop rule (stop_rule.hpp): tolerance and a-posteriori error bound in the table's units
+  // ("s" minimum time, "cost" otherwise; empty for the finite horizon, which is not iterative).
+  std::string tolerance_unit;
+  double tolerance = 0.0;
+  double error_bound = NAN;           // at termination, over the covered nodes
+  std::vector<double> error_bounds;   // after each sweep
+  double contraction = 1.0;           // beta per sweep
+  double bound_horizon = INFINITY;    // minimum time: the bound covers nodes with T <= this [s]
+  std::size_t nodes_beyond_horizon = 0;  // nodes it does not cover (T above it, unreached)
+  bool bound_rigorous = true;         // false for order 2 (limited cubic: not proven to contract)
+  bool converged = false;             // the bound holds (finite horizon: true, nothing iterates)
   double wall_seconds = 0.0;
   double dt = 0.0;
   std::size_t controls = 0;
@@ -87,12 +105,30 @@ struct SolveSummary {
   double node_control_updates = 0.0;  // dynamics + interpolation evaluations
 };
 
-// Called after each sweep with (sweep, sup-norm change); keeps the solver free of I/O.
+// A sweep as progress reports show it: the change, the error bound in the table's units, and
+// the observed contraction with the sweeps it predicts until the tolerance (NaN: unknown).
+struct SweepProgress {
+  std::size_t sweep = 0;
+  double change = 0.0;             // sup-norm change (solver units: Kruzkov for minimum time)
+  double bound = NAN;              // error bound in `unit`; NaN for the finite horizon
+  double tolerance = NAN;
+  const char* unit = "";           // "s", "cost" or "" (finite horizon)
+  double rate = NAN;               // geometric mean of recent change ratios
+  double sweeps_left = NAN;        // at that rate; 0 once the bound holds
+};
+
+// Called after each sweep with (sweep, sup-norm change) and, where set, with the full progress;
+// keeps the solver free of I/O.
 struct SolveObserver {
   void* context = nullptr;
   void (*on_sweep)(void* context, std::size_t sweep, double residual) = nullptr;
+  void (*on_progress)(void* context, const SweepProgress& progress) = nullptr;
   void operator()(std::size_t sweep, double residual) const {
     if (on_sweep) on_sweep(context, sweep, residual);
+  }
+  void operator()(const SweepProgress& p) const {
+    if (on_sweep) on_sweep(context, p.sweep, p.change);
+    if (on_progress) on_progress(context, p);
   }
 };
 

@@ -19,6 +19,7 @@
 #include "hjtab/hjb/linear_solve.hpp"
 #include "hjtab/hjb/model.hpp"
 #include "hjtab/hjb/problem.hpp"
+#include "hjtab/hjb/stop_rule.hpp"
 #include "hjtab/hjb/target_crossing.hpp"
 #include "hjtab/nan_aware.hpp"
 #include "hjtab/tables/grid.hpp"
@@ -636,53 +637,79 @@ std::vector<double> solve_semi_lagrangian(const M& model, const Grid& grid, cons
     v.swap(next);
     return change;
   };
-  auto record = [&](double change) {
-    summary.residuals.push_back(change);
-    ++summary.iterations;
-    observer(summary.iterations, change);
-  };
   if (problem.kind == ProblemKind::kFiniteHorizon) {
+    // Not iterative: the backward march is the scheme's exact result, no tolerance applies.
     summary.scheme = "backward_march";
     for (std::size_t k = 0; k < s.steps(); ++k) {
-      record(s.sweep(v, next, nullptr, summary.iterations + 1));
+      const double change = s.sweep(v, next, nullptr, summary.iterations + 1);
       v.swap(next);
+      summary.residuals.push_back(change);
+      ++summary.iterations;
+      SweepProgress p;
+      p.sweep = summary.iterations;
+      p.change = change;
+      p.sweeps_left = static_cast<double>(s.steps() - summary.iterations);
+      observer(p);
     }
     summary.termination = "horizon";
-  } else if (options.scheme == Scheme::kValueIteration) {
-    summary.scheme = "value_iteration";
-    summary.sweeps = gauss_seidel ? "gauss_seidel" : "jacobi";
-    summary.termination = "max_iterations";
-    while (summary.iterations < options.max_iterations) {
-      const double change = value_sweep();
-      record(change);
-      if (change < options.tolerance) {
-        summary.termination = "converged";
-        break;
-      }
-    }
+    summary.converged = true;
   } else {
-    summary.scheme = "policy_iteration";
+    // Stop when the a-posteriori bound (stop_rule.hpp) in the table's units meets the tolerance;
+    // Jacobi and Gauss-Seidel sweeps both contract by beta in the sup norm.
+    StopTracker stop(StopRule(problem.kind, sweep_contraction(problem, s.dt()), options.tolerance,
+                              options.tolerance_horizon),
+                     options.order == 1, summary, observer);
     summary.sweeps = gauss_seidel ? "gauss_seidel" : "jacobi";
     summary.termination = "max_iterations";
-    for (std::size_t k = 0; k < options.warm_sweeps && k < options.max_iterations; ++k)
-      record(value_sweep());
-    std::vector<int> policy(v.size(), 0), previous;
-    while (summary.iterations < options.max_iterations) {
-      const double change = s.sweep(v, next, &policy, summary.iterations + 1);
-      v.swap(next);
-      record(change);
-      if (change < options.tolerance) {
-        summary.termination = "converged";
-        break;
+    // Value sweeps until the bound holds, the change stalls at the rounding floor, or the limit.
+    auto value_iterate = [&] {
+      while (summary.iterations < options.max_iterations) {
+        if (stop.record(value_sweep(), v).met) {
+          summary.termination = "converged";
+          return;
+        }
+        if (stop.stalled()) {
+          summary.termination = "precision_limit";
+          return;
+        }
       }
-      if (policy == previous) {
-        summary.termination = "policy_stable";
-        break;
+    };
+    if (options.scheme == Scheme::kValueIteration) {
+      summary.scheme = "value_iteration";
+      value_iterate();
+    } else {
+      // Policy iteration: each evaluation solves its policy exactly (up to the linear solver);
+      // the stop rule is the same bound on the Bellman sweep after it. A stable policy without
+      // the bound (an inexact evaluation) goes on with value sweeps.
+      summary.scheme = "policy_iteration";
+      bool done = false;
+      for (std::size_t k = 0; k < options.warm_sweeps && summary.iterations < options.max_iterations; ++k)
+        if (stop.record(value_sweep(), v).met) {
+          summary.termination = "converged";
+          done = true;
+          break;
+        }
+      std::vector<int> policy(v.size(), 0), previous;
+      while (!done && summary.iterations < options.max_iterations) {
+        const double change = s.sweep(v, next, &policy, summary.iterations + 1);
+        v.swap(next);
+        const bool stable = policy == previous;
+        if (stop.record(change, v).met) {
+          summary.termination = stable ? "policy_stable" : "converged";
+          done = true;
+        } else if (stable) {
+          value_iterate();
+          done = true;
+        } else if (stop.stalled()) {
+          summary.termination = "precision_limit";
+          done = true;
+        } else {
+          summary.linear_solvers.push_back(s.evaluate_policy(policy, v));
+          ++summary.linear_solves;
+          previous.swap(policy);
+          policy.assign(v.size(), 0);
+        }
       }
-      summary.linear_solvers.push_back(s.evaluate_policy(policy, v));
-      ++summary.linear_solves;
-      previous.swap(policy);
-      policy.assign(v.size(), 0);
     }
   }
   s.restore_target(v);

@@ -348,15 +348,28 @@ std::vector<double> solve_semi_lagrangian_slab(const M& model, const Grid& grid,
       v.swap(next);
     }
     summary.termination = "horizon";
+    summary.converged = true;  // not iterative: no tolerance applies
   } else {
+    // The one-process stop rule (stop_rule.hpp) on the owned nodes' scan, reduced over the ranks.
     summary.scheme = "value_iteration";
     summary.termination = "max_iterations";
+    StopTracker stop(StopRule(problem.kind, sweep_contraction(problem, s.dt()), options.tolerance,
+                              options.tolerance_horizon),
+                     true, summary, observer);
+    const SlabLayout& l = s.layout();
     while (summary.iterations < options.max_iterations) {
       const double change = s.sweep(v, next);
       v.swap(next);
-      record(change);
-      if (change < options.tolerance) {
+      ValueScan scan = stop.rule().scan(v.data() + l.halo * l.slab, l.owned() * l.slab);
+      scan.covered_max = comm.max(scan.covered_max);
+      scan.magnitude = comm.max(scan.magnitude);
+      scan.beyond = static_cast<std::size_t>(comm.sum(static_cast<double>(scan.beyond)));
+      if (stop.record(change, scan).met) {
         summary.termination = "converged";
+        break;
+      }
+      if (stop.stalled()) {
+        summary.termination = "precision_limit";
         break;
       }
     }
