@@ -72,7 +72,8 @@ struct Progress {
   }
 };
 
-// ", error bound B s (tolerance t s)" from a solved situation's stop-rule record, "" without one.
+// ", error bound B s (tolerance t s)[ over T <= H s, N nodes beyond]" from a solved situation's
+// stop-rule record, "" without one.
 std::string stop_rule_text(const nlohmann::json& meta) {
   const auto it = meta.find("stop_rule");
   if (it == meta.end() || !it->is_object()) return "";
@@ -82,7 +83,14 @@ std::string stop_rule_text(const nlohmann::json& meta) {
   if (b != it->end() && b->is_number()) std::snprintf(bound, sizeof bound, "%.3g", b->get<double>());
   std::snprintf(text, sizeof text, ", error bound %s %s (tolerance %.3g %s)", bound, unit.c_str(),
                 it->value("tolerance", 0.0), unit.c_str());
-  return text;
+  std::string out = text;
+  const std::size_t beyond = it->value("nodes_beyond_horizon", std::size_t{0});
+  if (beyond > 0) {  // minimum time: the bound covers T up to the horizon only
+    std::snprintf(text, sizeof text, " over T <= %.3g s, %zu nodes beyond", it->value("horizon", 0.0),
+                  beyond);
+    out += text;
+  }
+  return out;
 }
 
 // Progress of one level-set solve: time to go t / T, steps and an ETA from the fraction of T done
