@@ -272,7 +272,7 @@ TEST_CASE("order 2, discounted LQ double integrator: Riccati on three grids", "[
     p.r = {1.0};
     SolverOptions o;
     o.control_samples = {161};
-    o.tolerance = 1e-9;
+    o.tolerance = 1e-6;  // in cost units (the stop rule's bound), far below the errors (~4e-4)
     o.order = order;
     if (order == 2)
       o.scheme = Scheme::kValueIteration, o.cfl = kCfl;
