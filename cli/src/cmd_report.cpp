@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <nlohmann/json.hpp>
@@ -22,6 +23,7 @@
 #include "hjtab/nan_aware.hpp"
 #include "report_budget.hpp"
 #include "report_closed_loop.hpp"
+#include "report_decision.hpp"
 #include "report_render.hpp"
 
 namespace hjtab::cli {
@@ -45,6 +47,7 @@ struct ReportArgs {
   std::vector<std::string> sets;  // --set key=value: model parameters over the metadata's/--model's
   bool closed_loop = false;       // --closed-loop: the Proposition 1 section
   ClosedLoopArgs loop;
+  DecisionArgs decision;          // the budget's AS-MPC decision row (horizon 0: largest --horizons)
 };
 
 class Progress {
@@ -250,7 +253,7 @@ json value_slice(const TableSet& set, const ReportArgs& a, const ReportModel& mo
 }
 
 json interpolation_section(const TableSet& set, const ReportArgs& a, const Progress& progress,
-                           json& refinement) {
+                           json& refinement, std::map<std::size_t, Table>& fine_tables) {
   json out = {{"reference", "refined solve x" + std::to_string(a.refine)},
               {"points", a.points},
               {"seed", a.seed},
@@ -276,7 +279,7 @@ json interpolation_section(const TableSet& set, const ReportArgs& a, const Progr
     progress("interpolation: refined solve x" + std::to_string(a.refine) + " of situation " +
              std::to_string(k) + " (" +
              std::to_string(rep::refined_grid(set.grid(), a.refine).size()) + " nodes)");
-    const Table fine = rep::solve_refined(set, k, a.refine);
+    const Table& fine = fine_tables[k] = rep::solve_refined(set, k, a.refine);  // the budget's "exact"
     const auto ref = [&](std::span<const double> x) {
       return fine.grid.interpolate(fine.values, x);
     };
@@ -412,7 +415,8 @@ void run_report(const ReportArgs& a) {
   }
   r["value_slice"] = value_slice(set, a, model);
   json refinement = json::array();
-  r["interpolation"] = interpolation_section(set, a, progress, refinement);
+  std::map<std::size_t, Table> fine_tables;
+  r["interpolation"] = interpolation_section(set, a, progress, refinement, fine_tables);
   if (r["interpolation"]["situations"].empty())
     skipped.push_back({{"section", "interpolation and grid refinement"},
                        {"reason", r["interpolation"]["note"]}});
@@ -422,6 +426,25 @@ void run_report(const ReportArgs& a) {
     skipped.push_back({{"section", "solver convergence"},
                        {"reason", "the metadata holds no residual history (not solved by hjtab build)"}});
   r["budget"] = budget_section(set, r, [&progress](const std::string& m) { progress(m); });
+  {
+    DecisionArgs d = a.decision;
+    if (!(d.horizon > 0)) d.horizon = *std::max_element(a.horizons.begin(), a.horizons.end());
+    d.codec = a.codec, d.tol_relative = a.tol, d.seed = a.seed;
+    const json fc = file_meta.is_object() && file_meta.contains("compression") &&
+                            file_meta["compression"].is_object()
+                        ? file_meta["compression"].value("situations", json())
+                        : json();
+    json dec = json::array();
+    std::string why = "the metadata holds no [model] spec to make a cloud from";
+    try {  // a spec without solver controls and no --decision-levels: skipped, with the reason
+      dec = decision_section(a.in, set, fc, r["budget"]["situations"], fine_tables, d, a.out,
+                             [&progress](const std::string& m) { progress(m); });
+    } catch (const Error& err) {
+      why = err.what();
+    }
+    for (const auto& q : dec) r["budget"]["situations"][q["situation"].get<std::size_t>()]["decision"] = q;
+    if (dec.empty()) skipped.push_back({{"section", "budget: AS-MPC decisions"}, {"reason", why}});
+  }
   if (a.closed_loop) {
     ClosedLoopArgs loop = a.loop;
     loop.seed = a.seed;  // --seed also draws the random starts
@@ -475,6 +498,16 @@ void register_report(CLI::App& app, Action& action) {
   cmd->add_option("--set", a->sets, "model parameter key=value over the stored or --model "
                                     "defaults (repeatable), e.g. --set vmax=2");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress lines");
+  cmd->add_option("--decision-states", a->decision.states,
+                  "budget: sampled states of the AS-MPC decision comparison (default 200)");
+  cmd->add_option("--decision-horizon", a->decision.horizon,
+                  "budget: Delta of that comparison's cloud [s] (default: the largest --horizons)");
+  cmd->add_option("--decision-levels", a->decision.levels,
+                  "budget: its cloud levels per control axis (default: the spec's solver controls)")
+      ->delimiter(',');
+  cmd->add_option("--tol-fraction", a->decision.tol_fraction,
+                  "budget: an uncompressed table is compressed at this x its solve-error estimate "
+                  "for the decision comparison, as compress --tol auto (default 0.1)");
   cmd->add_flag("--closed-loop", a->closed_loop,
                 "add the Proposition 1 section: closed-loop AS-MPC cost vs V(x0) per Delta");
   cmd->add_option("--closed-loop-deltas", a->loop.deltas, "horizons Delta [s] (default 1,0.5,0.25,0.125)")

@@ -110,6 +110,48 @@ if cl.get("rows"):
     a2.set_title("Prop. 1 (ii), start %d: J_k (dots), V(x_k) - V(x_k+1) (lines)" % worst, fontsize=9)
     a2.legend(fontsize=6)
     save(fig, "fig_closed_loop.png")
+
+def pick(q, a, b):
+    o = q.get(a)
+    return o.get(b) if isinstance(o, dict) else None
+
+for q in r.get("budget", {}).get("situations", []):  # one budget figure per situation
+    comp = "compression_file" if q.get("compression_file") else "compression_study"
+    cb = "measured_max_error" if comp == "compression_file" else "node_max"
+    bars = [("solve (est.)", pick(q, "solve", "estimate"), "tab:blue"),
+            ("interp. multilinear", pick(q, "interpolation", "multilinear_max"), "tab:orange"),
+            ("interp. simplex", pick(q, "interpolation", "simplex_max"), "tab:orange"),
+            ("compression bound", pick(q, comp, "tolerance"), "tab:green"),
+            ("compression measured", pick(q, comp, cb), "tab:green"),
+            ("att. set Prop. 2 bound", pick(q, "attainable", "bound"), "tab:red"),
+            ("att. set d_H measured", pick(q, "attainable", "hausdorff"), "tab:red")]
+    if q.get("decision") and comp != "compression_file":  # the tolerance the decision row compressed at
+        bars.insert(5, ("compression bound (decisions)", q["decision"].get("compressed_tolerance"), "tab:olive"))
+    fig, ax = plt.subplots(figsize=(8, 4))
+    shown = [b[1] for b in bars if isinstance(b[1], (int, float)) and b[1] > 0]
+    floor = min(shown) / 10 if shown else 1e-12
+    for i, (label, v, color) in enumerate(bars):
+        ok = isinstance(v, (int, float)) and v > 0
+        ax.bar(i, v if ok else floor, color=color if ok else "none", edgecolor=color,
+               hatch=None if ok else "//", alpha=1.0 if "bound" not in label else 0.5)
+        ax.text(i, v if ok else floor, ("%.2g" % v) if ok else ("0" if v == 0 else "n/a"),
+                ha="center", va="bottom", fontsize=7)
+    ax.set_yscale("log")
+    ax.set_ylim(floor, (max(shown) if shown else 1.0) * 30)  # room for the decision box above
+    ax.set_xticks(range(len(bars)))
+    ax.set_xticklabels([b[0] for b in bars], rotation=25, ha="right", fontsize=7)
+    ax.set_ylabel("max error (V units; att. set: state distance)")
+    lines = []
+    for p in (q.get("decision") or {}).get("pairs", []):
+        if p.get("rate") is not None:
+            lines.append("%s/%s: %d changes (%.1f%%), max |dJ| %.2g" %
+                         (p["a"], p["b"], p["changed"], 100 * p["rate"], p["dj_max"]))
+    if lines:
+        ax.text(0.99, 0.98, "AS-MPC argmin, %d states\n" % q["decision"]["states_used"] + "\n".join(lines),
+                transform=ax.transAxes, ha="right", va="top", fontsize=7,
+                bbox=dict(facecolor="white", alpha=0.8, edgecolor="0.7"))
+    ax.set_title("error budget, situation %d (parameters %s)" % (q["situation"], q.get("parameters")), fontsize=9)
+    save(fig, "fig_budget_s%d.png" % q["situation"])
 )PY";
 
 }  // namespace hjtab::cli

@@ -57,6 +57,14 @@ std::string num(const json& v) {
   return v.is_number() ? num(v.get<double>()) : v.is_string() ? v.get<std::string>() : v.dump();
 }
 
+// A budget cell of the decision row: "rate (max |dJ|)" of the pair a/b, "-" without it.
+std::string decision_cell(const json& q, const char* a, const char* b) {
+  if (!q.contains("decision")) return "-";
+  for (const auto& p : q["decision"]["pairs"])
+    if (p["a"] == a && p["b"] == b) return num(p["rate"]) + " (" + num(p["dj_max"]) + ")";
+  return "-";
+}
+
 // Markdown and HTML built together.
 class Doc {
  public:
@@ -268,14 +276,43 @@ void write_report(const std::string& out, const json& r) {
                        get(q, "interpolation", "simplex_max"), get(q, "interpolation", "bound_max"),
                        get(q, "compression_file", "tolerance"), get(q, "compression_file", "measured_max_error"),
                        get(q, "compression_study", "tolerance"), get(q, "compression_study", "node_max"),
-                       get(q, "attainable", "hausdorff"), get(q, "attainable", "bound")});
+                       get(q, "attainable", "hausdorff"), get(q, "attainable", "bound"),
+                       decision_cell(q, "raw", "exact"), decision_cell(q, "compressed", "exact"),
+                       decision_cell(q, "compressed", "raw")});
     d.table({"situation", "solve error (est.)", "order", "interp. multilinear max", "interp. simplex max",
              "Prop. 3 bound", "file tolerance", "file measured", "study tolerance", "study node max",
-             "d_H measured", "Prop. 2 bound"},
+             "d_H measured", "Prop. 2 bound", "argmin changes raw/exact", "compressed/exact",
+             "compressed/raw"},
             brows);
     for (const auto& q : r["budget"]["situations"])
       if (q["solve"].contains("note"))
         d.para("Situation " + num(q["situation"]) + ": no solve-error estimate: " + num(q["solve"]["note"]));
+    // The decision row in full: which tables, how many states, the rate and |dJ| per pair.
+    std::vector<std::vector<std::string>> drows;
+    for (const auto& q : r["budget"]["situations"])
+      if (q.contains("decision"))
+        for (const auto& p : q["decision"]["pairs"])
+          drows.push_back({num(q["situation"]), num(p["a"]) + " / " + num(p["b"]),
+                           num(q["decision"]["states_used"]) + "/" + num(q["decision"]["states_sampled"]),
+                           num(p["changed"]), num(p["rate"]), num(p["dj_max"]), num(p["dj_mean"])});
+    if (!drows.empty()) {
+      d.para("AS-MPC decisions: the runtime controller's step (hjt_asmpc_step, multilinear, cloud of "
+             "constant controls from the stored model) from the same random states with each table; "
+             "a change is another argmin point, |dJ| the difference of the steps' minima J. "
+             "States in the target (V <= 0) are left out. Exact: the interpolation study's refined "
+             "solve; raw: the table as solved; compressed: the file's table when stored lossy, else "
+             "the raw one compressed at --tol-fraction x the solve-error estimate.");
+      for (const auto& q : r["budget"]["situations"])
+        if (q.contains("decision"))
+          d.para("Situation " + num(q["situation"]) + ": Delta = " + num(q["decision"]["horizon"]) +
+                 " s, levels " + num(q["decision"]["levels"]) + "; exact: " +
+                 num(q["decision"]["tables"]["exact"]) + "; raw: " + num(q["decision"]["tables"]["raw"]) +
+                 "; compressed: " + num(q["decision"]["tables"]["compressed"]) + ".");
+      d.table({"situation", "tables", "states used", "argmin changes", "rate", "max |dJ|", "mean |dJ|"}, drows);
+    }
+    for (const auto& q : r["budget"]["situations"])
+      d.figure("fig_budget_s" + num(q["situation"]) + ".png",
+               "Error budget of situation " + num(q["situation"]) + " (log scale)");
   }
   if (r.contains("closed_loop")) {  // `--closed-loop`: the seed's Proposition 1
     d.heading(2, "6. Closed loop (Proposition 1)");

@@ -81,8 +81,8 @@ TEST_CASE("hjtab report: every section, report.json equals recomputed numbers", 
     CHECK(md.find(std::string("](") + f + ")") != std::string::npos);
   }
   const std::string html = slurp(dir / "rep/report.html");
-  CHECK(count(html, "src=\"data:image/png;base64,") == 5);
-  CHECK(count(html, "<img") == 5);
+  CHECK(count(html, "src=\"data:image/png;base64,") == 7);  // + fig_budget_s0, s1
+  CHECK(count(html, "<img") == 7);
 
   const json j = json::parse(slurp(dir / "rep/report.json"));
   const hjtab::TableSet set = hjtab::formats::read_hjt(t);
@@ -195,7 +195,7 @@ TEST_CASE("hjtab report: report.html renders in headless Chromium",
       " print(len(e), len(f), sorted(e) == sorted(f))\" " +
           out,
       false);
-  CHECK(embedded.out == "5 5 True\n");
+  CHECK(embedded.out == "6 6 True\n");  // + fig_budget_s0
   // Non-trivial: many colours (plots, text), not a blank page.
   const auto colours = run_command(
       "/usr/bin/python3 -c \"import sys; import matplotlib.image as m; import numpy as n;"
