@@ -436,11 +436,15 @@ void run_report(const ReportArgs& a) {
                         : json();
     json dec = json::array();
     std::string why = "the metadata holds no [model] spec to make a cloud from";
-    try {  // a spec without solver controls and no --decision-levels: skipped, with the reason
-      dec = decision_section(a.in, set, fc, r["budget"]["situations"], fine_tables, d, a.out,
-                             [&progress](const std::string& m) { progress(m); });
-    } catch (const Error& err) {
-      why = err.what();
+    if (d.states == 0) {
+      why = "--decision-states 0";
+    } else {
+      try {  // a spec without solver controls and no --decision-levels: skipped, with the reason
+        dec = decision_section(a.in, set, fc, r["budget"]["situations"], fine_tables, d, a.out,
+                               [&progress](const std::string& m) { progress(m); });
+      } catch (const Error& err) {
+        why = err.what();
+      }
     }
     for (const auto& q : dec) r["budget"]["situations"][q["situation"].get<std::size_t>()]["decision"] = q;
     if (dec.empty()) skipped.push_back({{"section", "budget: AS-MPC decisions"}, {"reason", why}});
@@ -499,7 +503,7 @@ void register_report(CLI::App& app, Action& action) {
                                     "defaults (repeatable), e.g. --set vmax=2");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress lines");
   cmd->add_option("--decision-states", a->decision.states,
-                  "budget: sampled states of the AS-MPC decision comparison (default 200)");
+                  "budget: sampled states of the AS-MPC decision comparison (default 200; 0: none)");
   cmd->add_option("--decision-horizon", a->decision.horizon,
                   "budget: Delta of that comparison's cloud [s] (default: the largest --horizons)");
   cmd->add_option("--decision-levels", a->decision.levels,

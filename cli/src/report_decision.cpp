@@ -176,6 +176,8 @@ json decision_section(const std::string& source, const TableSet& set, const json
       comp = set.table(k);
       row["tables"]["compressed"] = "as stored in the file (" + lossy["codec"].get<std::string>() + ")";
       row["compressed_tolerance"] = lossy["tolerance"];
+      progress("budget: the file stores situation " + std::to_string(k + 1) +
+               " lossy: its raw table solved again (" + std::to_string(set.grid().size()) + " nodes)");
       try {
         raw = rep::solve_on_grid(set, k, set.grid());
         row["tables"]["raw"] = "solved again from the stored spec on the table's grid";

@@ -24,8 +24,9 @@ namespace rep = hjtab::hjb::report;
 namespace {
 
 const std::size_t kStates = 150;
-const std::string kReport = " -q --horizons 0.5,1 --levels 2,3 --reference-levels 5 --reference-sequences 300"
-                            " --reference-switches 1 --points 200 --max-refined-nodes 20000 --decision-states 150";
+const std::string kStudy = " -q --horizons 0.5,1 --levels 2,3 --reference-levels 5 --reference-sequences 300"
+                           " --reference-switches 1 --points 200 --max-refined-nodes 20000";
+const std::string kReport = kStudy + " --decision-states 150";
 
 struct Steps {
   std::vector<std::uint32_t> point;
@@ -177,4 +178,11 @@ TEST_CASE("report: on a compressed file the budget's decisions compare its table
     check_pair(pair_of(d, "compressed", "raw"), sc, sr, used);
     CHECK(std::filesystem::exists(dir / "rep" / ("fig_budget_s" + std::to_string(k) + ".png")));
   }
+  // --decision-states 0: no row (and no raw re-solve), said in "skipped".
+  const auto none = run_command(cli() + " report " + h + " -o " + (dir / "none").string() + kStudy +
+                                " --refine 1 --decision-states 0");
+  REQUIRE(none.exit_code == 0);
+  CHECK_THAT(none.out, Catch::Contains("skipped budget: AS-MPC decisions: --decision-states 0"));
+  std::ifstream in0(dir / "none" / "report.json");
+  CHECK(!json::parse(in0)["budget"]["situations"][0].contains("decision"));
 }

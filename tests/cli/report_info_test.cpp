@@ -63,7 +63,8 @@ TEST_CASE("report on a converted table: the sections that need no model, the oth
   const json j = report_json(dir / "rep");
   CHECK(j["model"] == "");
   CHECK(j["attainable"]["rows"].empty());
-  CHECK(j["skipped"].size() == 4);
+  CHECK(j["skipped"].size() == 5);  // + the budget's AS-MPC decisions (no model to make a cloud)
+  CHECK_THAT(r.out, Catch::Contains("skipped budget: AS-MPC decisions: the metadata holds no [model] spec"));
   CHECK(j["compression"]["situations"].size() == 1);  // the study needs no model
   CHECK(j["compression"]["situations"][0]["node_max"].get<double>() <=
         j["compression"]["situations"][0]["tolerance"].get<double>());
