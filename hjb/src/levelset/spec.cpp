@@ -89,7 +89,8 @@ ControlMode parse_mode(const toml::table& t, const std::string& src, const std::
   bad(src, path + "mode", "found '" + m + "', expected 'min' (reach) or 'max' (avoid)");
 }
 
-AnyModel parse_model(const std::string& name, const toml::table* p, const std::string& src) {
+AnyModel parse_model(const std::string& name, const toml::table* p, const std::string& src,
+                     const hjb::CompiledModel* custom) {
   static const toml::table kEmpty;
   const toml::table& t = p ? *p : kEmpty;
   const std::string path = "model_params.";
@@ -121,7 +122,28 @@ AnyModel parse_model(const std::string& name, const toml::table* p, const std::s
     if (!(m.v_min <= m.v_max)) bad(src, path + "v_min", "expected v_min <= v_max");
     return m;
   }
-  bad(src, "model", "found '" + name + "', expected one of air3d, dubins, unicycle");
+  if (name == "custom") {
+    reject_unknown(t, src, path, {"mode", "alpha", "samples_per_axis"});
+    CustomLevelSetOptions o;
+    const std::string a = get_string(t, src, path, "alpha", "state");
+    if (a == "auto") o.alpha = CustomAlpha::kAuto;
+    else if (a == "state") o.alpha = CustomAlpha::kState;
+    else if (a == "costate") o.alpha = CustomAlpha::kCostate;
+    else bad(src, path + "alpha", "found '" + a + "', expected 'state', 'costate' or 'auto'");
+    const double n = get_number(t, src, path, "samples_per_axis", 5.0);
+    if (!(n >= 2 && n <= 64 && n == std::floor(n)))
+      bad(src, path + "samples_per_axis", "found " + std::to_string(n) + ", expected an integer 2..64");
+    o.samples_per_axis = static_cast<std::size_t>(n);
+    const ControlMode mode = parse_mode(t, src, path);
+    if (!custom)
+      bad(src, "model", "'custom' flies the spec's [model] table (name = \"custom\"), found none");
+    try {
+      return make_custom_levelset_model(*custom, mode, o);
+    } catch (const Error& e) {
+      bad(src, "model", e.what());
+    }
+  }
+  bad(src, "model", "found '" + name + "', expected one of air3d, dubins, unicycle, custom");
 }
 
 Shape parse_shape(const toml::table& t, const Grid& g, const std::string& src,
@@ -196,7 +218,8 @@ std::vector<double> Shape::evaluate(const Grid& g, std::size_t first, std::size_
 }
 
 LevelSetSpec parse_levelset_spec(const toml::table& t, const std::string& src,
-                                 std::size_t slab_first, std::size_t slab_nodes) {
+                                 std::size_t slab_first, std::size_t slab_nodes,
+                                 const hjb::CompiledModel* custom) {
   reject_unknown(t, src, "",
                  {"model", "model_params", "axes", "target", "obstacles", "scheme", "dissipation",
                   "integrator", "set", "brt_method", "precision", "cfl", "final_time",
@@ -237,7 +260,14 @@ LevelSetSpec parse_levelset_spec(const toml::table& t, const std::string& src,
   const Grid& g = spec.problem.grid;
 
   spec.model = parse_model(get_string(t, src, "", "model", std::nullopt),
-                           t.get_as<toml::table>("model_params"), src);
+                           t.get_as<toml::table>("model_params"), src, custom);
+  if (const Custom* c = std::get_if<Custom>(&spec.model)) {
+    try {
+      check_custom_grid(*c, g);
+    } catch (const Error& e) {
+      bad(src, "axes", e.what());
+    }
+  }
   const toml::table* target = t.get_as<toml::table>("target");
   if (!target) bad(src, "target", "missing, expected a table with a shape");
   if (slab_first + slab_nodes > g.size()) bad(src, "axes", "the slab lies outside the grid");

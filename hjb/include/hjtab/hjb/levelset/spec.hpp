@@ -7,12 +7,17 @@
 #include <variant>
 #include <vector>
 
+#include "hjtab/hjb/levelset/custom_model.hpp"
 #include "hjtab/hjb/levelset/models.hpp"
 #include "hjtab/hjb/levelset/problem.hpp"
 
 namespace hjtab::levelset {
 
-using AnyModel = std::variant<Air3D, Dubins, Unicycle>;
+using AnyModel = std::variant<Air3D, Dubins, Unicycle, Custom>;
+
+// model = "custom": the spec's compiled [model] flown by the level-set solver (custom_model.hpp).
+AnyModel make_custom_levelset_model(hjb::CompiledModel model, ControlMode mode,
+                                    const CustomLevelSetOptions& options = {});
 
 // Implicit shapes of targets and obstacles (ToolboxLS conventions: negative inside).
 struct Shape {
@@ -39,8 +44,11 @@ struct LevelSetSpec {
 
 // `section` is the [levelset] table; `source` names the file in error messages (kInvalidSpec).
 // slab_nodes > 0: target and obstacles are evaluated on nodes slab_first .. + slab_nodes only.
+// model = "custom" flies `custom` (the spec's [model], compiled by the caller); without it the
+// section is refused.
 LevelSetSpec parse_levelset_spec(const toml::table& section, const std::string& source = "spec",
-                                 std::size_t slab_first = 0, std::size_t slab_nodes = 0);
+                                 std::size_t slab_first = 0, std::size_t slab_nodes = 0,
+                                 const hjb::CompiledModel* custom = nullptr);
 // Parses a whole TOML document and reads its [levelset] section.
 LevelSetSpec parse_levelset_spec_text(std::string_view toml_text,
                                       const std::string& source = "spec");

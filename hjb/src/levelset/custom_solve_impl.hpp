@@ -1,0 +1,31 @@
+// Definitions of custom_solve.hpp's templates: the tables' kind picks the kernel, and the
+// Engine (or the slab engine) is instantiated for it in both precisions.
+#pragma once
+#include "custom_kernel.hpp"
+#include "custom_solve.hpp"
+#include "hjtab/hjb/distributed/levelset_slab.hpp"
+#include "hjtab/hjb/levelset/solver.hpp"
+
+namespace hjtab::levelset::detail {
+
+template <std::size_t D>
+LevelSetResult solve_custom(const std::shared_ptr<const CustomTables>& tables,
+                            const LevelSetProblem& prob, const LevelSetOptions& opt) {
+  if (tables->kind == CustomTables::Kind::kSampled)
+    return solve_levelset(CustomAt<D, CustomSampledAt>{tables}, prob, opt);
+  if (tables->costate) return solve_levelset(CustomAt<D, CustomCostateAt>{tables}, prob, opt);
+  return solve_levelset(CustomAt<D, CustomAffineAt>{tables}, prob, opt);
+}
+
+template <std::size_t D>
+LevelSetResult solve_custom_slab(const std::shared_ptr<const CustomTables>& tables,
+                                 const LevelSetProblem& prob, const LevelSetOptions& opt,
+                                 hjb::SlabComm& comm, hjb::SlabLayout* layout_out) {
+  if (tables->kind == CustomTables::Kind::kSampled)
+    return solve_levelset_slab(CustomAt<D, CustomSampledAt>{tables}, prob, opt, comm, layout_out);
+  if (tables->costate)
+    return solve_levelset_slab(CustomAt<D, CustomCostateAt>{tables}, prob, opt, comm, layout_out);
+  return solve_levelset_slab(CustomAt<D, CustomAffineAt>{tables}, prob, opt, comm, layout_out);
+}
+
+}  // namespace hjtab::levelset::detail
