@@ -24,40 +24,44 @@ std::shared_ptr<const std::vector<R>> as_precision(const std::shared_ptr<const s
   }
 }
 
-// Affine: H = p . a + sign (sum_j |p . r_j B_j| - sum_l |p . r_l E_l|), per layer record
-// [a, r_1 B_1 .. r_nu B_nu, r_1 E_1 .. r_nd E_nd].
-template <class R, std::size_t D>
+// Affine: H = p . a + sum_c s_c |p . col_c| (s_c = sign for the nu control columns r_j B_j,
+// -sign for the disturbance columns r_l E_l); entry e of [a, col_1 .. col_C] read from its own
+// table (the axes it varies along). C > 0 fixes the column count at compile time (the loops
+// unroll: most models have one to three columns); C = 0 reads it at run time.
+template <class R, std::size_t D, std::size_t C = 0>
 struct CustomAffineKernel {
+  static constexpr std::size_t kEntries = D * (1 + C);
+  template <class T>
+  using List = std::conditional_t<C != 0, std::array<T, kEntries>, std::vector<T>>;
   std::shared_ptr<const std::vector<R>> store;
-  const R* t = nullptr;
-  std::array<std::size_t, D> st{};  // layer stride x record width per axis
-  int nu = 0, nd = 0;
+  List<const R*> tab{};
+  List<std::array<std::size_t, D>> st{};  // per entry, its table's stride per axis (0: constant)
+  std::size_t nu = 0, cols = 0;
   R sign = R(-1);
 
-  const R* record(const std::size_t* idx) const {
+  std::size_t columns() const { return C ? C : cols; }
+  R entry(std::size_t e, const std::size_t* idx) const {
     std::size_t o = 0;
-    for (std::size_t k = 0; k < D; ++k) o += idx[k] * st[k];
-    return t + o;
+    for (std::size_t k = 0; k < D; ++k) o += idx[k] * st[e][k];
+    return tab[e][o];
   }
-  static R dot(const R* p, const R* c) {
-    R s = p[0] * c[0];
-    for (std::size_t k = 1; k < D; ++k) s += p[k] * c[k];
+  R dot(const R* p, std::size_t first, const std::size_t* idx) const {
+    R s = p[0] * entry(first, idx);
+    for (std::size_t k = 1; k < D; ++k) s += p[k] * entry(first + k, idx);
     return s;
   }
+  // Summed in the order of the built-ins' Hamiltonians (air3D's to the bit).
   R hamiltonian(const R*, const std::size_t* idx, const R* p) const {
-    const R* c = record(idx);
-    const R h = dot(p, c);
-    R u = R(0), d = R(0);
-    for (int j = 0; j < nu; ++j) u += std::abs(dot(p, c + D * (1 + j)));
-    for (int l = 0; l < nd; ++l) d += std::abs(dot(p, c + D * (1 + nu + l)));
-    return h + sign * (u - d);
+    R h = dot(p, 0, idx);
+    for (std::size_t j = 0; j < columns(); ++j)
+      h += (j < nu ? sign : -sign) * std::abs(dot(p, D * (1 + j), idx));
+    return h;
   }
   // The exact bound of |f_k| over the boxes: |a_k| + sum of the columns' |entries|.
   void alpha(const R*, const std::size_t* idx, R* a) const {
-    const R* c = record(idx);
-    for (std::size_t k = 0; k < D; ++k) a[k] = std::abs(c[k]);
-    for (int j = 0; j < nu + nd; ++j)
-      for (std::size_t k = 0; k < D; ++k) a[k] += std::abs(c[D * (1 + j) + k]);
+    for (std::size_t k = 0; k < D; ++k) a[k] = std::abs(entry(k, idx));
+    for (std::size_t j = 0; j < columns(); ++j)
+      for (std::size_t k = 0; k < D; ++k) a[k] += std::abs(entry(D * (1 + j) + k, idx));
   }
 };
 
@@ -65,16 +69,14 @@ struct CustomAffineKernel {
 // (s_c = sign for a control column, -sign for a disturbance's); a column whose p . col keeps one
 // sign on the box adds to the fixed part, one that can change sign adds |col_k| either way.
 template <class R, std::size_t D>
-struct CustomAffineCostateKernel : CustomAffineKernel<R, D> {
+struct CustomAffineCostateKernel : CustomAffineKernel<R, D, 0> {
   void alpha_range(const R*, const std::size_t* idx, const R* lo, const R* hi, R* a) const {
-    const R* c = this->record(idx);
-    std::array<R, D> fixed{}, free{};
-    for (std::size_t k = 0; k < D; ++k) fixed[k] = c[k];
-    const int cols = this->nu + this->nd;
-    for (int j = 0; j < cols; ++j) {
-      const R* col = c + D * (1 + j);
+    std::array<R, D> fixed{}, free{}, col{};
+    for (std::size_t k = 0; k < D; ++k) fixed[k] = this->entry(k, idx);
+    for (std::size_t j = 0; j < this->cols; ++j) {
       R qlo = R(0), qhi = R(0);
       for (std::size_t k = 0; k < D; ++k) {
+        col[k] = this->entry(D * (1 + j) + k, idx);
         qlo += col[k] >= 0 ? col[k] * lo[k] : col[k] * hi[k];
         qhi += col[k] >= 0 ? col[k] * hi[k] : col[k] * lo[k];
       }
@@ -142,17 +144,27 @@ struct CustomSampledKernel {
 template <class R, std::size_t D, class K>
 void fill_affine(const CustomTables& tb, K& k) {
   k.store = as_precision<R>(tb.values);
-  k.t = k.store->data();
-  for (std::size_t a = 0; a < D; ++a) k.st[a] = tb.layer_stride[a] * tb.width;
-  k.nu = static_cast<int>(tb.nu);
-  k.nd = static_cast<int>(tb.nd);
+  const std::size_t entries = tb.width;
+  if constexpr (requires { k.tab.resize(entries); }) {
+    k.tab.resize(entries);
+    k.st.resize(entries);
+  }
+  for (std::size_t e = 0; e < entries; ++e) {
+    k.tab[e] = k.store->data() + tb.entry_offset[e];
+    for (std::size_t a = 0; a < D; ++a) k.st[e][a] = tb.entry_stride[e * D + a];
+  }
+  k.nu = tb.nu;
+  k.cols = tb.nu + tb.nd;
   k.sign = static_cast<R>(tb.sign);
 }
 
-template <std::size_t D>
-struct CustomAffineAt {
-  template <class R>
-  using Kernel = CustomAffineKernel<R, D>;
+template <std::size_t C>
+struct CustomAffine {  // the family of C columns
+  template <std::size_t D>
+  struct At {
+    template <class R>
+    using Kernel = CustomAffineKernel<R, D, C>;
+  };
 };
 template <std::size_t D>
 struct CustomCostateAt {

@@ -14,7 +14,12 @@ LevelSetResult solve_custom(const std::shared_ptr<const CustomTables>& tables,
   if (tables->kind == CustomTables::Kind::kSampled)
     return solve_levelset(CustomAt<D, CustomSampledAt>{tables}, prob, opt);
   if (tables->costate) return solve_levelset(CustomAt<D, CustomCostateAt>{tables}, prob, opt);
-  return solve_levelset(CustomAt<D, CustomAffineAt>{tables}, prob, opt);
+  // One or two columns (a turn rate; a control and a disturbance) unrolled, others at run time.
+  switch (tables->nu + tables->nd) {
+    case 1: return solve_levelset(CustomAt<D, CustomAffine<1>::template At>{tables}, prob, opt);
+    case 2: return solve_levelset(CustomAt<D, CustomAffine<2>::template At>{tables}, prob, opt);
+    default: return solve_levelset(CustomAt<D, CustomAffine<0>::template At>{tables}, prob, opt);
+  }
 }
 
 template <std::size_t D>
@@ -25,7 +30,8 @@ LevelSetResult solve_custom_slab(const std::shared_ptr<const CustomTables>& tabl
     return solve_levelset_slab(CustomAt<D, CustomSampledAt>{tables}, prob, opt, comm, layout_out);
   if (tables->costate)
     return solve_levelset_slab(CustomAt<D, CustomCostateAt>{tables}, prob, opt, comm, layout_out);
-  return solve_levelset_slab(CustomAt<D, CustomAffineAt>{tables}, prob, opt, comm, layout_out);
+  return solve_levelset_slab(CustomAt<D, CustomAffine<0>::template At>{tables}, prob, opt, comm,
+                             layout_out);
 }
 
 }  // namespace hjtab::levelset::detail

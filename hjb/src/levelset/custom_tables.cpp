@@ -46,6 +46,42 @@ struct Evaluator {
   }
 };
 
+// Each entry of the affine record (a_k, the columns' k-th components) stored over the axes it
+// varies along only: air3D's 9 entries per node become tables of at most one axis each, which
+// stay in L1 instead of streaming 72 bytes a node. Equality is exact: an entry is collapsed on
+// an axis only where it is the same number all along it.
+void compress_entries(CustomTables& t, const std::vector<double>& vals, const Grid& g) {
+  const std::size_t D = t.dim, w = t.width;
+  t.entry_offset.assign(w, 0);
+  t.entry_stride.assign(w * D, 0);
+  auto pool = std::make_shared<std::vector<double>>();
+  for (std::size_t e = 0; e < w; ++e) {
+    std::vector<bool> dep(D, false);
+    for (std::size_t k = 0; k < D; ++k) {
+      if (!t.layer_stride[k]) continue;
+      const std::size_t ls = t.layer_stride[k], n = g.axis(k).n;
+      for (std::size_t L = 0; L < t.layers && !dep[k]; ++L) {
+        const std::size_t L0 = L - ((L / ls) % n) * ls;
+        dep[k] = vals[L * w + e] != vals[L0 * w + e];
+      }
+    }
+    std::size_t size = 1;
+    for (std::size_t k = D; k-- > 0;)
+      if (dep[k]) {
+        t.entry_stride[e * D + k] = size;
+        size *= g.axis(k).n;
+      }
+    t.entry_offset[e] = pool->size();
+    for (std::size_t i = 0; i < size; ++i) {
+      std::size_t L = 0;
+      for (std::size_t k = 0; k < D; ++k)
+        if (dep[k]) L += ((i / t.entry_stride[e * D + k]) % g.axis(k).n) * t.layer_stride[k];
+      pool->push_back(vals[L * w + e]);
+    }
+  }
+  t.values = std::move(pool);
+}
+
 }  // namespace
 
 void check_custom_tables_grid(const hjb::CompiledModel& m, const Grid& g) {
@@ -160,23 +196,47 @@ CustomTables build_custom_tables(const Custom& model, const Grid& g) {
   if (affine) {
     t.width = D * (1 + nu + nd);
     auto vals = std::make_shared<std::vector<double>>(t.layers * t.width);
-    std::vector<double> fu(nu * D), fd(nd * D), u(nu), d(nd);
+    std::vector<double> fu(nu * D), fd(nd * D), u(nu), d(nd), far(D);
+    // Column r_j B_j from the far step c + 2^64 r_j: (f(far) - a) / 2^64 rounds at an ulp of
+    // r_j B_j, where f(c + r_j) - a rounds at an ulp of a (air3D's column then holds y exactly,
+    // as the built-in's Hamiltonian does). The near step must agree, else f is not affine in it.
+    constexpr double kFar = 18446744073709551616.0;
+    auto column = [&](const double* a, const double* near, const double* fa, double* col,
+                      const std::string& what) -> std::string {
+      for (std::size_t k = 0; k < D; ++k) {
+        const double n = near[k] - a[k], c = (fa[k] - a[k]) / kFar;
+        if (!std::isfinite(fa[k])) {  // f overflows far out: the near column
+          for (std::size_t q = 0; q < D; ++q) col[q] = near[q] - a[q];
+          return {};
+        }
+        col[k] = c;
+        if (!(std::abs(n - c) <= 1e-9 * (std::abs(near[k]) + std::abs(a[k]) + std::abs(c))))
+          return "dynamics." + m.info.states[k].name + " is not affine in " + what;
+      }
+      return {};
+    };
     bool sum_of_terms = false;  // some f_k has a column and another nonzero term (kAuto)
     for (std::size_t L = 0; L < t.layers && t.why_sampled.empty(); ++L) {
       layer_point(L, x.data());
       double* rec = vals->data() + L * t.width;
       f(x.data(), cu.data(), d0, rec);
-      for (std::size_t j = 0; j < nu; ++j) {
+      for (std::size_t j = 0; j < nu && t.why_sampled.empty(); ++j) {
         u = cu;
         u[j] += ru[j];
         f(x.data(), u.data(), d0, fu.data() + j * D);
-        for (std::size_t k = 0; k < D; ++k) rec[D * (1 + j) + k] = fu[j * D + k] - rec[k];
+        u[j] = cu[j] + kFar * ru[j];
+        m.dynamics(x.data(), u.data(), d0, far.data());
+        t.why_sampled = column(rec, fu.data() + j * D, far.data(), rec + D * (1 + j),
+                               "control '" + m.info.controls[j].name + "'");
       }
-      for (std::size_t l = 0; l < nd; ++l) {
+      for (std::size_t l = 0; l < nd && t.why_sampled.empty(); ++l) {
         d = cd;
         d[l] += rd[l];
         f(x.data(), cu.data(), d.data(), fd.data() + l * D);
-        for (std::size_t k = 0; k < D; ++k) rec[D * (1 + nu + l) + k] = fd[l * D + k] - rec[k];
+        d[l] = cd[l] + kFar * rd[l];
+        m.dynamics(x.data(), cu.data(), d.data(), far.data());
+        t.why_sampled = column(rec, fd.data() + l * D, far.data(), rec + D * (1 + nu + l),
+                               "disturbance '" + m.info.disturbances[l].name + "'");
       }
       // Affine in u and in d separately still allows u_j d_l terms, which couple the min and
       // the max: f(u+, d+) - f(u+) - f(d+) + f must vanish (to 1e-10 of the values).
@@ -205,7 +265,7 @@ CustomTables build_custom_tables(const Custom& model, const Grid& g) {
     }
     if (t.why_sampled.empty()) {
       t.kind = CustomTables::Kind::kAffine;
-      t.values = std::move(vals);
+      compress_entries(t, *vals, g);
       t.costate = model.options.alpha == CustomAlpha::kCostate ||
                   (model.options.alpha == CustomAlpha::kAuto && sum_of_terms);
       return t;

@@ -22,10 +22,13 @@ struct CustomTables {
   // Layer of node idx: sum_k idx[k] * layer_stride[k] (0 on translation axes).
   std::vector<std::size_t> layer_stride;
   std::size_t layers = 0;
-  // Doubles per layer: affine a, then r_j B_j (control j), then r_l E_l (disturbance l), each
+  // Entries per layer: affine a, then r_j B_j (control j), then r_l E_l (disturbance l), each
   // dim long; sampled: f at sample (s, t), s < u_count outer, t < d_count inner, each dim long.
   std::size_t width = 0;
+  // Sampled: the records, layer by layer. Affine: every entry e over the axes it varies along
+  // only, at values[entry_offset[e] + sum_k idx[k] * entry_stride[e * dim + k]].
   std::shared_ptr<const std::vector<double>> values;
+  std::vector<std::size_t> entry_offset, entry_stride;
   // Sampled only: per layer the bound max over samples of |f_k| (dim each), the samples
   // (u_count x nu, d_count x nd), and what calling f needs.
   std::shared_ptr<const std::vector<double>> alpha;
