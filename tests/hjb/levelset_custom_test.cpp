@@ -8,6 +8,7 @@
 
 #include "../../hjb/src/levelset/build_entry.hpp"
 #include "hjtab/error.hpp"
+#include "hjtab/hjb/distributed/levelset_slab.hpp"
 #include "hjtab/hjb/levelset/custom_model.hpp"
 #include "hjtab/hjb/levelset/models.hpp"
 #include "hjtab/hjb/levelset/solver.hpp"
@@ -339,6 +340,28 @@ TEST_CASE("custom game x' = u + d: closed form, observed order, avoid mode",
   solve(121, ControlMode::kMin, a, b, true, &affine);
   solve(121, ControlMode::kMin, a, b, false, &sampled);
   CHECK(max_diff(sampled.values.back(), affine.values.back()) < 1e-12);
+  CHECK(sampled.summary.steps == affine.summary.steps);
+  // Over the memory bound the sampled Hamiltonian calls f (the same numbers, slower).
+  {
+    LevelSetProblem prob;
+    prob.grid = Grid({Axis{"x", -3, 3, 61, false, ""}, Axis{"y", -1, 1, 5, false, ""}});
+    std::vector<double> x(2);
+    for (std::size_t f = 0; f < prob.grid.size(); ++f) {
+      prob.grid.node_coordinates(f, x);
+      prob.target.push_back(std::abs(x[0]) - r);
+    }
+    LevelSetOptions opt;
+    opt.final_time = 0.3;
+    opt.threads = 1;
+    CustomLevelSetOptions co;
+    co.samples_per_axis = 3;
+    const LevelSetResult stored =
+        solve_levelset(make_custom(game_model(a, b, false), ControlMode::kMin, co), prob, opt);
+    co.table_memory_bytes = 0;
+    const LevelSetResult called =
+        solve_levelset(make_custom(game_model(a, b, false), ControlMode::kMin, co), prob, opt);
+    CHECK(max_diff(stored.values.back(), called.values.back()) == 0.0);
+  }
   // Avoid (the control maximises): with a > b it escapes, the tube stays the target; with the
   // disturbance stronger (b' = 1.6 > a) the target grows at b' - a as a reach set does at a - b.
   solve(121, ControlMode::kMax, a, b, true, &res);
@@ -355,6 +378,22 @@ TEST_CASE("custom game x' = u + d: closed form, observed order, avoid mode",
   CHECK(eb.zero < 1e-4);
   CHECK(eb.ttr < 1e-4);
   CHECK(res.summary.negative_nodes > target_nodes);
+}
+
+TEST_CASE("custom model through the slab engine (one rank)", "[hjb][levelset][custom]") {
+  LevelSetProblem prob = car_problem(15, 10);
+  LevelSetOptions opt;
+  opt.final_time = 0.5;
+  opt.dissipation = Dissipation::kLocal;
+  const Custom c = make_custom(unicycle_model(0.2, 1.0, 1.0), ControlMode::kMin);
+  const LevelSetResult a = solve_levelset(c, prob, opt);
+  hjb::SerialSlabComm comm;
+  hjb::SlabLayout layout;
+  const LevelSetResult b = solve_levelset_slab(c, prob, opt, comm, &layout);
+  CHECK(layout.halo == 3);
+  REQUIRE(b.values.size() == 1);
+  CHECK(max_diff(a.values.back(), b.values[0]) <= 1e-12);
+  CHECK(b.summary.model == "custom");
 }
 
 TEST_CASE("custom model refusals name the field", "[hjb][levelset][custom]") {
