@@ -148,6 +148,8 @@ Settings read_settings(const toml::table& root, const std::string& source, const
   f.finish();
 
   SolverOptions& o = s.options;
+  constexpr bool game = game_dim<M>() > 0;  // policy iteration is refused for games
+  if (game) o.scheme = Scheme::kValueIteration;
   if (const toml::table* t = top.table("solver_options")) {
     Fields sf(*t, "solver_options", source);
     // order = 2: value iteration with Heun feet and cfl 2 unless set (docs/spec.md).
@@ -159,7 +161,11 @@ Settings read_settings(const toml::table& root, const std::string& source, const
                            " states)",
               "1: order 2's 4^d-node stencils are for models of up to 4 states");
     o.scheme = static_cast<Scheme>(
-        sf.choice("scheme", {"value_iteration", "policy_iteration"}, order2 ? 0 : 1));
+        sf.choice("scheme", {"value_iteration", "policy_iteration"}, order2 || game ? 0 : 1));
+    if (game && o.scheme == Scheme::kPolicyIteration && p.kind != ProblemKind::kFiniteHorizon)
+      sf.fail("scheme", "\"policy_iteration\"",
+              "\"value_iteration\" for " + std::string(M::kName) +
+                  ", a game (its policy evaluation would be a max over disturbances)");
     o.gauss_seidel = sf.choice("sweeps", {"gauss_seidel", "jacobi"}, 0) == 0;
     o.foot = static_cast<FootScheme>(sf.choice("foot", {"euler", "heun"}, order2 ? 1 : 0));
     if (order2 && o.scheme == Scheme::kPolicyIteration)
@@ -179,6 +185,22 @@ Settings read_settings(const toml::table& root, const std::string& source, const
         if (!e.is_integer() || *e.value<std::int64_t>() < 1)
           sf.fail("controls", Fields::show(*n), "integers >= 1");
         o.control_samples.push_back(static_cast<std::size_t>(*e.value<std::int64_t>()));
+      }
+    }
+    if (const toml::node* n = sf.node("disturbance_samples")) {
+      constexpr std::size_t nd = game_dim<M>();
+      const toml::array* a = n->as_array();
+      if (nd == 0)
+        sf.fail("disturbance_samples", Fields::show(*n),
+                "nothing: model " + std::string(M::kName) + " has no disturbance");
+      if (!a || a->size() != nd)
+        sf.fail("disturbance_samples", Fields::show(*n),
+                "an array of " + std::to_string(nd) + " sample counts (" + std::string(M::kName) +
+                    ")");
+      for (const auto& e : *a) {
+        if (!e.is_integer() || *e.value<std::int64_t>() < 1)
+          sf.fail("disturbance_samples", Fields::show(*n), "integers >= 1");
+        o.disturbance_samples.push_back(static_cast<std::size_t>(*e.value<std::int64_t>()));
       }
     }
     o.tolerance = sf.number("tolerance", o.tolerance, 0.0, INFINITY, true);
@@ -357,6 +379,12 @@ std::string sl_metadata(const M& model, const Grid& grid, const Settings& s,
   };
   if (s.store == "time") meta["time_cap"] = s.time_cap;
   if (s.options.order != 1) meta["order"] = s.options.order;  // order-1 metadata unchanged
+  if (sum.disturbances > 0) {  // a game: the upper value over these disturbance samples
+    meta["disturbances"] = sum.disturbances;
+    std::vector<std::size_t> counts = s.options.disturbance_samples;
+    if (counts.empty()) counts.assign(game_dim<M>(), SolverOptions::kDefaultDisturbanceSamples);
+    meta["disturbance_samples"] = counts;
+  }
   return meta.dump();
 }
 

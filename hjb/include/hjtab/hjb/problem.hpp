@@ -63,6 +63,10 @@ struct SolverOptions {
   // (cubic_kernel.hpp, target_crossing.hpp); value iteration only (docs/spec.md).
   int order = 1;
   std::vector<std::size_t> control_samples;  // per control dimension; empty: 5 each
+  // Games (a model with kDisturbanceDim > 0): samples per disturbance dimension, ends included;
+  // empty: kDefaultDisturbanceSamples each. Refused for a model without disturbances.
+  std::vector<std::size_t> disturbance_samples;
+  static constexpr std::size_t kDefaultDisturbanceSamples = 3;  // both ends and the midpoint
   double tolerance = 1e-6;                   // sup-norm change that stops the iteration
   std::size_t max_iterations = 100000;
   std::size_t warm_sweeps = 10;              // value iterations before the first policy solve
@@ -83,8 +87,9 @@ struct SolveSummary {
   double wall_seconds = 0.0;
   double dt = 0.0;
   std::size_t controls = 0;
+  std::size_t disturbances = 0;       // disturbance samples of a game; 0 without disturbances
   std::size_t nodes = 0;
-  double node_control_updates = 0.0;  // dynamics + interpolation evaluations
+  double node_control_updates = 0.0;  // dynamics + interpolation evaluations (x disturbances)
 };
 
 // Called after each sweep with (sweep, sup-norm change); keeps the solver free of I/O.

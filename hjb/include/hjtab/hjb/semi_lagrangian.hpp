@@ -1,6 +1,8 @@
 // Semi-Lagrangian (Falcone-Ferretti) solver templated over the model: value iteration (in-place
 // Gauss-Seidel or Jacobi, OpenMP) and Howard policy iteration, Euler or Heun feet, multilinear;
 // or (SolverOptions::order = 2) limited cubic feet, Heun, exact target entry, value iteration.
+// A game (a model with disturbances) takes the upper value: min over controls, max over
+// disturbance samples, in every value-iteration scheme; policy iteration refuses it.
 #pragma once
 #include <omp.h>
 
@@ -46,6 +48,15 @@ std::vector<double> solve_semi_lagrangian(const M& model, const Grid& grid, cons
 
 namespace detail {
 
+// A model's disturbance dimension (model.hpp): kDisturbanceDim, 0 when absent (no game).
+template <class M>
+constexpr std::size_t game_dim() {
+  if constexpr (requires { M::kDisturbanceDim; })
+    return M::kDisturbanceDim;
+  else
+    return 0;
+}
+
 // No node is NaN: the value a "first NaN node" min-reduction starts from.
 inline constexpr std::size_t kNoNode = std::numeric_limits<std::size_t>::max();
 
@@ -68,6 +79,9 @@ class SlSolver {
   static constexpr std::size_t D = M::kStateDim;
   static constexpr std::size_t C = M::kControlDim;
   static constexpr std::size_t K = GridKernel<D>::kCorners;
+  // A game: the update is min over controls of max over disturbance samples (the upper value).
+  static constexpr std::size_t Dd = game_dim<M>();
+  static constexpr bool kGame = Dd > 0;
 
   SlSolver(const M& model, const Grid& grid, const Problem& p, const SolverOptions& o)
       : model_(model), grid_(grid), kernel_(grid), cubic_(grid), p_(p), o_(o), n_(grid.size()) {
@@ -85,6 +99,8 @@ class SlSolver {
       std::copy(s.begin(), s.end(), u.begin());
       controls_.push_back(u);
     }
+    sample_disturbances();
+    na_ = controls_.size() * nd_;
     h_ = o.dt;
     if (!(h_ > 0)) {
       double dmin = std::numeric_limits<double>::infinity();
@@ -103,6 +119,7 @@ class SlSolver {
   double dt() const { return h_; }
   std::size_t steps() const { return steps_; }
   std::size_t control_count() const { return controls_.size(); }
+  std::size_t disturbance_count() const { return kGame ? nd_ : 0; }
 
   std::vector<double> initial_values() const {
     std::vector<double> v(n_, 0.0);
@@ -136,7 +153,7 @@ class SlSolver {
       if (std::isnan(best)) first_nan = std::min(first_nan, i);
       change = std::max(change, step_change(best, vin[i]));
     }
-    updates_ += static_cast<double>(n_ - fixed_count_) * static_cast<double>(controls_.size());
+    updates_ += static_cast<double>(n_ - fixed_count_) * static_cast<double>(na_);
     if (first_nan != kNoNode) refuse_nan_sweep(grid_, count, first_nan);
     return change;
   }
@@ -192,13 +209,14 @@ class SlSolver {
         }
       }
     }
-    updates_ += static_cast<double>(n_ - fixed_count_) * static_cast<double>(controls_.size());
+    updates_ += static_cast<double>(n_ - fixed_count_) * static_cast<double>(na_);
     if (first_nan != kNoNode) refuse_nan_sweep(grid_, k + 1, first_nan);
     return change;
   }
 
   // Solves (I - beta P_pi) V = c_pi for `policy`; x is the guess and the result.
   std::string evaluate_policy(const std::vector<int>& policy, std::vector<double>& x) {
+    if constexpr (kGame) refuse_game_policy_iteration();  // the constructor refuses it first
     const std::size_t w = K + 1;
     std::vector<int> rows(n_ * w), cols(n_ * w);
     std::vector<double> vals(n_ * w, 0.0), rhs(n_);
@@ -278,6 +296,7 @@ class SlSolver {
   // where node i has a layer, the per-node foot and kernel otherwise.
   double update(std::size_t i, const double* v, int* arg) const {
     if (order2_) return update2(i, v, arg);
+    if constexpr (kGame) return update_game(i, v, arg);
     const double b = discount(i);
     const bool exit = p_.out_of_domain == OutOfDomain::kExitCost;
     const std::size_t nc = controls_.size();
@@ -327,6 +346,7 @@ class SlSolver {
   // The minimum of these fixed points is the fixed point of the minimum (increasing affine maps
   // with slopes < 1), so the discrete solution is unchanged and self-loops converge at once.
   double update_in_place(std::size_t i, const double* v) const {
+    if constexpr (kGame) return update_in_place_game(i, v);
     const double b = discount(i), a = node_cost(i), vi = v[i];
     const bool exit = p_.out_of_domain == OutOfDomain::kExitCost;
     const std::size_t nc = controls_.size();
@@ -397,6 +417,141 @@ class SlSolver {
     if (nan) return std::numeric_limits<double>::quiet_NaN();
     return std::min(std::min(m0, m1), std::min(m2, m3));
   }
+  // max_k q(k), NaN when any q(k) is NaN: a game's inner max over the disturbance samples.
+  template <class Q>
+  static double max_over(std::size_t nd, Q&& q) {
+    double m = -kInf;
+    bool nan = false;
+    for (std::size_t k = 0; k < nd; ++k) {
+      const double x = q(k);
+      nan |= std::isnan(x);
+      m = std::max(m, x);
+    }
+    return nan ? std::numeric_limits<double>::quiet_NaN() : m;
+  }
+
+  // A game's disturbance samples (as controls: ends included, so the box's vertices are among
+  // them); a model without disturbances refuses disturbance_samples. Policy iteration is refused
+  // for games: evaluating a control policy would be a max problem, not a linear solve.
+  void sample_disturbances() {
+    if constexpr (!kGame) {
+      if (!o_.disturbance_samples.empty())
+        throw Error(ErrorCode::kInvalidArgument,
+                    "disturbance_samples given for model " + std::string(M::kName) +
+                        ", which has no disturbance");
+    } else {
+      const auto lo = model_.disturbance_lower(), hi = model_.disturbance_upper();
+      std::vector<std::size_t> counts = o_.disturbance_samples;
+      if (counts.empty()) counts.assign(Dd, SolverOptions::kDefaultDisturbanceSamples);
+      if (counts.size() != Dd)
+        throw Error(ErrorCode::kInvalidArgument,
+                    "disturbance_samples has " + std::to_string(counts.size()) +
+                        " entries, expected " + std::to_string(Dd) + " for model " +
+                        std::string(M::kName));
+      for (std::size_t k = 0; k < Dd; ++k)
+        if (counts[k] == 0)
+          throw Error(ErrorCode::kInvalidArgument,
+                      "disturbance_samples[" + std::to_string(k) + "] is 0: expected >= 1");
+      for (auto& s : control_samples({lo.begin(), lo.end()}, {hi.begin(), hi.end()}, counts)) {
+        std::array<double, Dd> d{};
+        std::copy(s.begin(), s.end(), d.begin());
+        dist_.push_back(d);
+      }
+      nd_ = dist_.size();
+      if (p_.kind != ProblemKind::kFiniteHorizon && o_.scheme == Scheme::kPolicyIteration)
+        refuse_game_policy_iteration();
+    }
+  }
+  [[noreturn]] static void refuse_game_policy_iteration() {
+    throw Error(ErrorCode::kInvalidArgument,
+                "policy iteration: model " + std::string(M::kName) + " is a game (" +
+                    std::to_string(Dd) +
+                    " disturbances); evaluating a control policy against the worst disturbance "
+                    "is a max problem, not a linear solve; use scheme = value_iteration");
+  }
+
+  // A game's update (order 1): min_j [c(i, j) + beta(i) max_k I[v](y_ijk)] over the controls j
+  // and disturbances k (action j nd + k of the foot table), the argmin control in arg.
+  double update_game(std::size_t i, const double* v, int* arg) const {
+    const double b = discount(i);
+    const std::size_t nc = controls_.size(), nd = nd_;
+    const double* cc = step_control_cost_.data();
+    double best = kInf;
+    auto inner = [&](std::size_t j, auto&& val) {
+      const double q = cc[j] + b * max_over(nd, [&](std::size_t k) { return val(j * nd + k); });
+      if (q < best || std::isnan(q)) {  // a NaN control's value sticks
+        best = q;
+        if (arg) *arg = static_cast<int>(j);
+      }
+    };
+    const std::int32_t l = table_.enabled() ? table_.layer_of(i) : -1;
+    if (l >= 0) {
+      const detail::FootEntry<D>* e = table_.layer(l);
+      auto val = [&](std::size_t a) {
+        return e[a].exit ? p_.exit_cost : FootTable<D>::interpolate(v, i, e[a]);
+      };
+      for (std::size_t j = 0; j < nc; ++j) inner(j, val);
+    } else {
+      const bool exit = p_.out_of_domain == OutOfDomain::kExitCost;
+      const detail::FootEntry<D>* e = l < -1 ? table_.layer(FootTable<D>::edge_layer(l)) : nullptr;
+      typename FootTable<D>::Window win{};
+      if (e) win = table_.window(i);
+      const double* x = &coords_[i * D];
+      auto val = [&](std::size_t a) {
+        if (e && FootTable<D>::fits(e[a], win))
+          return e[a].exit ? p_.exit_cost : FootTable<D>::interpolate(v, i, e[a]);
+        double y[D], r;
+        action_foot(x, a, y);
+        if (!kernel_.interpolate(v, y, !exit, r)) r = p_.exit_cost;
+        return r;
+      };
+      for (std::size_t j = 0; j < nc; ++j) inner(j, val);
+    }
+    return node_cost(i) + best;
+  }
+
+  // A game's Gauss-Seidel update: min_j max_k of each (control, disturbance) equation solved for
+  // the node's own value; the max of increasing affine maps with slopes < 1 has the max of their
+  // fixed points as its fixed point (as the min has the min), so the discrete solution is that of
+  // update_game.
+  double update_in_place_game(std::size_t i, const double* v) const {
+    const double b = discount(i), c0 = node_cost(i), vi = v[i];
+    const bool exit = p_.out_of_domain == OutOfDomain::kExitCost;
+    const std::size_t nc = controls_.size(), nd = nd_;
+    const double* cc = step_control_cost_.data();
+    const std::int32_t l = table_.enabled() ? table_.layer_of(i) : -1;
+    const detail::FootEntry<D>* e = l >= 0   ? table_.layer(l)
+                                    : l < -1 ? table_.layer(FootTable<D>::edge_layer(l))
+                                             : nullptr;
+    typename FootTable<D>::Window win{};
+    if (l < -1) win = table_.window(i);
+    const double* x = &coords_[i * D];
+    auto solved = [&](std::size_t j, std::size_t a) {
+      if (e && (l >= 0 || FootTable<D>::fits(e[a], win))) {
+        const double val = e[a].exit ? p_.exit_cost : FootTable<D>::interpolate(v, i, e[a]);
+        const double num = c0 + cc[j] + b * (val - e[a].self * vi);
+        return b == beta0_ ? num * e[a].inv_den : num / (1.0 - b * e[a].self);
+      }
+      double y[D];
+      action_foot(x, a, y);
+      std::array<std::size_t, K> idx;
+      std::array<double, K> w;
+      double rest = p_.exit_cost, self = 0.0;
+      if (kernel_.corners(y, !exit, idx.data(), w.data())) {
+        rest = 0.0;
+        for (std::size_t c = 0; c < K; ++c) {
+          if (idx[c] == i)
+            self += w[c];
+          else
+            rest += w[c] * v[idx[c]];
+        }
+      }
+      return (c0 + cc[j] + b * rest) / (1.0 - b * self);
+    };
+    return min_over(nc, [&](std::size_t j) {
+      return max_over(nd, [&](std::size_t k) { return solved(j, j * nd + k); });
+    });
+  }
 
   void check_order() {
     if (o_.order != 1 && o_.order != 2)
@@ -423,13 +578,14 @@ class SlSolver {
     const double* x = &coords_[i * D];
     const std::size_t nc = controls_.size(), m = p_.target_center.size();
     double best = kInf;
-    const double* disp = disp_.empty() ? nullptr : &disp_[disp_layer(i) * nc * D];
-    for (std::size_t j = 0; j < nc; ++j) {
+    const double* disp = disp_.empty() ? nullptr : &disp_[disp_layer(i) * na_ * D];
+    // The value of control j's action a (a = j, or j nd + k in a game).
+    auto action_value = [&](std::size_t j, std::size_t a) {
       double y[D];
       if (disp)
-        for (std::size_t k = 0; k < D; ++k) y[k] = x[k] + disp[j * D + k];
+        for (std::size_t k = 0; k < D; ++k) y[k] = x[k] + disp[a * D + k];
       else
-        foot(x, controls_[j].data(), y);
+        action_foot(x, a, y);
       double q, val;
       if (min_time && target_distance(y) <= 0.0) {
         double pc[D], qc[D];
@@ -452,6 +608,14 @@ class SlSolver {
         if (!in) val = p_.exit_cost;
         q = 0.5 * h_ * (node_cost_[i] + cj) + b * (0.5 * h_ * (ly + cj) + val);
       }
+      return q;
+    };
+    for (std::size_t j = 0; j < nc; ++j) {
+      double q;
+      if constexpr (kGame)
+        q = max_over(nd_, [&](std::size_t k) { return action_value(j, j * nd_ + k); });
+      else
+        q = action_value(j, j);
       if (q < best || std::isnan(q)) {  // a NaN control's value sticks
         best = q;
         if (arg) *arg = static_cast<int>(j);
@@ -467,9 +631,9 @@ class SlSolver {
     constexpr auto free = translation_axes<M>();
     std::size_t layers = 1, nfree = 0;
     for (std::size_t k = 0; k < D; ++k) free[k] ? ++nfree : layers *= grid_.axis(k).n;
-    const double bytes = 8.0 * D * static_cast<double>(layers * controls_.size());
+    const double bytes = 8.0 * D * static_cast<double>(layers * na_);
     if (nfree == 0 || bytes > 64e6) return;
-    disp_.assign(layers * controls_.size() * D, 0.0);
+    disp_.assign(layers * na_ * D, 0.0);
     std::vector<unsigned char> done(layers, 0);
     double y[D];
     for (std::size_t i = 0; i < n_; ++i) {
@@ -477,9 +641,9 @@ class SlSolver {
       if (done[l]) continue;
       done[l] = 1;
       const double* x = &coords_[i * D];
-      for (std::size_t j = 0; j < controls_.size(); ++j) {
-        foot(x, controls_[j].data(), y);
-        for (std::size_t k = 0; k < D; ++k) disp_[(l * controls_.size() + j) * D + k] = y[k] - x[k];
+      for (std::size_t a = 0; a < na_; ++a) {
+        action_foot(x, a, y);
+        for (std::size_t k = 0; k < D; ++k) disp_[(l * na_ + a) * D + k] = y[k] - x[k];
       }
     }
   }
@@ -493,7 +657,8 @@ class SlSolver {
   }
 
   // Order 2, minimum time: each target node's Kruzkov value of T = -t, t its shortest time to
-  // leave the target backwards along a straight step of some control (0 where none leaves).
+  // leave the target backwards along a straight step of some control (0 where none leaves); in a
+  // game, min over controls of the max over disturbances (the value's structure).
   void precompute_ghosts() {
     ghost_.assign(n_, 0.0);
     const std::size_t m = std::min(p_.target_center.size(), D);
@@ -503,25 +668,49 @@ class SlSolver {
       double pc[D], qc[D], dz[D], t = kInf;
       for (std::size_t k = 0; k < m; ++k) pc[k] = wrapped(k, z[k] - p_.target_center[k]);
       for (const auto& u : controls_) {
-        model_.dynamics(z, u.data(), dz);
-        for (std::size_t k = 0; k < m; ++k) qc[k] = -h_ * dz[k];
-        const double s = ball_exit_steps(pc, qc, m, p_.target_radius);
+        double s = -kInf;
+        for (std::size_t d = 0; d < nd_; ++d) {
+          dynamics(z, u.data(), disturbance(d), dz);
+          for (std::size_t k = 0; k < m; ++k) qc[k] = -h_ * dz[k];
+          s = std::max(s, ball_exit_steps(pc, qc, m, p_.target_radius));
+        }
         if (std::isfinite(s)) t = std::min(t, s * h_);
       }
       if (std::isfinite(t)) ghost_[i] = 1.0 - std::exp(t);
     }
   }
 
-  void foot(const double* x, const double* u, double* y) const {
+  // f(x, u, d) of a game, f(x, u) otherwise (d unused).
+  void dynamics(const double* x, const double* u, const double* d, double* dx) const {
+    if constexpr (kGame)
+      model_.dynamics(x, u, d, dx);
+    else
+      model_.dynamics(x, u, dx);
+  }
+  const double* disturbance(std::size_t k) const {
+    if constexpr (kGame)
+      return dist_[k].data();
+    else
+      return nullptr;
+  }
+  // The foot of action a: control a (a game: control a / nd_ against disturbance a % nd_).
+  void action_foot(const double* x, std::size_t a, double* y) const {
+    if constexpr (kGame)
+      foot(x, controls_[a / nd_].data(), y, dist_[a % nd_].data());
+    else
+      foot(x, controls_[a].data(), y);
+  }
+
+  void foot(const double* x, const double* u, double* y, const double* d = nullptr) const {
     double k1[D];
-    model_.dynamics(x, u, k1);
+    dynamics(x, u, d, k1);
     if (o_.foot == FootScheme::kEuler) {
       for (std::size_t k = 0; k < D; ++k) y[k] = x[k] + h_ * k1[k];
       return;
     }
     double z[D], k2[D];
     for (std::size_t k = 0; k < D; ++k) z[k] = x[k] + h_ * k1[k];
-    model_.dynamics(z, u, k2);
+    dynamics(z, u, d, k2);
     for (std::size_t k = 0; k < D; ++k) y[k] = x[k] + 0.5 * h_ * (k1[k] + k2[k]);
   }
 
@@ -589,9 +778,8 @@ class SlSolver {
     if (order2_ && p_.kind == ProblemKind::kMinimumTime) precompute_ghosts();
     if (order2_) precompute_displacements();
     if (!order2_)  // the table holds multilinear weights, which order 2 does not use
-      table_.build(
-          grid_, translation_axes<M>(), controls_.size(), clamp(),
-          [&](const double* z, std::size_t j, double* y) { foot(z, controls_[j].data(), y); });
+      table_.build(grid_, translation_axes<M>(), na_, clamp(),
+                   [&](const double* z, std::size_t a, double* y) { action_foot(z, a, y); });
     beta0_ = p_.kind == ProblemKind::kMinimumTime ? std::exp(-h_) : discount(0);
     table_.set_discount(beta0_);
   }
@@ -604,6 +792,8 @@ class SlSolver {
   SolverOptions o_;
   std::size_t n_;
   std::vector<std::array<double, C>> controls_;
+  std::vector<std::array<double, Dd>> dist_;  // a game's disturbance samples
+  std::size_t nd_ = 1, na_ = 0;               // disturbances (1 without), actions nc x nd_
   double h_ = 0.0, beta_ = 1.0, beta0_ = 1.0;
   std::size_t steps_ = 0;
   std::vector<double> coords_, node_cost_, node_beta_, control_cost_, step_control_cost_, terminal_;
@@ -613,7 +803,7 @@ class SlSolver {
   double updates_ = 0.0;
   bool order2_ = false, has_penalty_ = false;
   std::vector<double> node_pen_, ghost_;  // order 2: penalty per node, target extension
-  std::vector<double> disp_;              // order 2: foot displacements per (layer, control)
+  std::vector<double> disp_;              // order 2: foot displacements per (layer, action)
 };
 
 }  // namespace detail
@@ -627,6 +817,7 @@ std::vector<double> solve_semi_lagrangian(const M& model, const Grid& grid, cons
   summary = SolveSummary{};
   summary.dt = s.dt();
   summary.controls = s.control_count();
+  summary.disturbances = s.disturbance_count();
   summary.nodes = s.size();
   std::vector<double> v = s.initial_values(), next(v.size());
   const bool gauss_seidel = options.gauss_seidel && s.gauss_seidel_ready();

@@ -316,6 +316,11 @@ std::vector<double> solve_semi_lagrangian_slab(const M& model, const Grid& grid,
                                                SlabComm& comm, SolveSummary& summary,
                                                SlabLayout* layout_out,
                                                const SolveObserver& observer) {
+  if constexpr (detail::game_dim<M>() > 0)  // its sweep has no inner max over disturbances
+    throw Error(ErrorCode::kInvalidArgument,
+                "--decompose: model " + std::string(M::kName) +
+                    " is a game (disturbances), which the slab solver does not solve; drop "
+                    "--decompose");
   if (options.order != 1)
     throw Error(ErrorCode::kInvalidArgument,
                 "--decompose: solver_options.order = 2 is not in the slab solver (multilinear "
