@@ -188,15 +188,15 @@ Settings read_settings(const toml::table& root, const std::string& source, const
       }
     }
     if (const toml::node* n = sf.node("disturbance_samples")) {
-      constexpr std::size_t nd = game_dim<M>();
+      constexpr std::size_t ndist = game_dim<M>();
       const toml::array* a = n->as_array();
-      if (nd == 0)
+      if (ndist == 0)
         sf.fail("disturbance_samples", Fields::show(*n),
                 "nothing: model " + std::string(M::kName) + " has no disturbance");
-      if (!a || a->size() != nd)
+      if (!a || a->size() != ndist)
         sf.fail("disturbance_samples", Fields::show(*n),
-                "an array of " + std::to_string(nd) + " sample counts (" + std::string(M::kName) +
-                    ")");
+                "an array of " + std::to_string(ndist) + " sample counts (" +
+                    std::string(M::kName) + ")");
       for (const auto& e : *a) {
         if (!e.is_integer() || *e.value<std::int64_t>() < 1)
           sf.fail("disturbance_samples", Fields::show(*n), "integers >= 1");

@@ -572,7 +572,9 @@ class SlSolver {
 
   // The order-2 update: min_j over the Heun foot y_j of the limited cubic value, the stage cost
   // by the trapezoid rule; a minimum-time foot inside the target costs its exact entry time.
-  double update2(std::size_t i, const double* v, int* arg) const {
+  // Kept out of update() and its per-action body inlined, as before games: update() stays small
+  // enough to inline into the order-1 sweeps.
+  [[gnu::noinline]] double update2(std::size_t i, const double* v, int* arg) const {
     const bool exit = p_.out_of_domain == OutOfDomain::kExitCost;
     const bool min_time = p_.kind == ProblemKind::kMinimumTime;
     const double* x = &coords_[i * D];
@@ -580,7 +582,7 @@ class SlSolver {
     double best = kInf;
     const double* disp = disp_.empty() ? nullptr : &disp_[disp_layer(i) * na_ * D];
     // The value of control j's action a (a = j, or j nd + k in a game).
-    auto action_value = [&](std::size_t j, std::size_t a) {
+    auto action_value = [&](std::size_t j, std::size_t a) __attribute__((always_inline)) {
       double y[D];
       if (disp)
         for (std::size_t k = 0; k < D; ++k) y[k] = x[k] + disp[a * D + k];
@@ -696,21 +698,34 @@ class SlSolver {
   // The foot of action a: control a (a game: control a / nd_ against disturbance a % nd_).
   void action_foot(const double* x, std::size_t a, double* y) const {
     if constexpr (kGame)
-      foot(x, controls_[a / nd_].data(), y, dist_[a % nd_].data());
+      game_foot(x, controls_[a / nd_].data(), dist_[a % nd_].data(), y);
     else
       foot(x, controls_[a].data(), y);
   }
 
-  void foot(const double* x, const double* u, double* y, const double* d = nullptr) const {
+  void foot(const double* x, const double* u, double* y) const {
     double k1[D];
-    dynamics(x, u, d, k1);
+    model_.dynamics(x, u, k1);
     if (o_.foot == FootScheme::kEuler) {
       for (std::size_t k = 0; k < D; ++k) y[k] = x[k] + h_ * k1[k];
       return;
     }
     double z[D], k2[D];
     for (std::size_t k = 0; k < D; ++k) z[k] = x[k] + h_ * k1[k];
-    dynamics(z, u, d, k2);
+    model_.dynamics(z, u, k2);
+    for (std::size_t k = 0; k < D; ++k) y[k] = x[k] + 0.5 * h_ * (k1[k] + k2[k]);
+  }
+  // foot() of a game: f(x, u, d) at both stages (a separate function, so foot() is unchanged).
+  void game_foot(const double* x, const double* u, const double* d, double* y) const {
+    double k1[D];
+    model_.dynamics(x, u, d, k1);
+    if (o_.foot == FootScheme::kEuler) {
+      for (std::size_t k = 0; k < D; ++k) y[k] = x[k] + h_ * k1[k];
+      return;
+    }
+    double z[D], k2[D];
+    for (std::size_t k = 0; k < D; ++k) z[k] = x[k] + h_ * k1[k];
+    model_.dynamics(z, u, d, k2);
     for (std::size_t k = 0; k < D; ++k) y[k] = x[k] + 0.5 * h_ * (k1[k] + k2[k]);
   }
 
