@@ -525,6 +525,14 @@ class SlSolver {
                                              : nullptr;
     typename FootTable<D>::Window win{};
     if (l < -1) win = table_.window(i);
+    if (l >= 0 && b == beta0_)  // interior nodes of the common discount: no fit test, no division
+      return min_over(nc, [&](std::size_t j) {
+        return max_over(nd, [&](std::size_t k) {
+          const detail::FootEntry<D>& f = e[j * nd + k];
+          const double val = f.exit ? p_.exit_cost : FootTable<D>::interpolate(v, i, f);
+          return (c0 + cc[j] + b * (val - f.self * vi)) * f.inv_den;
+        });
+      });
     const double* x = &coords_[i * D];
     auto solved = [&](std::size_t j, std::size_t a) {
       if (e && (l >= 0 || FootTable<D>::fits(e[a], win))) {
