@@ -79,6 +79,12 @@ struct Game : Additive<N> {
   std::array<double, N> disturbance_upper() const { return this->filled(this->b); }
 };
 
+// The same game declaring no translation axis: no foot table, every foot computed per node.
+template <std::size_t N>
+struct GameNoTable : Game<N> {
+  static constexpr std::array<bool, N> kTranslationAxes{};
+};
+
 // x' = u d, u and d in [-1, 1]: min_u max_d never reaches the target (d reverses any u), while
 // max_d min_u would (u follows d).
 struct Product {
@@ -102,7 +108,8 @@ struct Product {
   bool se2_invariant() const { return false; }
 };
 
-static_assert(Model<Game<1>> && Model<Game<2>> && Model<Plain<2>> && Model<Product>);
+static_assert(Model<Game<1>> && Model<Game<2>> && Model<Plain<2>> && Model<Product> &&
+              Model<GameNoTable<2>>);
 
 // kR puts no node of the test grids on the target's edge.
 constexpr double kA = 1.0, kB = 0.5, kR = 0.53, kHalf = 2.0;
@@ -290,6 +297,23 @@ TEST_CASE("game with b = 0 equals the model without disturbance in every scheme"
     CHECK(s.disturbances == 9);
     CHECK(s0.disturbances == 0);
     CHECK(s.node_control_updates == Approx(9.0 * s0.node_control_updates));
+  }
+}
+
+TEST_CASE("game: per-node feet give the foot table's (order 1) and displacements' (order 2)",
+          "[hjb][sl][game]") {
+  const Grid g = box(31, 2);
+  for (int order : {1, 2}) {
+    SolverOptions o = value_iteration(2, false);
+    o.order = order;
+    o.tolerance = 1e-9;
+    SolveSummary s, s0;
+    const auto v = solve_semi_lagrangian(Game<2>{{kA, kB}}, g, ball(2), o, s);
+    o.gauss_seidel = order == 1;  // order 1 falls back to Jacobi without the table
+    const auto w = solve_semi_lagrangian(GameNoTable<2>{{{kA, kB}}}, g, ball(2), o, s0);
+    INFO("order " << order << ": sweeps " << s.iterations << " / " << s0.iterations);
+    CHECK(s0.sweeps == "jacobi");
+    CHECK(max_difference(v, w) <= 1e-10);
   }
 }
 
