@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "hjtab/error.hpp"
+#include "hjtab/hjb/distributed/sl_slab.hpp"
 #include "hjtab/hjb/model.hpp"
 #include "hjtab/hjb/semi_lagrangian.hpp"
 #include "hjtab/hjb/spec.hpp"
@@ -391,6 +392,10 @@ TEST_CASE("game refusals: policy iteration, sample counts, disturbances on a pla
   o.disturbance_samples = {3, 3};
   CHECK_THROWS_WITH(solve_semi_lagrangian(Plain<2>{{kA, 0.0}}, g, ball(2), o, s),
                     "disturbance_samples given for model plain, which has no disturbance");
+  SerialSlabComm comm;  // --decompose: the slab solver has no inner max
+  o.gauss_seidel = false;
+  CHECK_THROWS_WITH(solve_semi_lagrangian_slab(Game<2>{{kA, kB}}, g, ball(2), o, comm, s),
+                    Contains("--decompose: model additive_game is a game"));
 }
 
 TEST_CASE("spec: solver_options.disturbance_samples for a model without disturbance",
@@ -407,7 +412,8 @@ target = { center = [0.0, 0.0], radius = 0.25 }
 controls = [2, 8]
 disturbance_samples = [3, 3]
 )";
-  CHECK_THROWS_WITH(plan_build(spec, "s.toml"),
-                    Contains("s.toml: field 'solver_options.disturbance_samples': found [ 3, 3 ]") &&
-                        Contains("model integrator2d has no disturbance"));
+  CHECK_THROWS_WITH(
+      plan_build(spec, "s.toml"),
+      Contains("s.toml: field 'solver_options.disturbance_samples': found [ 3, 3 ]") &&
+          Contains("expected nothing: model integrator2d has no disturbance"));
 }
