@@ -69,6 +69,10 @@ struct SolverOptions {
   // Minimum time [s]: the seconds bound is asked for nodes with T up to this (the spec passes its
   // time_cap); it is lowered to the largest T double precision resolves to `tolerance`.
   double tolerance_horizon = INFINITY;
+  // Games (a model with kDisturbanceDim > 0): samples per disturbance dimension, ends included;
+  // empty: kDefaultDisturbanceSamples each. Refused for a model without disturbances.
+  std::vector<std::size_t> disturbance_samples;
+  static constexpr std::size_t kDefaultDisturbanceSamples = 3;  // both ends and the midpoint
   std::size_t max_iterations = 100000;
   std::size_t warm_sweeps = 10;              // value iterations before the first policy solve
   LinearSolver linear_solver = LinearSolver::kAuto;
@@ -101,8 +105,9 @@ struct SolveSummary {
   double wall_seconds = 0.0;
   double dt = 0.0;
   std::size_t controls = 0;
+  std::size_t disturbances = 0;       // disturbance samples of a game; 0 without disturbances
   std::size_t nodes = 0;
-  double node_control_updates = 0.0;  // dynamics + interpolation evaluations
+  double node_control_updates = 0.0;  // dynamics + interpolation evaluations (x disturbances)
 };
 
 // A sweep as progress reports show it: the change, the error bound in the table's units, and
