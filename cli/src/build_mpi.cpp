@@ -12,12 +12,22 @@
 #include <mpi.h>
 
 #include "build_parts.hpp"
+#include "exit_codes.hpp"
 #include "hjtab/distributed/mpi.hpp"
 #include "hjtab/error.hpp"
 
 namespace hjtab::cli {
 
 namespace {
+
+// This rank alone cannot go on (call inside a catch block): one line, then every rank ends with
+// the exit code of the error's class.
+[[noreturn]] void abort_job(const distributed::Session& s) {
+  const Failure f = current_failure();
+  std::fprintf(stderr, "hjtab: %s: rank %d: %s\n", f.kind, s.rank(), f.message.c_str());
+  std::fflush(nullptr);
+  s.abort(f.code);
+}
 
 // Situations across ranks (rank 0 solves too): rank 0 keeps the checkpoints and streams the
 // table from them, one situation at a time.
@@ -64,9 +74,8 @@ void build_queue(const BuildArgs& a, const hjb::BuildPlan& plan, const distribut
   };
   try {
     distributed::run_situation_queue(s, pending, plan.grid, cb);
-  } catch (const std::exception& e) {  // a rank 0 disk error: the workers would wait forever
-    std::fprintf(stderr, "hjtab: error: rank %d: %s\n", s.rank(), e.what());
-    s.abort(1);
+  } catch (...) {  // a rank 0 disk error: the workers would wait forever
+    abort_job(s);
   }
   if (!root) return;
   if (!failures.empty()) {
@@ -111,13 +120,14 @@ bool build_mpi(const BuildArgs& a) {
                    "peak memory %.1f MB\n",
                    session.rank(), comm.exchanges(), comm.bytes_exchanged() / 1e6,
                    comm.seconds_exchanging(), MPI_Wtime() - t0, peak_resident_bytes() / 1e6);
+  } catch (const RankError&) {  // one rank's disk: the others cannot go on
+    abort_job(session);
   } catch (const Error&) {
     // hjtab::Error reaches every rank alike (plan, solver settings, rank 0's disk: build_decomposed
-    // shares that verdict), so all ranks finalise; rank 0 alone reports it.
+    // shares that verdict), so all ranks finalise; rank 0 alone reports it (main: its exit code).
     if (session.rank() == 0) throw;
-  } catch (const std::exception& e) {  // one rank only (out of memory): the others cannot go on
-    std::fprintf(stderr, "hjtab: error: rank %d: %s\n", session.rank(), e.what());
-    session.abort(1);
+  } catch (...) {  // one rank only (out of memory, a bug): the others cannot go on
+    abort_job(session);
   }
   return true;
 }

@@ -17,12 +17,12 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "exit_codes.hpp"
 #include "hjtab/error.hpp"
 #include "hjtab/formats/atomic_file.hpp"
 #include "hjtab/hjt_controller.h"
 #include "hjtab/hjtab.h"
 #include "hjtab/nan_aware.hpp"
-#include "hjtab/sim/simulate.hpp"
 
 namespace hjtab::cli {
 namespace {
@@ -39,7 +39,7 @@ std::string quote(const std::string& s) { return "'" + s + "'"; }
 
 // Runs this executable with `args`; its output goes to `log` and, on failure, into the error.
 // `allowed`: another exit status that is not a failure here (a simulate's failed mission, which
-// the summary reports vehicle by vehicle).
+// the summary reports vehicle by vehicle). A failed run ends the demo with the run's own code.
 std::string self_run(const std::string& args, const fs::path& log, int allowed = 0) {
   char exe[4096];
   const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
@@ -51,7 +51,8 @@ std::string self_run(const std::string& args, const fs::path& log, int allowed =
   std::stringstream s;
   s << in.rdbuf();
   if (rc != 0 && !(WIFEXITED(rc) && WEXITSTATUS(rc) == allowed))
-    throw Error(ErrorCode::kNumerical, "demo: `hjtab " + args + "` failed:\n" + s.str());
+    throw ExitStatus{WIFEXITED(rc) ? WEXITSTATUS(rc) : kExitInternal,
+                     "error: demo: `hjtab " + args + "` failed:\n" + s.str()};
   return s.str();
 }
 
@@ -167,7 +168,7 @@ void run_demo(const DemoArgs& a) {
   for (const auto& r : runs) {
     self_run("simulate " + quote((ex / r.file).string()) + " -o " + quote((out / r.name).string()) +
                  " --tables " + quote((out / "tables").string()) + " -q",
-             out / (std::string(r.name) + ".log"), sim::kExitMissionFailed);
+             out / (std::string(r.name) + ".log"), kExitGoalNotMet);
     std::ifstream in(out / r.name / "summary.json");
     sums.push_back(nlohmann::json::parse(in));
   }
@@ -204,8 +205,7 @@ void run_demo(const DemoArgs& a) {
     if (s["collision"].get<bool>()) ok = false;
   }
   std::printf("demo %s in %.1f s; outputs in %s\n", ok ? "passed" : "FAILED", since(), out.c_str());
-  if (!ok)
-    throw Error(ErrorCode::kNumerical, "demo: a vehicle missed its goal or collided (see above)");
+  if (!ok) throw ExitStatus{kExitGoalNotMet, "demo: a vehicle missed its goal or collided (see above)"};
 }
 
 void register_demo(CLI::App& app, Action& action) {

@@ -1,12 +1,12 @@
 // `hjtab simulate SCENARIO.toml -o DIR`: solves the scenario's table (cached in DIR or --tables),
 // flies the closed loop and writes trajectory.csv, events.csv, obstacles.csv, summary.json,
-// plot.png. Exit status: 0 every mission accomplished, 5 (sim::kExitMissionFailed) a vehicle
-// collided or missed its goal (outputs still written), 1 an error.
+// plot.png. Exit status: 0 every mission accomplished, 5 (kExitGoalNotMet) a vehicle collided or
+// missed its goal (outputs still written), an error its class's code (exit_codes.hpp).
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
 
 #include "commands.hpp"
+#include "exit_codes.hpp"
 #include "hjtab/error.hpp"
 #include "hjtab/formats/atomic_file.hpp"
 #include "hjtab/sim/simulate.hpp"
@@ -67,9 +67,8 @@ void run_simulate(const SimulateArgs& a) {
                      ? "a goal missed and a collision"
                  : r.all_reached() ? "a collision"
                                    : "a goal missed",
-                 sim::kExitMissionFailed);
-    std::fflush(nullptr);
-    std::exit(sim::kExitMissionFailed);  // not an error: main's catch would make it 1
+                 kExitGoalNotMet);
+    throw ExitStatus{kExitGoalNotMet, ""};  // a result, not an error: the line above says why
   }
 }
 
@@ -77,8 +76,9 @@ void register_simulate(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand("simulate", "Fly a closed-loop scenario (docs/simulation.md)");
   cmd->footer(
       "Exit status: 0 when every vehicle reached its goal without a collision; 5 when a vehicle\n"
-      "collided or missed its goal (the outputs and summary.json are still written); 1 on an\n"
-      "error (a bad scenario field, a --table that does not fit the scenario, I/O).");
+      "collided or missed its goal (the outputs and summary.json are still written); on an\n"
+      "error the code of its class (hjtab --help): 3 a bad scenario field or a --table that\n"
+      "does not fit the scenario, 4 I/O.");
   auto a = std::make_shared<SimulateArgs>();
   cmd->add_option("SCENARIO", a->scenario, "a scenario .toml (examples/fig5_obstacles.toml)")
       ->required();

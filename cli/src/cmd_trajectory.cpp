@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "exit_codes.hpp"
 #include "hjtab/error.hpp"
 #include "hjtab/formats/atomic_file.hpp"
 #include "query_table.hpp"
@@ -255,7 +256,7 @@ void run_trajectory(const TrajectoryArgs& a) {
     }
     run_plot(plot, data);
   }
-  if (reached_at < 0) throw ExitStatus{2, "trajectory: " + std::string(line) + "; " + wrote};
+  if (reached_at < 0) throw ExitStatus{kExitGoalNotMet, "trajectory: " + std::string(line) + "; " + wrote};
   std::fprintf(stderr, "hjtab: trajectory: %s; %s\n", line, wrote.c_str());
 }
 
@@ -272,7 +273,8 @@ void register_trajectory(CLI::App& app, Action& action) {
                   "several");
   cmd->add_option("--dt", a->dt, "step [s] (default: half a cell at the start's speed)");
   cmd->add_option("--t-max", a->t_max,
-                  "time limit [s] (default: twice the table's time to reach at x0, + 10 steps)");
+                  "time limit [s] (default: twice the table's time to reach at x0, + 10 steps); "
+                  "stopping there before the target exits 5, the CSV written");
   cmd->add_option("-o,--output", a->out, "CSV of t, state, value, controls per step")->required();
   cmd->add_option("--plot", a->plot, "SVG plot (default: the CSV path with .svg)");
   cmd->add_flag("--no-plot", a->no_plot, "write the CSV only (no python needed)");

@@ -18,8 +18,9 @@ struct CommandRegistrar {
 };
 void register_all(CLI::App& app, Action& action);
 
-// Thrown by a subcommand that ends with a status other than 0 or 1 and a message (not an error:
-// e.g. `trajectory` stopping at its time limit); main prints "hjtab: MESSAGE" and returns code.
+// Thrown by a subcommand that ends with a result other than success, not an error (e.g.
+// `trajectory` stopping at its time limit: kExitGoalNotMet of exit_codes.hpp); main prints
+// "hjtab: MESSAGE" (nothing when empty: the command has said why) and returns code.
 struct ExitStatus {
   int code;
   std::string message;

@@ -1,9 +1,9 @@
-// hjtab: the command-line front end. One clear line and a non-zero exit on any error.
+// hjtab: the command-line front end. One clear line and an exit code by class on any error.
 #include <cstdio>
 #include <exception>
 
 #include "commands.hpp"
-#include "hjtab/error.hpp"
+#include "exit_codes.hpp"
 #include "hjtab/version.hpp"
 
 #include <map>
@@ -31,24 +31,32 @@ int main(int argc, char** argv) {
   CLI::App app{"hjtab: value-function tables for attainable-set MPC (build, compress, convert, query)"};
   app.set_version_flag("--version", std::string("hjtab ") + hjtab::kVersion);
   app.require_subcommand(1);
+  app.footer(hjtab::cli::kExitCodesHelp);
+  // A parse error is one line too, and exit 2 (CLI11's own codes are 100 and up).
+  app.failure_message([](const CLI::App* top, const CLI::Error& e) {
+    std::string help = "hjtab";  // the subcommand typed, for its own --help
+    for (const CLI::App* s = top; s && !s->get_subcommands().empty();
+         s = s->get_subcommands().front())
+      help += " " + s->get_subcommands().front()->get_name();
+    return std::string("hjtab: usage: ") + e.what() + " (" + help + " --help)\n";
+  });
   hjtab::cli::Action action;
   hjtab::cli::register_all(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    const int code = app.exit(e);  // prints help, the version or the usage line
+    return code == 0 ? hjtab::cli::kExitOk : hjtab::cli::kExitUsage;
   }
   try {
     if (action) action();
   } catch (const hjtab::cli::ExitStatus& e) {
-    std::fprintf(stderr, "hjtab: %s\n", e.message.c_str());
+    if (!e.message.empty()) std::fprintf(stderr, "hjtab: %s\n", e.message.c_str());
     return e.code;
-  } catch (const hjtab::Error& e) {
-    std::fprintf(stderr, "hjtab: error: %s\n", e.what());
-    return 1;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "hjtab: error: %s\n", e.what());
-    return 1;
+  } catch (...) {
+    const hjtab::cli::Failure f = hjtab::cli::current_failure();
+    std::fprintf(stderr, "hjtab: %s: %s\n", f.kind, f.message.c_str());
+    return f.code;
   }
-  return 0;
+  return hjtab::cli::kExitOk;
 }

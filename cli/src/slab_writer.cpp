@@ -94,12 +94,13 @@ void write_slab_container(hjb::SlabComm& comm, const SlabFileOpener& open, const
     out.clear();
     source.clear();
     // One rank's failure here (a checkpoint it cannot read) must end the job, not leave the
-    // others in the next collective: std::runtime_error, which build_mpi turns into MPI_Abort.
+    // others in the next collective: a RankError of the same class, which build_mpi turns into
+    // MPI_Abort with that class's exit code (anything else aborts there too, as internal).
     try {
       fill(j, out, source);
-    } catch (const std::exception& error) {
-      throw std::runtime_error(path.string() + ": rank " + std::to_string(comm.rank()) + ": " +
-                               error.what());
+    } catch (const Error& error) {
+      throw RankError(error.code(), path.string() + ": rank " + std::to_string(comm.rank()) +
+                                        ": " + error.what());
     }
     if (out.size() != count * size)
       throw std::runtime_error("slab writer: a slab of " + std::to_string(out.size()) +

@@ -5,10 +5,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <random>
-#include <stdexcept>
 #include <unistd.h>
 
 #include "hjtab/distributed/mpi.hpp"
+#include "hjtab/error.hpp"
 
 namespace hjtab::distributed {
 namespace {
@@ -70,7 +70,7 @@ class MpiSlabFile final : public hjb::SlabFile {
     int ok = 1;
     if (rank_ == 0) ok = std::rename(temp_.c_str(), target_.c_str()) == 0;
     MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD);
-    if (!ok) throw std::runtime_error(target_ + ": cannot rename " + temp_ + " onto it");
+    if (!ok) throw RankError(ErrorCode::kIo, target_ + ": cannot rename " + temp_ + " onto it");
     committed_ = true;
   }
 
@@ -80,8 +80,9 @@ class MpiSlabFile final : public hjb::SlabFile {
     char text[MPI_MAX_ERROR_STRING];
     int len = 0;
     MPI_Error_string(rc, text, &len);
-    throw std::runtime_error(target_ + ": rank " + std::to_string(rank_) + ": " + what + " (" +
-                             temp_ + "): " + std::string(text, static_cast<std::size_t>(len)));
+    throw RankError(ErrorCode::kIo, target_ + ": rank " + std::to_string(rank_) + ": " + what +
+                                        " (" + temp_ + "): " +
+                                        std::string(text, static_cast<std::size_t>(len)));
   }
 
   std::string target_, temp_;

@@ -1,4 +1,5 @@
-// hjtab::Error: the one exception type of the offline code; the CLI turns it into one line and exit 1.
+// hjtab::Error: the one exception type of the offline code; the CLI turns it into one line and the
+// exit code of its class (cli/src/exit_codes.hpp).
 // Messages name the file, the field, the value found and what was expected.
 #pragma once
 #include <stdexcept>
@@ -22,6 +23,14 @@ class Error : public std::runtime_error {
 
  private:
   ErrorCode code_;
+};
+
+// An Error that one MPI rank meets alone (its disk, a checkpoint it cannot read): the job must
+// abort, not leave the other ranks waiting in the next collective; `hjtab build` under mpirun
+// aborts with the code of its class. Outside MPI it is an Error like any other.
+class RankError : public Error {
+ public:
+  using Error::Error;
 };
 
 }  // namespace hjtab

@@ -61,7 +61,7 @@ class MpiSlabComm final : public hjb::SlabComm {
 
 // A SlabFile over MPI-IO on MPI_COMM_WORLD (collective open of `target`.tmp<pid>-<tag>, writes
 // with MPI_File_write_at_all, sync and close, rank 0 renames). A failed call throws
-// std::runtime_error, not hjtab::Error: one rank's disk error must end the job, not hang it.
+// hjtab::RankError (kIo), not a plain Error: one rank's disk error must end the job, not hang it.
 // Without commit() the temporary is deleted and the target is untouched.
 std::unique_ptr<hjb::SlabFile> open_slab_file(const std::string& target);
 

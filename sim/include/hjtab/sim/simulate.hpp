@@ -13,10 +13,6 @@
 
 namespace hjtab::sim {
 
-// `hjtab simulate`'s exit status when the flight ran but a vehicle collided or missed its goal
-// (the outputs are written); 1 stays for errors (bad scenario, table that does not fit, I/O).
-inline constexpr int kExitMissionFailed = 5;
-
 struct Sample {
   double t;
   std::uint32_t vehicle;
