@@ -205,7 +205,8 @@ void run_demo(const DemoArgs& a) {
     if (s["collision"].get<bool>()) ok = false;
   }
   std::printf("demo %s in %.1f s; outputs in %s\n", ok ? "passed" : "FAILED", since(), out.c_str());
-  if (!ok) throw ExitStatus{kExitGoalNotMet, "demo: a vehicle missed its goal or collided (see above)"};
+  if (!ok)
+    throw ExitStatus{kExitGoalNotMet, "demo: a vehicle missed its goal or collided (see above)"};
 }
 
 void register_demo(CLI::App& app, Action& action) {

@@ -10,12 +10,12 @@ namespace hjtab::cli {
 
 enum ExitCode : int {
   kExitOk = 0,
-  kExitUsage = 2,         // the command line does not parse (CLI11): unknown flag, missing argument
-  kExitBadInput = 3,      // a value, spec, scenario or file refused: fields, layout, checksum, limits
+  kExitUsage = 2,         // the command line does not parse (CLI11): unknown flag, no argument
+  kExitBadInput = 3,      // a value, spec, scenario or file refused: field, layout, checksum, limit
   kExitIo = 4,            // a file that cannot be opened, read, written or renamed (disk full)
   kExitGoalNotMet = 5,    // the job ran and wrote its outputs, but missed its goal
   kExitNumerical = 6,     // a solve, a NaN or an error bound that failed: nothing written
-  kExitInternal = 70,     // a bug: an exception that is not one of hjtab's classes (sysexits' EX_SOFTWARE)
+  kExitInternal = 70,     // a bug: an exception not of hjtab's classes (sysexits' EX_SOFTWARE)
   kExitOutOfMemory = 71,  // std::bad_alloc (sysexits' EX_OSERR)
 };
 

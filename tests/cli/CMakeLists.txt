@@ -11,3 +11,6 @@ endforeach()
 # registered here, labelled no-sanitize: the browser is not instrumented and only slows ASan runs.
 add_test(NAME report_html_in_chromium COMMAND test_cli "[browser]")
 set_tests_properties(report_html_in_chromium PROPERTIES LABELS no-sanitize TIMEOUT 600)
+# exit_codes_test.cpp also checks the CLI's mapping of exceptions itself (cli/src/exit_codes.cpp).
+target_sources(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/cli/src/exit_codes.cpp)
+target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/cli/src)

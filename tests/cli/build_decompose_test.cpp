@@ -50,6 +50,6 @@ tolerance = 1e-9
   CHECK(y.table(0)(std::vector<double>{0.0, 0.0}) > 0.3);
   r = run_command(cli() + " build " + spec + " -o " + b + " --decompose --set "
                   "solver_options.scheme=policy_iteration");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("policy iteration"));
 }

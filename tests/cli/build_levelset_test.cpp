@@ -142,7 +142,7 @@ values = [0.5, 1.0]
   // --decompose stores the final time only: several output times are refused by name.
   r = test::run_command(test::cli() + " build -q --decompose " + spec + " -o " +
                         (dir / "dec.hjt").string());
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("levelset.output_times': --decompose stores the final time only"));
   r = test::run_command(test::cli() + " build -q --resume " + spec + " -o " + out);
   INFO(r.out);
@@ -157,6 +157,6 @@ TEST_CASE("build: a level-set spec without a [levelset] table is refused by name
   const auto spec = (dir / "s.toml").string();
   std::ofstream(spec) << "solver = \"levelset\"\n[grid]\naxes = [{ name = \"x\", lo = 0.0, hi = 1.0, n = 11 }]\n";
   const auto r = test::run_command(test::cli() + " build " + spec + " -o " + (dir / "o.hjt").string());
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("levelset"));
 }

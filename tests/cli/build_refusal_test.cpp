@@ -1,5 +1,5 @@
 // `hjtab build` refuses bad specs and oversized builds before any solve (issue 23: F4, F6, F9,
-// F11): one line naming the file, field and value, a non-zero exit within seconds, no output.
+// F11): one line naming the file, field and value, exit 3 (bad input) within seconds, no output.
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <filesystem>
@@ -63,7 +63,7 @@ TEST_CASE("build refuses a solve larger than --max-memory before allocating",
           "[cli][build_refusal]") {
   TempDir dir;
   const Refusal f = build(dir, spec(kHuge), "--max-memory 16G");
-  CHECK(f.r.exit_code != 0);
+  CHECK(f.r.exit_code == 3);
   CHECK_THAT(f.r.out, Catch::StartsWith("hjtab: error: ") &&
                           Catch::Contains("s.toml: situation 1 of 1: the solve needs about ") &&
                           Catch::Contains("(grid 1e+12 nodes x ") &&
@@ -74,13 +74,13 @@ TEST_CASE("build refuses a solve larger than --max-memory before allocating",
   CHECK(f.seconds < 10);
   // The default limit is the machine's physical memory, far below 1e12 nodes' needs.
   const Refusal d = build(dir, spec(kHuge));
-  CHECK(d.r.exit_code != 0);
+  CHECK(d.r.exit_code == 3);
   CHECK_THAT(d.r.out, Catch::Contains("more than --max-memory "));
   CHECK(!d.output_exists);
   // 1e9 x 1e9 control samples.
   const Refusal c =
       build(dir, spec(kSmall), "--set 'solver_options.controls=[1000000000, 1000000000]'");
-  CHECK(c.r.exit_code != 0);
+  CHECK(c.r.exit_code == 3);
   CHECK_THAT(c.r.out, Catch::Contains("1e+18 controls x ") && !Catch::Contains("bad_alloc"));
   CHECK(!c.output_exists);
 }
@@ -88,7 +88,7 @@ TEST_CASE("build refuses a solve larger than --max-memory before allocating",
 TEST_CASE("build refuses a malformed --max-memory", "[cli][build_refusal]") {
   TempDir dir;
   const Refusal f = build(dir, spec(kSmall), "--max-memory 12Q");
-  CHECK(f.r.exit_code != 0);
+  CHECK(f.r.exit_code == 3);
   CHECK_THAT(f.r.out, Catch::Contains("hjtab: error: --max-memory '12Q': expected a size such as "
                                       "4G, 512M or 1000000 (bytes)"));
   CHECK(!f.output_exists);
@@ -98,7 +98,7 @@ TEST_CASE("build refuses nan, degenerate spacing and bad sweeps before solving",
           "[cli][build_refusal]") {
   TempDir dir;
   const Refusal nan = build(dir, spec(kSmall), "--set 'problem.target.center=[nan, 0.0]'");
-  CHECK(nan.r.exit_code != 0);
+  CHECK(nan.r.exit_code == 3);
   CHECK(nan.r.out == "hjtab: error: " + (dir / "s.toml").string() +
                          ": field 'problem.target.center[0]': found nan, expected a finite "
                          "number\n");
@@ -106,7 +106,7 @@ TEST_CASE("build refuses nan, degenerate spacing and bad sweeps before solving",
 
   const Refusal inf = build(dir, spec(R"({ name = "x", lo = -1e308, hi = 1e308, n = 11 }, )"
                                       R"({ name = "y", lo = -1.0, hi = 1.0, n = 11 })"));
-  CHECK(inf.r.exit_code != 0);
+  CHECK(inf.r.exit_code == 3);
   CHECK_THAT(inf.r.out, Catch::Contains("field 'grid.axes[0]': axis 'x': spacing") &&
                             Catch::Contains("is infinite"));
   CHECK(!inf.output_exists);
@@ -115,14 +115,14 @@ TEST_CASE("build refuses nan, degenerate spacing and bad sweeps before solving",
       build(dir, spec(kSmall,
                       "[[sweep]]\nkey = \"model.vmax\"\nvalues = [1.0, 2.0]\n"
                       "[[sweep]]\nkey = \"model.vmax\"\nname = \"v2\"\nvalues = [3.0]\n"));
-  CHECK(twice.r.exit_code != 0);
+  CHECK(twice.r.exit_code == 3);
   CHECK_THAT(twice.r.out, Catch::Contains("field 'sweep[1].key': found \"model.vmax\", expected "
                                           "a key no other sweep has"));
   CHECK(!twice.output_exists);
 
   const Refusal grid =
       build(dir, spec(kSmall, "[[sweep]]\nkey = \"grid.axes[0].n\"\nvalues = [11, 2.5]\n"));
-  CHECK(grid.r.exit_code != 0);
+  CHECK(grid.r.exit_code == 3);
   CHECK_THAT(grid.r.out, Catch::Contains("field 'sweep[0].key': found \"grid.axes[0].n\""));
   CHECK(!grid.output_exists);
 
@@ -141,7 +141,7 @@ TEST_CASE("build refuses nan, degenerate spacing and bad sweeps before solving",
                     "\n[[sweep]]\nkey = \"problem.time_cap\"\nvalues = " + values(49477) +
                     "\n[[sweep]]\nkey = \"solver_options.tolerance\"\nvalues = " + values(384773) +
                     "\n"));
-  CHECK(many.r.exit_code != 0);
+  CHECK(many.r.exit_code == 3);
   CHECK_THAT(many.r.out, Catch::Contains("field 'sweep[2].values': found 8681 values after "
                                          "111620 situations"));
   CHECK(!many.output_exists);

@@ -141,7 +141,7 @@ TEST_CASE("build: bad specs name the field, the value and what is allowed", "[cl
     const auto spec = write_spec(dir, text);
     const auto r = run_command(cli() + " build " + spec + " -o " + out + extra);
     INFO(r.out);
-    CHECK(r.exit_code == 1);
+    CHECK(r.exit_code == 3);
     CHECK_THAT(r.out, Catch::Contains(msg));
     CHECK(std::count(r.out.begin(), r.out.end(), '\n') == 1);
   };

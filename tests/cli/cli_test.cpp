@@ -70,7 +70,7 @@ TEST_CASE("errors are one clear line and a non-zero exit", "[cli]") {
   REQUIRE(run_command(cli() + " sample -o " + file).exit_code == 0);
 
   auto r = run_command(cli() + " info " + (dir / "missing.hjt").string());
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 4);
   CHECK(line_count(r.out) == 1);
   CHECK_THAT(r.out, Catch::StartsWith("hjtab: error: ") && Catch::Contains("missing.hjt"));
 
@@ -78,25 +78,25 @@ TEST_CASE("errors are one clear line and a non-zero exit", "[cli]") {
   bytes[bytes.size() / 2] ^= 0xFF;  // inside a VALUES payload
   write_bytes(dir / "bad.hjt", bytes);
   r = run_command(cli() + " info " + (dir / "bad.hjt").string());
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK(line_count(r.out) == 1);
   CHECK_THAT(r.out, Catch::Contains("checksum"));
 
   std::ofstream(dir / "p.csv") << "1,2\n1,2,3\n";
   r = run_command(cli() + " query " + file + " --points " + (dir / "p.csv").string() + " --situation 0");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("p.csv:2") && Catch::Contains("3 columns"));
 
   std::ofstream(dir / "q.csv") << "1,abc\n";
   r = run_command(cli() + " query " + file + " --points " + (dir / "q.csv").string() + " --situation 0");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
 
   r = run_command(cli() + " query " + file + " --points " + (dir / "p.csv").string() + " --situation 9");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("--situation 9"));
 
   r = run_command(cli() + " frobnicate");
-  CHECK(r.exit_code != 0);
+  CHECK(r.exit_code == 2);
 }
 
 TEST_CASE("--help and --version", "[cli]") {

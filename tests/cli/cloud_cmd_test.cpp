@@ -1,5 +1,5 @@
 // `hjtab cloud`: adds a CLOUD section the runtime controller accepts, keeps the values; errors are
-// one line and exit 1.
+// one line and exit 3 (bad input).
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
@@ -41,10 +41,10 @@ TEST_CASE("hjtab cloud adds a cloud the controller flies", "[cli][cloud]") {
   CHECK(v_in == v_out);
   hjt_controller_destroy(ctrl);
   r = run_command(cli() + " cloud " + t + " -o " + c + " --model nope --horizon 0.2 --levels 2,9");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK(r.out.find("unknown model 'nope'") != std::string::npos);
   r = run_command(cli() + " cloud " + t + " -o " + c + " --model unicycle --horizon 0.2 --levels 2");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK(r.out.find("levels has 1 entries, expected one per control (2)") != std::string::npos);
 }
 
@@ -88,7 +88,7 @@ controls = [2, 16]
   }
   hjt_controller_destroy(ctrl);
   r = run_command(cli() + " cloud " + t + " -o " + c + " --model unicycle --horizon 0.2 --levels 2,9");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK(r.out.find("model 'unicycle' but " + t + " was built with model 'integrator2d'") != std::string::npos);
 
   {
@@ -96,7 +96,7 @@ controls = [2, 16]
   }
   REQUIRE(run_command(cli() + " build " + spec + " -o " + t + " -q").exit_code == 0);
   r = run_command(cli() + " cloud " + t + " -o " + c + " --horizon 0.2 --levels 2,9");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK(r.out.find("situation 1 differs from situation 0 in more than its current") != std::string::npos);
   CHECK(r.out.find("--situation K builds the cloud of situation K alone") != std::string::npos);
   r = run_command(cli() + " cloud " + t + " -o " + c + " --situation 0 --horizon 0.2 --levels 2,9");
@@ -111,13 +111,13 @@ controls = [2, 16]
   CHECK(out.predicted[0] == Approx(1.5 - 0.5 * 0.2));
   hjt_controller_destroy(ctrl);
   r = run_command(cli() + " cloud " + t + " -o " + c + " --situation 2 --horizon 0.2 --levels 2,9");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK(r.out.find("--situation 2: " + t + " has situations 0 to 1") != std::string::npos);
 
   const std::string bare = (dir / "bare.hjt").string();  // no stored spec: --model is needed
   REQUIRE(run_command(cli() + " sample -o " + bare + " --speeds 1").exit_code == 0);
   r = run_command(cli() + " cloud " + bare + " -o " + c + " --horizon 0.2 --levels 2,9");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK(r.out.find("holds no [model] spec (not written by hjtab build): name a model (--model NAME") != std::string::npos);
 }
 

@@ -77,10 +77,10 @@ TEST_CASE("compress: bad arguments are one clear line", "[cli][compress]") {
   const auto raw = (dir / "s.hjt").string();
   REQUIRE(run_command(cli() + " sample -o " + raw + " --speeds 1").exit_code == 0);
   auto r = run_command(cli() + " compress " + raw + " -o " + (dir / "c.hjt").string() + " --tol 1e-3 --codec nope");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("unknown codec 'nope'"));
   r = run_command(cli() + " compress " + raw + " -o " + (dir / "c.hjt").string() + " --codec tiled");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("--tol must be > 0"));
   CHECK(run_command("test -e " + (dir / "c.hjt").string()).exit_code != 0);
 }
@@ -135,6 +135,6 @@ TEST_CASE("numpy -> .hjt -> compress (each codec) -> decompress -> numpy within 
     CHECK(side["axes"][2]["periodic"] == true);
   }
   r = run_command(cli() + " decompress " + d + "/a.npy " + d + "/x.npz");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("decompress reads a .hjt") && Catch::Contains("hjtab convert"));
 }

@@ -51,16 +51,16 @@ TEST_CASE("convert errors are one line naming the file, and leave no output", "[
   REQUIRE(run_command(cli() + " sample -o " + src + " --speeds 0.5,2 --target 2,8 --radius 0.3")
               .exit_code == 0);
   auto r = run_command(cli() + " convert " + src + " " + (dir / "all.npy").string());
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("all.npy") && Catch::Contains("one situation, this set has 2"));
   CHECK(std::count(r.out.begin(), r.out.end(), '\n') == 1);
   write_bytes(dir / "junk.h5", {1, 2, 3, 4, 5, 6, 7, 8});
   r = run_command(cli() + " convert " + (dir / "junk.h5").string() + " " +
                   (dir / "x.npz").string());
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("junk.h5") && Catch::Contains("not an HDF5 file"));
   r = run_command(cli() + " convert " + src + " " + (dir / "x.csv").string());
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("unknown extension"));
   CHECK(std::distance(std::filesystem::directory_iterator(dir.path()), {}) == 2);  // s.hjt, junk.h5
   std::filesystem::remove(dir / "junk.h5");
@@ -94,7 +94,7 @@ TEST_CASE("convert refuses a bare numpy array with the sidecar to write; --grid 
                       "/v.npy', np.arange(41*24, dtype=float).reshape(41, 24))\"")
               .exit_code == 0);
   auto r = run_command(cli() + " convert " + d + "/v.npy " + d + "/v.hjt");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK(std::count(r.out.begin(), r.out.end(), '\n') == 1);
   CHECK_THAT(r.out, Catch::Contains(
                         "v.npy: the array (41 x 24) has no grid; write the sidecar " + d +
@@ -112,19 +112,19 @@ TEST_CASE("convert refuses a bare numpy array with the sidecar to write; --grid 
   CHECK_THAT(info, Catch::Contains("x            [-2, 2]  n = 41  spacing 0.1"));
 
   r = run_command(cli() + " convert " + d + "/v.npy " + d + "/w.hjt --grid 'x:-2:2:41'");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("--grid states a grid of 41 nodes, the array is 41 x 24"));
   r = run_command(cli() + " convert " + d + "/v.npy " + d + "/w.hjt --grid 'x:-2:2:41,y:0:1:1'");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("--grid: y n = 1, expected a whole number >= 2"));
   r = run_command(cli() + " convert " + d + "/v.hjt " + d + "/w.hjt --periodic x");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("apply to .npy .npz .h5 .mat inputs, not hjt"));
   // A typo in a sidecar is refused by name, not ignored.
   std::ofstream(dir / "v.npy.json")
       << R"({"axes":[{"lo":-2,"hi":2,"n":41},{"lo":0,"hi":6.283185307179586,"n":24,"periodc":true}]})";
   r = run_command(cli() + " convert " + d + "/v.npy " + d + "/w.hjt");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("v.npy.json: unknown key 'periodc' in axes[1]; allowed: name, "
                                     "lo, hi, n, periodic, unit"));
   CHECK_FALSE(std::filesystem::exists(dir / "w.hjt"));

@@ -52,7 +52,7 @@ TEST_CASE("build -o DIR is refused before solving, leaving nothing", "[cli][io]"
   const auto r =
       run_command(cli() + " build " + (dir / "s.toml").string() + " -o " + (dir / "out").string());
   INFO(r.out);
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 4);
   CHECK_THAT(r.out, Catch::StartsWith("hjtab: error: ") &&
                         Catch::Contains("out: is a directory; give a file name"));
   CHECK(lines(r.out) == 1);  // no progress line: nothing was solved
@@ -60,11 +60,11 @@ TEST_CASE("build -o DIR is refused before solving, leaving nothing", "[cli][io]"
   CHECK(entries(dir.path()) == 2);
   const auto m = run_command(cli() + " build " + (dir / "s.toml").string() + " -o " +
                              (dir / "no" / "t.hjt").string());
-  CHECK(m.exit_code == 1);
+  CHECK(m.exit_code == 4);
   CHECK_THAT(m.out, Catch::Contains("does not exist; create it first (mkdir -p"));
   CHECK(lines(m.out) == 1);
   const auto p = run_command(cli() + " build " + (dir / "s.toml").string() + " -o /proc/t.hjt");
-  CHECK(p.exit_code == 1);
+  CHECK(p.exit_code == 4);
   CHECK_THAT(p.out, Catch::Contains("cannot create files in /proc"));
 }
 
@@ -92,16 +92,16 @@ TEST_CASE("every writing subcommand refuses an unusable output first", "[cli][io
     if (c.expect.empty()) c.expect = "d.npz: is a directory";
     const auto r = run_command(cli() + c.args);
     INFO(c.args << "\n" << r.out);
-    CHECK(r.exit_code == 1);
+    CHECK(r.exit_code == 4);
     CHECK_THAT(r.out, Catch::Contains(c.expect));
     CHECK(lines(r.out) == 1);
   }
   auto r = run_command(cli() + " convert " + src + " " + (dir / "x" / "y.mat").string());
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 4);
   CHECK_THAT(r.out, Catch::Contains("does not exist; create it first"));
   std::filesystem::create_directory(dir / "one.npy.json");  // the sidecar's name
   r = run_command(cli() + " convert " + src + " --situation 0 " + (dir / "one.npy").string());
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 4);
   CHECK_THAT(r.out, Catch::Contains("one.npy.json: is a directory"));
   CHECK(entries(dir.path()) == 4);  // s.hjt, d, d.npz, one.npy.json: nothing left behind
 }
@@ -113,7 +113,7 @@ TEST_CASE("a build that fails on a full disk leaves no empty .parts folder", "[c
   const auto r = run_command("sh -c 'ulimit -f 1; trap \"\" XFSZ; exec " + cli() + " build -q " +
                              (dir / "s.toml").string() + " -o " + (dir / "t.hjt").string() + "'");
   INFO(r.out);
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 4);
   CHECK_THAT(r.out, Catch::Contains("t.hjt.parts"));
   CHECK_FALSE(std::filesystem::exists(dir / "t.hjt.parts"));
   CHECK_FALSE(std::filesystem::exists(dir / "t.hjt"));
@@ -128,17 +128,17 @@ TEST_CASE("query refuses lines that are not numbers and an input with no point",
     return run_command(cli() + " query " + src + " --points " + (dir / "p.csv").string() + " --situation 0");
   };
   auto r = q("1;2\n3;4\n");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("p.csv:1: field '1;2' is not a number (expected numbers "
                                     "separated by commas)"));
   r = q("x,y\n");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("p.csv: no point read"));
   r = q("x,y\n1,2\nx,y\n");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("p.csv:3: field 'x' is not a number"));
   r = q("inf,2\n");  // a number, not a header: the runtime refuses it
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("p.csv:1: ") && !Catch::Contains("no point read"));
   r = q("# states\nx,y\n1,2\n");
   CHECK(r.exit_code == 0);
@@ -171,7 +171,7 @@ TEST_CASE("info refuses deep METADATA and escapes control characters in names", 
         " compress " + deep_file + " --tol 0.1 -o " + (dir / "o.hjt").string()}) {
     r = run_command(cli() + args);
     INFO(args << r.out);
-    CHECK(r.exit_code == 1);
+    CHECK(r.exit_code == 3);
     CHECK_THAT(r.out, Catch::Contains("deep.hjt: METADATA: JSON nested deeper than 64 levels"));
     CHECK(lines(r.out) == 1);
   }

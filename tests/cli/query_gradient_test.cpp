@@ -90,7 +90,7 @@ TEST_CASE("query --gradient: the expanding circle's gradient is the radial unit 
   // Its metadata names no model: --control says why.
   const auto r =
       run_command(cli() + " query " + file + " --points " + file + ".points.csv --control");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("no [model] or [levelset] spec"));
 }
 

@@ -43,7 +43,7 @@ TEST_CASE("query: a multi-situation file needs --situation or --all-situations",
   const std::string q = cli() + " query " + file + " --points " + (dir / "p.csv").string();
 
   auto r = run_command(q);
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("holds 3 situations: pick one with --situation INDEX "
                                     "(indices 0 to 2) or --situation speed=0.5, or answer every "
                                     "one with --all-situations"));
@@ -60,21 +60,21 @@ TEST_CASE("query: a multi-situation file needs --situation or --all-situations",
 
   // Between two sweep points: refused with the neighbours (no interpolation across situations).
   r = run_command(q + " --situation speed=0.75");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("speed=0.75 lies between the stored speed=0.5 and speed=1") &&
                         Catch::Contains("does not interpolate"));
   r = run_command(q + " --situation speed=3");
   CHECK_THAT(r.out, Catch::Contains("the nearest is speed=2"));
   r = run_command(q + " --situation sped=1");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("'sped' is not a parameter") &&
                         Catch::Contains("its parameters: speed"));
   r = run_command(q + " --situation 3");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("--situation 3: ") &&
                         Catch::Contains("has 3 situations (indices 0 to 2)"));
   r = run_command(q + " --situation 0 --all-situations");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 2);
 
   // Every situation: a header of parameter values, one column each.
   r = run_command(q + " --all-situations", false);
@@ -92,7 +92,7 @@ TEST_CASE("query: a multi-situation file needs --situation or --all-situations",
   }
   // The gradient answers one situation only.
   r = run_command(q + " --all-situations --gradient");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("pick it with --situation"));
 }
 

@@ -72,7 +72,7 @@ TEST_CASE("hjtab report --closed-loop: cost / V(x0) per Delta on the unicycle ex
 
   const auto bad = run_command(cli() + " report " + t + " -o " + (dir / "bad").string() + kCheap +
                                " --closed-loop --closed-loop-starts 1,2");
-  CHECK(bad.exit_code != 0);
+  CHECK(bad.exit_code == 3);
   CHECK(bad.out.find("--closed-loop-starts: 2 numbers are not whole states of 3") != std::string::npos);
 }
 

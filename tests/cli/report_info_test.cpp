@@ -104,12 +104,12 @@ TEST_CASE("report --model NAME --set key=value: the study's model and its bounds
 
   const auto bad = run_command(cli() + " report " + t + " -o " + (dir / "rep2").string() +
                                " -q --set vmax=2");
-  CHECK(bad.exit_code == 1);
+  CHECK(bad.exit_code == 3);
   CHECK_THAT(bad.out, Catch::Contains("--set needs a model: the metadata holds no [model] spec, "
                                       "give --model NAME"));
   const auto unknown = run_command(cli() + " report " + t + " -o " + (dir / "rep3").string() +
                                    " -q --model unicycle --set nope=1");
-  CHECK(unknown.exit_code == 1);
+  CHECK(unknown.exit_code == 3);
   CHECK_THAT(unknown.out, Catch::Contains("nope"));
 }
 
@@ -163,7 +163,7 @@ TEST_CASE("info, query and compress on a foreign array say to convert it", "[cli
                                   " compress " + f + " -o " + (dir / "o.hjt").string() + " --tol 1"}) {
       const auto r = run_command(cli() + cmd);
       INFO(cmd);
-      CHECK(r.exit_code == 1);
+      CHECK(r.exit_code == 3);
       CHECK_THAT(r.out, Catch::Contains(want));
     }
   }
@@ -179,7 +179,7 @@ TEST_CASE("spec errors say what to do", "[cli][errors]") {
   std::filesystem::create_directory(dir / "specs");
   auto r = run_command(cli() + " build " + (dir / "specs").string() + " -o " +
                        (dir / "o.hjt").string());
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains((dir / "specs").string() +
                                     " is a directory, not a spec file: give the .toml file"));
 
@@ -187,7 +187,7 @@ TEST_CASE("spec errors say what to do", "[cli][errors]") {
       << "[grid]\naxes = [{name = \"x\", lo = 0.0, hi = 1.0, n = 5},"
          " {name = \"y\", lo = 0.0, hi = 1.0, n = 5}]\n[levelset]\nmodel = \"air3d\"\n";
   r = run_command(cli() + " build " + (dir / "ls.toml").string() + " -o " + (dir / "o.hjt").string());
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("field 'model': found nothing") &&
                         Catch::Contains("no solver = \"levelset\" line?"));
 
@@ -195,7 +195,7 @@ TEST_CASE("spec errors say what to do", "[cli][errors]") {
   r = run_command(cli() + " build " + std::string(HJTAB_SOURCE_DIR) +
                   "/examples/unicycle_target.toml -o " + (dir / "o.hjt").string() +
                   " -q --set 'problem.target.center=[9.0, 9.0]' --set 'sweep[0].values=[9.0]'");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("target center (9, 9) lies outside the grid box [0,4]x[0,10]"));
   CHECK(!std::filesystem::exists(dir / "o.hjt.parts"));
   // Still accepted: a disk whose centre is off the box but which reaches into it.
@@ -215,11 +215,11 @@ TEST_CASE("build and compress refuse a directory output before any work", "[cli]
   const std::string out = (dir / "out").string();
   auto r = run_command(cli() + " build " + std::string(HJTAB_SOURCE_DIR) +
                        "/examples/unicycle_target.toml -o " + out);
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 4);
   CHECK_THAT(r.out, Catch::Contains(out + ": is a directory; give a file name"));
   CHECK(!std::filesystem::exists(out + ".parts"));
   r = run_command(cli() + " compress " + t + " -o " + out + " --tol 1e-3");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 4);
   CHECK_THAT(r.out, Catch::Contains(out + ": is a directory; give a file name"));
   CHECK_THAT(r.out, !Catch::Contains("situation codec"));  // no encoding table printed
 }

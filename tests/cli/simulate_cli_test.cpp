@@ -59,7 +59,7 @@ TEST_CASE("cli: hjtab simulate names a bad scenario field", "[cli][simulate]") {
       << "[table.model]\nname = 'unicycle'\n[[vehicles]]\nrole = 'captain'\n";
   const auto r = run_command(cli() + " simulate " + (dir / "bad.toml").string() + " -o " +
                              (dir / "o").string());
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK(r.out.find("vehicles[0].role") != std::string::npos);
 }
 
@@ -68,7 +68,7 @@ TEST_CASE("cli: hjtab simulate refuses a misspelt scenario key", "[cli][simulate
   std::ofstream(dir / "typo.toml") << fig5_with("lookahead", "lookahed = 3.0");
   const auto r = run_command(cli() + " simulate " + (dir / "typo.toml").string() + " -o " +
                              (dir / "o").string());
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("field 'simulation.lookahed': unknown key; allowed here: "));
 }
 
@@ -95,7 +95,7 @@ TEST_CASE("cli: hjtab simulate refuses a table of another model before flying",
   const std::string scenario = std::string(HJTAB_SOURCE_DIR) + "/examples/fig5_obstacles.toml";
   r = run_command(cli() + " simulate " + scenario + " --table " + table.string() + " -o " +
                   (dir / "o").string());
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK(r.out == "hjtab: error: " + table.string() + ": does not fit the scenario " + scenario +
                      ": its model is 'auv3dof', the scenario's [table.model] is 'unicycle' (the "
                      "plant flies that model's controls)\n");

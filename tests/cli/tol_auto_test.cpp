@@ -56,24 +56,24 @@ TEST_CASE("compress --tol auto: bad arguments and tables without a spec are one 
   TempDir dir;
   const std::string h = build_unicycle(dir, 9, 21, 8), out = (dir / "a.hjt").string();
   auto r = run_command(cli() + " compress " + h + " -o " + out + " --tol auto --relative");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("--tol auto and --relative"));
   r = run_command(cli() + " compress " + h + " -o " + out + " --tol auto --tol-fraction 1.5");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("--tol-fraction must be in (0, 1]"));
   r = run_command(cli() + " compress " + h + " -o " + out + " --tol 1e-3x");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("--tol must be a number or auto"));
   // An odd cell count cannot be coarsened: the axis is named.
   const std::string odd = build_unicycle(dir, 6, 21, 8);
   r = run_command(cli() + " compress " + odd + " -o " + out + " --tol auto");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("axis x has 5 cells"));
   // A table `hjtab sample` wrote has no spec to solve again.
   const std::string s = (dir / "s.hjt").string();
   REQUIRE(run_command(cli() + " sample -o " + s + " --speeds 1").exit_code == 0);
   r = run_command(cli() + " compress " + s + " -o " + out + " --tol auto");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("--tol auto, situation 0"));
   CHECK(run_command("test -e " + out).exit_code != 0);  // nothing written
 }

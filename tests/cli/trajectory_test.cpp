@@ -1,6 +1,6 @@
 // `hjtab trajectory` on Dubins minimum-time tables: from a start aimed at the target it arrives in
 // the table's time to reach within one step (and at the closed form), from a start that must turn
-// at the Dubins optimum; a time limit ends with exit 2; the CSV and the SVG plot are written.
+// at the Dubins optimum; a time limit ends with exit 5; the CSV and the SVG plot are written.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
@@ -105,12 +105,12 @@ TEST_CASE("trajectory: a turning start arrives at the Dubins optimum, a time lim
   CHECK(r.rows[0][5] == -1.0);
 
   r = trajectory(file, "1.2,0.9,0", "--dt 0.05 --t-max 1 --no-plot");
-  CHECK(r.exit_code == 2);
+  CHECK(r.exit_code == 5);
   CHECK_THAT(r.message, Catch::Contains("stopped at the time limit t = 1 s (--t-max) before the "
                                         "target"));
   CHECK(r.rows.back()[0] == Approx(1.0).margin(1e-9));
 
   r = trajectory(file, "1.2,0.9", "--no-plot");
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.message, Catch::Contains("2 coordinates, the grid has 3 axes"));
 }

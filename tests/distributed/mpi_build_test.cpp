@@ -205,7 +205,7 @@ TEST_CASE("mpi build: a failing situation is named, the others are kept, --resum
   const auto out = (dir / "mpi.hjt").string();
   auto r = run_command("HJTAB_TEST_FAIL_SITUATION=2 " + mpi(3) + " build " + spec + " -o " + out);
   INFO(r.out);
-  CHECK(r.exit_code != 0);
+  CHECK(r.exit_code == 6);  // numerical (docs/cli.md)
   CHECK_THAT(r.out, Catch::Contains("situation 3/5 failed on rank"));
   CHECK_THAT(r.out, Catch::Contains("1 of 5 situations failed") &&
                         Catch::Contains("HJTAB_TEST_FAIL_SITUATION") &&
@@ -294,7 +294,7 @@ TEST_CASE("mpi build --decompose: policy iteration and too many ranks are refuse
   text.replace(text.find("value_iteration"), 15, "policy_iteration");
   const auto spec = write_spec(dir, text, "pi.toml");
   auto r = run_command(mpi(2) + " build " + spec + " -o " + (dir / "o.hjt").string() + " --decompose");
-  CHECK(r.exit_code != 0);
+  CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("policy iteration") && Catch::Contains("value_iteration"));
   // 15 x-nodes over 6 ranks leave 2 slabs a rank, fewer than the WENO5 halo of 3.
   const auto ls = write_spec(dir, kLevelSetSpec, "ls.toml");
@@ -337,7 +337,7 @@ TEST_CASE("mpi build --decompose: a failing situation leaves no output, --resume
   auto r = run_command("HJTAB_TEST_FAIL_SITUATION=1 " + mpi(2) + " build " + sl + " -o " + out +
                        " --decompose --float32");
   INFO(r.out);
-  CHECK(r.exit_code != 0);
+  CHECK(r.exit_code == 6);
   CHECK_THAT(r.out, Catch::Contains("HJTAB_TEST_FAIL_SITUATION"));
   CHECK_FALSE(std::filesystem::exists(out));
   std::size_t stray = 0;  // no temporary beside the output

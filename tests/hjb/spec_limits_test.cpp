@@ -140,7 +140,7 @@ TEST_CASE("spec limits: the level-set reader and --set are bounded the same way"
   }
 }
 
-TEST_CASE("spec limits: hjtab build and simulate exit 1 with the line on a 100000-part header",
+TEST_CASE("spec limits: hjtab build and simulate exit 3 with the line on a 100000-part header",
           "[hjb][spec_limits]") {
   using hjtab::test::cli;
   using hjtab::test::run_command;
@@ -148,12 +148,12 @@ TEST_CASE("spec limits: hjtab build and simulate exit 1 with the line on a 10000
   const auto spec = dir / "deep.toml";
   std::ofstream(spec) << kSpec << "\n[" << dotted(100000) << "]\n";
   auto r = run_command(cli() + " build " + spec.string() + " -o " + (dir / "out.hjt").string());
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK(r.out == "hjtab: error: " + message_at(spec.string(), 11) + "\n");
   CHECK_FALSE(std::filesystem::exists(dir / "out.hjt"));
   const auto scenario = dir / "scenario.toml";
   std::ofstream(scenario) << "[table]\n" << dotted(100000) << " = 1\n";
   r = run_command(cli() + " simulate " + scenario.string() + " -o " + (dir / "sim").string());
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 3);
   CHECK(r.out == "hjtab: error: " + message_at(scenario.string(), 2) + "\n");
 }

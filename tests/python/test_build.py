@@ -142,6 +142,6 @@ def test_spec_errors_carry_the_cli_message(tmp_path):
     with pytest.raises(hjtab.Error) as e2:
         hjtab.build(p, progress=False)
     r = run_cli("build", p, "-o", tmp_path / "x.hjt", check=False)
-    assert r.returncode == 1 and r.stderr.strip() == f"hjtab: error: {e2.value}"
+    assert r.returncode == 3 and r.stderr.strip() == f"hjtab: error: {e2.value}"  # bad input
     with pytest.raises(ValueError, match=r"spec 'model.vmax': .*has no TOML form"):
         hjtab.build({"model": {"name": "integrator2d", "vmax": object()}})

@@ -143,7 +143,7 @@ def test_errors_carry_the_cli_message(tmp_path):
     with pytest.raises(hjtab.Error) as e:
         hjtab.load(bad)
     r = run_cli("info", bad, check=False)
-    assert r.returncode == 1
+    assert r.returncode == 3  # bad input (docs/cli.md)
     assert r.stderr.strip() == f"hjtab: error: {e.value}"
     assert e.value.code == "format"
     with pytest.raises(hjtab.Error, match=r"unknown extension '.foo'"):
