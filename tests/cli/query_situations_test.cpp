@@ -74,7 +74,7 @@ TEST_CASE("query: a multi-situation file needs --situation or --all-situations",
   CHECK_THAT(r.out, Catch::Contains("--situation 3: ") &&
                         Catch::Contains("has 3 situations (indices 0 to 2)"));
   r = run_command(q + " --situation 0 --all-situations");
-  CHECK(r.exit_code == 2);
+  CHECK(r.exit_code == 3);
 
   // Every situation: a header of parameter values, one column each.
   r = run_command(q + " --all-situations", false);
