@@ -18,4 +18,7 @@ if(HJTAB_HJB_SOURCES)
   set_target_properties(hjtab_hjb PROPERTIES EXPORT_NAME hjb)
   hjtab_warnings(hjtab_hjb)
   add_library(hjtab::hjb ALIAS hjtab_hjb)
+  # Custom models (src/custom/): the compile cache's XXH3 hash and dlopen of the compiled model.
+  target_include_directories(hjtab_hjb PRIVATE ${XXHASH_INCLUDE_DIR})
+  target_link_libraries(hjtab_hjb PRIVATE ${XXHASH_LIBRARY} ${CMAKE_DL_LIBS})
 endif()

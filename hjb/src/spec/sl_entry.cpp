@@ -11,6 +11,8 @@
 #include <sstream>
 
 #include "hjtab/hjb/spec_fields.hpp"
+#include "hjtab/hjb/custom/sl_instances.hpp"
+#include "hjtab/hjb/custom/spec_reader.hpp"
 #include "hjtab/hjb/distributed/sl_slab.hpp"
 #include "hjtab/hjb/distributed/slab_spec.hpp"
 #include "model_reader.hpp"
@@ -22,12 +24,22 @@
 namespace hjtab::hjb::detail {
 namespace {
 
+// The state names: a custom model's come from its spec (state_names()), the others' are static.
 template <class M>
-std::size_t state_axis(Fields& f, const std::string& key, const std::string& name) {
+std::vector<std::string> state_names(const M& model) {
+  if constexpr (requires { model.state_names(); })
+    return model.state_names();
+  else
+    return {M::kStateNames.begin(), M::kStateNames.end()};
+}
+
+template <class M>
+std::size_t state_axis(Fields& f, const std::string& key, const std::string& name, const M& model) {
+  const std::vector<std::string> names = state_names(model);
   for (std::size_t k = 0; k < M::kStateDim; ++k)
-    if (M::kStateNames[k] == name) return k;
+    if (names[k] == name) return k;
   std::string list;
-  for (auto n : M::kStateNames) list += (list.empty() ? "\"" : ", \"") + std::string(n) + "\"";
+  for (const auto& n : names) list += (list.empty() ? "\"" : ", \"") + n + "\"";
   f.fail(key, "\"" + name + "\"", "a state of " + std::string(M::kName) + ": " + list);
 }
 
@@ -66,7 +78,8 @@ struct Settings {
 };
 
 template <class M>
-Settings read_settings(const toml::table& root, const std::string& source, const Grid& grid) {
+Settings read_settings(const toml::table& root, const std::string& source, const Grid& grid,
+                       const M& model) {
   Settings s;
   Problem& p = s.problem;
   Fields top(root, "", source);
@@ -138,7 +151,7 @@ Settings read_settings(const toml::table& root, const std::string& source, const
       if (!t) f.fail("constraints", Fields::show(*a), "an array of {state, lo, hi} tables");
       Fields cf(*t, "problem.constraints[" + std::to_string(k) + "]", source);
       StateConstraint c;
-      c.axis = state_axis<M>(cf, "state", cf.string("state", ""));
+      c.axis = state_axis<M>(cf, "state", cf.string("state", ""), model);
       c.lo = cf.number("lo", -INFINITY);
       c.hi = cf.number("hi", INFINITY, c.lo);
       cf.finish();
@@ -209,8 +222,13 @@ void with_model(const toml::table& root, const std::string& source, Fn&& fn) {
   if (!mt) top.fail("model", "nothing", "a [model] table with name = ...");
   Fields mf(*mt, "model", source);
   const std::string name = mf.string("name", "");
+  if (name == "custom") {  // dynamics written in the spec (docs/spec.md "Custom models")
+    with_custom_model(read_custom_model_spec(root, *mt, source), fn, source + ": field 'model'");
+    return;
+  }
   std::string list;
   for (auto n : kModelNames) list += (list.empty() ? "\"" : ", \"") + std::string(n) + "\"";
+  list += ", \"custom\"";
   const bool known = visit_model_type(name, [&](auto tag) {
     auto model = read_model(mf, tag);
     mf.finish();
@@ -252,7 +270,6 @@ void validate_semi_lagrangian(const std::string& text, const std::string& source
   const toml::table root = parse(text, source);
   with_model(root, source, [&](const auto& model) {
     using M = std::decay_t<decltype(model)>;
-    (void)model;
     std::size_t nd = 0;
     const toml::array* grid_axes = nullptr;
     if (const toml::node* g = root.get("grid"))
@@ -271,7 +288,7 @@ void validate_semi_lagrangian(const std::string& text, const std::string& source
         axes[k].periodic = t->get("periodic") && t->get("periodic")->value<bool>().value_or(false);
       }
     }
-    read_settings<M>(root, source, nd ? Grid(axes) : Grid());
+    read_settings<M>(root, source, nd ? Grid(axes) : Grid(), model);
   });
 }
 
@@ -286,8 +303,7 @@ MemoryEstimate memory_semi_lagrangian(const std::string& text, const std::string
   MemoryEstimate m;
   with_model(root, source, [&](const auto& model) {
     using M = std::decay_t<decltype(model)>;
-    (void)model;
-    const Settings s = read_settings<M>(root, source, grid);
+    const Settings s = read_settings<M>(root, source, grid, model);
     constexpr double d = static_cast<double>(M::kStateDim);
     constexpr double corners = static_cast<double>(std::size_t{1} << M::kStateDim);
     double per_node = 16 + 8 * d + 1 + 24 + 4;
@@ -356,6 +372,8 @@ std::string sl_metadata(const M& model, const Grid& grid, const Settings& s,
       {"outside_slope", slope},
   };
   if (s.store == "time") meta["time_cap"] = s.time_cap;
+  if constexpr (requires { model.metadata_json(); })  // a custom model: enough to rebuild it
+    meta["custom_model"] = nlohmann::json::parse(model.metadata_json());
   if (s.options.order != 1) meta["order"] = s.options.order;  // order-1 metadata unchanged
   return meta.dump();
 }
@@ -410,7 +428,7 @@ Table solve_semi_lagrangian_spec(const std::string& text, const std::string& sou
   Table table;
   with_model(root, source, [&](const auto& model) {
     using M = std::decay_t<decltype(model)>;
-    const Settings s = read_settings<M>(root, source, grid);
+    const Settings s = read_settings<M>(root, source, grid, model);
     SolveSummary sum;
     std::vector<double> v = solve_semi_lagrangian(model, grid, s.problem, s.options, sum, observer);
     table = sl_table(model, grid, s, sum, std::move(v));
@@ -427,7 +445,7 @@ SlabTable solve_semi_lagrangian_slab_spec(const std::string& text, const std::st
   SlabTable table;
   with_model(root, source, [&](const auto& model) {
     using M = std::decay_t<decltype(model)>;
-    const Settings s = read_settings<M>(root, source, grid);
+    const Settings s = read_settings<M>(root, source, grid, model);
     SolveSummary sum;
     table.owned = solve_semi_lagrangian_slab(model, grid, s.problem, s.options, comm, sum,
                                              &layout, observer);

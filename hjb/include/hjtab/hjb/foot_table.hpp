@@ -24,6 +24,15 @@ constexpr std::array<bool, M::kStateDim> translation_axes() {
   else
     return {};
 }
+// The same for a model value: a model whose translation axes are known only at run time (a
+// custom model) has a member translation_axes(), which the solver prefers.
+template <class M>
+std::array<bool, M::kStateDim> translation_axes(const M& model) {
+  if constexpr (requires { model.translation_axes(); })
+    return model.translation_axes();
+  else
+    return translation_axes<M>();
+}
 
 namespace detail {
 

@@ -144,7 +144,7 @@ class SlSolver {
   // Whether gauss_seidel_sweep can run: it needs the foot table's reach along axis 0 (order 2:
   // the speed bound's reach plus the cubic stencil's, see reach0()).
   bool gauss_seidel_ready() const {
-    return order2_ || (table_.enabled() && translation_axes<M>()[0]);
+    return order2_ || (table_.enabled() && translation_axes(model_)[0]);
   }
 
   // Order 2 keeps the target's extension (ghost_) in its nodes while iterating; the table stores
@@ -464,7 +464,7 @@ class SlSolver {
   // other states (a "layer"); disp_ holds it per (layer, control), so the hot loop skips the
   // dynamics. Not built above 64 MB.
   void precompute_displacements() {
-    constexpr auto free = translation_axes<M>();
+    const auto free = translation_axes(model_);
     std::size_t layers = 1, nfree = 0;
     for (std::size_t k = 0; k < D; ++k) free[k] ? ++nfree : layers *= grid_.axis(k).n;
     const double bytes = 8.0 * D * static_cast<double>(layers * controls_.size());
@@ -485,7 +485,7 @@ class SlSolver {
   }
   // The layer of node i: its index on the grid of the non-translation axes.
   std::size_t disp_layer(std::size_t i) const {
-    constexpr auto free = translation_axes<M>();
+    const auto free = translation_axes(model_);
     std::size_t l = 0;
     for (std::size_t k = 0; k < D; ++k)
       if (!free[k]) l = l * grid_.axis(k).n + (i / grid_.stride(k)) % grid_.axis(k).n;
@@ -590,7 +590,7 @@ class SlSolver {
     if (order2_) precompute_displacements();
     if (!order2_)  // the table holds multilinear weights, which order 2 does not use
       table_.build(
-          grid_, translation_axes<M>(), controls_.size(), clamp(),
+          grid_, translation_axes(model_), controls_.size(), clamp(),
           [&](const double* z, std::size_t j, double* y) { foot(z, controls_[j].data(), y); });
     beta0_ = p_.kind == ProblemKind::kMinimumTime ? std::exp(-h_) : discount(0);
     table_.set_discount(beta0_);

@@ -1,0 +1,6 @@
+// The SL solvers for custom models of 2 states (the shapes of HJTAB_CUSTOM_SHAPES_D2).
+#include "hjtab/hjb/custom/sl_instances.hpp"
+
+namespace hjtab::hjb {
+HJTAB_CUSTOM_SHAPES_D2(HJTAB_CUSTOM_SL_INSTANTIATE)
+}  // namespace hjtab::hjb
