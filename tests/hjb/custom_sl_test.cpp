@@ -22,6 +22,7 @@ struct Comparison {
   double max_difference = 0.0;
   double lipschitz_ratio = 0.0, speed_ratio = 0.0;
   std::size_t iterations = 0;
+  double speed = 0.0;  // custom / built-in node-control updates per second (timing, not checked)
 };
 
 template <class Builtin>
@@ -34,8 +35,11 @@ Comparison compare(const Builtin& builtin, const std::string& model_text, const 
   const std::vector<double> v = solve_semi_lagrangian(builtin, grid, p, o, a);
   std::vector<double> w;
   with_custom_model(cm, [&](const auto& m) {
-    CHECK(m.translation_axes() == translation_axes<Builtin>());
-    w = solve_semi_lagrangian(m, grid, p, o, b);
+    using M = std::decay_t<decltype(m)>;
+    if constexpr (M::kStateDim == Builtin::kStateDim && M::kControlDim == Builtin::kControlDim) {
+      CHECK(m.translation_axes() == translation_axes<Builtin>());
+      w = solve_semi_lagrangian(m, grid, p, o, b);
+    }
   });
   REQUIRE(v.size() == w.size());
   CHECK(a.iterations == b.iterations);
@@ -44,6 +48,7 @@ Comparison compare(const Builtin& builtin, const std::string& model_text, const 
   for (std::size_t i = 0; i < v.size(); ++i)
     c.max_difference = std::max(c.max_difference, std::abs(v[i] - w[i]));
   c.iterations = a.iterations;
+  c.speed = (b.node_control_updates / b.wall_seconds) / (a.node_control_updates / a.wall_seconds);
   if (builtin.lipschitz_bound() > 0)
     c.lipschitz_ratio = cm.info.lipschitz_bound / builtin.lipschitz_bound();
   c.speed_ratio = cm.info.speed_bound / builtin.speed_bound();
@@ -53,7 +58,7 @@ Comparison compare(const Builtin& builtin, const std::string& model_text, const 
 void check(const Comparison& c, const char* what, bool zero_lipschitz = false) {
   WARN(what << ": max |V_custom - V_builtin| = " << c.max_difference << " over "
             << c.iterations << " sweeps; K_f ratio " << c.lipschitz_ratio << ", K ratio "
-            << c.speed_ratio);
+            << c.speed_ratio << "; updates/s custom / built-in " << c.speed);
   CHECK(c.max_difference <= 1e-12);
   if (!zero_lipschitz) {
     CHECK(c.lipschitz_ratio >= 1.0);
@@ -88,12 +93,12 @@ SolverOptions options(std::vector<std::size_t> controls, double dt) {
 }  // namespace
 
 TEST_CASE("custom unicycle gives the built-in's SL table", "[hjb][custom]") {
-  const char* text = R"(
+  const char* text = R"~(
 name = "custom"
 states = ["x", "y", "psi"]
 controls = [ {name = "v", lo = 0, hi = 1}, {name = "omega", lo = -1, hi = 1} ]
 dynamics = { x = "v*cos(psi)", y = "v*sin(psi)", psi = "omega" }
-)";
+)~";
   Unicycle u;
   check(compare(u, text, pose_grid(21), to_disk(0.3), options({3, 5}, 0.05)),
         "unicycle, Gauss-Seidel");
@@ -104,13 +109,13 @@ dynamics = { x = "v*cos(psi)", y = "v*sin(psi)", psi = "omega" }
 }
 
 TEST_CASE("custom dubins gives the built-in's SL table (policy iteration)", "[hjb][custom]") {
-  const char* text = R"(
+  const char* text = R"~(
 name = "custom"
 states = ["x", "y", "psi"]
 controls = [ {name = "omega", lo = -1.5, hi = 1.5} ]
 parameters = { V = 0.8 }
 dynamics = { x = "V*cos(psi)", y = "V*sin(psi)", psi = "omega" }
-)";
+)~";
   Dubins d;
   d.v = 0.8;
   d.wmax = 1.5;
@@ -120,13 +125,13 @@ dynamics = { x = "V*cos(psi)", y = "V*sin(psi)", psi = "omega" }
 }
 
 TEST_CASE("custom integrator2d with a current gives the built-in's SL table", "[hjb][custom]") {
-  const char* text = R"(
+  const char* text = R"~(
 name = "custom"
 states = ["x", "y"]
 controls = [ {name = "speed", lo = 0, hi = 1}, {name = "heading", lo = -3.141592653589793, hi = 3.141592653589793} ]
 parameters = { wx = 0.3, wy = -0.2 }
 dynamics = { x = "speed*cos(heading) + wx", y = "speed*sin(heading) + wy" }
-)";
+)~";
   Integrator2 m;
   m.current = {0.3, -0.2};
   const Grid grid({{"x", -1, 1, 31, false, ""}, {"y", -1, 1, 31, false, ""}});
@@ -144,12 +149,12 @@ dynamics = { x = "speed*cos(heading) + wx", y = "speed*sin(heading) + wy" }
 }
 
 TEST_CASE("custom double integrator gives the built-in's SL table", "[hjb][custom]") {
-  const char* text = R"(
+  const char* text = R"~(
 name = "custom"
 states = ["p", "v"]
 controls = [ {name = "a", lo = -1, hi = 1} ]
 dynamics = { p = "v", v = "a" }
-)";
+)~";
   DoubleIntegrator m;
   m.vbound = 1.0;
   const Grid grid({{"p", -1, 1, 41, false, ""}, {"v", -1, 1, 41, false, ""}});
@@ -158,7 +163,7 @@ dynamics = { p = "v", v = "a" }
 
 TEST_CASE("custom model through a spec: the same table, metadata to rebuild it", "[hjb][custom]") {
   auto spec = [](const std::string& model) {
-    return model + R"(
+    return model + R"~(
 [grid]
 axes = [ { name = "x", lo = -1.0, hi = 1.0, n = 15 }, { name = "y", lo = -1.0, hi = 1.0, n = 15 },
          { name = "psi", lo = -3.141592653589793, hi = 3.141592653589793, n = 12, periodic = true } ]
@@ -171,15 +176,15 @@ constraints = [ { state = "psi", lo = -3.0, hi = 3.0 } ]
 controls = [5]
 dt = 0.05
 tolerance = 1e-9
-)";
+)~";
   };
   const std::string builtin = "[model]\nname = \"dubins\"\nv = 1.0\nwmax = 1.0\n";
-  const std::string custom = R"([model]
+  const std::string custom = R"~([model]
 name = "custom"
 states = ["x", "y", "psi"]
 controls = [ {name = "omega", lo = -1, hi = 1} ]
 dynamics = { x = "cos(psi)", y = "sin(psi)", psi = "omega" }
-)";
+)~";
   const BuildPlan a = plan_build(spec(builtin), "a.toml"), b = plan_build(spec(custom), "b.toml");
   const Table ta = solve_situation(a, 0), tb = solve_situation(b, 0);
   double diff = 0.0;
@@ -207,20 +212,21 @@ TEST_CASE("custom model with a disturbance: the game's side of the Model contrac
   const Grid grid = pose_grid(5);
   std::vector<Axis> axes;
   for (std::size_t k = 0; k < 3; ++k) axes.push_back(grid.axis(k));
-  const CompiledModel cm = read_custom_model(toml::parse(R"(
+  const CompiledModel cm = read_custom_model(toml::parse(R"~(
 name = "custom"
 states = ["x", "y", "psi"]
 controls = [ {name = "omega", lo = -1, hi = 1} ]
 disturbances = [ {name = "w", lo = -0.1, hi = 0.3} ]
 dynamics = { x = "cos(psi) + w", y = "sin(psi)", psi = "omega" }
-)"),
+)~"),
                                              axes, "t.toml");
   bool called = false;
   with_custom_model(cm, [&](const auto& m) {
     using M = std::decay_t<decltype(m)>;
     if constexpr (requires { M::kDisturbanceDim; }) {
+      if constexpr (M::kDisturbanceDim == 1 && M::kStateDim == 3 && M::kControlDim == 1) {
       called = true;
-      static_assert(M::kDisturbanceDim == 1 && Model<M>);
+      static_assert(Model<M>);
       CHECK(m.disturbance_lower()[0] == -0.1);
       CHECK(m.disturbance_upper()[0] == 0.3);
       const double x[3] = {0, 0, 0}, u[1] = {0}, d[1] = {-0.1};
@@ -229,6 +235,7 @@ dynamics = { x = "cos(psi) + w", y = "sin(psi)", psi = "omega" }
       CHECK(dx[0] == 1.0 - 0.1);
       m.dynamics(x, u, dx);  // the box center
       CHECK(dx[0] == Approx(1.1).epsilon(1e-15));
+      }
     }
   });
   CHECK(called);

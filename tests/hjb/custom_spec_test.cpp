@@ -28,12 +28,12 @@ std::vector<Axis> unicycle_axes() {
           {"psi", -kPi, kPi, 16, true, "rad"}};
 }
 
-const char* kUnicycle = R"(
+const char* kUnicycle = R"~(
 name = "custom"
 states = ["x", "y", "psi"]
 controls = [ {name = "v", lo = 0, hi = 1, unit = "m/s"}, {name = "omega", lo = -1, hi = 1} ]
 dynamics = { x = "v*cos(psi)", y = "v*sin(psi)", psi = "omega" }
-)";
+)~";
 
 CompiledModel read(const std::string& model_text, const std::vector<Axis>& axes = unicycle_axes()) {
   const toml::table t = toml::parse(model_text);
@@ -84,7 +84,7 @@ TEST_CASE("custom model: the unicycle's derived quantities", "[hjb][custom]") {
 
 TEST_CASE("custom model: parameters, disturbances, user bounds, se2 and metadata",
           "[hjb][custom]") {
-  const CompiledModel m = read(R"(
+  const CompiledModel m = read(R"~(
 name = "custom"
 states = ["x", "y", "psi"]
 controls = [ {name = "omega", lo = -1, hi = 1} ]
@@ -93,7 +93,7 @@ parameters = { V = 1.5 }
 dynamics = { x = "V*cos(psi) + wx", y = "V*sin(psi) + wy", psi = "omega" }
 speed_bound = 3.0
 se2 = ["x", "y", "psi"]
-)");
+)~");
   CHECK(m.disturbance_dim() == 2);  // lo == hi is allowed: a fixed input
   CHECK(m.info.parameter_names == std::vector<std::string>{"V"});
   CHECK(m.info.parameter_values == std::vector<double>{1.5});
@@ -117,12 +117,12 @@ se2 = ["x", "y", "psi"]
   CHECK(j["derived"]["affine_in_controls"] == true);
   CHECK(j["derived"]["speed_bound"] == 3.0);
 
-  const CompiledModel n = read(R"(
+  const CompiledModel n = read(R"~(
 name = "custom"
 states = ["x", "y", "psi"]
 controls = [ {name = "speed", lo = 0, hi = 1}, {name = "heading", lo = -3.14, hi = 3.14} ]
 dynamics = { x = "speed*cos(heading)", y = "speed*sin(heading)", psi = "x^2" }
-)");
+)~");
   CHECK_FALSE(n.info.affine_in_u);
   CHECK(n.info.translation == std::vector<bool>{false, true, true});
 }
@@ -179,86 +179,86 @@ TEST_CASE("custom model: no working compiler says what to install", "[hjb][custo
 TEST_CASE("custom model: bad input is refused with the file, the field and the position",
           "[hjb][custom]") {
   auto with = [](const std::string& dynamics, const std::string& extra = "") {
-    return std::string(R"(
+    return std::string(R"~(
 name = "custom"
 states = ["x", "y", "psi"]
 controls = [ {name = "v", lo = 0, hi = 1}, {name = "omega", lo = -1, hi = 1} ]
-dynamics = )") + dynamics + "\n" + extra;
+dynamics = )~") + dynamics + "\n" + extra;
   };
-  const std::string good = R"({ x = "v*cos(psi)", y = "v*sin(psi)", psi = "omega" })";
+  const std::string good = R"~({ x = "v*cos(psi)", y = "v*sin(psi)", psi = "omega" })~";
   // 1. syntax error: column and caret
-  CHECK_THROWS_WITH(read(with(R"({ x = "v*cos(psi +", y = "v*sin(psi)", psi = "omega" })")),
+  CHECK_THROWS_WITH(read(with(R"~({ x = "v*cos(psi +", y = "v*sin(psi)", psi = "omega" })~")),
                     "spec.toml: field 'model.dynamics.x': syntax error at column 12: expected a "
                     "number, a name or '(', found the end of the text\n  v*cos(psi +\n"
                     "             ^");
   // 2. unknown name, with the allowed ones
-  CHECK_THROWS_WITH(read(with(R"({ x = "v*cos(psi)", y = "v*sin(theta)", psi = "omega" })")),
+  CHECK_THROWS_WITH(read(with(R"~({ x = "v*cos(psi)", y = "v*sin(theta)", psi = "omega" })~")),
                     Contains("spec.toml: field 'model.dynamics.y': unknown name 'theta' at column "
                              "7; allowed: states x, y, psi; controls v, omega; constant pi"));
   // 3. a state missing from the grid
-  CHECK_THROWS_WITH(read(R"(
+  CHECK_THROWS_WITH(read(R"~(
 name = "custom"
 states = ["x", "y", "theta"]
 controls = [ {name = "omega", lo = -1, hi = 1} ]
-dynamics = { x = "1", y = "1", theta = "omega" })"),
+dynamics = { x = "1", y = "1", theta = "omega" })~"),
                     "spec.toml: field 'model.states': found [\"x\", \"y\", \"theta\"], expected "
                     "the grid axes' names in order, [\"x\", \"y\", \"psi\"]: state \"theta\" is "
                     "missing from the grid (no grid.axes entry named \"theta\")");
   // 4. a grid axis with no state
-  CHECK_THROWS_WITH(read(R"(
+  CHECK_THROWS_WITH(read(R"~(
 name = "custom"
 states = ["x", "y"]
 controls = [ {name = "omega", lo = -1, hi = 1} ]
-dynamics = { x = "1", y = "omega" })"),
+dynamics = { x = "1", y = "omega" })~"),
                     "spec.toml: field 'model.states': found [\"x\", \"y\"], expected the grid "
                     "axes' names in order, [\"x\", \"y\", \"psi\"]: grid axis \"psi\" "
                     "(grid.axes[2]) has no state");
   // 5. the states in another order than the grid's
-  CHECK_THROWS_WITH(read(R"(
+  CHECK_THROWS_WITH(read(R"~(
 name = "custom"
 states = ["y", "x", "psi"]
 controls = [ {name = "omega", lo = -1, hi = 1} ]
-dynamics = { x = "1", y = "1", psi = "omega" })"),
+dynamics = { x = "1", y = "1", psi = "omega" })~"),
                     Contains("(the same names, in another order)"));
   // 6. a dynamics entry missing
-  CHECK_THROWS_WITH(read(with(R"({ x = "v*cos(psi)", y = "v*sin(psi)" })")),
+  CHECK_THROWS_WITH(read(with(R"~({ x = "v*cos(psi)", y = "v*sin(psi)" })~")),
                     "spec.toml: field 'model.dynamics.psi': found nothing, expected the "
                     "expression of dpsi/dt (every state needs one)");
   // 7. an extra dynamics entry
   CHECK_THROWS_WITH(
-      read(with(R"({ x = "v*cos(psi)", y = "v*sin(psi)", psi = "omega", z = "1" })")),
+      read(with(R"~({ x = "v*cos(psi)", y = "v*sin(psi)", psi = "omega", z = "1" })~")),
       "spec.toml: field 'model.dynamics.z': found \"1\", expected one entry per state [\"x\", "
       "\"y\", \"psi\"]: \"z\" is not a state");
   // 8. an empty control box
-  CHECK_THROWS_WITH(read(R"(
+  CHECK_THROWS_WITH(read(R"~(
 name = "custom"
 states = ["x", "y", "psi"]
 controls = [ {name = "v", lo = 1, hi = 0}, {name = "omega", lo = -1, hi = 1} ]
-dynamics = { x = "v*cos(psi)", y = "v*sin(psi)", psi = "omega" })"),
+dynamics = { x = "v*cos(psi)", y = "v*sin(psi)", psi = "omega" })~"),
                     "spec.toml: field 'model.controls[0].hi': found 0, expected a number >= lo = "
                     "1 (the box [lo, hi] is empty)");
   // 9. NaN at a grid node, named with its coordinates and the controls
-  CHECK_THROWS_WITH(read(with(R"({ x = "v*cos(psi)", y = "sqrt(y)", psi = "omega" })")),
+  CHECK_THROWS_WITH(read(with(R"~({ x = "v*cos(psi)", y = "sqrt(y)", psi = "omega" })~")),
                     "spec.toml: field 'model.dynamics.y': gives NaN at grid node 0 (x = -1, y = "
                     "-1, psi = -3.14159) with v = 0.5, omega = 0, expected finite dynamics on "
                     "every grid node");
   // 10. Inf at a grid node (x = 0 at node 880: index 5 of 11 on [-1, 1])
-  CHECK_THROWS_WITH(read(with(R"({ x = "v/x", y = "v*sin(psi)", psi = "omega" })")),
+  CHECK_THROWS_WITH(read(with(R"~({ x = "v/x", y = "v*sin(psi)", psi = "omega" })~")),
                     Contains("field 'model.dynamics.x': gives Inf at grid node 880 (x = 0, y = -1, "
                              "psi = -3.14159) with v = 0.5, omega = 0"));
   // 11. no controls
-  CHECK_THROWS_WITH(read(R"(
+  CHECK_THROWS_WITH(read(R"~(
 name = "custom"
 states = ["x", "y", "psi"]
-dynamics = { x = "1", y = "1", psi = "1" })"),
+dynamics = { x = "1", y = "1", psi = "1" })~"),
                     "spec.toml: field 'model.controls': found nothing, expected an array of "
                     "{name = \"...\", lo = ..., hi = ...} tables");
   // 12. a name used twice, a reserved name
-  CHECK_THROWS_WITH(read(R"(
+  CHECK_THROWS_WITH(read(R"~(
 name = "custom"
 states = ["x", "y", "psi"]
 controls = [ {name = "x", lo = 0, hi = 1} ]
-dynamics = { x = "1", y = "1", psi = "1" })"),
+dynamics = { x = "1", y = "1", psi = "1" })~"),
                     "spec.toml: field 'model.controls[0].name': found \"x\", expected a name used "
                     "once among states, controls, disturbances and parameters");
   CHECK_THROWS_WITH(read(with(good, "parameters = { sin = 1.0 }")),
@@ -270,25 +270,26 @@ dynamics = { x = "1", y = "1", psi = "1" })"),
   CHECK_THROWS_WITH(read(with(good, "parameters = { L = \"long\" }")),
                     "spec.toml: field 'model.parameters.L': found \"long\", expected a number");
   CHECK_THROWS_WITH(read(with(good, "se2 = [\"x\", \"y\", \"v\"]")),
-                    Contains("field 'model.se2': found [\"x\", \"y\", \"v\"]"));
+                    Contains("field 'model.se2': found [ 'x', 'y', 'v' ], expected three state "
+                             "names of [\"x\", \"y\", \"psi\"]"));
   // 14. a wrong argument count and a dynamics entry that is no string
-  CHECK_THROWS_WITH(read(with(R"({ x = "atan2(x)", y = "1", psi = "omega" })")),
+  CHECK_THROWS_WITH(read(with(R"~({ x = "atan2(x)", y = "1", psi = "omega" })~")),
                     Contains("field 'model.dynamics.x': syntax error at column 1: atan2(...) "
                              "takes 2 arguments, found 1"));
-  CHECK_THROWS_WITH(read(with(R"({ x = 1.0, y = "1", psi = "omega" })")),
+  CHECK_THROWS_WITH(read(with(R"~({ x = 1.0, y = "1", psi = "omega" })~")),
                     "spec.toml: field 'model.dynamics.x': found 1.0, expected a string, e.g. "
                     "\"v*cos(psi)\"");
   // 15. unbounded dynamics without a user bound
-  CHECK_THROWS_WITH(read(R"(
+  CHECK_THROWS_WITH(read(R"~(
 name = "custom"
 states = ["x", "y", "psi"]
 controls = [ {name = "v", lo = 0, hi = 1} ]
-dynamics = { x = "v/(x - 0.05)", y = "1", psi = "1" })"),
+dynamics = { x = "v/(x - 0.05)", y = "1", psi = "1" })~"),
                     Contains("field 'model.speed_bound': found nothing (|f| has no finite bound"));
 }
 
 TEST_CASE("custom model: errors reach a spec's build plan with its file name", "[hjb][custom]") {
-  const std::string spec = R"(
+  const std::string spec = R"~(
 [model]
 name = "custom"
 states = ["x", "y"]
@@ -299,7 +300,7 @@ axes = [ { name = "x", lo = -1.0, hi = 1.0, n = 5 }, { name = "y", lo = -1.0, hi
 [problem]
 kind = "minimum_time"
 target = { center = [0.0, 0.0], radius = 0.25 }
-)";
+)~";
   CHECK_THROWS_WITH(plan_build(spec, "s.toml"),
                     "s.toml: field 'model.dynamics.y': syntax error at column 3: expected a "
                     "number, a name or '(', found the end of the text\n  a*\n    ^");

@@ -230,6 +230,12 @@ CompiledModel read_custom_model(const toml::table& model, const std::vector<Axis
   for (std::size_t j = 0; j < states.size(); ++j) in.translation.push_back(!dep.states[j]);
   in.affine_in_u = custom::affine_in(trees, custom::VarKind::kControl);
   in.affine_in_d = custom::affine_in(trees, custom::VarKind::kDisturbance);
+  const custom::LoadedModel lib =
+      custom::compile_and_load(custom::generate_c(trees), source + ": field '" + path + "'");
+  m.f = lib.f;
+  m.library = lib.library;
+  in.source_hash = lib.hash;
+  check_finite(m, axes, source, path);
   std::vector<Interval> bx, bu, bd;
   for (const auto& b : in.states) bx.push_back({b.lo, b.hi});
   for (const auto& b : in.controls) bu.push_back({b.lo, b.hi});
@@ -251,12 +257,6 @@ CompiledModel read_custom_model(const toml::table& model, const std::vector<Axis
            "nothing (df/dx has no finite bound on the grid box x control box)",
            "lipschitz_bound = K_f, or dynamics with bounded derivatives there");
 
-  const custom::LoadedModel lib =
-      custom::compile_and_load(custom::generate_c(trees), source + ": field '" + path + "'");
-  m.f = lib.f;
-  m.library = lib.library;
-  in.source_hash = lib.hash;
-  check_finite(m, axes, source, path);
   return m;
 }
 

@@ -12,12 +12,15 @@
 #include "hjtab/hjb/model.hpp"
 
 // The (states, controls, disturbances) shapes a custom model may have, per state count; each
-// is one SL solver instantiation (src/custom/sl_shapes_d*.cpp, one file per state count).
-#define HJTAB_CUSTOM_SHAPES_D2(X) X(2, 1, 0) X(2, 2, 0) X(2, 3, 0) X(2, 1, 1) X(2, 2, 1) X(2, 1, 2) X(2, 2, 2)
-#define HJTAB_CUSTOM_SHAPES_D3(X) X(3, 1, 0) X(3, 2, 0) X(3, 3, 0) X(3, 1, 1) X(3, 2, 1) X(3, 1, 2) X(3, 2, 2)
-#define HJTAB_CUSTOM_SHAPES_D4(X) X(4, 1, 0) X(4, 2, 0) X(4, 3, 0) X(4, 1, 1) X(4, 2, 1) X(4, 1, 2) X(4, 2, 2)
-#define HJTAB_CUSTOM_SHAPES_D5(X) X(5, 1, 0) X(5, 2, 0) X(5, 3, 0)
-#define HJTAB_CUSTOM_SHAPES_D6(X) X(6, 1, 0) X(6, 2, 0) X(6, 3, 0)
+// is one SL solver instantiation (src/custom/sl_shapes_d*.cpp, one file per state count) and
+// one of sl_entry.cpp's spec readers, so the list holds the built-ins' shapes and the games of
+// docs/spec.md, not every combination (a shape costs about 3 s of compile time).
+#define HJTAB_CUSTOM_SHAPES_D2(X) X(2, 1, 0) X(2, 2, 0) X(2, 1, 1) X(2, 2, 2)
+#define HJTAB_CUSTOM_SHAPES_D3(X) \
+  X(3, 1, 0) X(3, 2, 0) X(3, 3, 0) X(3, 1, 1) X(3, 1, 2) X(3, 2, 1) X(3, 2, 2)
+#define HJTAB_CUSTOM_SHAPES_D4(X) X(4, 1, 0) X(4, 2, 0) X(4, 2, 1)
+#define HJTAB_CUSTOM_SHAPES_D5(X) X(5, 2, 0)
+#define HJTAB_CUSTOM_SHAPES_D6(X) X(6, 2, 0)
 #define HJTAB_CUSTOM_SHAPES(X)                                                       \
   HJTAB_CUSTOM_SHAPES_D2(X) HJTAB_CUSTOM_SHAPES_D3(X) HJTAB_CUSTOM_SHAPES_D4(X) \
   HJTAB_CUSTOM_SHAPES_D5(X) HJTAB_CUSTOM_SHAPES_D6(X)
