@@ -17,7 +17,7 @@ namespace {
 
 // The example with its [model] table replaced by the built-in Dubins car's.
 std::string builtin_dubins(const std::string& example) {
-  const auto begin = example.find("[model]"), end = example.find("[grid]");
+  const auto begin = example.find("\n[model]") + 1, end = example.find("\n[grid]") + 1;
   return example.substr(0, begin) + "[model]\nname = \"dubins\"\nv = 1.0\nwmax = 1.0\n\n" +
          example.substr(end);
 }
