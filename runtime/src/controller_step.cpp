@@ -6,6 +6,7 @@
 
 #include "locate.h"
 #include "scan_internal.h"
+#include "simplex.h"
 
 namespace {
 
@@ -106,63 +107,6 @@ double node_value(const hjt_table* t, std::uint32_t s, std::uint64_t index) {
              : static_cast<double>(static_cast<const float*>(va.data)[index]);
 }
 
-// Seed Proposition 3 on the Kuhn simplex of the cell: the n + 1 nodes nearest along the sorted
-// fractional coordinates, gradient from the simplex's edges, inverse-distance blend of V_i.
-double simplex_value(const hjt_controller* c, std::uint32_t s, const AxisFast* ax,
-                     const double* q) {
-  const hjt_table* t = c->table;
-  const std::uint32_t d = t->ndim;
-  std::uint64_t o0[HJT_MAX_DIMS], o1[HJT_MAX_DIMS];
-  double w[HJT_MAX_DIMS], h[HJT_MAX_DIMS], node_q[HJT_MAX_DIMS];
-  std::uint32_t order[HJT_MAX_DIMS], idx[HJT_MAX_DIMS];
-  for (std::uint32_t k = 0; k < d; ++k) {
-    locate(ax[k], q[k], o0[k], o1[k], w[k]);
-    h[k] = t->axes[k].spacing;
-    order[k] = k;
-  }
-  for (std::uint32_t i = 1; i < d; ++i)  // insertion sort, largest fraction first
-    for (std::uint32_t j = i; j > 0 && w[order[j]] > w[order[j - 1]]; --j) {
-      const std::uint32_t x = order[j];
-      order[j] = order[j - 1];
-      order[j - 1] = x;
-    }
-  double vert[HJT_MAX_DIMS + 1];
-  std::uint64_t index = 0;
-  for (std::uint32_t k = 0; k < d; ++k) index += o0[k], idx[k] = 0;
-  for (std::uint32_t i = 0; i <= d; ++i) {
-    if (i > 0) {
-      const std::uint32_t a = order[i - 1];
-      index += o1[a] - o0[a];
-      idx[a] = 1;
-    }
-    if (c->raw) {
-      vert[i] = node_value(t, s, index);
-    } else {
-      for (std::uint32_t k = 0; k < d; ++k) {
-        const double i0 = static_cast<double>(o0[k] / ax[k].stride);
-        const double i1 = static_cast<double>(o1[k] / ax[k].stride);
-        node_q[k] = ax[k].lo + (idx[k] ? i1 : i0) * h[k];
-      }
-      hjt_value(t, s, node_q, &vert[i]);
-    }
-  }
-  double g[HJT_MAX_DIMS];
-  for (std::uint32_t i = 0; i < d; ++i) g[order[i]] = (vert[i + 1] - vert[i]) / h[order[i]];
-  double num = 0.0, den = 0.0;
-  double off[HJT_MAX_DIMS];
-  for (std::uint32_t k = 0; k < d; ++k) off[k] = w[k] * h[k];  // x_bar - x_0
-  for (std::uint32_t i = 0; i <= d; ++i) {
-    if (i > 0) off[order[i - 1]] -= h[order[i - 1]];
-    double dist2 = 0.0, vi = vert[i];
-    for (std::uint32_t k = 0; k < d; ++k) dist2 += off[k] * off[k], vi += g[k] * off[k];
-    if (dist2 < 1e-24) return vert[i];
-    const double inv = 1.0 / std::sqrt(dist2);
-    num += vi * inv;
-    den += inv;
-  }
-  return num / den;
-}
-
 // V at table coordinates q: situation blend, interpolation option, outside policy.
 double value_generic(const hjt_controller* c, const AxisFast* ax, const double* q, bool& outside) {
   const hjt_table* t = c->table;
@@ -181,7 +125,7 @@ double value_generic(const hjt_controller* c, const AxisFast* ax, const double* 
     const std::uint32_t s = c->blend_situation[b];
     double vs;
     if (c->options.interpolation == HJT_INTERP_SIMPLEX) {
-      vs = simplex_value(c, s, ax, q);
+      vs = hjtab::detail::simplex_value(c, s, q);  // simplex.h: d + 1 reads
     } else if (c->raw) {
       double sum = 0.0;
       for (std::uint32_t corner = 0; corner < (1u << d); ++corner) {
@@ -316,6 +260,12 @@ bool dispatch(const hjt_controller* c, const Frame& f, const AxisFast* ax, const
     case 4:
       best = scan_fast<T, 4>(c, f, ax, cost, values);
       return true;
+    case 5:
+      best = scan_fast<T, 5>(c, f, ax, cost, values);
+      return true;
+    case 6:  // the AUV's (x, y, psi, u, v, r)
+      best = scan_fast<T, 6>(c, f, ax, cost, values);
+      return true;
   }
   return false;
 }
@@ -398,6 +348,7 @@ hjt_status hjt_asmpc_step(const hjt_controller* c, const double* state, hjt_asmp
                ? dispatch(c, f, ax, cost, static_cast<const double*>(va.data), best)
                : dispatch(c, f, ax, cost, static_cast<const float*>(va.data), best);
   }
+  if (!done) done = hjtab::detail::simplex_scan(c, f, cost, best);  // raw tables, simplex
   if (!done) best = scan_generic(c, f, ax, cost);
 
   // Describe the chosen point (recomputed once, so the loop above keeps nothing but the argmin).

@@ -55,3 +55,9 @@ if(TARGET hjtab::hjb)
   hjtab_add_test(test_runtime_prop1 SOURCES prop1_closed_loop_test.cpp
     LIBS hjtab::runtime hjtab::formats hjtab::hjb)
 endif()
+
+# Issue 19 items 6-7: 6-D multilinear / simplex queries and the 6-D auv3dof step against references.
+if(TARGET hjtab::hjb AND TARGET hjtab::compress)
+  hjtab_add_test(test_runtime_six_d SOURCES six_d_query_test.cpp
+    LIBS hjtab::runtime hjtab::formats hjtab::hjb hjtab::compress)
+endif()
