@@ -55,3 +55,7 @@ if(TARGET hjtab::compress AND TARGET hjtab::formats)
     ${PROJECT_SOURCE_DIR}/runtime/src)
   target_link_libraries(tiled_slab_study PRIVATE hjtab::compress hjtab::formats)
 endif()
+
+# 6-D queries (multilinear vs simplex), the 6-D auv3dof step and the refined-solve error study
+# (issue 19 items 6-7; docs/benchmarks.md "6-D queries and steps").
+hjtab_benchmark(six_d_benchmark LIBS hjtab::runtime hjtab::formats hjtab::hjb)

@@ -36,3 +36,8 @@ set_target_properties(hjtab_runtime_shared PROPERTIES EXPORT_NAME runtime_shared
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 add_library(hjtab::runtime ALIAS hjtab_runtime)
 add_library(hjtab::runtime_shared ALIAS hjtab_runtime_shared)
+
+# The simplex scan's block loops select between computed values; without trapping math GCC
+# if-converts and vectorises them (nothing in the runtime reads the FP exception flags).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/scan_simplex.cpp PROPERTIES
+  COMPILE_OPTIONS -fno-trapping-math)

@@ -80,7 +80,10 @@ inline double penalties(const hjt_controller* c, double px, double py) {
   double p = 0.0;
   for (std::uint32_t i = 0; i < c->obstacle_count; ++i) {
     const hjt_obstacle& o = c->obstacles[i];
-    const double d = std::hypot(px - o.x, py - o.y) - o.radius;
+    // Surely beyond radius + d_s (a margin over hypot's rounding): P is exactly 0, no hypot.
+    const double dx = px - o.x, dy = py - o.y, reach = o.radius + c->options.safety_distance;
+    if (dx * dx + dy * dy > reach * reach * (1.0 + 1e-12)) continue;
+    const double d = std::hypot(dx, dy) - o.radius;
     p += hjt_obstacle_penalty(c->options.obstacle_weight, c->options.safety_distance, d);
   }
   return p;

@@ -2,6 +2,7 @@
 // the AS-MPC step's scan over a cloud on raw tables (d + 1 reads per point instead of 2^d).
 #include <pthread.h>
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
 
@@ -109,6 +110,9 @@ IndexAxis index_axis(const Form& f, const RuntimeAxis& ra, std::uint64_t stride)
 
 constexpr std::uint32_t kBlock = 64;
 
+// The scan in blocks, axis by axis over a block (structure of arrays: the transform, the cell,
+// the fraction and the rank of every axis vectorise; node indices are exact in doubles below
+// 2^53), then per point the simplex's d + 1 reads in rank order.
 template <typename T, int D>
 Best scan(const hjt_controller* c, const Frame& f, const double* cost, const T* values) {
   const double vw = c->options.value_weight, cw = c->options.cost_weight;
@@ -116,48 +120,87 @@ Best scan(const hjt_controller* c, const Frame& f, const double* cost, const T* 
   const std::uint32_t P = c->cloud.h.point_count;
   const bool obstacles = c->obstacle_count > 0 && f.planar;
   IndexAxis F[D];
-  for (int k = 0; k < D; ++k) F[k] = index_axis(f.table[k], c->table->axes[k], c->table->strides[k]);
+  bool any_bounded = false;
+  for (int k = 0; k < D; ++k) {
+    F[k] = index_axis(f.table[k], c->table->axes[k], c->table->strides[k]);
+    any_bounded = any_bounded || !F[k].periodic;
+  }
   Best best;
-  double t[D][kBlock];
+  alignas(64) double x[kBlock], base[kBlock], out2[kBlock];
+  alignas(64) double w[D][kBlock], step[D][kBlock], rank[D][kBlock], e[D][kBlock];
   for (std::uint32_t j0 = 0; j0 < P; j0 += kBlock) {
     const std::uint32_t len = P - j0 < kBlock ? P - j0 : kBlock;
-    for (int k = 0; k < D; ++k) {  // the block's transform first: vectorises
-      const double a = F[k].a, b = F[k].b, cc = F[k].c;
-      const double* e1 = F[k].e1 + j0;
-      const double* e2 = F[k].e2 + j0;
-      for (std::uint32_t i = 0; i < len; ++i) t[k][i] = a + b * e1[i] + cc * e2[i];
-    }
-    for (std::uint32_t i = 0; i < len; ++i) {
-      std::uint64_t base = 0, step[D];
-      double w[D], e[D], out2 = 0.0;
-      for (int k = 0; k < D; ++k) {
-        double x = t[k][i];
-        std::int32_t cell;
-        if (F[k].periodic) {
-          if (x < 0) x += F[k].n;
-          if (x >= F[k].n) x -= F[k].n;
-          if (!(x >= 0 && x < F[k].n)) x -= F[k].n * std::floor(x / F[k].n);  // rare: long horizons
-          if (!(x >= 0 && x < F[k].n)) x = 0.0;  // |state| so large that the wrap lost all digits
-          cell = static_cast<std::int32_t>(x);
-          if (cell > F[k].last_cell) cell = F[k].last_cell;
-          w[k] = x - cell;
-          e[k] = 0.0;
-          // The upper node of the last cell is node 0: the step back wraps (unsigned sum).
-          step[k] = cell == F[k].last_cell ? std::uint64_t{0} - cell * F[k].stride : F[k].stride;
-        } else {
-          const double xc = x < 0 ? 0 : (x > F[k].top ? F[k].top : x);
-          e[k] = (x - xc) * F[k].spacing;
-          out2 += e[k] * e[k];
-          cell = static_cast<std::int32_t>(xc);
-          if (cell > F[k].last_cell) cell = F[k].last_cell;
-          w[k] = xc - cell;
-          step[k] = F[k].stride;
+    for (std::uint32_t i = 0; i < len; ++i) base[i] = 0.0, out2[i] = 0.0;
+    for (int k = 0; k < D; ++k) {
+      const IndexAxis& A = F[k];
+      const double a = A.a, b = A.b, cc = A.c, n = A.n, top = A.top, h = A.spacing;
+      const double last = A.last_cell, stride = static_cast<double>(A.stride);
+      const double* e1 = A.e1 + j0;
+      const double* e2 = A.e2 + j0;
+      for (std::uint32_t i = 0; i < len; ++i) x[i] = a + b * e1[i] + cc * e2[i];
+      // Selections between computed values only (no arithmetic under a condition), so the
+      // loops if-convert and vectorise.
+      if (A.periodic) {
+        int rare = 0;
+        for (std::uint32_t i = 0; i < len; ++i) {
+          double y = x[i] + (x[i] < 0 ? n : 0.0);
+          y -= y >= n ? n : 0.0;
+          rare += (y >= 0) & (y < n) ? 0 : 1;
+          x[i] = y;
         }
-        base += static_cast<std::uint64_t>(cell) * F[k].stride;
+        for (std::uint32_t i = 0; rare && i < len; ++i) {  // long horizons, huge states
+          if (!(x[i] >= 0 && x[i] < n)) x[i] -= n * std::floor(x[i] / n);
+          if (!(x[i] >= 0 && x[i] < n)) x[i] = 0.0;  // the wrap lost all digits
+        }
+        for (std::uint32_t i = 0; i < len; ++i) {
+          const double cell = std::min(static_cast<double>(static_cast<std::int32_t>(x[i])), last);
+          const double back = -cell * stride;  // the last cell's upper node is node 0
+          w[k][i] = x[i] - cell;
+          step[k][i] = cell == last ? back : stride;
+          base[i] += cell * stride;
+          e[k][i] = 0.0;
+        }
+      } else {
+        for (std::uint32_t i = 0; i < len; ++i) {
+          const double xc = std::min(std::max(0.0, x[i]), top);  // NaN -> 0
+          const double ek = (x[i] - xc) * h;
+          e[k][i] = ek;
+          out2[i] += ek * ek;
+          const double cell = std::min(static_cast<double>(static_cast<std::int32_t>(xc)), last);
+          w[k][i] = xc - cell;
+          step[k][i] = stride;
+          base[i] += cell * stride;
+        }
       }
-      double v = hjtab::detail::kuhn_simplex<T, D>(values, base, step, w);
-      if (out2 > 0)  // rescaled where the squares overflow (points beyond ~1e154)
-        v += slope * (out2 <= DBL_MAX ? std::sqrt(out2) : hjtab::detail::scaled_norm(e, D));
+    }
+    // rank[k]: the place of axis k in decreasing order of w (equal fractions: lower axis first).
+    for (int k = 0; k < D; ++k)
+      for (std::uint32_t i = 0; i < len; ++i) rank[k][i] = 0.0;
+    for (int j = 0; j < D; ++j)
+      for (int k = j + 1; k < D; ++k)
+        for (std::uint32_t i = 0; i < len; ++i) {
+          const double later = w[j][i] >= w[k][i] ? 1.0 : 0.0;  // k after j
+          rank[k][i] += later;
+          rank[j][i] += 1.0 - later;
+        }
+    for (std::uint32_t i = 0; i < len; ++i) {
+      double sw[D], sd[D];
+      for (int k = 0; k < D; ++k) {
+        const int r = static_cast<int>(rank[k][i]);
+        sw[r] = w[k][i], sd[r] = step[k][i];
+      }
+      double idx = base[i];
+      double v = (1.0 - sw[0]) * static_cast<double>(values[static_cast<std::int64_t>(idx)]);
+      for (int m = 0; m < D; ++m) {
+        idx += sd[m];
+        v += (m + 1 < D ? sw[m] - sw[m + 1] : sw[m]) *
+             static_cast<double>(values[static_cast<std::int64_t>(idx)]);
+      }
+      if (any_bounded && out2[i] > 0) {  // rescaled where the squares overflow (beyond ~1e154)
+        double ei[D];
+        for (int k = 0; k < D; ++k) ei[k] = e[k][i];
+        v += slope * (out2[i] <= DBL_MAX ? std::sqrt(out2[i]) : hjtab::detail::scaled_norm(ei, D));
+      }
       const std::uint32_t j = j0 + i;
       double score = cw * cost[j] + vw * v;
       if (obstacles)
