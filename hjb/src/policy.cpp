@@ -8,8 +8,12 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 
 #include "hjtab/error.hpp"
+#include "hjtab/hjb/custom/custom_model.hpp"
+#include "hjtab/hjb/custom/spec_reader.hpp"
+#include "hjtab/hjb/levelset/custom_model.hpp"
 #include "hjtab/hjb/levelset/spec.hpp"
 #include "hjtab/hjb/model_params.hpp"
 #include "hjtab/hjb/semi_lagrangian.hpp"
@@ -87,16 +91,41 @@ Policy sl_policy(const M& model, const json& spec, const Grid& grid) {
     if (prob.contains("r")) r = prob["r"].get<std::vector<double>>();
     if (prob.contains("u_ref")) u_ref = prob["u_ref"].get<std::vector<double>>();
   }
-  p.control = [model, samples, r, u_ref, lo, hi](std::span<const double> x,
+  // Games: the disturbance samples of the solve; each control is scored by its worst disturbance
+  // (the upper value's min over u of max over d).
+  static constexpr std::size_t Dd = detail::game_dim<M>();
+  std::vector<std::vector<double>> dsamples{{}};
+  if constexpr (Dd > 0) {
+    const auto dlo = model.disturbance_lower(), dhi = model.disturbance_upper();
+    std::vector<std::size_t> dc(Dd, SolverOptions::kDefaultDisturbanceSamples);
+    if (so.contains("disturbance_samples") && so["disturbance_samples"].is_array() &&
+        so["disturbance_samples"].size() == Dd)
+      for (std::size_t k = 0; k < Dd; ++k) dc[k] = so["disturbance_samples"][k].get<std::size_t>();
+    dsamples = control_samples(std::vector<double>(dlo.begin(), dlo.end()),
+                               std::vector<double>(dhi.begin(), dhi.end()), dc);
+  }
+  const auto score = [model, dsamples](std::span<const double> x, const std::vector<double>& u,
+                                       std::span<const double> g, std::size_t* worst) {
+    double h = -std::numeric_limits<double>::infinity();
+    double dx[M::kStateDim];
+    for (std::size_t j = 0; j < dsamples.size(); ++j) {
+      if constexpr (Dd > 0)
+        model.dynamics(x.data(), u.data(), dsamples[j].data(), dx);
+      else
+        model.dynamics(x.data(), u.data(), dx);
+      double hj = 0.0;
+      for (std::size_t k = 0; k < M::kStateDim; ++k) hj += g[k] * dx[k];
+      if (hj > h) h = hj, *worst = j;
+    }
+    return h;
+  };
+  p.control = [score, samples, r, u_ref, lo, hi](std::span<const double> x,
                                                  std::span<const double> g) {
     double best = std::numeric_limits<double>::infinity(), best_mid = best;
-    std::size_t pick = 0;
-    double dx[M::kStateDim];
+    std::size_t pick = 0, worst = 0;
     for (std::size_t s = 0; s < samples.size(); ++s) {
       const std::vector<double>& u = samples[s];
-      model.dynamics(x.data(), u.data(), dx);
-      double h = 0.0, mid = 0.0;
-      for (std::size_t k = 0; k < M::kStateDim; ++k) h += g[k] * dx[k];
+      double h = score(x, u, g, &worst), mid = 0.0;
       for (std::size_t k = 0; k < M::kControlDim; ++k) {
         h += r[k] * (u[k] - u_ref[k]) * (u[k] - u_ref[k]);
         mid += std::abs(u[k] - 0.5 * (lo[k] + hi[k]));
@@ -108,9 +137,34 @@ Policy sl_policy(const M& model, const json& spec, const Grid& grid) {
     }
     return samples[pick];
   };
-  p.dynamics = [model](std::span<const double> x, std::span<const double> u,
-                       std::span<const double>,
-                       std::span<double> dx) { model.dynamics(x.data(), u.data(), dx.data()); };
+  if constexpr (Dd > 0) {
+    for (std::size_t k = 0; k < Dd; ++k) p.disturbance_names.push_back("d" + std::to_string(k));
+    if constexpr (requires { model.compiled(); }) {
+      p.disturbance_names.clear();
+      for (const auto& b : model.compiled().info.disturbances) p.disturbance_names.push_back(b.name);
+    }
+    p.disturbance = [score, dsamples, control = p.control](std::span<const double> x,
+                                                           std::span<const double> g) {
+      std::size_t worst = 0;
+      score(x, control(x, g), g, &worst);
+      return dsamples[worst];
+    };
+    p.dynamics = [model](std::span<const double> x, std::span<const double> u,
+                         std::span<const double> d, std::span<double> dx) {
+      std::array<double, Dd> dd{};  // no disturbance given: the box centre
+      const auto dlo = model.disturbance_lower(), dhi = model.disturbance_upper();
+      for (std::size_t k = 0; k < Dd; ++k) dd[k] = d.size() == Dd ? d[k] : 0.5 * (dlo[k] + dhi[k]);
+      model.dynamics(x.data(), u.data(), dd.data(), dx.data());
+    };
+  } else {
+    p.dynamics = [model](std::span<const double> x, std::span<const double> u,
+                         std::span<const double>,
+                         std::span<double> dx) { model.dynamics(x.data(), u.data(), dx.data()); };
+  }
+  if constexpr (requires { model.compiled(); }) {  // a custom model: the spec's names
+    p.control_names.clear();
+    for (const auto& b : model.compiled().info.controls) p.control_names.push_back(b.name);
+  }
   if (prob.contains("target") && prob["target"].is_object()) {
     const std::vector<double> c = prob["target"].value("center", std::vector<double>{});
     const double radius = prob["target"].value("radius", 0.0);
@@ -182,6 +236,10 @@ void ls_dynamics(const levelset::Unicycle&, std::span<const double> x, std::span
   dx[1] = u[0] * std::sin(x[2]);
   dx[2] = u[1];
 }
+void ls_dynamics(const levelset::Custom& m, std::span<const double> x, std::span<const double> u,
+                 std::span<const double> d, std::span<double> dx) {
+  m.dynamics(x, u, d, dx);
+}
 template <class M>
 void ls_dynamics(const M&, std::span<const double>, std::span<const double>,
                  std::span<const double>, std::span<double>) {
@@ -190,6 +248,7 @@ void ls_dynamics(const M&, std::span<const double>, std::span<const double>,
 }
 std::vector<std::string> ls_controls(const levelset::Air3D&) { return {"b"}; }
 std::vector<std::string> ls_controls(const levelset::Unicycle&) { return {"v", "omega"}; }
+std::vector<std::string> ls_controls(const levelset::Custom& m) { return m.control_names(); }
 template <class M>
 std::vector<std::string> ls_controls(const M&) {
   return {"omega"};
@@ -207,7 +266,10 @@ Policy ls_policy(const M& model, std::vector<double> target, const Grid& grid) {
   if constexpr (requires {
                   model.optimal_disturbance(std::span<const double>{}, std::span<const double>{});
                 }) {
-    p.disturbance_names = {"a"};
+    if constexpr (requires { model.disturbance_names(); })
+      p.disturbance_names = model.disturbance_names();
+    else
+      p.disturbance_names = {"a"};
     p.disturbance = [model](std::span<const double> x, std::span<const double> g) {
       return model.optimal_disturbance(x, g);
     };
@@ -237,8 +299,17 @@ Policy levelset_policy(const json& spec, const Grid& grid, const std::string& so
     }
     section.insert("axes", std::move(axes));
   }
-  const levelset::LevelSetSpec s =
-      levelset::parse_levelset_spec(section, source + " (stored spec)");
+  // A custom model: recompiled (a cache hit) from the stored [model] table.
+  std::optional<CompiledModel> custom;
+  if (spec["levelset"].value("model", std::string()) == "custom") {
+    if (!spec.contains("model") || !spec["model"].is_object())
+      throw bad(source, "levelset.model = \"custom\" but the stored spec has no [model] table");
+    toml::table model;
+    for (const auto& [k, e] : spec["model"].items()) insert_toml(model, k, e);
+    custom = read_custom_model(model, grid.axes(), source + " (stored spec)", "model");
+  }
+  const levelset::LevelSetSpec s = levelset::parse_levelset_spec(
+      section, source + " (stored spec)", 0, 0, custom ? &*custom : nullptr);
   return std::visit([&](const auto& m) { return ls_policy(m, s.problem.target, grid); }, s.model);
 }
 
@@ -281,6 +352,14 @@ Policy policy_from_metadata(const std::string& set_metadata_json, const Grid& gr
     throw bad(source,
               "the metadata holds no [model] or [levelset] spec (not written by hjtab build): "
               "no model to take the control from");
+  if (spec["model"].value("name", std::string()) == "custom") {  // recompiled: a cache hit
+    toml::table model;
+    for (const auto& [k, e] : spec["model"].items()) insert_toml(model, k, e);
+    const CompiledModel cm = read_custom_model(model, grid.axes(), source + " (stored spec)");
+    Policy out;
+    with_custom_model(cm, [&](const auto& m) { out = sl_policy(m, spec, grid); }, source);
+    return out;
+  }
   const AnyModel model = model_from_json(spec["model"], source + " (stored spec)");
   return std::visit(
       [&](const auto& m) {

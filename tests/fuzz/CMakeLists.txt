@@ -44,12 +44,18 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   find_library(UMFPACK_LIB umfpack REQUIRED)
   file(GLOB_RECURSE hjb_src ${root}/hjb/src/*.cpp)
   list(FILTER hjb_src EXCLUDE REGEX "/(report/[^/]*|cloud)\\.cpp$")
+  # Custom models are read (parser, analysis) but neither compiled nor solved: their solver
+  # instantiations would double this build, and a compiler run per input would stall the fuzzer.
+  list(FILTER hjb_src EXCLUDE REGEX "/(custom/sl_shapes_d[0-9]|levelset/custom_solve_[0-9])\\.cpp$")
   add_library(fuzz_specs STATIC ${hjb_src} ${root}/sim/src/scenario.cpp)
+  target_compile_definitions(fuzz_specs PRIVATE HJTAB_NO_CUSTOM_SOLVERS=1)
+  find_path(XXHASH_INCLUDE_DIR xxhash.h REQUIRED)
+  find_library(XXHASH_LIBRARY xxhash REQUIRED)
   target_include_directories(fuzz_specs PUBLIC ${root}/hjb/include ${root}/sim/include
-    PRIVATE ${SUITESPARSE_INCLUDE})
+    PRIVATE ${SUITESPARSE_INCLUDE} ${XXHASH_INCLUDE_DIR})
   target_compile_options(fuzz_specs PRIVATE -fsanitize=fuzzer-no-link -Wno-unknown-pragmas)
   target_link_libraries(fuzz_specs PUBLIC fuzz_code Eigen3::Eigen tomlplusplus::tomlplusplus
-    ${UMFPACK_LIB} ${OpenMP_CXX_LIBRARIES})
+    ${UMFPACK_LIB} ${OpenMP_CXX_LIBRARIES} ${XXHASH_LIBRARY} ${CMAKE_DL_LIBS})
   foreach(t hjt npy archive payload h5 mat spec scenario)
     add_executable(fuzz_${t} fuzz_${t}.cpp)
     target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)

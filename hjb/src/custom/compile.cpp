@@ -104,6 +104,10 @@ Compiler probe_compiler(const std::string& what) {
 }
 
 LoadedModel compile_and_load(const std::string& c_source, const std::string& what) {
+#ifdef HJTAB_NO_CUSTOM_SOLVERS  // the fuzz build: no compiler run per input
+  throw Error(ErrorCode::kUnsupported,
+              what + ": this build compiles no custom models (HJTAB_NO_CUSTOM_SOLVERS)");
+#endif
   const auto start = std::chrono::steady_clock::now();
   const Compiler cc = find_compiler(what);
   const std::string key = c_source + '\0' + cc.command + '\0' + cc.version;

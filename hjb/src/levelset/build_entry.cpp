@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "hjtab/error.hpp"
+#include "hjtab/hjb/custom/spec_reader.hpp"
 #include "hjtab/hjb/levelset/build.hpp"
 #include "hjtab/hjb/levelset/solver.hpp"
 #include "hjtab/hjb/spec.hpp"
@@ -43,7 +45,21 @@ levelset::LevelSetSpec read_levelset_situation(const std::string& situation_toml
     first = l.begin * l.slab;
     nodes = l.owned() * l.slab;
   }
-  levelset::LevelSetSpec spec = levelset::parse_levelset_spec(*section, source, first, nodes);
+  // levelset.model = "custom" flies the spec's [model] table (name = "custom"), compiled once.
+  std::optional<CompiledModel> custom;
+  if (const toml::node* m = section->get("model"); m && m->value<std::string>() == "custom") {
+    const toml::table* mt = root["model"].as_table();
+    if (!mt)
+      throw Error(ErrorCode::kInvalidSpec,
+                  source + ": field 'model': found nothing, expected a [model] table with name = "
+                           "\"custom\" (levelset.model = \"custom\" flies it; docs/spec.md, "
+                           "\"Custom models\")");
+    toml::table with_grid = root;  // the custom reader checks the states against [grid]
+    if (!with_grid.contains("grid")) with_grid.insert("grid", toml::table{{"axes", *section->get("axes")}});
+    custom = read_custom_model_spec(with_grid, *mt, source);
+  }
+  levelset::LevelSetSpec spec = levelset::parse_levelset_spec(*section, source, first, nodes,
+                                                              custom ? &*custom : nullptr);
   // A decomposed solve keeps the final time only (the time axis is the one-process build's).
   if (slab && !(spec.options.output_times.empty() ||
                 (spec.options.output_times.size() == 1 &&

@@ -213,7 +213,11 @@ LevelSetResult solve_levelset(const Custom& model, const LevelSetProblem& prob,
   auto tables = std::make_shared<const detail::CustomTables>(
       detail::build_custom_tables(model, prob.grid));
   return by_dimension(model.dim(), [&](auto d) {
+#ifndef HJTAB_NO_CUSTOM_SOLVERS  // the fuzz build reads custom models but solves none
     return detail::solve_custom<decltype(d)::value>(tables, prob, opt);
+#else
+    return refuse("model", "this build solves no custom models (HJTAB_NO_CUSTOM_SOLVERS)"), LevelSetResult{};
+#endif
   });
 }
 
@@ -225,7 +229,11 @@ LevelSetResult solve_levelset_slab(const Custom& model, const LevelSetProblem& p
   auto tables = std::make_shared<const detail::CustomTables>(
       detail::build_custom_tables(model, prob.grid));
   return by_dimension(model.dim(), [&](auto d) {
+#ifndef HJTAB_NO_CUSTOM_SOLVERS  // the fuzz build reads custom models but solves none
     return detail::solve_custom_slab<decltype(d)::value>(tables, prob, opt, comm, layout_out);
+#else
+    return refuse("model", "this build solves no custom models (HJTAB_NO_CUSTOM_SOLVERS)"), LevelSetResult{};
+#endif
   });
 }
 

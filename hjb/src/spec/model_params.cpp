@@ -56,6 +56,11 @@ AnyModel model_from_json(const nlohmann::json& model, const std::string& source)
   if (!model.is_object())
     throw Error(ErrorCode::kInvalidSpec,
                 source + ": field 'model': found " + model.dump() + ", expected a table");
+  if (model.value("name", std::string()) == "custom")  // not a built-in: say what flies it
+    throw Error(ErrorCode::kUnsupported,
+                source + ": a custom model (name = \"custom\"): the solvers, `hjtab query "
+                         "--gradient/--control` and `hjtab trajectory` fly it; clouds, the "
+                         "report's model studies and sim plants take built-in models only for now");
   toml::table t;
   for (const auto& [k, v] : model.items()) insert_value(t, k, v, source);
   detail::Fields f(t, "model", source);

@@ -128,7 +128,13 @@ void with_custom_model(const CompiledModel& m, Fn&& fn, const std::string& what 
     fn(CustomModel<D, C, Dd>(shared));               \
     return;                                          \
   }
+#ifndef HJTAB_NO_CUSTOM_SOLVERS  // the fuzz build reads custom models but solves none
   HJTAB_CUSTOM_SHAPES(HJTAB_CUSTOM_CASE)
+#else
+  (void)fn;
+  throw Error(ErrorCode::kUnsupported, (what.empty() ? "" : what + ": ") +
+                                           "this build solves no custom models (HJTAB_NO_CUSTOM_SOLVERS)");
+#endif
 #undef HJTAB_CUSTOM_CASE
   throw Error(ErrorCode::kUnsupported,
               (what.empty() ? "" : what + ": ") + "a custom model with " + std::to_string(d) + " states, " + std::to_string(c) +
