@@ -87,6 +87,7 @@ json histogram_json(const std::vector<std::vector<double>>& series,
 struct ReportModel {
   std::string name, parameters;   // parameters: "as built (situation 0)", "model defaults", ...
   std::optional<hjb::AnyModel> built;
+  bool custom = false;  // a custom model (name = "custom"): the model studies are skipped
 };
 
 json parse_set_value(const std::string& text) {
@@ -135,6 +136,10 @@ ReportModel resolve_model(const TableSet& set, const ReportArgs& a) {
   }
   for (std::size_t i = 0; i < a.sets.size(); ++i) r.parameters += (i ? ", " : " with --set ") + a.sets[i];
   r.name = model.value("name", std::string());
+  if (r.name == "custom" && a.sets.empty()) {  // a spec-written model: no built-in to study with
+    r.custom = true;
+    return r;
+  }
   if (!hjb::is_model_name(r.name))
     throw Error(ErrorCode::kInvalidArgument, a.in + ": model '" + r.name + "' is not a known model");
   r.built = hjb::model_from_json(model, a.model.empty() && a.sets.empty() ? a.in + " (stored spec)"
@@ -408,7 +413,9 @@ void run_report(const ReportArgs& a) {
     r["attainable"] = attainable_section(set, a, model, progress);
   } else {
     const std::string why =
-        "no [model] spec in the metadata and no --model NAME [--set key=value ...]";
+        model.custom ? "a custom model (name = \"custom\"): the report's model studies take "
+                       "built-in models only for now (--model NAME studies a built-in instead)"
+                     : "no [model] spec in the metadata and no --model NAME [--set key=value ...]";
     r["attainable"] = {{"note", why + ": attainable-set study skipped"}, {"rows", json::array()}};
     skipped.push_back({{"section", "attainable sets"}, {"reason", why}});
     skipped.push_back({{"section", "attainable-set clouds of the value figure"}, {"reason", why}});

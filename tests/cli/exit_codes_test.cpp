@@ -90,7 +90,7 @@ TEST_CASE("exit 3: a spec or a file refused, one error line", "[cli][exit]") {
         "hjtab: error: " + bad +
             ": field 'model.name': found \"teleporter\", expected one of \"integrator2d\", "
             "\"integrator3d\", \"unicycle\", \"dubins\", \"double_integrator\", "
-            "\"auv3dof\", \"auv_kinematic\"\n");
+            "\"auv3dof\", \"auv_kinematic\", \"custom\"\n");
   CHECK_FALSE(std::filesystem::exists(dir / "t.hjt"));
 
   const auto file = sample(dir);

@@ -68,8 +68,10 @@ def test_progress_callback_and_text_line(monkeypatch):
     monkeypatch.setitem(sys.modules, "tqdm.auto", None)
     hjtab.build(tomllib.loads(SPEC), progress=True)
     lines = err.getvalue().splitlines()
-    assert any(l.startswith("situation 1/2: converged after") for l in lines), lines
-    assert any(l.startswith("situation 2/2: converged after") for l in lines), lines
+    # Both terminations mean the stop rule's bound holds (docs/spec.md, "Stop rule").
+    done = ("converged after", "policy_stable after")
+    assert any(l.startswith("situation 1/2: " + d) for l in lines for d in done), lines
+    assert any(l.startswith("situation 2/2: " + d) for l in lines for d in done), lines
 
 
 def test_progress_uses_tqdm_when_installed(monkeypatch):

@@ -21,7 +21,7 @@ def test_walkthrough_runs(tmp_path, monkeypatch, capsys):
     for k, code in enumerate(blocks):
         exec(compile(code, f"docs/python.md block {k + 1}", "exec"), scope)
     out = capsys.readouterr().out
-    assert "[0. 2.]" in out and "converged" in out
+    assert "[0. 2.]" in out and ("converged" in out or "policy_stable" in out)
     assert "invalid_spec <dict>: field 'problem.kind': found \"min_time\"" in out
     for png in ("value.png", "paths.png"):
         assert (tmp_path / png).stat().st_size > 2000
