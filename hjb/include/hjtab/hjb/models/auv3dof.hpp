@@ -1,6 +1,7 @@
 // The seed's planar AUV (x, y, psi, u, v, r; controls tau_u, tau_r) in Fossen's form with diagonal
 // added mass and quadratic drag, REMUS-100 coefficients from Prestero (2001) by default.
 #pragma once
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string_view>
@@ -82,6 +83,77 @@ struct Auv3dof {
     return std::sqrt(pos * pos + R * R + du * du + dv * dv + dr * dr);
   }
   bool se2_invariant() const { return current[0] == 0.0 && current[1] == 0.0; }
+
+  // A bound on |d/dt f(x(t), u)| = |J(x) x'| along any trajectory in the domain, for a fixed u (J
+  // does not depend on the control): the norm of |J| |f| with entrywise bounds. It replaces K_f K
+  // in Proposition 2, where K_f K bounds the same rate as the product of two norms; with drag
+  // rows large (|Y_vv|) and their velocities' rates small, it is several times smaller.
+  double drift_rate_bound() const {
+    const double U = u_bound, V = v_bound, R = r_bound, a = m11(), b = m22(), c = m33();
+    const double tu = std::max(std::abs(tau_u[0]), std::abs(tau_u[1]));
+    const double tr = std::max(std::abs(tau_r[0]), std::abs(tau_r[1]));
+    const double du = (tu + b * V * R + std::abs(x_uu) * U * U) / a;
+    const double dv = (a * U * R + std::abs(y_vv) * V * V) / b;
+    const double dr = (tr + std::abs(a - b) * U * V + std::abs(n_rr) * R * R) / c;
+    const double s = std::hypot(U, V);
+    const double rows[6] = {
+        s * R + du + dv,  // x' = u cos psi - v sin psi + wx: |d/dpsi| <= |(u, v)|, |d/du|, |d/dv| <= 1
+        s * R + du + dv,  // y'
+        dr,               // psi' = r
+        2 * std::abs(x_uu) * U / a * du + b * R / a * dv + b * V / a * dr,
+        a * R / b * du + 2 * std::abs(y_vv) * V / b * dv + a * U / b * dr,
+        std::abs(a - b) * V / c * du + std::abs(a - b) * U / c * dv + 2 * std::abs(n_rr) * R / c * dr};
+    double sum = 0;
+    for (double e : rows) sum += e * e;
+    return std::sqrt(sum);
+  }
+
+  // This model with its K_f / K domain (u_bound, v_bound, r_bound) shrunk to a velocity box W
+  // that trajectories from x0 cannot leave within `horizon`, whatever the controls. In W the drag
+  // only slows: d|u|/dt <= (tau + b V R - |X_uu| u^2) / a = g(u), and likewise for v and r. So
+  // |w(t)| <= min(|w0| + t max g, max(|w0|, the speed where g = 0)), and a box whose every side
+  // exceeds that bound at t = horizon is never reached. W is found by iterating that map to its
+  // fixed point and checked with a small margin; the model unchanged when no box inside the stated
+  // domain passes.
+  Auv3dof on_reachable_box(const double* x0, double horizon) const {
+    const double a = m11(), b = m22(), c = m33();
+    const double tu = std::max(std::abs(tau_u[0]), std::abs(tau_u[1]));
+    const double tr = std::max(std::abs(tau_r[0]), std::abs(tau_r[1]));
+    const double w0[3] = {std::abs(x0[3]), std::abs(x0[4]), std::abs(x0[5])};
+    const double drag[3] = {std::abs(x_uu), std::abs(y_vv), std::abs(n_rr)};
+    const auto reach = [&](const double* w, double* out) {
+      const double U = w[0], V = w[1], R = w[2];
+      const double push[3] = {tu + b * V * R, a * U * R, tr + std::abs(a - b) * U * V};
+      const double mass[3] = {a, b, c};
+      for (int i = 0; i < 3; ++i) {
+        const double terminal = drag[i] > 0 ? std::sqrt(push[i] / drag[i]) : INFINITY;
+        out[i] = std::min(w0[i] + horizon * push[i] / mass[i], std::max(w0[i], terminal));
+      }
+    };
+    const double limit[3] = {u_bound, v_bound, r_bound};
+    double w[3] = {w0[0], w0[1], w0[2]}, next[3];
+    for (int k = 0; k < 500; ++k) {
+      reach(w, next);
+      for (int i = 0; i < 3; ++i)
+        if (!(next[i] <= limit[i])) return *this;
+      std::copy(next, next + 3, w);
+    }
+    // A margin the map keeps strictly inside: the same on every side (where its row sums are
+    // below 1), else proportional to each side.
+    const double scale = std::max({w[0], w[1], w[2]});
+    for (int form = 0; form < 2; ++form) {
+      double box[3];
+      for (int i = 0; i < 3; ++i) box[i] = w[i] + 1e-9 + 1e-6 * (form == 0 ? scale : w[i]);
+      reach(box, next);
+      bool inside = true;
+      for (int i = 0; i < 3; ++i) inside = inside && next[i] < box[i] && box[i] <= limit[i];
+      if (!inside) continue;
+      Auv3dof local = *this;
+      local.u_bound = box[0], local.v_bound = box[1], local.r_bound = box[2];
+      return local;
+    }
+    return *this;
+  }
 };
 
 static_assert(Model<Auv3dof>);

@@ -1,9 +1,10 @@
 // Attainable-set error study (seed Proposition 2): Hausdorff distance between the cloud A_eps of
 // constant controls from Omega_eps and a dense reference, next to the bound Delta (eps + Delta K_f
-// K).
+// K), K_f and K taken on the velocities reachable from x0 within Delta where the model can say.
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <cstddef>
 #include <cstdint>
 #include <random>
@@ -36,7 +37,9 @@ struct AttainableRow {
   double horizon = 0;
   std::size_t levels = 0, alphabet_size = 0;
   double eps = 0;        // max over sampled u of min_i |f(x0, u) - f(x0, u_i)|
-  double bound = 0;      // Delta (eps + Delta K_f K)
+  double bound = 0;      // Delta (eps + Delta K_f K), K_f and K of this row
+  double lipschitz_bound = 0, speed_bound = 0;  // on the box reachable from x0 within Delta
+  double drift_rate = 0;  // the bound's |d/dt f(x(t), u)|: K_f K, or the model's tighter bound
   double hausdorff = 0;  // d_H(A_eps, reference)
   std::size_t points = 0, reference_points = 0;
 };
@@ -111,6 +114,27 @@ double alphabet_eps(const M& model, const std::vector<double>& x0,
   return std::sqrt(worst);
 }
 
+// The model whose K_f and K hold where trajectories from x0 can be within `horizon` (a model with
+// a state-dependent bound says so with on_reachable_box); the model itself otherwise.
+template <Model M>
+M on_reachable_box(const M& model, const std::vector<double>& x0, double horizon) {
+  if constexpr (requires { { model.on_reachable_box(x0.data(), horizon) } -> std::same_as<M>; })
+    return model.on_reachable_box(x0.data(), horizon);
+  else
+    return model;
+}
+
+// Proposition 2's proof bounds |f(x(s), u) - f(x0, u)| by K_f K s; a model that bounds that rate
+// directly (drift_rate_bound) gives the smaller of the two.
+template <Model M>
+double drift_rate_bound(const M& model) {
+  const double product = model.lipschitz_bound() * model.speed_bound();
+  if constexpr (requires { { model.drift_rate_bound() } -> std::convertible_to<double>; })
+    return std::min(product, model.drift_rate_bound());
+  else
+    return product;
+}
+
 // The study over every (horizon, levels) pair of `options`.
 template <Model M>
 AttainableStudy attainable_study(const M& model, const AttainableOptions& options) {
@@ -142,6 +166,7 @@ AttainableStudy attainable_study(const M& model, const AttainableOptions& option
       throw Error(ErrorCode::kInvalidArgument,
                   "report: horizon " + std::to_string(horizon) + ", expected > 0");
     const PointCloud reference = endpoints(model, x0, seq, S, horizon);
+    const M local = on_reachable_box(model, x0, horizon);
     for (std::size_t levels : options.levels) {
       const std::vector<double> alphabet = uniform_controls(model, levels);
       const PointCloud cloud = endpoints(model, x0, alphabet, 1, horizon);
@@ -150,7 +175,10 @@ AttainableStudy attainable_study(const M& model, const AttainableOptions& option
       row.levels = levels;
       row.alphabet_size = alphabet.size() / m;
       row.eps = alphabet_eps(model, x0, alphabet, options.eps_samples);
-      row.bound = horizon * (row.eps + horizon * study.lipschitz_bound * study.speed_bound);
+      row.lipschitz_bound = local.lipschitz_bound();
+      row.speed_bound = local.speed_bound();
+      row.drift_rate = drift_rate_bound(local);
+      row.bound = horizon * (row.eps + horizon * row.drift_rate);
       row.hausdorff = hausdorff(cloud, reference);
       row.points = cloud.size();
       row.reference_points = reference.size();
