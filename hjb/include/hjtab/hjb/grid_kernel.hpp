@@ -24,6 +24,12 @@ class GridKernel {
   // coordinate gives NaN weights (so the interpolated value is NaN and the caller's check sees
   // it) on defined corners: a NaN converted to an index would be undefined behaviour.
   bool corners(const double* y, bool clamp, std::size_t* idx, double* w) const {
+    return corners(y, clamp, idx, w, [](std::size_t g) { return g; });
+  }
+  // As above with the axis-0 node indices passed through slab(g): a slab solver maps the global
+  // index to its window's local slab (the one place the slab and whole-grid kernels differ).
+  template <class SlabMap>
+  bool corners(const double* y, bool clamp, std::size_t* idx, double* w, SlabMap&& slab) const {
     std::array<std::size_t, D> i0, i1;
     std::array<double, D> t;
     for (std::size_t k = 0; k < D; ++k) {
@@ -36,6 +42,8 @@ class GridKernel {
       if (!g_.locate(k, y[k], clamp, i0[k], t[k])) return false;
       i1[k] = g_.next(k, i0[k]);
     }
+    i0[0] = slab(i0[0]);
+    i1[0] = slab(i1[0]);
     for (std::size_t c = 0; c < kCorners; ++c) {
       std::size_t flat = 0;
       double weight = 1.0;
@@ -52,9 +60,14 @@ class GridKernel {
 
   // Interpolated value of `values` at y; false (value untouched) when y is outside and !clamp.
   bool interpolate(const double* values, const double* y, bool clamp, double& value) const {
+    return interpolate(values, y, clamp, value, [](std::size_t g) { return g; });
+  }
+  template <class SlabMap>
+  bool interpolate(const double* values, const double* y, bool clamp, double& value,
+                   SlabMap&& slab) const {
     std::array<std::size_t, kCorners> idx;
     std::array<double, kCorners> w;
-    if (!corners(y, clamp, idx.data(), w.data())) return false;
+    if (!corners(y, clamp, idx.data(), w.data(), slab)) return false;
     double s = 0.0;
     for (std::size_t c = 0; c < kCorners; ++c) s += w[c] * values[idx[c]];
     value = s;

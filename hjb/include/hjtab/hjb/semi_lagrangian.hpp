@@ -21,21 +21,13 @@
 #include "hjtab/hjb/linear_solve.hpp"
 #include "hjtab/hjb/model.hpp"
 #include "hjtab/hjb/problem.hpp"
+#include "hjtab/hjb/sl_node_terms.hpp"
 #include "hjtab/hjb/stop_rule.hpp"
 #include "hjtab/hjb/target_crossing.hpp"
 #include "hjtab/nan_aware.hpp"
 #include "hjtab/tables/grid.hpp"
 
 namespace hjtab::hjb {
-
-// Samples of the control box: n_k points per dimension including both ends (n_k = 1: the
-// midpoint); a dimension spanning a full turn (2 pi) omits its upper end, equal to the lower.
-std::vector<std::vector<double>> control_samples(const std::vector<double>& lo,
-                                                 const std::vector<double>& hi,
-                                                 const std::vector<std::size_t>& n);
-
-// Penalty of state x (obstacles, constraints) as documented on Problem.
-double state_penalty(const Problem& p, const double* x, std::size_t dim);
 
 // Minimum-time values: T = -log(1 - v) from the Kruzkov transform, `cap` where v reaches 1.
 double kruzkov_to_time(double v, double cap);
@@ -75,7 +67,12 @@ inline constexpr std::size_t kNoNode = std::numeric_limits<std::size_t>::max();
 }
 
 template <Model M>
-class SlSolver {
+class SlSolver : SlNodeTerms<M> {
+  using Base = SlNodeTerms<M>;
+  using Base::control_cost_, Base::controls_, Base::h_, Base::beta_, Base::steps_, Base::model_,
+      Base::o_, Base::p_;
+  using Base::foot, Base::quadratic_state, Base::target_distance, Base::wrapped;
+
  public:
   static constexpr std::size_t D = M::kStateDim;
   static constexpr std::size_t C = M::kControlDim;
@@ -85,34 +82,12 @@ class SlSolver {
   static constexpr bool kGame = Dd > 0;
 
   SlSolver(const M& model, const Grid& grid, const Problem& p, const SolverOptions& o)
-      : model_(model), grid_(grid), kernel_(grid), cubic_(grid), p_(p), o_(o), n_(grid.size()) {
+      : Base(model, grid, p, o), grid_(grid), kernel_(grid), cubic_(grid), n_(grid.size()) {
     check_order();
-    const auto lo = model.control_lower(), hi = model.control_upper();
-    std::vector<std::size_t> counts = o.control_samples;
-    if (counts.empty()) counts.assign(C, 5);
-    if (counts.size() != C)
-      throw Error(ErrorCode::kInvalidArgument, "control_samples has " +
-                                                   std::to_string(counts.size()) +
-                                                   " entries, expected " + std::to_string(C));
-    auto samples = control_samples({lo.begin(), lo.end()}, {hi.begin(), hi.end()}, counts);
-    for (auto& s : samples) {
-      std::array<double, C> u{};
-      std::copy(s.begin(), s.end(), u.begin());
-      controls_.push_back(u);
-    }
+    this->sample_controls();
     sample_disturbances();
     na_ = controls_.size() * nd_;
-    h_ = o.dt;
-    if (!(h_ > 0)) {
-      double dmin = std::numeric_limits<double>::infinity();
-      for (std::size_t k = 0; k < D; ++k) dmin = std::min(dmin, grid.axis(k).spacing());
-      h_ = o.cfl * dmin / std::max(model.speed_bound(), 1e-12);
-    }
-    if (p.kind == ProblemKind::kFiniteHorizon) {
-      steps_ = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(p.horizon / h_ - 1e-9)));
-      h_ = p.horizon / static_cast<double>(steps_);
-    }
-    beta_ = std::exp(-p.discount_rate * h_);
+    this->choose_step(grid);
     precompute_nodes();
   }
 
@@ -712,18 +687,6 @@ class SlSolver {
       foot(x, controls_[a].data(), y);
   }
 
-  void foot(const double* x, const double* u, double* y) const {
-    double k1[D];
-    model_.dynamics(x, u, k1);
-    if (o_.foot == FootScheme::kEuler) {
-      for (std::size_t k = 0; k < D; ++k) y[k] = x[k] + h_ * k1[k];
-      return;
-    }
-    double z[D], k2[D];
-    for (std::size_t k = 0; k < D; ++k) z[k] = x[k] + h_ * k1[k];
-    model_.dynamics(z, u, k2);
-    for (std::size_t k = 0; k < D; ++k) y[k] = x[k] + 0.5 * h_ * (k1[k] + k2[k]);
-  }
   // foot() of a game: f(x, u, d) at both stages (a separate function, so foot() is unchanged).
   void game_foot(const double* x, const double* u, const double* d, double* y) const {
     double k1[D];
@@ -738,31 +701,6 @@ class SlSolver {
     for (std::size_t k = 0; k < D; ++k) y[k] = x[k] + 0.5 * h_ * (k1[k] + k2[k]);
   }
 
-  double wrapped(std::size_t k, double d) const {
-    if (!kernel_.periodic(k)) return d;
-    const double per = kernel_.period(k);
-    return d - per * std::round(d / per);
-  }
-
-  double quadratic_state(const double* x, const std::vector<double>& weights) const {
-    double s = 0.0;
-    for (std::size_t k = 0; k < D && k < weights.size(); ++k) {
-      const double ref = k < p_.x_ref.size() ? p_.x_ref[k] : 0.0;
-      const double d = wrapped(k, x[k] - ref);
-      s += weights[k] * d * d;
-    }
-    return s;
-  }
-
-  double target_distance(const double* x) const {
-    double s = 0.0;
-    for (std::size_t k = 0; k < p_.target_center.size() && k < D; ++k) {
-      const double d = wrapped(k, x[k] - p_.target_center[k]);
-      s += d * d;
-    }
-    return std::sqrt(s) - p_.target_radius;
-  }
-
   void precompute_nodes() {
     coords_.resize(n_ * D);
     fixed_.assign(n_, 0);
@@ -773,29 +711,15 @@ class SlSolver {
     for (std::size_t i = 0; i < n_; ++i) {
       grid_.node_coordinates(i, x);
       std::copy(x.begin(), x.end(), &coords_[i * D]);
-      const double pen = state_penalty(p_, x.data(), D);
-      if (order2_) node_pen_.push_back(pen);
-      if (p_.kind == ProblemKind::kMinimumTime) {
-        fixed_[i] = target_distance(x.data()) <= 0.0;
-        fixed_count_ += fixed_[i];
-        node_beta_[i] = std::exp(-h_ * (1.0 + pen));
-      } else {
-        node_cost_[i] = quadratic_state(x.data(), p_.q) + pen;
-      }
-      if (p_.kind == ProblemKind::kFiniteHorizon) {
-        terminal_[i] = quadratic_state(x.data(), p_.q_terminal);
-        if (p_.terminal_distance_weight != 0.0)
-          terminal_[i] += p_.terminal_distance_weight * std::max(target_distance(x.data()), 0.0);
-      }
+      const SlNode t = this->node_terms(x.data());
+      if (order2_) node_pen_.push_back(t.penalty);
+      fixed_[i] = t.fixed;
+      fixed_count_ += fixed_[i];
+      node_beta_[i] = t.beta;
+      node_cost_[i] = t.cost;
+      terminal_[i] = t.terminal;
     }
-    for (const auto& u : controls_) {
-      double s = 0.0;
-      for (std::size_t k = 0; k < C && k < p_.r.size(); ++k) {
-        const double d = u[k] - (k < p_.u_ref.size() ? p_.u_ref[k] : 0.0);
-        s += p_.r[k] * d * d;
-      }
-      control_cost_.push_back(s);
-    }
+    this->compute_control_costs();
     for (std::size_t j = 0; j < controls_.size(); ++j)
       step_control_cost_.push_back(control_cost(j));
     has_penalty_ = !p_.circles.empty() || !p_.boxes.empty() || !p_.constraints.empty();
@@ -808,19 +732,14 @@ class SlSolver {
     table_.set_discount(beta0_);
   }
 
-  M model_;
   const Grid& grid_;
   GridKernel<D> kernel_;
   CubicKernel<D> cubic_;
-  Problem p_;
-  SolverOptions o_;
   std::size_t n_;
-  std::vector<std::array<double, C>> controls_;
   std::vector<std::array<double, Dd>> dist_;  // a game's disturbance samples
   std::size_t nd_ = 1, na_ = 0;               // disturbances (1 without), actions nc x nd_
-  double h_ = 0.0, beta_ = 1.0, beta0_ = 1.0;
-  std::size_t steps_ = 0;
-  std::vector<double> coords_, node_cost_, node_beta_, control_cost_, step_control_cost_, terminal_;
+  double beta0_ = 1.0;
+  std::vector<double> coords_, node_cost_, node_beta_, step_control_cost_, terminal_;
   detail::FootTable<D> table_;
   std::vector<unsigned char> fixed_;
   std::size_t fixed_count_ = 0;

@@ -12,7 +12,7 @@
 
 #include "hjtab/error.hpp"
 #include "hjtab/hjb/distributed/slab.hpp"
-#include "hjtab/hjb/grid_axes.hpp"
+#include "hjtab/hjb/grid_kernel.hpp"
 #include "hjtab/hjb/model.hpp"
 #include "hjtab/hjb/problem.hpp"
 #include "hjtab/hjb/semi_lagrangian.hpp"
@@ -20,8 +20,9 @@
 
 namespace hjtab::hjb {
 
-// Same node update as detail::SlSolver (Euler/Heun foot, multilinear interpolation with the
-// arithmetic of GridKernel, the same costs), so the owned values equal a one-process solve.
+// The node terms of detail::SlSolver (SlNodeTerms: controls, step, Euler/Heun feet, costs) and
+// its multilinear kernel (GridKernel, axis 0 mapped into the window), so the owned values equal
+// a one-process solve up to the order of the cost sum.
 // Policy iteration needs a distributed sparse solve and is refused. Returns this rank's owned
 // slabs (layout begin .. end of the first axis); no rank ever holds the whole grid.
 template <Model M>
@@ -34,42 +35,25 @@ std::vector<double> solve_semi_lagrangian_slab(const M& model, const Grid& grid,
 namespace detail {
 
 template <Model M>
-class SlabSl {
+class SlabSl : SlNodeTerms<M> {
+  using Base = SlNodeTerms<M>;
+  using Base::axes_, Base::control_cost_, Base::controls_, Base::h_, Base::beta_, Base::steps_,
+      Base::o_, Base::p_;
+  using Base::foot;
+
  public:
   static constexpr std::size_t D = M::kStateDim;
   static constexpr std::size_t C = M::kControlDim;
-  static constexpr std::size_t K = std::size_t{1} << D;
 
   SlabSl(const M& model, const Grid& grid, const Problem& p, const SolverOptions& o, SlabComm& comm)
-      : model_(model), grid_(grid), p_(p), o_(o), comm_(comm), g_(grid) {
-    const auto lo = model.control_lower(), hi = model.control_upper();
-    std::vector<std::size_t> counts = o.control_samples;
-    if (counts.empty()) counts.assign(C, 5);
-    if (counts.size() != C)
-      throw Error(ErrorCode::kInvalidArgument, "control_samples has " +
-                                                   std::to_string(counts.size()) +
-                                                   " entries, expected " + std::to_string(C));
-    for (auto& s : control_samples({lo.begin(), lo.end()}, {hi.begin(), hi.end()}, counts)) {
-      std::array<double, C> u{};
-      std::copy(s.begin(), s.end(), u.begin());
-      controls_.push_back(u);
-    }
-    h_ = o.dt;
-    if (!(h_ > 0)) {
-      double dmin = std::numeric_limits<double>::infinity();
-      for (std::size_t k = 0; k < D; ++k) dmin = std::min(dmin, grid.axis(k).spacing());
-      h_ = o.cfl * dmin / std::max(model.speed_bound(), 1e-12);
-    }
-    if (p.kind == ProblemKind::kFiniteHorizon) {
-      steps_ = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(p.horizon / h_ - 1e-9)));
-      h_ = p.horizon / static_cast<double>(steps_);
-    }
-    beta_ = std::exp(-p.discount_rate * h_);
-    l_ = partition_slabs(g_.n[0], g_.stride[0], comm.rank(), comm.size(), g_.periodic[0]);
+      : Base(model, grid, p, o), grid_(grid), comm_(comm), kernel_(grid) {
+    this->sample_controls();
+    this->choose_step(grid);
+    l_ = partition_slabs(axes_.n[0], axes_.stride[0], comm.rank(), comm.size(), axes_.periodic[0]);
     precompute_nodes();
     set_halo(l_, measure_halo(), "semi_lagrangian");
     base_ = static_cast<long>(l_.begin) - static_cast<long>(l_.halo);
-    n0_ = static_cast<long>(g_.n[0]);
+    n0_ = static_cast<long>(axes_.n[0]);
   }
 
   const SlabLayout& layout() const { return l_; }
@@ -96,6 +80,7 @@ class SlabSl {
     const long n = static_cast<long>(owned_nodes());
     const std::size_t off = l_.halo * l_.slab;
     const double* v = vin.data();
+    const auto slab_map = [this](std::size_t g) { return local_slab(g); };
     double change = 0.0;
     std::size_t first_nan = kNoNode;
 #pragma omp parallel for schedule(static) reduction(max : change) reduction(min : first_nan)
@@ -111,9 +96,9 @@ class SlabSl {
         double y[D];
         foot(x, controls_[j].data(), y);
         double val;
-        if (unlocatable(y))  // as GridKernel: NaN, never a cell index from a NaN
+        if (unlocatable(y))  // NaN, never a cell index from a NaN (nor a slab outside the window)
           val = std::numeric_limits<double>::quiet_NaN();
-        else if (!interpolate(v, y, val))
+        else if (!kernel_.interpolate(v, y, clamp(), val, slab_map))
           val = p_.exit_cost;
         const double q = cost(i, j) + discount(i) * val;
         if (q < best || std::isnan(q)) best = q;  // a NaN sticks (std::min would drop it)
@@ -141,54 +126,21 @@ class SlabSl {
     if (p_.kind == ProblemKind::kMinimumTime) return 1.0 - node_beta_[i];
     return h_ * (node_cost_[i] + control_cost_[j]);
   }
-  void foot(const double* x, const double* u, double* y) const {
-    double k1[D];
-    model_.dynamics(x, u, k1);
-    if (o_.foot == FootScheme::kEuler) {
-      for (std::size_t k = 0; k < D; ++k) y[k] = x[k] + h_ * k1[k];
-      return;
-    }
-    double z[D], k2[D];
-    for (std::size_t k = 0; k < D; ++k) z[k] = x[k] + h_ * k1[k];
-    model_.dynamics(z, u, k2);
-    for (std::size_t k = 0; k < D; ++k) y[k] = x[k] + 0.5 * h_ * (k1[k] + k2[k]);
-  }
-
   // A foot no cell holds: a NaN coordinate, or an infinite one on a periodic axis.
   bool unlocatable(const double* y) const {
     bool bad = false;
-    for (std::size_t k = 0; k < D; ++k) bad |= g_.unlocatable(k, y[k]);
+    for (std::size_t k = 0; k < D; ++k) bad |= axes_.unlocatable(k, y[k]);
     return bad;
   }
 
-  // GridKernel::corners per axis (global cell indices), false when outside and not clamped.
-  bool cells(const double* y, std::size_t* i0, std::size_t* i1, double* t) const {
+  // The global axis-0 cell of a foot (GridAxes::locate, as GridKernel), false when outside.
+  bool cell0(const double* y, std::size_t& i0, std::size_t& i1) const {
     for (std::size_t k = 0; k < D; ++k) {
-      if (!g_.locate(k, y[k], clamp(), i0[k], t[k])) return false;
-      i1[k] = g_.next(k, i0[k]);
+      std::size_t i;
+      double t;
+      if (!axes_.locate(k, y[k], clamp(), i, t)) return false;
+      if (k == 0) i0 = i, i1 = axes_.next(0, i);
     }
-    return true;
-  }
-
-  // Interpolation from the local window: axis-0 cells are mapped to local slabs.
-  bool interpolate(const double* values, const double* y, double& value) const {
-    std::size_t i0[D], i1[D];
-    double t[D];
-    if (!cells(y, i0, i1, t)) return false;
-    i0[0] = local_slab(i0[0]);
-    i1[0] = local_slab(i1[0]);
-    double s = 0.0;
-    for (std::size_t c = 0; c < K; ++c) {
-      std::size_t flat = 0;
-      double weight = 1.0;
-      for (std::size_t k = 0; k < D; ++k) {
-        const bool up = (c >> (D - 1 - k)) & 1u;
-        flat += (up ? i1[k] : i0[k]) * g_.stride[k];
-        weight *= up ? t[k] : 1.0 - t[k];
-      }
-      s += weight * values[flat];
-    }
-    value = s;
     return true;
   }
 
@@ -206,17 +158,17 @@ class SlabSl {
     std::size_t need = 0;
     const long n = static_cast<long>(owned_nodes());
     const long b = static_cast<long>(l_.begin), e = static_cast<long>(l_.end);
-    const long n0 = static_cast<long>(g_.n[0]);
+    const long n0 = static_cast<long>(axes_.n[0]);
 #pragma omp parallel for schedule(static) reduction(max : need)
     for (long li = 0; li < n; ++li) {
       const std::size_t i = static_cast<std::size_t>(li);
       if (fixed_[i]) continue;
       for (std::size_t j = 0; j < controls_.size(); ++j) {
-        double y[D], t[D];
-        std::size_t c0[D], c1[D];
+        double y[D];
+        std::size_t c0 = 0, c1 = 0;
         foot(&coords_[i * D], controls_[j].data(), y);
-        if (!cells(y, c0, c1, t)) continue;
-        for (long g : {static_cast<long>(c0[0]), static_cast<long>(c1[0])}) {
+        if (!cell0(y, c0, c1)) continue;
+        for (long g : {static_cast<long>(c0), static_cast<long>(c1)}) {
           long below = b - g, above = g - (e - 1);
           if (l_.periodic) {  // the shorter way round
             below = ((below % n0) + n0) % n0;
@@ -232,29 +184,6 @@ class SlabSl {
     return static_cast<std::size_t>(comm_.max(static_cast<double>(need)));
   }
 
-  double wrapped(std::size_t k, double d) const {
-    if (!g_.periodic[k]) return d;
-    const double per = static_cast<double>(g_.n[k]) / g_.inv_h[k];
-    return d - per * std::round(d / per);
-  }
-  double quadratic_state(const double* x, const std::vector<double>& weights) const {
-    double s = 0.0;
-    for (std::size_t k = 0; k < D && k < weights.size(); ++k) {
-      const double ref = k < p_.x_ref.size() ? p_.x_ref[k] : 0.0;
-      const double d = wrapped(k, x[k] - ref);
-      s += weights[k] * d * d;
-    }
-    return s;
-  }
-  double target_distance(const double* x) const {
-    double s = 0.0;
-    for (std::size_t k = 0; k < p_.target_center.size() && k < D; ++k) {
-      const double d = wrapped(k, x[k] - p_.target_center[k]);
-      s += d * d;
-    }
-    return std::sqrt(s) - p_.target_radius;
-  }
-
   void precompute_nodes() {
     const std::size_t n = owned_nodes(), first = l_.begin * l_.slab;
     coords_.resize(n * D);
@@ -267,44 +196,25 @@ class SlabSl {
     for (std::size_t i = 0; i < n; ++i) {
       grid_.node_coordinates(first + i, x);
       std::copy(x.begin(), x.end(), &coords_[i * D]);
-      const double pen = state_penalty(p_, x.data(), D);
-      if (p_.kind == ProblemKind::kMinimumTime) {
-        fixed_[i] = target_distance(x.data()) <= 0.0;
-        fixed += fixed_[i];
-        node_beta_[i] = std::exp(-h_ * (1.0 + pen));
-      } else {
-        node_cost_[i] = quadratic_state(x.data(), p_.q) + pen;
-      }
-      if (p_.kind == ProblemKind::kFiniteHorizon) {
-        terminal_[i] = quadratic_state(x.data(), p_.q_terminal);
-        if (p_.terminal_distance_weight != 0.0)
-          terminal_[i] += p_.terminal_distance_weight * std::max(target_distance(x.data()), 0.0);
-      }
+      const SlNode t = this->node_terms(x.data());
+      fixed_[i] = t.fixed;
+      fixed += fixed_[i];
+      node_beta_[i] = t.beta;
+      node_cost_[i] = t.cost;
+      terminal_[i] = t.terminal;
     }
     fixed_total_ = comm_.sum(fixed);
-    for (const auto& u : controls_) {
-      double s = 0.0;
-      for (std::size_t k = 0; k < C && k < p_.r.size(); ++k) {
-        const double d = u[k] - (k < p_.u_ref.size() ? p_.u_ref[k] : 0.0);
-        s += p_.r[k] * d * d;
-      }
-      control_cost_.push_back(s);
-    }
+    this->compute_control_costs();
   }
 
-  M model_;
   const Grid& grid_;
-  Problem p_;
-  SolverOptions o_;
   SlabComm& comm_;
-  GridAxes<D> g_;
+  GridKernel<D> kernel_;
   SlabLayout l_;
   std::size_t sweeps_ = 0;  // sweeps done, for messages
-  std::vector<std::array<double, C>> controls_;
   long base_ = 0, n0_ = 0;
-  double h_ = 0.0, beta_ = 1.0, fixed_total_ = 0.0;
-  std::size_t steps_ = 0;
-  std::vector<double> coords_, node_cost_, node_beta_, control_cost_, terminal_;
+  double fixed_total_ = 0.0;
+  std::vector<double> coords_, node_cost_, node_beta_, terminal_;
   std::vector<unsigned char> fixed_;
 };
 
