@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "hjtab/error.hpp"
+#include "hjtab/hjb/grid_axes.hpp"
 #include "hjtab/tables/grid.hpp"
 
 namespace hjtab::hjb {
@@ -78,8 +79,8 @@ class FootTable {
     if (nfree == 0 || bytes > max_bytes ||
         grid.size() >= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
       return false;
-    std::array<std::size_t, D> n{}, stride{};
-    for (std::size_t k = 0; k < D; ++k) n[k] = grid.axis(k).n, stride[k] = grid.stride(k);
+    const GridAxes<D> axes(grid);
+    const std::array<std::size_t, D> n = axes.n, stride = axes.stride;
     entries_.assign(layers * controls, FootEntry<D>{});
     reach_lo_.fill(0);
     reach_hi_.fill(0);
@@ -108,8 +109,7 @@ class FootTable {
         std::array<double, D> t{};
         std::array<std::int64_t, D> lo{}, hi{};
         for (std::size_t k = 0; k < D; ++k) {
-          const Axis& a = grid.axis(k);
-          const double inv_h = 1.0 / a.spacing();
+          const double inv_h = axes.inv_h[k];
           const auto st = static_cast<std::int64_t>(stride[k]);
           if (free[k]) {
             const double s = (y[k] - x[k]) * inv_h;  // offset in cells, the same for every node
@@ -123,21 +123,12 @@ class FootTable {
             reach_hi_[k] = std::max<std::int64_t>(reach_hi_[k], oi + 1);
             continue;
           }
-          double s = (y[k] - a.lo) * inv_h;
-          const double nd = static_cast<double>(n[k]);
-          std::size_t i0, i1;
-          if (a.periodic) {
-            s -= nd * std::floor(s / nd);
-            i0 = std::min(static_cast<std::size_t>(s), n[k] - 1);
-            i1 = i0 + 1 == n[k] ? 0 : i0 + 1;
-          } else {
-            constexpr double kSlack = 1e-9;  // as GridKernel: the boundary up to rounding is inside
-            if (s < -kSlack || s > nd - 1.0 + kSlack) e.exit = !clamp;
-            s = std::clamp(s, 0.0, nd - 1.0);
-            i0 = std::min(static_cast<std::size_t>(s), n[k] - 2);
-            i1 = i0 + 1;
+          std::size_t i0;  // GridKernel's cell (GridAxes::locate); outside and not clamped: exit
+          if (!axes.locate(k, y[k], clamp, i0, t[k])) {
+            e.exit = 1;
+            continue;
           }
-          t[k] = s - static_cast<double>(i0);
+          const std::size_t i1 = axes.next(k, i0);
           const auto here = static_cast<std::int64_t>(idx[k]);
           lo[k] = (static_cast<std::int64_t>(i0) - here) * st;
           hi[k] = (static_cast<std::int64_t>(i1) - here) * st;
