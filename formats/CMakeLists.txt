@@ -13,8 +13,10 @@ find_library(HJTAB_ZSTD_LIBRARY zstd REQUIRED)
 find_path(HJTAB_ZSTD_INCLUDE_DIR zstd.h REQUIRED)
 
 add_library(hjtab_formats src/atomic_file.cpp src/hjt_writer.cpp src/hjt_reader.cpp
-  src/set_description.cpp src/npy.cpp src/npy_io.cpp src/hdf5_io.cpp src/mat_io.cpp src/archive.cpp
-  src/convert.cpp src/text_checks.cpp src/memory_budget.cpp src/foreign_grid.cpp)
+  src/set_description.cpp src/npy.cpp src/npy_io.cpp src/hdf5_io.cpp src/mat_read.cpp src/mat_write.cpp
+  src/archive.cpp
+  src/convert.cpp src/text_checks.cpp src/memory_budget.cpp src/foreign_grid.cpp
+  src/hjt_slab_writer.cpp src/hjt_part_head.cpp)
 target_include_directories(hjtab_formats PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_BINARY_DIR}/generated)

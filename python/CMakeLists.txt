@@ -8,7 +8,7 @@ set(HJTAB_PY_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/hjtab)
 set_target_properties(hjtab_python PROPERTIES OUTPUT_NAME _hjtab
   LIBRARY_OUTPUT_DIRECTORY ${HJTAB_PY_PACKAGE_DIR})
 target_include_directories(hjtab_python PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(hjtab_python PRIVATE hjtab::formats hjtab::hjb hjtab::compress
+target_link_libraries(hjtab_python PRIVATE hjtab::formats hjtab::hjb hjtab::pipeline hjtab::compress
   nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
 hjtab_warnings(hjtab_python)
 

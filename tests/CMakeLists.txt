@@ -21,7 +21,7 @@ function(hjtab_add_test name)
   endif()
 endfunction()
 
-foreach(module tables runtime hjb compress formats sim cli distributed fuzz install python)
+foreach(module tables runtime hjb compress formats pipeline sim cli distributed fuzz install python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -10,10 +10,11 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "build_parts.hpp"
+#include "build_args.hpp"
 #include "commands.hpp"
 #include "hjtab/error.hpp"
 #include "hjtab/formats/atomic_file.hpp"
+#include "hjtab/formats/hjt_slabs.hpp"
 #include "hjtab/formats/memory_budget.hpp"
 #include "hjtab/hjb/levelset/build.hpp"
 #include "hjtab/hjb/spec.hpp"
@@ -126,59 +127,30 @@ static_assert(hjb::kMaxSituations == HJT_MAX_SITUATIONS,
 // the set gains a last parameter "t" (the times of every situation alike); each (situation, t)
 // is one checkpoint, so --resume works per time as well.
 void build_levelset(const BuildArgs& a, const hjb::BuildPlan& plan) {
-  std::vector<double> times;
-  for (std::size_t k = 0; k < plan.situations.size(); ++k) {
-    const std::vector<double> t = levelset::situation_output_times(plan.situations[k].toml, plan.source);
-    if (k == 0) times = t;
-    if (t != times)
-      throw Error(ErrorCode::kInvalidSpec,
-                  plan.source + ": field 'levelset.output_times': situation " + std::to_string(k + 1) +
-                      " keeps other times than situation 1; a time axis needs the same times in "
-                      "every situation (sweep final_time without output_times)");
-  }
-  hjb::BuildPlan timed = plan;
-  const std::size_t nt = times.empty() ? 1 : times.size();
-  if (!times.empty()) {
-    if (plan.situations.size() * nt > hjb::kMaxSituations)
-      throw Error(ErrorCode::kInvalidSpec, plan.source + ": the sweeps times the " +
-                                               std::to_string(nt) + " output times exceed " +
-                                               std::to_string(hjb::kMaxSituations) + " situations");
-    timed.parameter_names.push_back("t");
-    timed.situations.clear();
-    for (const hjb::SituationSpec& s : plan.situations)
-      for (double t : times) {
-        hjb::SituationSpec e = s;
-        e.parameters.push_back(t);
-        char tag[64];
-        std::snprintf(tag, sizeof tag, "\n# output time %.17g\n", t);
-        e.hash = hjb::fnv1a64(s.toml + tag);  // one checkpoint per kept time
-        timed.situations.push_back(std::move(e));
-      }
-  }
-  prepare_parts(a);
-  const PartsFolderCleanup cleanup{a};
+  const pipeline::TimedPlan timed = pipeline::time_axis_plan(plan);
+  const std::size_t nt = timed.times_per_situation;
+  pipeline::Build job(timed.plan, build_options(a));
+  std::vector<Table> tables;
+  const std::vector<bool> have = job.checkpointed(&tables);
   LevelSetProgress progress;
   progress.tty = isatty(fileno(stderr));
   progress.quiet = a.quiet;
   progress.total = plan.situations.size();
-  std::vector<Table> tables(timed.situations.size());
   std::size_t resumed = 0;
   for (std::size_t k = 0; k < plan.situations.size(); ++k) {
-    bool have = a.resume;
-    for (std::size_t j = 0; j < nt && have; ++j)
-      have = load_part(part_path(parts_dir(a), k * nt + j), timed, k * nt + j, tables[k * nt + j]);
-    if (have) {
+    bool all = true;  // a situation is solved again unless every one of its times is kept
+    for (std::size_t j = 0; j < nt; ++j) all = all && have[k * nt + j];
+    if (all) {
       resumed += nt;
       continue;
     }
     progress.k = k;
     progress.start = progress.last = std::chrono::steady_clock::now();
-    maybe_inject_failure(k);
-    levelset::SituationTables solved = levelset::solve_situation_tables(
-        plan.situations[k].toml, plan.source, plan.grid, {&progress, &LevelSetProgress::on_step});
+    levelset::SituationTables solved =
+        job.solve_times(plan, k, {&progress, &LevelSetProgress::on_step});
     for (std::size_t j = 0; j < nt; ++j) {
       tables[k * nt + j] = std::move(solved.tables[j]);
-      store_part(a, timed, k * nt + j, tables[k * nt + j]);
+      job.store(k * nt + j, tables[k * nt + j]);
     }
     if (!a.quiet) {
       const levelset::LevelSetSummary& s = solved.summary;
@@ -190,7 +162,8 @@ void build_levelset(const BuildArgs& a, const hjb::BuildPlan& plan) {
                    s.wall_seconds, s.min_value, s.negative_nodes);
     }
   }
-  write_table_set(a, timed, std::move(tables), resumed, "{}");
+  job.write(job.assemble(std::move(tables)));
+  std::printf("%s\n", job.summary(resumed).c_str());
 }
 
 void build(const BuildArgs& a) {
@@ -200,37 +173,41 @@ void build(const BuildArgs& a) {
 #if HJTAB_HAVE_MPI
   if (distributed::launched_by_mpirun() && build_mpi(a)) return;
 #endif
+  const hjb::BuildPlan plan = pipeline::plan_file(a.spec, a.overrides, a.max_memory);
   if (a.decompose) {  // one process: the slab drivers with the periodic halo wrapping onto itself
-    const hjb::BuildPlan plan =
-        hjb::plan_build(read_text(a.spec), a.spec, a.overrides, a.max_memory);
+    pipeline::Build job(plan, build_options(a));
     hjb::SerialSlabComm comm;
-    build_decomposed(a, plan, comm, open_serial_slab_file);
+    const auto show = [&](std::size_t k, const hjb::SlabLayout& l, double seconds) {
+      if (!a.quiet)
+        std::fprintf(stderr, "situation %zu/%zu: %d ranks, slabs of %zu nodes, halo %zu, %.2f s\n",
+                     k + 1, plan.situations.size(), comm.size(), l.slab, l.halo, seconds);
+    };
+    const std::size_t resumed =
+        pipeline::build_decomposed(job, comm, formats::open_atomic_slab_file, show);
+    std::printf("%s\n", job.summary(resumed).c_str());
     return;
   }
-  const hjb::BuildPlan plan =
-      hjb::plan_build(read_text(a.spec), a.spec, a.overrides, a.max_memory);
   if (plan.solver == "levelset") return build_levelset(a, plan);
-  prepare_parts(a);
-  const PartsFolderCleanup cleanup{a};
+  pipeline::Build job(plan, build_options(a));
+  std::vector<Table> tables;
+  const std::vector<bool> have = job.checkpointed(&tables);
   Progress progress;
   progress.tty = isatty(fileno(stderr));
   progress.quiet = a.quiet;
   progress.total = plan.situations.size();
   progress.build_start = std::chrono::steady_clock::now();
 
-  std::vector<Table> tables(plan.situations.size());
   std::size_t resumed = 0;
   for (std::size_t k = 0; k < plan.situations.size(); ++k) {
-    Table& table = tables[k];
-    if (a.resume && load_part(part_path(parts_dir(a), k), plan, k, table)) {
+    if (have[k]) {
       ++resumed;
       continue;
     }
     progress.k = k;
     progress.start = progress.last = std::chrono::steady_clock::now();
-    maybe_inject_failure(k);
-    table = hjb::solve_situation(plan, k, {&progress, nullptr, &Progress::on_progress});
-    store_part(a, plan, k, table);
+    Table& table = tables[k];
+    table = job.solve(k, {&progress, nullptr, &Progress::on_progress});
+    job.store(k, table);
     progress.solved_seconds +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - progress.start).count();
     ++progress.done_before;
@@ -243,7 +220,8 @@ void build(const BuildArgs& a) {
                    stop_rule_text(meta).c_str(), meta.value("wall_seconds", 0.0));
     }
   }
-  write_table_set(a, plan, std::move(tables), resumed, "{}");
+  job.write(job.assemble(std::move(tables)));
+  std::printf("%s\n", job.summary(resumed).c_str());
 }
 
 void register_build(CLI::App& app, Action& action) {

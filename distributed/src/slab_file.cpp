@@ -15,7 +15,7 @@ namespace {
 
 constexpr std::size_t kMaxCall = std::size_t{1} << 30;  // bytes per MPI-IO call (int counts)
 
-class MpiSlabFile final : public hjb::SlabFile {
+class MpiSlabFile final : public formats::SlabFile {
  public:
   explicit MpiSlabFile(const std::string& target) : target_(target) {
     MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
@@ -93,7 +93,7 @@ class MpiSlabFile final : public hjb::SlabFile {
 
 }  // namespace
 
-std::unique_ptr<hjb::SlabFile> open_slab_file(const std::string& target) {
+std::unique_ptr<formats::SlabFile> open_slab_file(const std::string& target) {
   return std::make_unique<MpiSlabFile>(target);
 }
 

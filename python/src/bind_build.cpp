@@ -13,6 +13,7 @@
 #include "bindings.hpp"
 #include "hjtab/error.hpp"
 #include "hjtab/hjb/spec.hpp"
+#include "hjtab/pipeline/build.hpp"
 
 namespace hjtab::python {
 
@@ -139,29 +140,24 @@ PySet build(const std::string& text, const std::string& source,
     ~Restore() { omp_set_num_threads(n); }
   } restore{threads_before};
 
-  const hjb::BuildPlan plan = hjb::plan_build(text, source, overrides);
+  // The pipeline's steps without checkpoints (no output file): plan, solve, assemble in memory.
+  const pipeline::Build b(hjb::plan_build(text, source, overrides), {{}, false, false, threads, {}});
+  const hjb::BuildPlan& plan = b.plan();
   Progress progress;
   progress.on_sweep = std::move(on_sweep);
   progress.total = plan.situations.size();
-  TableSet set(plan.grid, plan.parameter_names);
+  std::vector<Table> tables(plan.situations.size());
   for (std::size_t k = 0; k < plan.situations.size(); ++k) {
     progress.k = k;
-    Table table;
     {
       py::gil_scoped_release release;
-      table = hjb::solve_situation(plan, k, {&progress, &Progress::call});
+      tables[k] = b.solve(k, {&progress, &Progress::call});  // stamped as `hjtab build` does
     }
     if (progress.error) throw std::move(*progress.error);
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C between situations
-    hjb::stamp_situation(plan, k, table);  // the metadata `hjtab build` records
-    if (!on_done.is_none()) on_done(k, plan.situations.size(), table.metadata_json);
-    set.add(plan.situations[k].parameters, std::move(table));
+    if (!on_done.is_none()) on_done(k, plan.situations.size(), tables[k].metadata_json);
   }
-  auto meta = nlohmann::json::parse(plan.metadata_json);
-  meta["situations"] = plan.situations.size();
-  meta["threads"] = threads > 0 ? threads : threads_before;
-  set.metadata_json = meta.dump();
-  set.outside_slope = hjb::set_outside_slope(plan, set);
+  TableSet set = b.assemble(std::move(tables));
   return PySet{store_of(std::move(set))};
 }
 

@@ -3,11 +3,9 @@
 if(NOT TARGET hjtab_distributed)
   return()
 endif()
-# The slab writer of cli/src on its own, run under mpiexec by the test (a cmp against write_container).
-add_executable(slab_writer_probe slab_writer_probe.cpp ${PROJECT_SOURCE_DIR}/cli/src/slab_writer.cpp)
-target_link_libraries(slab_writer_probe PRIVATE hjtab::formats hjtab::distributed
-  nlohmann_json::nlohmann_json ${XXHASH_LIBRARY})
-target_include_directories(slab_writer_probe PRIVATE ${XXHASH_INCLUDE_DIR})
+# The slab writer of formats/ on its own, run under mpiexec by the test (a cmp against write_container).
+add_executable(slab_writer_probe slab_writer_probe.cpp)
+target_link_libraries(slab_writer_probe PRIVATE hjtab::formats hjtab::pipeline hjtab::distributed)
 add_executable(test_distributed mpi_build_test.cpp)
 target_link_libraries(test_distributed PRIVATE hjtab_catch_main hjtab::formats nlohmann_json::nlohmann_json)
 target_include_directories(test_distributed PRIVATE ${PROJECT_SOURCE_DIR}/tests ${CMAKE_BINARY_DIR}/generated)

@@ -5,8 +5,9 @@
 #include <cstring>
 #include <string>
 
-#include "../../cli/src/slab_writer.hpp"
 #include "hjtab/distributed/mpi.hpp"
+#include "hjtab/formats/hjt_slabs.hpp"
+#include "hjtab/pipeline/build.hpp"
 
 using namespace hjtab;
 
@@ -43,8 +44,9 @@ int main(int argc, char** argv) {
       hjb::partition_slabs(grid.axis(0).n, grid.stride(0), comm.rank(), comm.size(), true);
   const std::size_t first = l.begin * l.slab, count = l.owned() * l.slab;
   try {
-    cli::write_slab_container(
-        comm, [](const std::filesystem::path& p) { return distributed::open_slab_file(p.string()); },
+    pipeline::CommRelay ranks(comm);
+    formats::write_slab_container(
+        ranks, [](const std::filesystem::path& p) { return distributed::open_slab_file(p.string()); },
         dir + "/slabs.hjt", sections, grid.size(), first, count,
         [&](std::size_t k, std::vector<unsigned char>& out, std::vector<unsigned char>&) {
           const double* v = set.table(k).values.data() + first;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "hjtab/formats/hjt_slabs.hpp"
 #include "hjtab/hjb/distributed/slab.hpp"
 #include "hjtab/tables/table.hpp"
 
@@ -59,11 +60,11 @@ class MpiSlabComm final : public hjb::SlabComm {
   std::size_t exchanges_ = 0;
 };
 
-// A SlabFile over MPI-IO on MPI_COMM_WORLD (collective open of `target`.tmp<pid>-<tag>, writes
-// with MPI_File_write_at_all, sync and close, rank 0 renames). A failed call throws
+// A formats::SlabFile over MPI-IO on MPI_COMM_WORLD (collective open of `target`.tmp<pid>-<tag>,
+// writes with MPI_File_write_at_all, sync and close, rank 0 renames). A failed call throws
 // hjtab::RankError (kIo), not a plain Error: one rank's disk error must end the job, not hang it.
 // Without commit() the temporary is deleted and the target is untouched.
-std::unique_ptr<hjb::SlabFile> open_slab_file(const std::string& target);
+std::unique_ptr<formats::SlabFile> open_slab_file(const std::string& target);
 
 // Callbacks of the situation queue. solve runs on every rank (on rank 0 in a thread beside the
 // main one, so it must not call MPI; it throws to report a failed situation); store and failed

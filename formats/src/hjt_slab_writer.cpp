@@ -1,29 +1,25 @@
 // Slab-parallel .hjt writing: offsets from section lengths, each rank's payload bytes at their
 // place, XXH64 streaming states relayed in slab order, the header written last by rank 0.
 #define XXH_STATIC_LINKING_ONLY  // XXH64_state_t as plain bytes, to relay it between ranks
-#include "slab_writer.hpp"
-
 #include <xxhash.h>
 
 #include <cstring>
 #include <stdexcept>
-#include <fstream>
-#include <nlohmann/json.hpp>
 
 #include "hjtab/error.hpp"
 #include "hjtab/formats/atomic_file.hpp"
-#include "hjtab/formats/text_checks.hpp"
+#include "hjtab/formats/hjt_slabs.hpp"
 
-namespace hjtab::cli {
+namespace hjtab::formats {
 
 namespace fs = std::filesystem;
 using Bytes = std::vector<unsigned char>;
 
 namespace {
 
-class SerialSlabFile final : public hjb::SlabFile {
+class AtomicSlabFile final : public SlabFile {
  public:
-  explicit SerialSlabFile(const fs::path& target) : file_(target) {}
+  explicit AtomicSlabFile(const fs::path& target) : file_(target) {}
   void write_all(std::uint64_t offset, const unsigned char* data, std::size_t n) override {
     write(offset, data, n);
   }
@@ -33,7 +29,7 @@ class SerialSlabFile final : public hjb::SlabFile {
   void commit() override { file_.commit(); }
 
  private:
-  formats::AtomicFile file_;
+  AtomicFile file_;
 };
 
 std::size_t value_size(std::uint32_t codec) {
@@ -50,12 +46,12 @@ struct Chain {
 
 }  // namespace
 
-std::unique_ptr<hjb::SlabFile> open_serial_slab_file(const fs::path& target) {
-  return std::make_unique<SerialSlabFile>(target);
+std::unique_ptr<SlabFile> open_atomic_slab_file(const fs::path& target) {
+  return std::make_unique<AtomicSlabFile>(target);
 }
 
-void write_slab_container(hjb::SlabComm& comm, const SlabFileOpener& open, const fs::path& path,
-                          const std::vector<formats::HjtSection>& sections, std::size_t grid_nodes,
+void write_slab_container(SlabRelay& comm, const SlabFileOpener& open, const fs::path& path,
+                          const std::vector<HjtSection>& sections, std::size_t grid_nodes,
                           std::size_t first, std::size_t count, const SlabFill& fill,
                           const std::vector<std::uint64_t>& source_hashes) {
   const bool root = comm.rank() == 0, last = comm.rank() + 1 == comm.size();
@@ -64,12 +60,18 @@ void write_slab_container(hjb::SlabComm& comm, const SlabFileOpener& open, const
   if (root) {
     std::vector<hjt_section_entry> e(sections.size());
     for (std::size_t i = 0; i < sections.size(); ++i) {
-      const formats::HjtSection& s = sections[i];
+      const HjtSection& s = sections[i];
       std::uint64_t length = s.payload.size(), hash = XXH64(s.payload.data(), length, 0);
       if (s.type == HJT_SECTION_VALUES) length = grid_nodes * value_size(s.codec), hash = 0;
-      e[i] = {s.type, s.codec, s.situation, 0, 0, length,
-              s.type == HJT_SECTION_VALUES ? length : (s.decoded_length ? s.decoded_length : length),
-              hash};
+      e[i] = {
+          s.type,
+          s.codec,
+          s.situation,
+          0,
+          0,
+          length,
+          s.type == HJT_SECTION_VALUES ? length : (s.decoded_length ? s.decoded_length : length),
+          hash};
     }
     table.resize(e.size() * sizeof(hjt_section_entry));
     if (!table.empty()) std::memcpy(table.data(), e.data(), table.size());
@@ -77,13 +79,13 @@ void write_slab_container(hjb::SlabComm& comm, const SlabFileOpener& open, const
   comm.broadcast(table, 0);
   std::vector<hjt_section_entry> entries(table.size() / sizeof(hjt_section_entry));
   if (!entries.empty()) std::memcpy(entries.data(), table.data(), table.size());
-  const std::uint64_t file_size = formats::place_sections(entries);
+  const std::uint64_t file_size = place_sections(entries);
   auto next_offset = [&](std::size_t i) {
     return i + 1 < entries.size() ? entries[i + 1].offset : file_size;
   };
   static const unsigned char zeros[HJT_ALIGNMENT] = {};
 
-  std::unique_ptr<hjb::SlabFile> file = open(path);
+  std::unique_ptr<SlabFile> file = open(path);
   std::vector<std::uint64_t> digests, source_digests;
   Bytes out, source, relay(sizeof(Chain));
   std::size_t j = 0;
@@ -94,13 +96,13 @@ void write_slab_container(hjb::SlabComm& comm, const SlabFileOpener& open, const
     out.clear();
     source.clear();
     // One rank's failure here (a checkpoint it cannot read) must end the job, not leave the
-    // others in the next collective: a RankError of the same class, which build_mpi turns into
+    // others in the next collective: a RankError of the same class, which an MPI build turns into
     // MPI_Abort with that class's exit code (anything else aborts there too, as internal).
     try {
       fill(j, out, source);
     } catch (const Error& error) {
-      throw RankError(error.code(), path.string() + ": rank " + std::to_string(comm.rank()) +
-                                        ": " + error.what());
+      throw RankError(error.code(), path.string() + ": rank " + std::to_string(comm.rank()) + ": " +
+                                        error.what());
     }
     if (out.size() != count * size)
       throw std::runtime_error("slab writer: a slab of " + std::to_string(out.size()) +
@@ -140,7 +142,8 @@ void write_slab_container(hjb::SlabComm& comm, const SlabFileOpener& open, const
   digests.resize(j);
   source_digests.resize(j);
   std::memcpy(digests.data(), sums.data(), j * sizeof(std::uint64_t));
-  std::memcpy(source_digests.data(), sums.data() + j * sizeof(std::uint64_t), j * sizeof(std::uint64_t));
+  std::memcpy(source_digests.data(), sums.data() + j * sizeof(std::uint64_t),
+              j * sizeof(std::uint64_t));
   for (std::size_t s = 0; s < source_hashes.size() && s < j; ++s)
     if (source_hashes[s] != source_digests[s])
       throw Error(ErrorCode::kFormat,
@@ -151,7 +154,7 @@ void write_slab_container(hjb::SlabComm& comm, const SlabFileOpener& open, const
     j = 0;
     for (hjt_section_entry& e : entries)
       if (e.type == HJT_SECTION_VALUES) e.hash = digests[j++];
-    const Bytes head = formats::container_head(entries, file_size);
+    const Bytes head = container_head(entries, file_size);
     file->write(0, head.data(), head.size());
     for (std::size_t i = 0; i < entries.size(); ++i) {
       if (entries[i].type == HJT_SECTION_VALUES) continue;
@@ -164,65 +167,4 @@ void write_slab_container(hjb::SlabComm& comm, const SlabFileOpener& open, const
   file->commit();
 }
 
-void read_bytes(const fs::path& path, std::uint64_t offset, std::size_t n, Bytes& out) {
-  std::ifstream in(path, std::ios::binary);
-  out.resize(n);
-  if (!in || !in.seekg(static_cast<std::streamoff>(offset)) ||
-      !in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(n)))
-    throw Error(ErrorCode::kIo, path.string() + ": cannot read " + std::to_string(n) +
-                                    " bytes at offset " + std::to_string(offset));
-}
-
-bool read_part_head(const fs::path& path, const Grid& grid, PartHead& head) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) return false;
-  try {
-    Bytes b;
-    read_bytes(path, 0, sizeof(hjt_file_header), b);
-    hjt_file_header h;
-    std::memcpy(&h, b.data(), sizeof h);
-    if (std::memcmp(h.magic, HJT_MAGIC_BYTES, HJT_MAGIC_SIZE) != 0 ||
-        h.endian_tag != HJT_ENDIAN_TAG || h.section_count != 4 ||
-        h.section_entry_size != sizeof(hjt_section_entry) ||
-        h.file_size != fs::file_size(path))
-      return false;
-    std::vector<hjt_section_entry> e(h.section_count);
-    Bytes t;
-    read_bytes(path, h.section_table_offset, e.size() * sizeof(hjt_section_entry), t);
-    std::memcpy(e.data(), t.data(), t.size());
-    const std::uint64_t want = h.header_hash;
-    h.header_hash = 0;
-    if (XXH64(&h, sizeof h, XXH64(t.data(), t.size(), 0)) != want) return false;
-    // The layout table_set_sections writes: METADATA, GRID, SITUATIONS, one float64 VALUES.
-    if (e[0].type != HJT_SECTION_METADATA || e[1].type != HJT_SECTION_GRID ||
-        e[3].type != HJT_SECTION_VALUES || e[3].codec != HJT_CODEC_RAW_F64 ||
-        e[3].length != grid.size() * sizeof(double))
-      return false;
-    Bytes g;
-    read_bytes(path, e[1].offset, e[1].length, g);
-    const formats::HjtSetHead probe{grid, {}, {{}}, {"{}"}, "{}", 0.0};
-    if (g != formats::table_set_head_sections(probe)[1].payload) return false;
-    Bytes m;
-    read_bytes(path, e[0].offset, e[0].length, m);
-    if (XXH64(m.data(), m.size(), 0) != e[0].hash) return false;
-    // A checkpoint too deep to parse safely is solved again, like any unreadable one.
-    formats::check_json_depth({reinterpret_cast<const char*>(m.data()), m.size()}, path.string());
-    const auto meta = nlohmann::json::parse(m.begin(), m.end());
-    head.situation_metadata = meta.at("situations").at(0).at("metadata").dump();
-    head.values_offset = e[3].offset;
-    head.values_hash = e[3].hash;
-    return true;
-  } catch (const std::exception&) {
-    return false;  // a part we cannot read is solved again
-  }
-}
-
-double peak_resident_bytes() {
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) * 1024.0;  // kB
-  return 0.0;
-}
-
-}  // namespace hjtab::cli
+}  // namespace hjtab::formats
