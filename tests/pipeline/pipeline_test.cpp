@@ -51,7 +51,7 @@ std::string spec_hash(const Table& t) {
 
 }  // namespace
 
-TEST_CASE("pipeline: plan, solve, store, assemble; resume after a removed part", "[pipeline]") {
+TEST_CASE("pipeline: plan, solve, store, assemble, then resume after a removed part", "[pipeline]") {
   TempDir dir;
   const hjb::BuildPlan plan = plan_of(dir);
   REQUIRE(plan.situations.size() == 2);
