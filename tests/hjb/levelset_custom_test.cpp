@@ -481,11 +481,11 @@ ignore = ["th"]
   CHECK(meta["steps"] == b.summary.steps);
   // Without the compiled [model] the section is refused, naming the field.
   CHECK_THROWS_WITH(parse_levelset_spec(*root["levelset"].as_table(), "car.toml"),
-                    Catch::Contains("car.toml: levelset.model") &&
+                    Catch::Contains("car.toml: field 'levelset.model'") &&
                         Catch::Contains("[model] table"));
   // Axes that are not the model's states.
   toml::table bad = *root["levelset"].as_table();
   bad["axes"].as_array()->get(2)->as_table()->insert_or_assign("name", "psi");
   CHECK_THROWS_WITH(parse_levelset_spec(bad, "car.toml", 0, 0, &m),
-                    Catch::Contains("car.toml: levelset.axes") && Catch::Contains("'psi'"));
+                    Catch::Contains("car.toml: field 'levelset.axes'") && Catch::Contains("'psi'"));
 }

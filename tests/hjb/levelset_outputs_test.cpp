@@ -253,11 +253,11 @@ target = { shape = "cylinder", center = [0.0, 0.0, 0.0], radius = 1.0, ignore = 
   CHECK(parse_levelset_spec_text(base + "dissipation = \"global_max\"\n", "s.toml").options.dissipation ==
         Dissipation::kGlobalMax);
   CHECK_THROWS_WITH(parse_levelset_spec_text(base + "dissipation = \"glf\"\n", "s.toml"),
-                    Catch::Contains("levelset.dissipation: found 'glf', expected one of global, "
-                                    "local, local_local, global_max"));
+                    Catch::Contains("s.toml: field 'levelset.dissipation': found \"glf\", expected one "
+                                    "of \"global\", \"local\", \"local_local\", \"global_max\""));
   CHECK_THROWS_WITH(parse_levelset_spec_text(base + "brt_method = \"min\"\n", "s.toml"),
-                    Catch::Contains("levelset.brt_method: found 'min', expected one of "
-                                    "restrict_update, min_over_time"));
+                    Catch::Contains("s.toml: field 'levelset.brt_method': found \"min\", expected one "
+                                    "of \"restrict_update\", \"min_over_time\""));
   CHECK_THROWS_WITH(parse_levelset_spec_text(base + "unreached = \"inf\"\n", "s.toml"),
                     Catch::Contains("unreached"));
 }

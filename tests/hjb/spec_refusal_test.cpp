@@ -80,12 +80,12 @@ periodic = true
                         head + "[levelset.target]\nshape = \"cylinder\"\ncenter = [0.0, nan, "
                                "0.0]\nradius = 1.0\nignore = [\"th\"]\n",
                         "l.toml"),
-                    "l.toml: levelset.target.center[1]: found nan, expected a finite number");
+                    "l.toml: field 'levelset.target.center[1]': found nan, expected a finite number");
   CHECK_THROWS_WITH(levelset::parse_levelset_spec_text(
                         head + "[levelset.target]\nshape = \"cylinder\"\ncenter = [0.0, 0.0, "
                                "0.0]\nradius = inf\nignore = [\"th\"]\n",
                         "l.toml"),
-                    "l.toml: levelset.target.radius: found inf, expected a finite number");
+                    "l.toml: field 'levelset.target.radius': found inf, expected a finite number > 0.000000");
 }
 
 TEST_CASE("grid spacing that is zero, denormal or infinite is refused", "[hjb][spec_refusal]") {

@@ -15,3 +15,8 @@ if(TARGET hjtab::sim)
   # RAS-MPC sub-steps in the closed loop: one small still-water table, four short flights.
   hjtab_add_test(test_sim_ras SOURCES ras_test.cpp LIBS hjtab::sim)
 endif()
+if(TARGET hjtab::sim)
+  # One strict field reader: bad scenarios by table, and one message shape for SL specs,
+  # level-set specs and scenarios (parsing only, no solve).
+  hjtab_add_test(test_sim_field_reader SOURCES field_reader_test.cpp LIBS hjtab::sim hjtab::hjb)
+endif()

@@ -29,6 +29,13 @@ E parse_of(const std::array<std::pair<E, std::string_view>, N>& names, std::stri
               std::string(field) + ": found '" + std::string(s) + "', expected one of " + expected);
 }
 
+template <class E, std::size_t N>
+std::vector<std::string> names_of(const std::array<std::pair<E, std::string_view>, N>& names) {
+  std::vector<std::string> out;
+  for (const auto& [e, n] : names) out.emplace_back(n);
+  return out;
+}
+
 constexpr std::array<std::pair<Scheme, std::string_view>, 5> kSchemes{
     {{Scheme::kUpwind1, "upwind1"},
      {Scheme::kEno2, "eno2"},
@@ -79,6 +86,14 @@ TubeMethod parse_tube_method(std::string_view s, std::string_view f) {
 Precision parse_precision(std::string_view s, std::string_view f) {
   return parse_of(kPrecisions, s, f);
 }
+
+std::vector<std::string> spellings(Scheme) { return names_of(kSchemes); }
+std::vector<std::string> spellings(Dissipation) { return names_of(kDissipations); }
+std::vector<std::string> spellings(Integrator) { return names_of(kIntegrators); }
+std::vector<std::string> spellings(Boundary) { return names_of(kBoundaries); }
+std::vector<std::string> spellings(SetKind) { return names_of(kSets); }
+std::vector<std::string> spellings(TubeMethod) { return names_of(kTubeMethods); }
+std::vector<std::string> spellings(Precision) { return names_of(kPrecisions); }
 
 bool LevelSetOptions::is_valid(std::string* why) const {
   auto fail = [&](const std::string& m) {

@@ -1,5 +1,6 @@
-// [levelset] spec section: TOML -> LevelSetSpec (every bad field named), shapes, and the solve
-// through the compile-time model registry (std::variant over the models).
+// [levelset] spec section: TOML -> LevelSetSpec with hjb's strict field reader (every bad field
+// named as in SL specs and scenarios), shapes, and the solve through the compile-time model
+// registry (std::variant over the models).
 #include "hjtab/hjb/levelset/spec.hpp"
 
 #include <algorithm>
@@ -8,189 +9,179 @@
 
 #include "hjtab/error.hpp"
 #include "hjtab/hjb/levelset/solver.hpp"
+#include "hjtab/hjb/spec_fields.hpp"
 #include "hjtab/hjb/toml_limits.hpp"
 
 namespace hjtab::levelset {
 namespace {
 
-[[noreturn]] void bad(const std::string& source, const std::string& field,
-                      const std::string& what) {
-  throw Error(ErrorCode::kInvalidSpec, source + ": levelset." + field + ": " + what);
-}
+using hjb::Fields;
 
-double get_number(const toml::table& t, const std::string& src, const std::string& path,
-                  const std::string& key, std::optional<double> fallback) {
-  const toml::node* n = t.get(key);
-  if (!n) {
-    if (fallback) return *fallback;
-    bad(src, path + key, "missing, expected a number");
-  }
-  if (auto v = n->value<double>()) {
-    // nan and inf are valid TOML floats: no field of a levelset spec means them.
-    if (!std::isfinite(*v))
-      bad(src, path + key, "found " + std::to_string(*v) + ", expected a finite number");
-    return *v;
-  }
-  bad(src, path + key,
-      "found a " + std::string(toml::impl::node_type_friendly_names[static_cast<int>(n->type())]) +
-          ", expected a number");
-}
-
-std::string get_string(const toml::table& t, const std::string& src, const std::string& path,
-                       const std::string& key, std::optional<std::string> fallback) {
-  const toml::node* n = t.get(key);
-  if (!n) {
-    if (fallback) return *fallback;
-    bad(src, path + key, "missing, expected a string");
-  }
-  if (auto v = n->value<std::string>()) return *v;
-  bad(src, path + key, "expected a string");
-}
-
-std::vector<double> get_numbers(const toml::table& t, const std::string& src,
-                                const std::string& path, const std::string& key,
-                                std::size_t expected, bool required) {
-  std::vector<double> out;
-  const toml::node* n = t.get(key);
-  if (!n) {
-    if (required) bad(src, path + key, "missing, expected an array of numbers");
-    return out;
-  }
-  const toml::array* a = n->as_array();
-  if (!a) bad(src, path + key, "expected an array of numbers");
-  for (std::size_t i = 0; i < a->size(); ++i) {
-    auto v = a->get(i)->value<double>();
-    if (!v) bad(src, path + key, "expected an array of numbers");
-    if (!std::isfinite(*v))
-      bad(src, path + key + "[" + std::to_string(i) + "]",
-          "found " + std::to_string(*v) + ", expected a finite number");
-    out.push_back(*v);
-  }
-  if (expected && out.size() != expected)
-    bad(src, path + key,
-        "found " + std::to_string(out.size()) + " entries, expected " + std::to_string(expected) +
-            " (one per axis)");
-  return out;
-}
-
-void reject_unknown(const toml::table& t, const std::string& src, const std::string& path,
-                    std::initializer_list<std::string_view> known) {
-  for (const auto& [k, v] : t) {
-    (void)v;
-    if (std::find(known.begin(), known.end(), k.str()) == known.end())
-      bad(src, path + std::string(k.str()), "unknown key");
-  }
-}
-
-ControlMode parse_mode(const toml::table& t, const std::string& src, const std::string& path) {
-  const std::string m = get_string(t, src, path, "mode", "min");
-  if (m == "min") return ControlMode::kMin;
-  if (m == "max") return ControlMode::kMax;
-  bad(src, path + "mode", "found '" + m + "', expected 'min' (reach) or 'max' (avoid)");
-}
-
-AnyModel parse_model(const std::string& name, const toml::table* p, const std::string& src,
-                     const hjb::CompiledModel* custom) {
+// A table's reader; an absent table reads as empty, so every field takes its default.
+Fields section(const toml::table* t, const std::string& path, const std::string& source) {
   static const toml::table kEmpty;
-  const toml::table& t = p ? *p : kEmpty;
-  const std::string path = "model_params.";
+  return Fields(t ? *t : kEmpty, path, source);
+}
+
+// An enum field by its accepted spellings (options.cpp), `def` when absent.
+template <class E>
+E enum_field(Fields& f, const std::string& key, const std::string& def,
+             E (*parse)(std::string_view, std::string_view)) {
+  return parse(f.one_of(key, spellings(E{}), def), f.field(key));
+}
+
+ControlMode read_mode(Fields& f) {
+  return f.one_of("mode", {"min", "max"}, "min") == "max" ? ControlMode::kMax : ControlMode::kMin;
+}
+
+AnyModel read_model(const Fields& top, const std::string& name, const toml::table* p,
+                    const hjb::CompiledModel* custom) {
+  Fields f = section(p, top.field("model_params"), top.source());
   if (name == "air3d") {
-    reject_unknown(t, src, path, {"v_a", "v_b", "a_max", "b_max", "mode"});
+    f.allow({"v_a", "v_b", "a_max", "b_max", "mode"});
     Air3D m;
-    m.v_a = get_number(t, src, path, "v_a", m.v_a);
-    m.v_b = get_number(t, src, path, "v_b", m.v_b);
-    m.a_max = get_number(t, src, path, "a_max", m.a_max);
-    m.b_max = get_number(t, src, path, "b_max", m.b_max);
-    m.mode = parse_mode(t, src, path);
+    m.v_a = f.number("v_a", m.v_a);
+    m.v_b = f.number("v_b", m.v_b);
+    m.a_max = f.number("a_max", m.a_max, 0.0);
+    m.b_max = f.number("b_max", m.b_max, 0.0);
+    m.mode = read_mode(f);
+    f.finish();
     return m;
   }
   if (name == "dubins") {
-    reject_unknown(t, src, path, {"v", "w_max", "mode"});
+    f.allow({"v", "w_max", "mode"});
     Dubins m;
-    m.v = get_number(t, src, path, "v", m.v);
-    m.w_max = get_number(t, src, path, "w_max", m.w_max);
-    m.mode = parse_mode(t, src, path);
+    m.v = f.number("v", m.v);
+    m.w_max = f.number("w_max", m.w_max, 0.0);
+    m.mode = read_mode(f);
+    f.finish();
     return m;
   }
   if (name == "unicycle") {
-    reject_unknown(t, src, path, {"v_min", "v_max", "w_max", "mode"});
+    f.allow({"v_min", "v_max", "w_max", "mode"});
     Unicycle m;
-    m.v_min = get_number(t, src, path, "v_min", m.v_min);
-    m.v_max = get_number(t, src, path, "v_max", m.v_max);
-    m.w_max = get_number(t, src, path, "w_max", m.w_max);
-    m.mode = parse_mode(t, src, path);
-    if (!(m.v_min <= m.v_max)) bad(src, path + "v_min", "expected v_min <= v_max");
+    m.v_min = f.number("v_min", m.v_min);
+    m.v_max = f.number("v_max", m.v_max);
+    m.w_max = f.number("w_max", m.w_max, 0.0);
+    m.mode = read_mode(f);
+    f.finish();
+    if (!(m.v_min <= m.v_max))
+      f.fail("v_min", std::to_string(m.v_min), "v_min <= v_max = " + std::to_string(m.v_max));
     return m;
   }
-  if (name == "custom") {
-    reject_unknown(t, src, path, {"mode", "alpha", "samples_per_axis"});
-    CustomLevelSetOptions o;
-    const std::string a = get_string(t, src, path, "alpha", "state");
-    if (a == "auto") o.alpha = CustomAlpha::kAuto;
-    else if (a == "state") o.alpha = CustomAlpha::kState;
-    else if (a == "costate") o.alpha = CustomAlpha::kCostate;
-    else bad(src, path + "alpha", "found '" + a + "', expected 'state', 'costate' or 'auto'");
-    const double n = get_number(t, src, path, "samples_per_axis", 5.0);
-    if (!(n >= 2 && n <= 64 && n == std::floor(n)))
-      bad(src, path + "samples_per_axis", "found " + std::to_string(n) + ", expected an integer 2..64");
-    o.samples_per_axis = static_cast<std::size_t>(n);
-    const ControlMode mode = parse_mode(t, src, path);
-    if (!custom)
-      bad(src, "model", "'custom' flies the spec's [model] table (name = \"custom\"), found none");
-    try {
-      return make_custom_levelset_model(*custom, mode, o);
-    } catch (const Error& e) {
-      bad(src, "model", e.what());
-    }
+  // name == "custom" (the caller has checked the name)
+  f.allow({"mode", "alpha", "samples_per_axis"});
+  CustomLevelSetOptions o;
+  const std::string a = f.one_of("alpha", {"state", "costate", "auto"}, "state");
+  o.alpha = a == "auto" ? CustomAlpha::kAuto : a == "costate" ? CustomAlpha::kCostate
+                                                              : CustomAlpha::kState;
+  o.samples_per_axis = f.count("samples_per_axis", 5, 2, 64);
+  const ControlMode mode = read_mode(f);
+  f.finish();
+  if (!custom)
+    top.refuse("model", "'custom' flies the spec's [model] table (name = \"custom\"), found none");
+  try {
+    return make_custom_levelset_model(*custom, mode, o);
+  } catch (const Error& e) {
+    top.refuse("model", e.what());
   }
-  bad(src, "model", "found '" + name + "', expected one of air3d, dubins, unicycle, custom");
 }
 
-Shape parse_shape(const toml::table& t, const Grid& g, const std::string& src,
-                  const std::string& path) {
-  reject_unknown(t, src, path, {"shape", "center", "radius", "ignore", "lo", "hi"});
+Shape read_shape(Fields& f, const Grid& g) {
+  f.allow({"shape", "center", "radius", "ignore", "lo", "hi"});
   Shape s;
-  const std::string kind = get_string(t, src, path, "shape", std::nullopt);
+  if (!f.has("shape")) f.fail("shape", "nothing", "\"cylinder\", \"sphere\" or \"box\"");
+  const std::string kind = f.one_of("shape", {"cylinder", "sphere", "box"}, "");
   const std::size_t d = g.ndim();
+  auto required = [&](const std::string& key) {
+    if (!f.has(key))
+      f.fail(key, "nothing", "an array of " + std::to_string(d) + " numbers (one per axis)");
+    return f.numbers(key, {}, d);
+  };
   if (kind == "cylinder" || kind == "sphere") {
     s.kind = kind == "cylinder" ? Shape::Kind::kCylinder : Shape::Kind::kSphere;
-    s.center = get_numbers(t, src, path, "center", d, true);
-    s.radius = get_number(t, src, path, "radius", std::nullopt);
-    if (!(s.radius > 0)) bad(src, path + "radius", "expected a radius > 0");
+    s.center = required("center");
+    s.radius = f.required_number("radius", 0.0, INFINITY, true);
     s.ignore.assign(d, false);
-    if (const toml::node* n = t.get("ignore")) {
-      if (s.kind != Shape::Kind::kCylinder)
-        bad(src, path + "ignore", "only a cylinder ignores axes");
+    // A sphere's ignore is left to finish(): an unknown key there (only a cylinder ignores axes).
+    if (const toml::node* n = s.kind == Shape::Kind::kCylinder ? f.node("ignore") : nullptr) {
       const toml::array* a = n->as_array();
-      if (!a) bad(src, path + "ignore", "expected an array of axis names");
+      std::string names;
+      for (std::size_t k = 0; k < d; ++k) names += (k ? ", \"" : "\"") + g.axis(k).name + "\"";
+      const std::string what = "an array of the grid's axis names (" + names + ")";
+      if (!a) f.fail("ignore", Fields::show(*n), what);
       for (const auto& e : *a) {
         auto name = e.value<std::string>();
         std::size_t k = 0;
         while (name && k < d && g.axis(k).name != *name) ++k;
-        if (!name || k == d) bad(src, path + "ignore", "expected names of the grid's axes");
+        if (!name || k == d) f.fail("ignore", Fields::show(*n), what);
         s.ignore[k] = true;
       }
     }
-  } else if (kind == "box") {
-    s.kind = Shape::Kind::kBox;
-    s.lo = get_numbers(t, src, path, "lo", d, true);
-    s.hi = get_numbers(t, src, path, "hi", d, true);
-    for (std::size_t k = 0; k < d; ++k)
-      if (!(s.lo[k] < s.hi[k])) bad(src, path + "lo", "expected lo < hi on every axis");
   } else {
-    bad(src, path + "shape", "found '" + kind + "', expected cylinder, sphere or box");
+    s.kind = Shape::Kind::kBox;
+    s.lo = required("lo");
+    s.hi = required("hi");
+    for (std::size_t k = 0; k < d; ++k)
+      if (!(s.lo[k] < s.hi[k]))
+        f.fail("hi", Fields::show(*f.node("hi")), "hi > lo on every axis (axis " +
+                                                      std::to_string(k) + ": lo = " +
+                                                      std::to_string(s.lo[k]) + ")");
   }
+  f.finish();  // a box's center or a sphere's lo: keys of another shape
   return s;
 }
 
-// Enum parsers throw kInvalidArgument; in a spec the same message is a kInvalidSpec.
-template <class F>
-auto in_spec(F&& f) {
-  try {
-    return f();
-  } catch (const Error& e) {
-    throw Error(ErrorCode::kInvalidSpec, e.what());
+std::vector<Axis> read_axes(Fields& f, std::vector<Boundary>& bc) {
+  const toml::array* axes = f.array("axes");
+  if (!axes || axes->empty())
+    f.fail("axes", axes ? "[]" : "nothing", "an array of axis tables {name, lo, hi, n}");
+  std::vector<Axis> ax;
+  for (std::size_t k = 0; k < axes->size(); ++k) {
+    const std::string at = "axes[" + std::to_string(k) + "]";
+    const toml::table* t = (*axes)[k].as_table();
+    if (!t) f.fail(at, Fields::show((*axes)[k]), "a table {name, lo, hi, n}");
+    Fields a(*t, f.field(at), f.source());
+    a.allow({"name", "lo", "hi", "n", "periodic", "boundary", "unit"});
+    Axis x;
+    x.name = a.required_string("name");
+    x.lo = a.required_number("lo");
+    x.hi = a.required_number("hi");
+    x.n = a.required_count("n", 4, 999999999);
+    x.periodic = a.boolean("periodic", false);
+    x.unit = a.string("unit", "");
+    bc.push_back(
+        enum_field(a, "boundary", x.periodic ? "periodic" : "extrapolate_away", parse_boundary));
+    a.finish();
+    ax.push_back(x);
   }
+  return ax;
+}
+
+void read_options(Fields& f, LevelSetSpec& spec) {
+  LevelSetOptions& o = spec.options;
+  o.scheme = enum_field(f, "scheme", "weno5", parse_scheme);
+  o.dissipation = enum_field(f, "dissipation", "global", parse_dissipation);
+  o.integrator = enum_field(f, "integrator", "rk3", parse_integrator);
+  o.set = enum_field(f, "set", "brt", parse_set_kind);
+  o.tube = enum_field(f, "brt_method", "restrict_update", parse_tube_method);
+  o.precision = enum_field(f, "precision", "double", parse_precision);
+  o.cfl = f.number("cfl", 0.75, 0.0, 1.0, true);
+  o.final_time = f.required_number("final_time", 0.0, INFINITY, true);
+  o.output_times = f.numbers("output_times", {});
+  for (std::size_t i = 0; i < o.output_times.size(); ++i) {
+    const double t = o.output_times[i];
+    const std::string at = "output_times[" + std::to_string(i) + "]";
+    if (!(t >= 0.0 && t <= o.final_time))
+      f.fail(at, std::to_string(t), "0 <= t <= final_time = " + std::to_string(o.final_time));
+    if (i > 0 && !(t > o.output_times[i - 1]))
+      f.fail(at, std::to_string(t),
+             "a time after output_times[" + std::to_string(i - 1) + "] = " +
+                 std::to_string(o.output_times[i - 1]) + " (strictly ascending)");
+  }
+  o.time_to_reach = f.boolean("time_to_reach", false);
+  spec.unreached = f.number("unreached", -1.0);
+  o.threads = static_cast<int>(f.count("threads", 0, 0, 4095));
 }
 
 }  // namespace
@@ -220,69 +211,48 @@ std::vector<double> Shape::evaluate(const Grid& g, std::size_t first, std::size_
 LevelSetSpec parse_levelset_spec(const toml::table& t, const std::string& src,
                                  std::size_t slab_first, std::size_t slab_nodes,
                                  const hjb::CompiledModel* custom) {
-  reject_unknown(t, src, "",
-                 {"model", "model_params", "axes", "target", "obstacles", "scheme", "dissipation",
-                  "integrator", "set", "brt_method", "precision", "cfl", "final_time",
-                  "output_times", "time_to_reach", "unreached", "threads"});
+  Fields f(t, "levelset", src);
+  f.allow({"model", "model_params", "axes", "target", "obstacles", "scheme", "dissipation",
+           "integrator", "set", "brt_method", "precision", "cfl", "final_time", "output_times",
+           "time_to_reach", "unreached", "threads"});
   LevelSetSpec spec;
   spec.source = src;
-  const toml::array* axes = t.get_as<toml::array>("axes");
-  if (!axes || axes->empty()) bad(src, "axes", "missing, expected an array of axis tables");
-  std::vector<Axis> ax;
   std::vector<Boundary> bc;
-  for (std::size_t k = 0; k < axes->size(); ++k) {
-    const toml::table* a = (*axes)[k].as_table();
-    const std::string path = "axes[" + std::to_string(k) + "].";
-    if (!a) bad(src, "axes[" + std::to_string(k) + "]", "expected a table");
-    reject_unknown(*a, src, path, {"name", "lo", "hi", "n", "periodic", "boundary", "unit"});
-    Axis x;
-    x.name = get_string(*a, src, path, "name", std::nullopt);
-    x.lo = get_number(*a, src, path, "lo", std::nullopt);
-    x.hi = get_number(*a, src, path, "hi", std::nullopt);
-    const double n = get_number(*a, src, path, "n", std::nullopt);
-    if (!(n >= 4 && n == std::floor(n) && n < 1e9))
-      bad(src, path + "n", "expected an integer >= 4");
-    x.n = static_cast<std::size_t>(n);
-    x.periodic = a->get("periodic") ? a->get("periodic")->value_or(false) : false;
-    x.unit = get_string(*a, src, path, "unit", "");
-    const std::string b =
-        get_string(*a, src, path, "boundary", x.periodic ? "periodic" : "extrapolate_away");
-    bc.push_back(
-        in_spec([&] { return parse_boundary(b, src + ": levelset." + path + "boundary"); }));
-    ax.push_back(x);
-  }
+  const std::vector<Axis> ax = read_axes(f, bc);
   try {
     spec.problem.grid = Grid(ax);
   } catch (const Error& e) {
-    bad(src, "axes", e.what());
+    f.refuse("axes", e.what());
   }
   spec.problem.boundary = bc;
   const Grid& g = spec.problem.grid;
 
-  spec.model = parse_model(get_string(t, src, "", "model", std::nullopt),
-                           t.get_as<toml::table>("model_params"), src, custom);
+  if (!f.has("model"))
+    f.fail("model", "nothing", "one of \"air3d\", \"dubins\", \"unicycle\", \"custom\"");
+  const std::string name = f.one_of("model", {"air3d", "dubins", "unicycle", "custom"}, "");
+  spec.model = read_model(f, name, f.table("model_params"), custom);
   if (const Custom* c = std::get_if<Custom>(&spec.model)) {
     try {
       check_custom_grid(*c, g);
     } catch (const Error& e) {
-      bad(src, "axes", e.what());
+      f.refuse("axes", e.what());
     }
   }
-  const toml::table* target = t.get_as<toml::table>("target");
-  if (!target) bad(src, "target", "missing, expected a table with a shape");
-  if (slab_first + slab_nodes > g.size()) bad(src, "axes", "the slab lies outside the grid");
+  const toml::table* target = f.table("target");
+  if (!target) f.fail("target", "nothing", "a [levelset.target] table with a shape");
+  if (slab_first + slab_nodes > g.size()) f.refuse("axes", "the slab lies outside the grid");
   const std::size_t first = slab_nodes ? slab_first : 0, count = slab_nodes ? slab_nodes : g.size();
   spec.problem.slab_first = slab_first;
   spec.problem.slab_nodes = slab_nodes;
-  spec.problem.target = parse_shape(*target, g, src, "target.").evaluate(g, first, count);
-  if (const toml::node* obs = t.get("obstacles")) {
-    const toml::array* list = obs->as_array();
-    if (!list) bad(src, "obstacles", "expected an array of shape tables");
+  Fields tf(*target, f.field("target"), src);
+  spec.problem.target = read_shape(tf, g).evaluate(g, first, count);
+  if (const toml::array* list = f.array("obstacles")) {
     for (std::size_t k = 0; k < list->size(); ++k) {
+      const std::string at = "obstacles[" + std::to_string(k) + "]";
       const toml::table* o = (*list)[k].as_table();
-      const std::string path = "obstacles[" + std::to_string(k) + "].";
-      if (!o) bad(src, "obstacles[" + std::to_string(k) + "]", "expected a table");
-      const std::vector<double> v = parse_shape(*o, g, src, path).evaluate(g, first, count);
+      if (!o) f.fail(at, Fields::show((*list)[k]), "a shape table");
+      Fields of(*o, f.field(at), src);
+      const std::vector<double> v = read_shape(of, g).evaluate(g, first, count);
       // Several obstacles: their union, the pointwise minimum of the implicit functions.
       if (spec.problem.obstacle.empty())
         spec.problem.obstacle = v;
@@ -291,40 +261,10 @@ LevelSetSpec parse_levelset_spec(const toml::table& t, const std::string& src,
           spec.problem.obstacle[i] = std::min(spec.problem.obstacle[i], v[i]);
     }
   }
-
-  LevelSetOptions& o = spec.options;
-  const std::string pre = src + ": levelset.";
-  o.scheme = in_spec(
-      [&] { return parse_scheme(get_string(t, src, "", "scheme", "weno5"), pre + "scheme"); });
-  o.dissipation = in_spec([&] {
-    return parse_dissipation(get_string(t, src, "", "dissipation", "global"), pre + "dissipation");
-  });
-  o.integrator = in_spec([&] {
-    return parse_integrator(get_string(t, src, "", "integrator", "rk3"), pre + "integrator");
-  });
-  o.set =
-      in_spec([&] { return parse_set_kind(get_string(t, src, "", "set", "brt"), pre + "set"); });
-  o.tube = in_spec([&] {
-    return parse_tube_method(get_string(t, src, "", "brt_method", "restrict_update"),
-                             pre + "brt_method");
-  });
-  o.precision = in_spec([&] {
-    return parse_precision(get_string(t, src, "", "precision", "double"), pre + "precision");
-  });
-  o.cfl = get_number(t, src, "", "cfl", 0.75);
-  o.final_time = get_number(t, src, "", "final_time", std::nullopt);
-  o.output_times = get_numbers(t, src, "", "output_times", 0, false);
-  if (const toml::node* n = t.get("time_to_reach")) {
-    if (!n->is_boolean()) bad(src, "time_to_reach", "expected true or false");
-    o.time_to_reach = n->value_or(false);
-  }
-  spec.unreached = get_number(t, src, "", "unreached", -1.0);  // finite: get_number checks
-  const double threads = get_number(t, src, "", "threads", 0.0);
-  if (!(threads >= 0 && threads == std::floor(threads) && threads < 4096))
-    bad(src, "threads", "expected an integer >= 0");
-  o.threads = static_cast<int>(threads);
-  std::string why;
-  if (!o.is_valid(&why)) throw Error(ErrorCode::kInvalidSpec, src + ": " + why);
+  read_options(f, spec);
+  f.finish();
+  std::string why;  // the reader has checked every option; this is the options' own backstop
+  if (!spec.options.is_valid(&why)) throw Error(ErrorCode::kInvalidSpec, src + ": " + why);
   try {
     spec.problem.validate();
   } catch (const Error& e) {

@@ -1,11 +1,17 @@
 // Strict reading of one TOML table: typed getters that name the field, the value found and what
-// is allowed, and a final check that rejects unknown keys (typos never pass silently). One reader
-// for build specs (hjb/src/spec) and scenario files (sim/src/scenario.cpp), so both refuse alike.
+// is allowed, and a final check that rejects unknown keys (typos never pass silently). The one
+// reader of semi-Lagrangian specs (hjb/src/spec), level-set specs (hjb/src/levelset/spec.cpp),
+// custom models (hjb/src/custom) and scenario files (sim/src/scenario.cpp), so all refuse alike:
+//   FILE: field 'TABLE.KEY': found VALUE, expected WHAT IS ALLOWED
+//   FILE: field 'TABLE.KEY': unknown key; allowed here: A, B, C
 #pragma once
 #include <cmath>
+#include <cstdint>
+#include <functional>
 #include <set>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <toml++/toml.h>
 #include <vector>
 
@@ -15,6 +21,7 @@ namespace hjtab::hjb {
 
 class Fields {
  public:
+  static constexpr std::size_t kNoLimit = static_cast<std::size_t>(INT64_MAX);
   Fields(const toml::table& table, std::string path, std::string source)
       : t_(table), path_(std::move(path)), source_(std::move(source)) {}
 
@@ -23,6 +30,10 @@ class Fields {
                          const std::string& expected) const {
     throw Error(ErrorCode::kInvalidSpec, source_ + ": field '" + field(key) + "': found " + found +
                                              ", expected " + expected);
+  }
+  // The same shape for a reason that is not a found/expected pair (a check made elsewhere).
+  [[noreturn]] void refuse(const std::string& key, const std::string& why) const {
+    throw Error(ErrorCode::kInvalidSpec, source_ + ": field '" + field(key) + "': " + why);
   }
   static std::string show(const toml::node& n) {
     if (n.is_table()) return "a table";
@@ -53,13 +64,18 @@ class Fields {
     if (!n) fail(key, "nothing", "a number (this field is required)");
     return check_number(key, *n, lo, hi, open_lo);
   }
-  std::size_t count(const std::string& key, std::size_t def, std::size_t lo = 0) {
+  // An integer lo..hi (hi unbounded by default).
+  std::size_t count(const std::string& key, std::size_t def, std::size_t lo = 0,
+                    std::size_t hi = kNoLimit) {
     const toml::node* n = node(key);
     if (!n) return def;
-    const auto v = n->value<std::int64_t>();
-    if (!n->is_integer() || !v || *v < static_cast<std::int64_t>(lo))
-      fail(key, show(*n), "an integer >= " + std::to_string(lo));
-    return static_cast<std::size_t>(*v);
+    return check_count(key, *n, lo, hi);
+  }
+  std::size_t required_count(const std::string& key, std::size_t lo = 0,
+                             std::size_t hi = kNoLimit) {
+    const toml::node* n = node(key);
+    if (!n) fail(key, "nothing", "an integer (this field is required)");
+    return check_count(key, *n, lo, hi);
   }
   bool boolean(const std::string& key, bool def) {
     const toml::node* n = node(key);
@@ -73,6 +89,11 @@ class Fields {
     if (!n->is_string()) fail(key, show(*n), "a string");
     return *n->value<std::string>();
   }
+  std::string required_string(const std::string& key) {
+    const toml::node* n = node(key);
+    if (!n) fail(key, "nothing", "a string (this field is required)");
+    return string(key, "");
+  }
   // One of `allowed`; returns its index.
   std::size_t choice(const std::string& key, const std::vector<std::string>& allowed,
                      std::size_t def) {
@@ -84,6 +105,11 @@ class Fields {
     std::string list;
     for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + ("\"" + a + "\"");
     fail(key, show(*n), "one of " + list);
+  }
+  // One of `allowed` by name, `def` when absent.
+  std::string one_of(const std::string& key, const std::vector<std::string>& allowed,
+                     const std::string& def) {
+    return has(key) ? allowed[choice(key, allowed, 0)] : def;
   }
   // An array of numbers; `size` 0 accepts any length.
   std::vector<double> numbers(const std::string& key, const std::vector<double>& def,
@@ -117,6 +143,18 @@ class Fields {
     if (!n->is_array()) fail(key, show(*n), "an array");
     return n->as_array();
   }
+  // Rejects, before anything is read, keys outside `allowed` (listing them all), so a typo is the
+  // first error even where a required field would be missing; finish() still runs at the end.
+  void allow(std::initializer_list<std::string_view> allowed) const {
+    std::set<std::string, std::less<>> sorted;
+    for (std::string_view k : allowed) sorted.emplace(k);
+    std::string known;
+    for (const auto& k : sorted) known += (known.empty() ? "" : ", ") + k;
+    for (const auto& [k, v] : t_)
+      if (!sorted.count(k.str()))
+        throw Error(ErrorCode::kInvalidSpec, source_ + ": field '" + field(std::string(k.str())) +
+                                                 "': unknown key; allowed here: " + known);
+  }
   // Rejects keys that no getter asked for.
   void finish() const {
     std::string known;
@@ -131,6 +169,16 @@ class Fields {
   const std::string& source() const { return source_; }
 
  private:
+  std::size_t check_count(const std::string& key, const toml::node& n, std::size_t lo,
+                          std::size_t hi) {
+    const auto v = n.value<std::int64_t>();
+    if (!n.is_integer() || !v || *v < static_cast<std::int64_t>(lo) ||
+        static_cast<std::uint64_t>(*v) > hi)
+      fail(key, show(n),
+           hi == kNoLimit ? "an integer >= " + std::to_string(lo)
+                          : "an integer " + std::to_string(lo) + ".." + std::to_string(hi));
+    return static_cast<std::size_t>(*v);
+  }
   double check_number(const std::string& key, const toml::node& n, double lo, double hi,
                       bool open_lo) {
     if (!n.is_number()) fail(key, show(n), "a number");

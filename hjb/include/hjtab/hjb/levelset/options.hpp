@@ -40,6 +40,14 @@ Boundary parse_boundary(std::string_view s, std::string_view field = "boundary")
 SetKind parse_set_kind(std::string_view s, std::string_view field = "set");
 TubeMethod parse_tube_method(std::string_view s, std::string_view field = "brt_method");
 Precision parse_precision(std::string_view s, std::string_view field = "precision");
+// Every name the parser of that enum accepts, in its order (spec readers list them when refusing).
+std::vector<std::string> spellings(Scheme);
+std::vector<std::string> spellings(Dissipation);
+std::vector<std::string> spellings(Integrator);
+std::vector<std::string> spellings(Boundary);
+std::vector<std::string> spellings(SetKind);
+std::vector<std::string> spellings(TubeMethod);
+std::vector<std::string> spellings(Precision);
 
 struct LevelSetOptions {
   Scheme scheme = Scheme::kWeno5;
