@@ -1,5 +1,6 @@
 // `hjtab cloud IN.hjt -o OUT.hjt --horizon D --levels a,b`: adds an attainable-set CLOUD section
-// for the table's own model and situations to a table, keeping every other section as it is.
+// for the table's own model and situations to a table, keeping every other section as it is;
+// SE(2) clouds are a family over the table's non-pose axes (the AUV's u, v, r).
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -21,6 +22,7 @@ struct CloudArgs {
   std::string in, out, model;
   hjb::CloudOptions options;
   std::vector<double> reference;
+  std::vector<std::size_t> family_nodes;  // empty: the table's nodes on each non-pose axis
   int situation = -1;  // -1: every situation (they may differ only by their current)
 };
 
@@ -43,12 +45,22 @@ std::vector<unsigned char> table_cloud(const CloudArgs& a, const hjt_table* t, c
                                                    std::to_string(params.size() - 1));
     params = {params[static_cast<std::size_t>(a.situation)]};
   }
+  hjb::TableCloudGrid grid;  // SE(2) clouds get a family over the table's non-pose axes
+  for (std::uint32_t k = 0; k < hjt_ndim(t); ++k) {
+    hjt_axis_info ai;
+    if (hjt_axis(t, k, &ai) != HJT_OK) break;
+    grid.axes.push_back({ai.name ? ai.name : "", ai.lo, ai.hi, ai.n, ai.periodic != 0, ai.unit ? ai.unit : ""});
+  }
+  grid.family_nodes = a.family_nodes;
   bool defaults = false;
   try {
-    std::vector<unsigned char> cloud = hjb::make_table_cloud(metadata, params, a.model, o, a.in, &defaults);
+    std::string summary;
+    std::vector<unsigned char> cloud =
+        hjb::make_table_cloud(metadata, params, grid, a.model, o, a.in, &defaults, &summary);
     if (defaults)
       std::fprintf(stderr, "cloud: %s holds no model spec; used %s's default parameters\n",
                    a.in.c_str(), a.model.c_str());
+    if (!summary.empty()) std::printf("cloud: %s\n", summary.c_str());
     return cloud;
   } catch (const Error& e) {
     if (e.code() != ErrorCode::kUnsupported) throw;
@@ -102,6 +114,10 @@ void register_cloud(CLI::App& app, Action& action) {
                   "all situations, which may differ only by a uniform current)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--reference", a->reference, "reference state (default zeros)")->delimiter(',');
+  cmd->add_option("--family-nodes", a->family_nodes,
+                  "SE(2) clouds: members per non-pose axis (e.g. u, v, r), over the table's range "
+                  "(default: the table's own nodes)")
+      ->delimiter(',');
   cmd->callback([&action, a] { action = [a] { add_cloud(*a); }; });
 }
 

@@ -105,6 +105,12 @@ std::vector<unsigned char> build_cloud_section(const void* model, TrajectoryFn f
     clouds *= a.n;
   }
   h.cloud_count = static_cast<std::uint32_t>(clouds);
+  const double bytes = double(clouds) * (double(P) * (n + 1) * 8 + double(P) * double(S) * 4 +
+                                         double(K) * double(o.ras_steps) * n * 8);
+  if (clouds > (1u << 20) || bytes > 4294967296.0)
+    bad(std::to_string(clouds) + " clouds of " + std::to_string(P) + " points make " +
+        std::to_string(bytes / 1048576.0) + " MiB, at most 2^20 clouds and 4 GiB (fewer family "
+        "nodes or levels)");
   if (o.drifts.size() > HJT_MAX_SITUATIONS) bad("more drifts than a table has situations");
   for (std::size_t d = 0; d < o.drifts.size(); ++d) {
     const auto& w = o.drifts[d];
@@ -197,6 +203,45 @@ void check_drift_is_additive(const void* model, const void* still,
         throw Error(ErrorCode::kUnsupported,
                     "cloud: the current of model '" + std::string(name) + "' does not add a uniform drift to state " +
                         std::to_string(k) + "; its clouds cannot carry the current as a shift");
+  }
+}
+
+void check_se2_invariant(const void* model, void (*f)(const void*, const double*, const double*, double*),
+                         std::size_t n, const std::array<int, 3>& se2, const std::vector<double>& lo,
+                         const std::vector<double>& hi,
+                         const std::vector<std::vector<double>>& alphabet, std::string_view name) {
+  const auto ix = static_cast<std::size_t>(se2[0]), iy = static_cast<std::size_t>(se2[1]),
+             ip = static_cast<std::size_t>(se2[2]);
+  for (int probe = 0; probe < 7; ++probe) {
+    double x[HJT_MAX_DIMS], g[HJT_MAX_DIMS], a[HJT_MAX_DIMS], b[HJT_MAX_DIMS];
+    for (std::size_t k = 0; k < n; ++k) {  // spread over the state box, deterministic
+      const double t = 0.5 + 0.45 * std::sin(2.3 * probe + 1.1 * double(k) + 0.4);
+      x[k] = lo[k] + t * (hi[k] - lo[k]);
+    }
+    // The motion g: rotate by theta about the origin, then translate by (tx, ty).
+    const double theta = 0.7 + 1.3 * probe, tx = 0.9 * probe - 2.0, ty = 1.0 - 0.6 * probe;
+    const double c = std::cos(theta), s = std::sin(theta);
+    for (std::size_t k = 0; k < n; ++k) g[k] = x[k];
+    g[ix] = c * x[ix] - s * x[iy] + tx;
+    g[iy] = s * x[ix] + c * x[iy] + ty;
+    g[ip] = x[ip] + theta;
+    for (const auto& u : alphabet) {
+      f(model, x, u.data(), a);
+      f(model, g, u.data(), b);
+      double want[HJT_MAX_DIMS];
+      for (std::size_t k = 0; k < n; ++k) want[k] = a[k];
+      want[ix] = c * a[ix] - s * a[iy];
+      want[iy] = s * a[ix] + c * a[iy];
+      for (std::size_t k = 0; k < n; ++k)
+        if (!(std::abs(b[k] - want[k]) <= 1e-9 * (1.0 + std::abs(want[k]))))
+          throw Error(ErrorCode::kUnsupported,
+                      "cloud: model '" + std::string(name) + "' declares se2 axes (" +
+                          std::to_string(se2[0]) + ", " + std::to_string(se2[1]) + ", " +
+                          std::to_string(se2[2]) + ") but f is not invariant under planar motions: d/dt of state " +
+                          std::to_string(k) + " is " + std::to_string(b[k]) + " after a rotation by " +
+                          std::to_string(theta) + " rad, expected " + std::to_string(want[k]) +
+                          " (a current or a position-dependent term breaks the rotate-and-translate of a cloud)");
+    }
   }
 }
 

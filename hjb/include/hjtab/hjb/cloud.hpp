@@ -1,6 +1,7 @@
 // Offline attainable-set clouds (seed section IV): endpoints, controls and running costs of RK4
 // trajectories with piecewise-constant controls from Omega_eps, as the bytes of a CLOUD section.
 #pragma once
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -133,6 +134,16 @@ template <Model M>
 void dynamics_of(const void* m, const double* x, const double* u, double* dx) {
   static_cast<const M*>(m)->dynamics(x, u, dx);
 }
+// Throws (kUnsupported) unless f commutes with planar motions on the axes `se2` (x, y, heading):
+// f(g x) = g_* f(x) at probe states in the box [lo, hi] for every alphabet control. A custom
+// model only declares its se2 axes; the cloud's rotate-and-translate is exact only when this holds.
+void check_se2_invariant(const void* model, void (*f)(const void*, const double*, const double*, double*),
+                         std::size_t n, const std::array<int, 3>& se2, const std::vector<double>& lo,
+                         const std::vector<double>& hi,
+                         const std::vector<std::vector<double>>& alphabet, std::string_view name);
+// A custom model (hjb/custom/custom_model.hpp): it exposes the compiled model it flies.
+template <class M>
+concept CompiledCustom = requires(const M& m) { m.compiled().info.se2_axes; };
 }  // namespace detail
 
 // The CLOUD section payload (codec NONE) for `model`: SE(2) clouds when the model is invariant
@@ -149,7 +160,28 @@ std::vector<unsigned char> make_cloud_section(const M& current_model, const Clou
   detail::CloudLayout layout;
   layout.state_dim = static_cast<std::uint32_t>(M::kStateDim);
   layout.control_dim = static_cast<std::uint32_t>(M::kControlDim);
-  if (M::kSe2Invariant && model.se2_invariant()) {
+  const auto lo = model.control_lower(), hi = model.control_upper();
+  const auto alphabet = cloud_alphabet({lo.begin(), lo.end()}, {hi.begin(), hi.end()}, options);
+  if constexpr (detail::CompiledCustom<M>) {  // the spec's se2 axes (checked), or f reads no state
+    const auto& in = model.compiled().info;
+    bool reads_state = false;
+    for (bool t : in.translation) reads_state = reads_state || !t;
+    if (in.se2_axes[0] >= 0) {
+      std::vector<double> slo, shi;
+      for (const auto& b : in.states) slo.push_back(b.lo), shi.push_back(b.hi);
+      detail::check_se2_invariant(&model, &detail::dynamics_of<M>, M::kStateDim, in.se2_axes, slo,
+                                  shi, alphabet, "custom");
+      layout.flags = 1u;  // HJT_CLOUD_SE2
+      for (int k = 0; k < 3; ++k) layout.se2_axes[k] = in.se2_axes[k];
+    } else if (!reads_state) {
+      layout.flags = 2u;  // HJT_CLOUD_TRANSLATE
+    } else {
+      throw Error(ErrorCode::kUnsupported,
+                  "cloud: the custom model's f reads the state and the spec declares no se2 axes: a "
+                  "cloud is rotated and translated to the vehicle's pose (declare se2 = [x, y, "
+                  "heading] when f is invariant under planar motions)");
+    }
+  } else if (M::kSe2Invariant && model.se2_invariant()) {
     layout.flags = 1u;  // HJT_CLOUD_SE2
     for (int k = 0; k < 3; ++k) layout.se2_axes[k] = M::kSe2Axes[k];
   } else if (model.lipschitz_bound() == 0.0) {
@@ -161,8 +193,6 @@ std::vector<unsigned char> make_cloud_section(const M& current_model, const Clou
   }
   const double kf = model.lipschitz_bound();
   layout.rk4_step = options.max_step > 0 ? options.max_step : (kf > 0 ? 0.5 / kf : options.horizon);
-  const auto lo = model.control_lower(), hi = model.control_upper();
-  const auto alphabet = cloud_alphabet({lo.begin(), lo.end()}, {hi.begin(), hi.end()}, options);
   if (drifting) {
     std::vector<double> at(M::kStateDim, 0.0);
     for (std::size_t k = 0; k < options.reference.size() && k < at.size(); ++k) at[k] = options.reference[k];

@@ -1,12 +1,14 @@
 // The models a built table's situations were solved with, and one attainable-set cloud for all of
 // them: situations that differ only by a uniform current share the cloud, each with its drift.
 #pragma once
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "hjtab/hjb/cloud.hpp"
 #include "hjtab/hjb/model_params.hpp"
+#include "hjtab/tables/axis.hpp"
 
 namespace hjtab::hjb {
 
@@ -32,5 +34,34 @@ std::vector<unsigned char> make_table_cloud(const std::string& set_metadata_json
                                             const std::vector<std::vector<double>>& parameters,
                                             const std::string& model, const CloudOptions& options,
                                             const std::string& source, bool* defaults_used = nullptr);
+
+// The family of a table's SE(2) clouds: one axis per state that is not a pose axis (the AUV's
+// u, v, r; a car's speed), over that grid axis's range with its nodes (`nodes`, when not empty,
+// one count per such axis, resamples the range). A cloud rotates and translates only the pose, so
+// each member starts at its node's body state and the controller takes the nearest member. Empty
+// when `axes` does not have one axis per state; refused (kUnsupported) beyond the runtime's 4
+// family axes or 2^20 members. Errors name `source`.
+std::vector<CloudFamilyAxis> table_family(const std::vector<Axis>& axes, std::size_t state_dim,
+                                          const std::array<int, 3>& se2_axes,
+                                          const std::vector<std::size_t>& nodes,
+                                          const std::string& source);
+
+// What make_table_cloud takes from the table itself: its grid axes (for the family of SE(2)
+// clouds and to recompile a custom model) and the family's node counts (empty: the grid's).
+struct TableCloudGrid {
+  std::vector<Axis> axes;
+  std::vector<std::size_t> family_nodes;
+};
+
+// make_table_cloud on a table of grid `grid`: the family of SE(2) clouds over the non-pose axes
+// (table_family) unless options.family is given, and custom models ([model] name = "custom")
+// recompiled from the stored spec (a cache hit) on the table's axes. `*summary`, when given, says
+// which model and family the cloud has (for the CLI's report line).
+std::vector<unsigned char> make_table_cloud(const std::string& set_metadata_json,
+                                            const std::vector<std::vector<double>>& parameters,
+                                            const TableCloudGrid& grid, const std::string& model,
+                                            const CloudOptions& options, const std::string& source,
+                                            bool* defaults_used = nullptr,
+                                            std::string* summary = nullptr);
 
 }  // namespace hjtab::hjb
