@@ -6,6 +6,8 @@
 //  3. both interpolations' errors against a refined solve: an auv3dof minimum-time SL solve on a
 //     grid G and on the refined 2G - 1 grid, the coarse table queried at every fine node off the
 //     coarse lattice. Usage: six_d_benchmark [--skip-queries] [--skip-solve]
+//  4. `six_d_benchmark --table FILE`: only the step, on a table with its own CLOUD section (e.g.
+//     hjtab build + hjtab cloud of an auv3dof spec), states uniform over the grid's box.
 #include <omp.h>
 #include <time.h>
 #include <unistd.h>
@@ -217,6 +219,61 @@ void query_study(const Grid& g, const std::filesystem::path* paths) {
   std::printf("\n(checksum %.6g)\n", checksum);
 }
 
+// `--table FILE`: the step on a table hjtab build + hjtab cloud made (its own CLOUD section and
+// situation 0), from states uniform over the grid's box; both interpolations.
+void table_step_study(const char* file) {
+  hjt_status st;
+  hjt_table* t = hjt_open(file, &st);
+  if (!t) std::fprintf(stderr, "%s: %s\n", file, hjt_status_message(st)), std::exit(1);
+  hjt_controller* probe = controller(t, HJT_INTERP_SIMPLEX);
+  hjt_cloud_info info;
+  hjt_controller_cloud(probe, &info);
+  hjt_controller_destroy(probe);
+  const std::uint32_t d = hjt_ndim(t);
+  std::uint64_t nodes = 1;
+  std::mt19937_64 rng(3);
+  const std::size_t n = 20000;
+  std::vector<double> states(std::size_t{info.state_dim} * n);
+  std::vector<hjt_axis_info> ax(d);
+  for (std::uint32_t k = 0; k < d; ++k) hjt_axis(t, k, &ax[k]), nodes *= ax[k].n;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = 0; k < info.state_dim; ++k) {
+      const double lo = k < d ? ax[k].lo : 0.0, hi = k < d ? ax[k].hi : 0.0;
+      states[i * info.state_dim + k] = std::uniform_real_distribution<double>(lo, hi)(rng);
+    }
+  std::printf("\n### AS-MPC step on %s: %llu nodes, %u-point cloud x %u family members\n\n", file,
+              static_cast<unsigned long long>(nodes), info.point_count, info.cloud_count);
+  std::printf("| interpolation | median [us] (wall) | p99 [us] | max [us] | ns/point | allocations |\n"
+              "|---|---|---|---|---|---|\n");
+  for (std::uint32_t interp : {HJT_INTERP_MULTILINEAR, HJT_INTERP_SIMPLEX}) {
+    hjt_controller* c = controller(t, interp);
+    std::vector<double> times(n), walls(n);
+    double sum = 0;
+    hjt_asmpc_out out;
+    for (std::size_t i = 0; i < 200; ++i) hjt_asmpc_step(c, &states[info.state_dim * i], &out);
+    g_allocations = 0;
+    g_counting = true;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double t0 = now(), c0 = cpu_now();
+      hjt_asmpc_step(c, &states[info.state_dim * i], &out);
+      times[i] = cpu_now() - c0;
+      walls[i] = now() - t0;
+      sum += out.value;
+    }
+    g_counting = false;
+    std::sort(times.begin(), times.end());
+    std::sort(walls.begin(), walls.end());
+    const double med = 1e6 * times[n / 2];
+    std::printf("| %s | %.2f (%.2f) | %.2f | %.2f | %.1f | %ld |\n",
+                interp == HJT_INTERP_SIMPLEX ? "simplex" : "multilinear", med, 1e6 * walls[n / 2],
+                1e6 * times[n * 99 / 100], 1e6 * times[n - 1], 1e3 * med / info.point_count,
+                g_allocations.load());
+    if (!std::isfinite(sum)) std::printf("non-finite step value\n");
+    hjt_controller_destroy(c);
+  }
+  hjt_close(t);
+}
+
 void step_study(const std::filesystem::path* paths, std::size_t points) {
   std::printf("\n### AS-MPC step, %zu-point auv3dof cloud (27 family members)\n\n", points);
   double probe = 0;  // the cost of one CPU-clock pair, left in the numbers below
@@ -369,6 +426,11 @@ void refined_study(const hjb::Auv3dof& cloud_model) {
 
 int main(int argc, char** argv) {
   bool skip_solve = false, skip_queries = false;
+  for (int i = 1; i + 1 < argc; ++i)
+    if (std::strcmp(argv[i], "--table") == 0) {  // only the step on that file
+      table_step_study(argv[i + 1]);
+      return 0;
+    }
   for (int i = 1; i < argc; ++i) {
     skip_solve = skip_solve || std::strcmp(argv[i], "--skip-solve") == 0;
     skip_queries = skip_queries || std::strcmp(argv[i], "--skip-queries") == 0;
