@@ -63,7 +63,11 @@ std::vector<unsigned char> table_cloud(const CloudArgs& a, const hjt_table* t, c
     if (!summary.empty()) std::printf("cloud: %s\n", summary.c_str());
     return cloud;
   } catch (const Error& e) {
-    if (e.code() != ErrorCode::kUnsupported) throw;
+    // Only the situations' disagreement is solved by one situation's cloud.
+    const std::string what = e.what();
+    if (e.code() != ErrorCode::kUnsupported || (what.find("from situation 0") == std::string::npos &&
+                                                what.find("than situation 0") == std::string::npos))
+      throw;
     throw Error(e.code(), std::string(e.what()) + "; --situation K builds the cloud of situation K alone");
   }
 }

@@ -180,4 +180,5 @@ TEST_CASE("hjtab cloud: custom-model sweeps and refusals", "[cli][cloud][custom]
   r = run_command(cli() + " cloud " + t + " -o " + c + " --horizon 0.5 --levels 3,5");
   CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Catch::Contains("the custom model's f reads the state and the spec declares no se2 axes"));
+  CHECK_THAT(r.out, !Catch::Contains("--situation K"));  // one situation: that hint would not help
 }

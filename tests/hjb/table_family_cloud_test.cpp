@@ -35,7 +35,8 @@ TEST_CASE("table_family: the auv3dof table's u, v, r axes", "[hjb][cloud]") {
   CHECK(two[2].n == 1);
   CHECK(two[2].lo == 0.0);
   // Another axis count than the model's states: no family (the caller's cloud at the reference).
-  CHECK(hjb::table_family({auv_axes().begin(), auv_axes().begin() + 3}, 6, {0, 1, 2}, {}, "t").empty());
+  const std::vector<Axis> all = auv_axes(), pose(all.begin(), all.begin() + 3);
+  CHECK(hjb::table_family(pose, 6, {0, 1, 2}, {}, "t").empty());
   CHECK_THROWS_WITH(hjb::table_family(auv_axes(), 6, {0, 1, 2}, {2, 2}, "t.hjt"),
                     "t.hjt: family nodes: 2 counts, expected one per non-pose axis (3: u, v, r)");
   CHECK_THROWS_WITH(hjb::table_family(auv_axes(), 6, {0, 1, 2}, {3, 0, 3}, "t.hjt"),
