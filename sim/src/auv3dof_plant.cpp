@@ -16,8 +16,14 @@ std::array<double, 2> inner_loop(const hjb::Auv3dof& m, const InnerLoop& k, cons
 }
 
 Auv3dofState auv3dof_step(const hjb::Auv3dof& m, const InnerLoop& k, const Auv3dofState& s,
-                          double u_c, double r_c, double dt) {
+                          double u_c, double r_c, double dt, std::array<double, 2>* applied) {
   const std::array<double, 2> tau = inner_loop(m, k, s, u_c, r_c);
+  if (applied) *applied = tau;
+  return auv3dof_integrate(m, s, tau, dt);
+}
+
+Auv3dofState auv3dof_integrate(const hjb::Auv3dof& m, const Auv3dofState& s,
+                               const std::array<double, 2>& tau, double dt) {
   const int n = std::max(1, static_cast<int>(std::ceil(dt / 0.01 - 1e-9)));
   const double h = dt / n;
   auto f = [&](const Auv3dofState& x) {

@@ -74,6 +74,7 @@ void write_outputs(const Scenario& sc, const Result& r, const std::filesystem::p
   j["table_seconds"] = r.table_seconds;
   j["safety_distance"] = sc.safety_distance;
   j["plant"] = sc.plant;
+  j["table_model"] = model_name(sc);  // auv3dof: thrust and moment straight to the plant
   j["controller_current"] = sc.controller_current;
   j["all_reached"] = r.all_reached();
   j["collision"] = r.any_collision(sc.vehicle_radius);
@@ -113,6 +114,8 @@ void write_outputs(const Scenario& sc, const Result& r, const std::filesystem::p
                          {"surge_error_max", v.surge_error_max},
                          {"yaw_rate_error_rms", v.yaw_rate_error_rms},
                          {"yaw_rate_error_max", v.yaw_rate_error_max}};
+    if (v.force_samples)
+      x["forces"] = {{"thrust_rms", v.thrust_rms}, {"moment_rms", v.moment_rms}, {"work", v.work}};
     j["vehicles"].push_back(x);
   }
   write_text(dir / "summary.json", j.dump(2) + "\n");

@@ -53,10 +53,10 @@ void read_table(const toml::table* table, Scenario& sc, const std::string& src) 
   sc.table_toml = spec.str();
   Fields t(*table, "table", src);  // the rest of [table] is a build spec: plan_build checks it
   const toml::table* model = t.table("model");
-  if (!model) t.fail("model", "nothing", "a [table.model] table: unicycle or auv_kinematic");
+  if (!model) t.fail("model", "nothing", "a [table.model] table: unicycle, auv_kinematic or auv3dof");
   Fields m(*model, "table.model", src);
-  const std::vector<std::string> flown{"unicycle", "auv_kinematic"};
-  if (!m.has("name")) m.fail("name", "nothing", "\"unicycle\" or \"auv_kinematic\"");
+  const std::vector<std::string> flown{"unicycle", "auv_kinematic", "auv3dof"};
+  if (!m.has("name")) m.fail("name", "nothing", "\"unicycle\", \"auv_kinematic\" or \"auv3dof\"");
   sc.model = hjb::read_any_model(m, flown[m.choice("name", flown, 0)]);
   m.finish();
 }

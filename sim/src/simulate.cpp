@@ -8,12 +8,14 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <type_traits>
 #include <variant>
 
 #include "hjtab/error.hpp"
 #include "hjtab/hjt_automaton.h"
 #include "hjtab/hjt_controller.h"
 #include "hjtab/sim/current.hpp"
+#include "hjtab/sim/dynamic_table.hpp"
 #include "hjtab/sim/formation.hpp"
 #include "hjtab/sim/table_check.hpp"
 #include "hjtab/nan_aware.hpp"
@@ -39,6 +41,7 @@ struct Vehicle {
   std::size_t err_n = 0;
   std::array<double, 3> nu{0, 0, 0};  // auv3dof plant: body velocities u, v, r (starts at rest)
   double du2 = 0, dr2 = 0;            // auv3dof: sums of squared inner-loop errors
+  double tu2 = 0, tr2 = 0;            // auv3dof: sums of squared forces applied
   hjt_asmpc_out plan{};               // the last step's output, in the frame of `plan_origin`
   bool planned = false;
   std::array<double, 2> plan_origin{0, 0};
@@ -57,15 +60,30 @@ struct Vehicle {
 }  // namespace
 
 namespace {
-// The table model's largest speed (its first control).
+// The table model's largest speed: its first control, or for auv3dof (whose first control is
+// the thrust) the surge speed where the largest thrust meets the drag, sqrt(tau / |X_uu|).
 double top_speed(const Scenario& sc) {
   return std::visit(
       [](const auto& m) {
         const auto hi = m.control_upper();
         const auto lo = m.control_lower();
-        return std::max(std::abs(hi[0]), std::abs(lo[0]));
+        const double top = std::max(std::abs(hi[0]), std::abs(lo[0]));
+        if constexpr (std::is_same_v<std::decay_t<decltype(m)>, hjb::Auv3dof>)
+          return std::sqrt(top / std::abs(m.x_uu));
+        else
+          return top;
       },
       sc.model);
+}
+
+// The controller's state: the sensed pose relative to `origin`, and on a 6-D table the plant's
+// body velocities (sensed without noise: the scenario has no velocity noise).
+std::array<double, HJT_MAX_DIMS> controller_state(const Pose& sensed, const std::array<double, 3>& nu,
+                                                  const double* origin, bool six) {
+  std::array<double, HJT_MAX_DIMS> x{};
+  x[0] = sensed[0] - origin[0], x[1] = sensed[1] - origin[1], x[2] = sensed[2];
+  if (six) x[3] = nu[0], x[4] = nu[1], x[5] = nu[2];
+  return x;
 }
 }  // namespace
 
@@ -108,6 +126,7 @@ std::string Result::transitions(std::uint32_t k) const {
 
 Result simulate(const Scenario& sc, const SimOptions& opt) {
   Result res;
+  check_plant(sc);  // before a table is solved for a plant that cannot fly it
   res.table_path = opt.table.empty()
                        ? prepare_table(sc, opt.table_dir, opt.quiet, &res.table_seconds)
                        : opt.table;
@@ -123,6 +142,7 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
   if (told) params = std::make_unique<SituationParams>(sc, table.get(), res.table_path.string());
 
   const bool relative = sc.frame == "relative";
+  const bool six = dynamic_table(sc);  // the controller flies thrust and moment on the full state
   const double delta_max = sc.delta_max_deg * M_PI / 180;
   std::mt19937_64 rng(sc.seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -145,6 +165,7 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
         sc.situation == "interpolated" ? HJT_SITUATION_INTERPOLATED : HJT_SITUATION_NEAREST;
     if (sc.ras_steps > 0) {  // position metric, heading by its lever over a horizon
       co.ras_weights[2] = ras_heading_weight(sc);
+      for (int i = 3; six && i < 6; ++i) co.ras_weights[i] = 0.0;  // re-steer the pose only
       co.ras_dead_band = ras_dead_band(sc);
     }
     v->ctrl = hjt_controller_create(table.get(), &co, &st);
@@ -273,9 +294,12 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
           hjt_controller_set_obstacles(v.ctrl, shifted.data(),
                                        static_cast<uint32_t>(shifted.size()));
         }
-        double state[3] = {v.pose[0] + sc.position_noise * gauss(rng) - origin[0],
-                           v.pose[1] + sc.position_noise * gauss(rng) - origin[1],
-                           v.pose[2] + sc.heading_noise * gauss(rng)};
+        Pose sensed = v.pose;
+        sensed[0] += sc.position_noise * gauss(rng);
+        sensed[1] += sc.position_noise * gauss(rng);
+        sensed[2] += sc.heading_noise * gauss(rng);
+        const auto sx = controller_state(sensed, v.nu, origin, six);
+        const double* state = sx.data();
         if (v.planned)  // the last plan's z* against the true pose now
           res.vehicles[k].misses.push_back(
               {v.plan_t,
@@ -286,11 +310,11 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
         if (told && (!estimated || v.planned)) {
           std::array<double, 2> w = current_at(sc, t);
           if (estimated) {  // the sensed state in the frame the last z* was planned in
-            const double seen[3] = {state[0] + origin[0] - v.plan_origin[0],
-                                    state[1] + origin[1] - v.plan_origin[1], state[2]};
+            auto seen = sx;
+            seen[0] += origin[0] - v.plan_origin[0], seen[1] += origin[1] - v.plan_origin[1];
             double e[HJT_MAX_DIMS] = {0};
             const hjt_status es =
-                hjt_controller_estimate_drift(v.ctrl, &v.plan, seen, sc.estimator_gain, e);
+                hjt_controller_estimate_drift(v.ctrl, &v.plan, seen.data(), sc.estimator_gain, e);
             if (es < 0) runtime_fail("current estimate", es);
             w = {e[0], e[1]};
           }
@@ -332,12 +356,14 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
       for (std::size_t k = 0; k < vs.size(); ++k) {
         Vehicle& v = *vs[k];
         if (v.done || !v.planned) continue;
-        const double state[3] = {v.pose[0] + sc.position_noise * ras_gauss(ras_rng) - v.plan_origin[0],
-                                 v.pose[1] + sc.position_noise * ras_gauss(ras_rng) - v.plan_origin[1],
-                                 v.pose[2] + sc.heading_noise * ras_gauss(ras_rng)};
+        Pose sensed = v.pose;
+        sensed[0] += sc.position_noise * ras_gauss(ras_rng);
+        sensed[1] += sc.position_noise * ras_gauss(ras_rng);
+        sensed[2] += sc.heading_noise * ras_gauss(ras_rng);
+        const auto state = controller_state(sensed, v.nu, v.plan_origin.data(), six);
         hjt_ras_out ro;
         const auto i = static_cast<uint32_t>(phase / sub + 1);
-        if (hjt_rasmpc_substep(v.ctrl, &v.plan, i, state, &ro) < 0) continue;  // keep the plan
+        if (hjt_rasmpc_substep(v.ctrl, &v.plan, i, state.data(), &ro) < 0) continue;  // keep the plan
         ++res.vehicles[k].ras_substeps;
         if (ro.control[0] != v.u || ro.control[1] != v.r) ++res.vehicles[k].ras_corrections;
         v.u = ro.control[0], v.r = ro.control[1];
@@ -354,7 +380,7 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
       const std::array<double, 3> nu = dyn ? v.nu : std::array<double, 3>{v.u, 0.0, v.r};
       res.samples.push_back({t, static_cast<std::uint32_t>(k), v.pose, v.u, v.r, mode, mission[0],
                              mission[1], v.ref[0], v.ref[1], nu});
-      if (dyn && !v.done) {  // the inner loop's tracking of the command
+      if (dyn && !six && !v.done) {  // the inner loop's tracking of the command
         const double eu = nu[0] - v.u, er = nu[2] - v.r;
         v.du2 += eu * eu, v.dr2 += er * er;
         vr.surge_error_max = nan_aware_max(vr.surge_error_max, std::abs(eu));
@@ -395,9 +421,13 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
       if (sc.plant == "auv3dof") {
         hjb::Auv3dof plant = sc.auv;
         plant.current = w;
-        const Auv3dofState x = auv3dof_step(
-            plant, sc.inner, {v.pose[0], v.pose[1], v.pose[2], v.nu[0], v.nu[1], v.nu[2]}, v.u,
-            v.r, sc.dt);
+        const Auv3dofState s0{v.pose[0], v.pose[1], v.pose[2], v.nu[0], v.nu[1], v.nu[2]};
+        std::array<double, 2> tau{v.u, v.r};  // a 6-D table's controls are the forces
+        const Auv3dofState x = six ? auv3dof_integrate(plant, s0, tau, sc.dt)
+                                   : auv3dof_step(plant, sc.inner, s0, v.u, v.r, sc.dt, &tau);
+        v.tu2 += tau[0] * tau[0], v.tr2 += tau[1] * tau[1];
+        vr.work += (std::abs(tau[0] * v.nu[0]) + std::abs(tau[1] * v.nu[2])) * sc.dt;
+        ++vr.force_samples;
         v.pose = {x[0], x[1], x[2]};
         v.nu = {x[3], x[4], x[5]};
       } else {
@@ -410,6 +440,10 @@ Result simulate(const Scenario& sc, const SimOptions& opt) {
     Vehicle& v = *vs[k];
     VehicleResult& vr = res.vehicles[k];
     if (v.err_n) vr.rms_formation_error = std::sqrt(v.err_sum2 / static_cast<double>(v.err_n));
+    if (vr.force_samples) {
+      vr.thrust_rms = std::sqrt(v.tu2 / static_cast<double>(vr.force_samples));
+      vr.moment_rms = std::sqrt(v.tr2 / static_cast<double>(vr.force_samples));
+    }
     if (vr.plant_samples) {
       vr.surge_error_rms = std::sqrt(v.du2 / static_cast<double>(vr.plant_samples));
       vr.yaw_rate_error_rms = std::sqrt(v.dr2 / static_cast<double>(vr.plant_samples));

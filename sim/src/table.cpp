@@ -12,6 +12,7 @@
 #include "hjtab/hjb/situation_cloud.hpp"
 #include "hjtab/hjb/models.hpp"
 #include "hjtab/hjb/spec.hpp"
+#include "hjtab/sim/dynamic_table.hpp"
 #include "hjtab/sim/simulate.hpp"
 
 namespace hjtab::sim {
@@ -22,6 +23,7 @@ hjb::CloudOptions cloud_options(const Scenario& sc) {
   co.horizon = sc.horizon;
   co.levels = sc.levels;
   co.ras_steps = sc.ras_steps;
+  co.family = cloud_family(sc);  // 6-D tables: one cloud per (u, v, r) node
   return co;
 }
 
@@ -30,7 +32,8 @@ void check_flown(const Scenario& sc) {
   std::visit(
       [&](const auto& m) {
         using M = std::decay_t<decltype(m)>;
-        if constexpr (!std::is_same_v<M, hjb::Unicycle> && !std::is_same_v<M, hjb::AuvKinematic>)
+        if constexpr (!std::is_same_v<M, hjb::Unicycle> && !std::is_same_v<M, hjb::AuvKinematic> &&
+                      !std::is_same_v<M, hjb::Auv3dof>)
           throw Error(ErrorCode::kInvalidSpec,
                       sc.source.string() + ": model '" + std::string(M::kName) + "' is not flown");
       },

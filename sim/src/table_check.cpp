@@ -14,6 +14,7 @@
 #include "hjtab/hjb/model_params.hpp"
 #include "hjtab/hjb/spec.hpp"
 #include "hjtab/hjt_controller.h"
+#include "hjtab/sim/dynamic_table.hpp"
 
 namespace hjtab::sim {
 namespace {
@@ -84,7 +85,7 @@ void check_axes(const Check& c, const hjt_table* t) {
   if (n != grid.ndim())
     c.fail("it has " + std::to_string(n) + " axes, the scenario's [table.grid] " +
            std::to_string(grid.ndim()));
-  static const char* const kPlantUnit[3] = {"m", "m", "rad"};  // x, y, psi
+  static const char* const kPlantUnit[6] = {"m", "m", "rad", "m/s", "m/s", "rad/s"};  // x..r
   for (uint32_t k = 0; k < n; ++k) {
     hjt_axis_info a;
     hjt_axis(t, k, &a);
@@ -95,7 +96,7 @@ void check_axes(const Check& c, const hjt_table* t) {
     if (a.unit != w.unit)
       c.fail(at + "'" + a.name + "' is in '" + a.unit + "', the scenario's [table.grid] in '" +
              w.unit + "'");
-    if (k < 3 && *a.unit && std::string(a.unit) != kPlantUnit[k])
+    if (k < 6 && *a.unit && std::string(a.unit) != kPlantUnit[k])
       c.fail(at + "'" + a.name + "' is in '" + a.unit + "', the plant's state is in " +
              kPlantUnit[k]);
     if ((a.periodic != 0) != w.periodic)
@@ -115,10 +116,12 @@ void check_cloud(const Check& c, const hjt_table* t) {
   if (!ctrl) c.fail(std::string("its cloud: ") + hjt_status_message(st));
   hjt_cloud_info info;
   hjt_controller_cloud(ctrl.get(), &info);
-  if (info.state_dim != 3 || info.control_dim != 2)
+  const bool six = dynamic_table(c.sc);
+  if (info.state_dim != (six ? 6u : 3u) || info.control_dim != 2)
     c.fail("its cloud has " + std::to_string(info.state_dim) + " states and " +
-           std::to_string(info.control_dim) + " controls, the plant flies 3 (x, y, psi) and 2 " +
-           "(speed, turn rate)");
+           std::to_string(info.control_dim) + " controls, the plant flies " +
+           (six ? "6 (x, y, psi, u, v, r) and 2 (thrust, moment)"
+                : "3 (x, y, psi) and 2 (speed, turn rate)"));
   if (!same(info.horizon, c.sc.horizon))
     c.fail("its cloud's horizon is " + num(info.horizon) + " s, [controller] horizon " +
            num(c.sc.horizon) + " s");
@@ -132,8 +135,28 @@ void check_cloud(const Check& c, const hjt_table* t) {
 
 }  // namespace
 
+void check_plant(const Scenario& sc) {
+  if (!dynamic_table(sc)) return;  // kinematic tables fly either plant (auv3dof: inner loop)
+  const std::string at = sc.source.string() + ": ";
+  if (sc.plant != "auv3dof")
+    throw Error(ErrorCode::kInvalidSpec,
+                at + "[table.model] 'auv3dof' (6-D: thrust and moment) flies on simulation.plant "
+                     "= \"auv3dof\" only; the plant is '" + sc.plant +
+                    "', which has no body velocities and would read the thrust as a speed");
+  const auto& m = std::get<hjb::Auv3dof>(sc.model);
+  const std::array<const char*, 2> names{"tau_u", "tau_r"};
+  const std::array<std::array<double, 2>, 2> table{m.tau_u, m.tau_r}, plant{sc.auv.tau_u, sc.auv.tau_r};
+  for (std::size_t k = 0; k < 2; ++k)
+    if (table[k][0] < plant[k][0] - 1e-12 || table[k][1] > plant[k][1] + 1e-12)
+      throw Error(ErrorCode::kInvalidSpec,
+                  at + "[table.model] " + names[k] + " = " + list(table[k]) +
+                      " is not inside the plant's [plant] " + names[k] + " = " + list(plant[k]) +
+                      " (the controller's forces reach the plant as they are)");
+}
+
 void check_table(const Scenario& sc, const hjt_table* table, const std::string& table_name) {
   const Check c{sc, table_name};
+  check_plant(sc);
   check_model(c, table);
   check_axes(c, table);
   check_cloud(c, table);

@@ -15,3 +15,7 @@ if(TARGET hjtab::sim)
   # RAS-MPC sub-steps in the closed loop: one small still-water table, four short flights.
   hjtab_add_test(test_sim_ras SOURCES ras_test.cpp LIBS hjtab::sim)
 endif()
+if(TARGET hjtab::sim)
+  # A 6-D auv3dof table flown directly (thrust and moment, no inner loop): one small solve, 3 seeds.
+  hjtab_add_test(test_sim_direct_auv3dof SOURCES direct_auv3dof_test.cpp LIBS hjtab::sim)
+endif()

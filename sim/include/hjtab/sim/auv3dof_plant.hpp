@@ -25,10 +25,15 @@ struct InnerLoop {
 std::array<double, 2> inner_loop(const hjb::Auv3dof& m, const InnerLoop& k, const Auv3dofState& s,
                                  double u_c, double r_c);
 
-// One plant step of dt: the inner loop's (tau_u, tau_r) held over dt, the model's dynamics
-// (its `current` acting on x, y) by RK4 on sub-steps of at most 0.01 s (sway is stiff:
-// dv'/dv ~ 40 |v| 1/s). psi is wrapped to (-pi, pi].
+// One plant step of dt with (tau_u, tau_r) held: the model's dynamics (its `current` acting on
+// x, y) by RK4 on sub-steps of at most 0.01 s (sway is stiff: dv'/dv ~ 40 |v| 1/s). psi is
+// wrapped to (-pi, pi]. The forces are applied as given (a 6-D table's controller flies them).
+Auv3dofState auv3dof_integrate(const hjb::Auv3dof& m, const Auv3dofState& s,
+                               const std::array<double, 2>& tau, double dt);
+
+// One plant step of dt: the inner loop's (tau_u, tau_r) for the command, held over dt
+// (auv3dof_integrate). `tau`, when given, receives the forces applied.
 Auv3dofState auv3dof_step(const hjb::Auv3dof& m, const InnerLoop& k, const Auv3dofState& s,
-                          double u_c, double r_c, double dt);
+                          double u_c, double r_c, double dt, std::array<double, 2>* tau = nullptr);
 
 }  // namespace hjtab::sim

@@ -17,7 +17,7 @@ struct Sample {
   double t;
   std::uint32_t vehicle;
   Pose pose;
-  double u, r;
+  double u, r;  // the controls: (speed, turn rate), or on a 6-D table (thrust, moment)
   std::uint32_t mode;  // hjt_mode of the vehicle's own automaton
   double ref_x, ref_y;  // mission reference: goal, path point or formation slot
   double aim_x, aim_y;  // what the controller steers to: the reference after slot projection,
@@ -55,6 +55,11 @@ struct VehicleResult {
   // [rad/s] over every plant step (the command changes stepwise each horizon).
   double surge_error_rms = 0, surge_error_max = 0, yaw_rate_error_rms = 0, yaw_rate_error_max = 0;
   std::size_t plant_samples = 0;
+  // auv3dof plant: the forces applied (the inner loop's, or a 6-D table's controls as they are)
+  // over every plant step until the goal: rms thrust [N] and moment [N m], and the work of both,
+  // integral of |tau_u u| + |tau_r r| dt [J].
+  double thrust_rms = 0, moment_rms = 0, work = 0;
+  std::size_t force_samples = 0;
   std::vector<PredictionMiss> misses;  // every plan followed by another one
   std::vector<hjt_circle> estimated;  // automaton's circles at the end
   std::vector<hjt_circle> penalties;  // circles penalised at the end (bridges included)

@@ -13,6 +13,11 @@ namespace hjtab::sim {
 // not the scenario's [table.model]; when its axes (count, names, units, periodicity) are not the
 // scenario's [table.grid] or not in the plant's units (x, y in m, psi in rad); or when its first
 // CLOUD section is not [controller]'s (state and control sizes, horizon, levels).
+// Throws hjtab::Error (kInvalidSpec) naming the scenario when a 6-D table (its [table.model] is
+// auv3dof) would not fly on its plant: the plant is not auv3dof, or the table's thrust or moment
+// box is not inside [plant]'s (the controls reach the plant as they are, no inner loop).
+void check_plant(const Scenario& sc);
+
 void check_table(const Scenario& sc, const hjt_table* table, const std::string& table_name);
 
 }  // namespace hjtab::sim
