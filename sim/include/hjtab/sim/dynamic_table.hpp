@@ -12,9 +12,9 @@ namespace hjtab::sim {
 // Whether the scenario's [table.model] is auv3dof (its controls are forces, its state is 6-D).
 bool dynamic_table(const Scenario& sc);
 
-// The cloud's family over the body velocities: one cloud per node of [table.grid]'s u, v, r
-// axes (state indices 3, 4, 5), so each step starts its attainable set from the velocity node
-// nearest the sensed one. Empty unless dynamic_table(sc).
+// The cloud's family over the body velocities: [table.grid]'s u, v, r ranges (state indices 3,
+// 4, 5) at 4 family nodes per grid spacing, so each step starts its attainable set from a
+// velocity node near the sensed one. Empty unless dynamic_table(sc).
 std::vector<hjb::CloudFamilyAxis> cloud_family(const Scenario& sc);
 
 }  // namespace hjtab::sim
