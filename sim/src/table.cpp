@@ -23,7 +23,7 @@ hjb::CloudOptions cloud_options(const Scenario& sc) {
   co.horizon = sc.horizon;
   co.levels = sc.levels;
   co.ras_steps = sc.ras_steps;
-  co.family = cloud_family(sc);  // 6-D tables: one cloud per (u, v, r) node
+  co.family = cloud_family(sc);  // 6-D tables: a family of clouds over (u, v, r)
   return co;
 }
 
