@@ -181,8 +181,8 @@ TEST_CASE("sim: missing tables and fields are named", "[sim][scenario]") {
         "s.toml: field 'table': found nothing, expected a [table] build spec (docs/spec.md) for "
         "the vehicles' table");
   CHECK(msg("[table]\ntitle = 'x'\n" + kVehicle) ==
-        "s.toml: field 'table.model': found nothing, expected a [table.model] table: unicycle or "
-        "auv_kinematic");
+        "s.toml: field 'table.model': found nothing, expected a [table.model] table: unicycle, "
+        "auv_kinematic or auv3dof");
   CHECK(msg(kTable) ==
         "s.toml: field 'vehicles': found nothing, expected at least one [[vehicles]] table");
   CHECK(msg(kTable + "[[vehicles]]\ngoal = [1, 1]\n") ==
@@ -219,7 +219,7 @@ TEST_CASE("sim: fields of another role are refused", "[sim][scenario]") {
 TEST_CASE("sim: the table's model is read and refused by hjb's reader", "[sim][scenario]") {
   CHECK(msg("[table.model]\nname = 'air3d'\n" + kVehicle) ==
         "s.toml: field 'table.model.name': found \"air3d\", expected one of \"unicycle\", "
-        "\"auv_kinematic\"");
+        "\"auv_kinematic\", \"auv3dof\"");
   CHECK(msg("[table.model]\nname = 'unicycle'\nvmaxx = 2\n" + kVehicle) ==
         "s.toml: field 'table.model.vmaxx': unknown key; allowed here: name, vmax, vmin, wmax");
   CHECK(msg("[table.model]\nname = 'unicycle'\nwmax = -1\n" + kVehicle) ==
