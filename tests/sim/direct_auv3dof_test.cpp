@@ -9,10 +9,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 
 #include "hjtab/error.hpp"
+#include "hjtab/hjb/spec.hpp"
+#include "hjtab/sim/dynamic_table.hpp"
 #include "hjtab/sim/simulate.hpp"
 #include "hjtab/sim/table_check.hpp"
 #include "support/temp_dir.hpp"
@@ -227,4 +230,30 @@ TEST_CASE("sim: examples/fig5_auv3dof_direct.toml, seeds 1-8", "[sim][closed_loo
   const Scenario sc =
       load_scenario(std::string(HJTAB_SOURCE_DIR) + "/examples/fig5_auv3dof_direct.toml");
   for (std::uint64_t seed = 1; seed <= 8; ++seed) fly_and_check(sc, seed);
+}
+
+TEST_CASE("sim: the shipped 6-D example and its scenario read as documented",
+          "[sim][scenario][auv3dof]") {
+  // examples/auv3dof_currents.toml: 4 currents on 13 x 13 x 12 x 4 x 3 x 5 nodes; the scenario
+  // flies the same model, grid and sweeps (docs/simulation.md, "The 6-D table flown directly").
+  const std::string dir = std::string(HJTAB_SOURCE_DIR) + "/examples/";
+  std::ifstream in(dir + "auv3dof_currents.toml");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const hjtab::hjb::BuildPlan plan = hjtab::hjb::plan_build(text, "auv3dof_currents.toml");
+  CHECK(plan.situations.size() == 4);
+  CHECK(plan.grid.size() == 121680);
+  const Scenario sc = load_scenario(dir + "fig5_auv3dof_direct.toml");
+  const hjtab::hjb::BuildPlan flown = hjtab::hjb::plan_build(sc.table_toml, "scenario [table]");
+  CHECK(flown.grid == plan.grid);
+  CHECK(flown.situations.size() == 4);
+  CHECK(sc.plant == "auv3dof");
+  CHECK(std::get<hjtab::hjb::Auv3dof>(sc.model).tau_u == std::array<double, 2>{-1.0, 1.0});
+  CHECK(sc.controller_current == "measured");
+  const auto family = cloud_family(sc);
+  REQUIRE(family.size() == 3);
+  CHECK(family[0].state_index == 3);
+  CHECK(family[0].n == 13);  // 4 family nodes per grid spacing of u (4 nodes)
+  CHECK(family[1].n == 9);
+  CHECK(family[2].n == 17);
+  check_plant(sc);  // flies
 }
