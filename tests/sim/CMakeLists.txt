@@ -19,4 +19,6 @@ if(TARGET hjtab::sim)
   # One strict field reader: bad scenarios by table, and one message shape for SL specs,
   # level-set specs and scenarios (parsing only, no solve).
   hjtab_add_test(test_sim_field_reader SOURCES field_reader_test.cpp LIBS hjtab::sim hjtab::hjb)
+  # A 6-D auv3dof table flown directly (thrust and moment, no inner loop): one small solve, 3 seeds.
+  hjtab_add_test(test_sim_direct_auv3dof SOURCES direct_auv3dof_test.cpp LIBS hjtab::sim)
 endif()
