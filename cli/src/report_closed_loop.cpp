@@ -120,7 +120,7 @@ json closed_loop_section(const std::string& source, const TableSet& set, const C
     formats::HjtSection c;
     c.type = HJT_SECTION_CLOUD;
     c.codec = HJT_CODEC_NONE;
-    c.payload = hjb::make_table_cloud(set.metadata_json, {params}, "", co, source);
+    c.payload = hjb::make_table_cloud(set.metadata_json, {params}, {set.grid().axes(), {}}, "", co, source);
     sections.push_back(std::move(c));
     formats::write_container(tmp, sections);
     Opened h;

@@ -146,7 +146,8 @@ json decision_section(const std::string& source, const TableSet& set, const json
     progress("budget: AS-MPC decisions of situation " + std::to_string(k + 1) + "/" +
              std::to_string(set.size()) + " (" + std::to_string(a.states) + " states)");
     const std::vector<unsigned char> cloud =
-        hjb::make_table_cloud(set.metadata_json, {set.parameters(k)}, "", co, source);
+        hjb::make_table_cloud(set.metadata_json, {set.parameters(k)}, {set.grid().axes(), {}}, "",
+                              co, source);
     json row = {{"situation", k}, {"horizon", a.horizon}, {"levels", co.levels}, {"tables", json::object()}};
     // raw and compressed
     const json lossy = lossy_record(file_compression, k);

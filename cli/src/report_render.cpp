@@ -187,13 +187,16 @@ void write_report(const std::string& out, const json& r) {
         num(at["reference_switches"]) + " switches), from the state " + num(at["state"]) +
         ", model " + num(at["model"]) + " with " + num(at["parameters"]) +
         ": K_f = " + num(at["lipschitz_bound"]) + ", K = " + num(at["speed_bound"]) +
-        ". Bound: Delta (eps + Delta K_f K).");
+        ". Bound: Delta (eps + Delta K_f K), with K_f K (or the model's direct bound on |d/dt f|, "
+        "the rate column) taken where the trajectories from the state can be within Delta "
+        "(docs/report.md).");
     std::vector<std::vector<std::string>> rows;
     for (const auto& q : at["rows"])
       rows.push_back({num(q["horizon"]), num(q["alphabet_size"]), num(q["eps"]),
-                      num(q["hausdorff"]), num(q["bound"]),
+                      num(q["drift_rate"]), num(q["hausdorff"]), num(q["bound"]),
                       q["hausdorff"].get<double>() <= q["bound"].get<double>() ? "yes" : "NO"});
-    d.table({"Delta [s]", "|Omega_eps|", "eps", "d_H measured", "Prop. 2 bound", "within"}, rows);
+    d.table({"Delta [s]", "|Omega_eps|", "eps", "rate", "d_H measured", "Prop. 2 bound", "within"},
+            rows);
   }
   d.figure("fig_value_attainable.png",
            "Value isolines with the attainable set at a state (seed Fig. 1)");

@@ -132,7 +132,10 @@ json attainable_section(const TableSet& set, const ReportArgs& a, const ReportMo
                     {"bound", r.bound},
                     {"hausdorff", r.hausdorff},
                     {"points", r.points},
-                    {"reference_points", r.reference_points}});
+                    {"reference_points", r.reference_points},
+                    {"lipschitz_bound", r.lipschitz_bound},
+                    {"speed_bound", r.speed_bound},
+                    {"drift_rate", r.drift_rate}});
   json out = {{"model", s.model},
               {"parameters", model.parameters},
               {"lipschitz_bound", s.lipschitz_bound},

@@ -347,12 +347,4 @@ std::vector<unsigned char> make_table_cloud(const std::string& set_metadata_json
       models->front());
 }
 
-std::vector<unsigned char> make_table_cloud(const std::string& set_metadata_json,
-                                            const std::vector<std::vector<double>>& parameters,
-                                            const std::string& model, const CloudOptions& options,
-                                            const std::string& source, bool* defaults_used) {
-  return make_table_cloud(set_metadata_json, parameters, TableCloudGrid{}, model, options, source,
-                          defaults_used);
-}
-
 }  // namespace hjtab::hjb

@@ -93,7 +93,8 @@ PySet add_cloud(py::handle obj, py::handle path_obj, const std::string& model, d
     for (std::size_t k = 0; k < t.store->size(); ++k)
       if (t.situation == static_cast<std::size_t>(-1) || t.situation == k)
         params.push_back(t.store->set.parameters(k));
-    c.payload = hjb::make_table_cloud(t.store->set.metadata_json, params, model, o,
+    const hjb::TableCloudGrid grid{t.store->set.grid().axes(), {}};  // SE(2) family, custom models
+    c.payload = hjb::make_table_cloud(t.store->set.metadata_json, params, grid, model, o,
                                       t.store->source.empty() ? "the table" : t.store->source);
     sections.push_back(std::move(c));
     write_checked(path, sections);

@@ -100,6 +100,8 @@ TEST_CASE("hjtab report: every section, report.json equals recomputed numbers", 
     CHECK(rows[i]["hausdorff"].get<double>() == s.rows[i].hausdorff);
     CHECK(rows[i]["bound"].get<double>() == s.rows[i].bound);
     CHECK(rows[i]["eps"].get<double>() == s.rows[i].eps);
+    CHECK(rows[i]["drift_rate"].get<double>() == s.rows[i].drift_rate);  // unicycle: K_f K = sqrt 2
+    CHECK(s.rows[i].drift_rate == Approx(std::sqrt(2.0)));
     CHECK(s.rows[i].hausdorff <= s.rows[i].bound);
   }
 

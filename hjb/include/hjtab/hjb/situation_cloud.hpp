@@ -26,15 +26,6 @@ std::optional<std::vector<AnyModel>> situation_models(
 std::vector<unsigned char> make_situation_cloud(const std::vector<AnyModel>& models,
                                                 const CloudOptions& options);
 
-// The cloud of a built table's situations (`parameters`, one entry per situation kept): from the
-// model its metadata stores, each situation's current its drift. `model`, when not empty, must
-// name that model; when the metadata stores none, `model`'s default parameters are used (and
-// `*defaults_used` set), and an empty `model` is refused. Errors name `source`.
-std::vector<unsigned char> make_table_cloud(const std::string& set_metadata_json,
-                                            const std::vector<std::vector<double>>& parameters,
-                                            const std::string& model, const CloudOptions& options,
-                                            const std::string& source, bool* defaults_used = nullptr);
-
 // The family of a table's SE(2) clouds: one axis per state that is not a pose axis (the AUV's
 // u, v, r; a car's speed), over that grid axis's range with its nodes (`nodes`, when not empty,
 // one count per such axis, resamples the range). A cloud rotates and translates only the pose, so
@@ -53,7 +44,11 @@ struct TableCloudGrid {
   std::vector<std::size_t> family_nodes;
 };
 
-// make_table_cloud on a table of grid `grid`: the family of SE(2) clouds over the non-pose axes
+// The cloud of a built table's situations (`parameters`, one entry per situation kept): from the
+// model its metadata stores, each situation's current its drift. `model`, when not empty, must
+// name that model; when the metadata stores none, `model`'s default parameters are used (and
+// `*defaults_used` set), and an empty `model` is refused. Errors name `source`.
+// On a table of grid `grid`: the family of SE(2) clouds over the non-pose axes
 // (table_family) unless options.family is given, and custom models ([model] name = "custom")
 // recompiled from the stored spec (a cache hit) on the table's axes. `*summary`, when given, says
 // which model and family the cloud has (for the CLI's report line).
