@@ -50,10 +50,8 @@ endif()
 # runtime/ internals.
 if(TARGET hjtab::compress AND TARGET hjtab::formats)
   add_executable(tiled_slab_study compare/tiled_slab_study.cpp)
-  target_compile_options(tiled_slab_study PRIVATE -ffp-contract=off)
-  target_include_directories(tiled_slab_study PRIVATE ${PROJECT_SOURCE_DIR}/compress/src
-    ${PROJECT_SOURCE_DIR}/runtime/src)
-  target_link_libraries(tiled_slab_study PRIVATE hjtab::compress hjtab::formats)
+  target_include_directories(tiled_slab_study PRIVATE ${PROJECT_SOURCE_DIR}/compress/src)
+  target_link_libraries(tiled_slab_study PRIVATE hjtab::compress hjtab::formats hjtab::coding)
 endif()
 
 # 6-D queries (multilinear vs simplex), the 6-D auv3dof step and the refined-solve error study

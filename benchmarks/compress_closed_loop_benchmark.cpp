@@ -20,7 +20,7 @@
 #include "hjtab/hjtab.h"
 #include "support/fields.hpp"
 #include "support/unicycle_arc.hpp"
-#include "table_internal.h"  // tile_decode_count: the controller's private caches included
+#include "table/table_internal.h"  // tile_decode_count: the controller's private caches included
 
 namespace {
 

@@ -20,7 +20,7 @@
 #include "hjtab/hjb/situation_cloud.hpp"
 #include "hjtab/hjb/models.hpp"
 #include "hjtab/hjtab.h"
-#include "scan_internal.h"  // fast3_simd_level: HJTAB_BENCH_SIMD_LEVEL picks the kernel
+#include "controller/scan_internal.h"  // fast3_simd_level: HJTAB_BENCH_SIMD_LEVEL picks the kernel
 #ifdef HJTAB_HAVE_IPOPT
 #include "compare/ipopt_nmpc.hpp"
 #endif

@@ -12,8 +12,8 @@
 #include "blocks.hpp"
 #include "hjtab/compress/codec.hpp"
 #include "hjtab/formats/hjt.hpp"
-#include "interp_order.h"
-#include "range_encoder.hpp"
+#include "hjtab/coding/interp_order.h"
+#include "tiled/range_encoder.hpp"
 using namespace hjtab;
 namespace D = hjtab::detail;
 namespace C = hjtab::compress::detail;

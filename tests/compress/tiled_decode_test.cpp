@@ -9,10 +9,10 @@
 
 #include "hjtab/compress/codec.hpp"
 #include "hjtab/hjt_layout.h"
-#include "interp_order.h"
-#include "range_decoder.h"
+#include "hjtab/coding/interp_order.h"
+#include "hjtab/coding/range_decoder.h"
 #include "support/fields.hpp"
-#include "tiled_decode.h"
+#include "codec/tiled_decode.h"
 
 using namespace hjtab;
 

@@ -7,18 +7,18 @@
 #include <cstring>
 #include <random>
 
-#include "brick_decode.h"
+#include "codec/brick_decode.h"
 #include "hjtab/compress/codec.hpp"
 #include "hjtab/error.hpp"
 #include "hjtab/formats/hjt.hpp"
 #include "hjtab/hjt_layout.h"
 #include "hjtab/hjtab.h"
-#include "range_decoder.h"
+#include "hjtab/coding/range_decoder.h"
 #include "support/compressed_file.hpp"
 #include "support/fields.hpp"
 #include "support/random_access.hpp"
 #include "support/temp_dir.hpp"
-#include "tiled_decode.h"
+#include "codec/tiled_decode.h"
 
 using namespace hjtab;
 using namespace hjtab::test;

@@ -17,11 +17,21 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   find_library(BOOST_SERIALIZATION boost_serialization REQUIRED)
   set(san -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
   file(GLOB tables_src ${root}/tables/src/*.cpp)
-  file(GLOB runtime_src ${root}/runtime/src/*.cpp)
-  add_library(fuzz_code STATIC ${tables_src} ${runtime_src} ${root}/formats/src/npy.cpp
+  # The runtime as runtime/CMakeLists.txt builds it: its decoders (src/codec/) with hjtab::coding
+  # (shared headers and the no-FMA rule the encoder's bit-exactness needs), the rest as usual.
+  include(${root}/runtime/shared/HjtabCoding.cmake)
+  file(GLOB_RECURSE runtime_src ${root}/runtime/src/*.cpp)
+  file(GLOB_RECURSE runtime_codec_src ${root}/runtime/src/codec/*.cpp)
+  list(REMOVE_ITEM runtime_src ${runtime_codec_src})
+  add_library(fuzz_runtime_codec OBJECT ${runtime_codec_src})
+  target_include_directories(fuzz_runtime_codec PRIVATE ${root}/runtime/include ${root}/runtime/src)
+  target_compile_options(fuzz_runtime_codec PRIVATE ${san} -fsanitize=fuzzer-no-link)
+  target_link_libraries(fuzz_runtime_codec PRIVATE hjtab_coding)
+  add_library(fuzz_code STATIC ${tables_src} ${runtime_src} $<TARGET_OBJECTS:fuzz_runtime_codec> ${root}/formats/src/npy.cpp
     ${root}/formats/src/archive.cpp ${root}/formats/src/set_description.cpp ${root}/formats/src/atomic_file.cpp
     ${root}/formats/src/text_checks.cpp ${root}/formats/src/memory_budget.cpp ${root}/formats/src/foreign_grid.cpp)
-  target_include_directories(fuzz_code PUBLIC ${root}/tables/include ${root}/runtime/include ${root}/formats/include)
+  target_include_directories(fuzz_code PUBLIC ${root}/tables/include ${root}/runtime/include ${root}/formats/include
+    PRIVATE ${root}/runtime/src ${root}/runtime/shared/include)
   target_compile_options(fuzz_code PUBLIC ${san} PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(fuzz_code PUBLIC -fsanitize=address,undefined)
   target_link_libraries(fuzz_code PUBLIC nlohmann_json::nlohmann_json ${BOOST_SERIALIZATION})

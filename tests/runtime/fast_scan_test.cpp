@@ -7,7 +7,7 @@
 #include "controller_support.hpp"
 #include "hjtab/compress/codec.hpp"
 #include "hjtab/hjb/models.hpp"
-#include "scan_internal.h"
+#include "controller/scan_internal.h"
 
 using namespace hjtab;
 using test::Handle;

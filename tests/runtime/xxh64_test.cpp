@@ -4,7 +4,7 @@
 #include <catch2/catch.hpp>
 #include <random>
 
-#include "xxh64.h"
+#include "table/xxh64.h"
 
 TEST_CASE("runtime xxh64 equals libxxhash", "[runtime][xxh64]") {
   std::mt19937_64 rng(42);
