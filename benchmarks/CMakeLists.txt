@@ -25,7 +25,7 @@ hjtab_benchmark(compress_benchmark LIBS hjtab::compress hjtab::formats benchmark
 # AS-MPC step latency, with the IPOPT NMPC baseline when coinor-libipopt-dev is installed.
 hjtab_benchmark(controller_benchmark LIBS benchmark::benchmark hjtab::runtime hjtab::formats hjtab::hjb hjtab::compress)
 if(TARGET controller_benchmark)
-  target_include_directories(controller_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
+  target_link_libraries(controller_benchmark PRIVATE hjtab::runtime_testing)
   find_package(PkgConfig QUIET)
   if(PkgConfig_FOUND)
     pkg_check_modules(IPOPT IMPORTED_TARGET ipopt)
@@ -43,7 +43,7 @@ hjtab_benchmark(report_benchmark LIBS hjtab::hjb benchmark::benchmark)
 # Closed-loop AS-MPC on compressed tables (tile decodes included) versus raw (issue 6).
 hjtab_benchmark(compress_closed_loop_benchmark LIBS benchmark::benchmark hjtab::runtime hjtab::formats hjtab::hjb hjtab::compress)
 if(TARGET compress_closed_loop_benchmark)
-  target_include_directories(compress_closed_loop_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
+  target_link_libraries(compress_closed_loop_benchmark PRIVATE hjtab::runtime_testing)
 endif()
 
 # Size study of per-heading-slab TILED streams (docs/compression.md, "Limits"); uses compress/ and

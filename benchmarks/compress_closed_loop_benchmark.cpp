@@ -20,7 +20,7 @@
 #include "hjtab/hjtab.h"
 #include "support/fields.hpp"
 #include "support/unicycle_arc.hpp"
-#include "table/table_internal.h"  // tile_decode_count: the controller's private caches included
+#include "hjtab/runtime_testing.hpp"  // tile_decode_count: the controller's private caches included
 
 namespace {
 
@@ -149,11 +149,11 @@ void BM_closed_loop(benchmark::State& state, const char* name) {
     if (!c) return state.SkipWithError("controller_create failed");
     double s[3] = {f.starts[k][0], f.starts[k][1], f.starts[k][2]};
     k = (k + 1) % f.starts.size();
-    const std::uint64_t d0 = detail::tile_decode_count();
+    const std::uint64_t d0 = runtime::testing::tile_decode_count();
     state.ResumeTiming();
     const int n = fly(c, f, cx, cy, s, sink);
     state.PauseTiming();
-    decodes += detail::tile_decode_count() - d0;
+    decodes += runtime::testing::tile_decode_count() - d0;
     steps += static_cast<std::uint64_t>(n);
     reached += std::hypot(s[0] - cx, s[1] - cy) <= 0.6;
     hjt_controller_destroy(c);
@@ -188,7 +188,7 @@ void BM_closed_loop_warm(benchmark::State& state, const char* name, std::uint32_
   std::size_t k = 0;
   std::uint64_t steps = 0;
   double sink = 0.0;
-  const std::uint64_t d0 = detail::tile_decode_count();
+  const std::uint64_t d0 = runtime::testing::tile_decode_count();
   for (auto _ : state) {
     double s[3] = {f.starts[k][0], f.starts[k][1], f.starts[k][2]};
     k = (k + 1) % f.starts.size();
@@ -201,7 +201,7 @@ void BM_closed_loop_warm(benchmark::State& state, const char* name, std::uint32_
   state.counters["ns_per_point"] =
       benchmark::Counter(points, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["decodes_per_1k"] =
-      1000.0 * static_cast<double>(detail::tile_decode_count() - d0) / points;
+      1000.0 * static_cast<double>(runtime::testing::tile_decode_count() - d0) / points;
 }
 
 }  // namespace

@@ -20,7 +20,7 @@
 #include "hjtab/hjb/situation_cloud.hpp"
 #include "hjtab/hjb/models.hpp"
 #include "hjtab/hjtab.h"
-#include "controller/scan_internal.h"  // fast3_simd_level: HJTAB_BENCH_SIMD_LEVEL picks the kernel
+#include "hjtab/runtime_testing.hpp"  // scan_simd_level: HJTAB_BENCH_SIMD_LEVEL picks the kernel
 #ifdef HJTAB_HAVE_IPOPT
 #include "compare/ipopt_nmpc.hpp"
 #endif
@@ -387,7 +387,7 @@ void ipopt_study(double asmpc_median_us, double asmpc_cpu_us) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (const char* level = std::getenv("HJTAB_BENCH_SIMD_LEVEL")) hjtab::detail::fast3_simd_level(std::atoi(level));
+  if (const char* level = std::getenv("HJTAB_BENCH_SIMD_LEVEL")) hjtab::runtime::testing::scan_simd_level(std::atoi(level));
   if (std::getenv("HJTAB_BENCH_TAIL")) {  // only the tail attribution study
     tail_study();
     return 0;

@@ -55,3 +55,12 @@ set_target_properties(hjtab_runtime_shared PROPERTIES EXPORT_NAME runtime_shared
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 add_library(hjtab::runtime ALIAS hjtab_runtime)
 add_library(hjtab::runtime_shared ALIAS hjtab_runtime_shared)
+
+# hjtab::runtime_testing: test and benchmark support (a process-wide tile-decode counter, the scan
+# kernel switch), kept out of the onboard library. Not installed.
+add_library(hjtab_runtime_testing STATIC ${CMAKE_CURRENT_SOURCE_DIR}/testing/runtime_testing.cpp)
+target_include_directories(hjtab_runtime_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/testing/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(hjtab_runtime_testing PUBLIC hjtab_runtime)
+hjtab_warnings(hjtab_runtime_testing)
+add_library(hjtab::runtime_testing ALIAS hjtab_runtime_testing)

@@ -25,18 +25,10 @@ const char* section_type_name(std::uint32_t type) {
   return "unknown";
 }
 
+// The runtime's codec table names every id it knows.
 const char* codec_name(std::uint32_t codec) {
-  switch (codec) {
-    case HJT_CODEC_NONE: return "none";
-    case HJT_CODEC_RAW_F64: return "raw-f64";
-    case HJT_CODEC_RAW_F32: return "raw-f32";
-    case HJT_CODEC_TILED: return "tiled";
-    case HJT_CODEC_BLOCKQ: return "blockq";
-    case HJT_CODEC_TT: return "tt";
-    case HJT_CODEC_ZFP: return "zfp";
-    case HJT_CODEC_ZSTD: return "zstd";
-  }
-  return "unknown";
+  const char* name = hjt_codec_name(codec);
+  return name ? name : "unknown";
 }
 
 nlohmann::json describe(const std::string& path, const hjt_table* t) {

@@ -6,6 +6,7 @@
 
 #include "blocks.hpp"
 #include "hjtab/compress/codec.hpp"
+#include "codec_table.hpp"
 #include "hjtab/error.hpp"
 
 namespace hjtab::compress {
@@ -70,5 +71,22 @@ std::vector<unsigned char> encode_blockq(const Grid& grid, std::span<const doubl
   out.insert(out.end(), 8, 0);  // the decoder reads whole 64-bit words
   return out;
 }
+
+namespace detail {
+namespace {
+
+std::vector<unsigned char> blockq_row_encode(const Grid& grid, std::span<const double> v,
+                                             const EncodeOptions& o, double tol,
+                                             nlohmann::json& params) {
+  params = {{"block", o.block}, {"step", quant_step(tol)}};
+  return encode_blockq(grid, v, tol, o.block);
+}
+
+}  // namespace
+
+const CodecRow kBlockqRow = {Codec::kBlockq, "blockq", HJT_CODEC_BLOCKQ, true,   false,
+                             false,          blockq_row_encode, nullptr};
+
+}  // namespace detail
 
 }  // namespace hjtab::compress

@@ -1,5 +1,6 @@
-// Codec dispatch: encode, verify by decoding every node (runtime codecs through the runtime),
-// refuse a violated bound, and `auto` (the smallest runtime-decodable encoding).
+// Codecs through the codec table (codec_table.hpp): encode, verify by decoding every node
+// (runtime codecs through the runtime), refuse a violated bound, and `auto` (the smallest
+// runtime-decodable encoding).
 #include "hjtab/compress/codec.hpp"
 
 #include <chrono>
@@ -7,6 +8,7 @@
 #include <cstring>
 #include <nlohmann/json.hpp>
 
+#include "codec_table.hpp"
 #include "hjtab/error.hpp"
 #include "hjtab/hjt_layout.h"
 #include "hjtab/hjtab.h"
@@ -21,21 +23,8 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-std::uint32_t codec_id(Codec c) {
-  switch (c) {
-    case Codec::kTiled:
-      return HJT_CODEC_TILED;
-    case Codec::kBlockq:
-      return HJT_CODEC_BLOCKQ;
-    case Codec::kTt:
-      return HJT_CODEC_TT;
-    case Codec::kZfp:
-      return HJT_CODEC_ZFP;
-    case Codec::kLossless:
-      return HJT_CODEC_ZSTD;
-    case Codec::kAuto:
-      break;
-  }
+const detail::CodecRow& row(Codec c) {
+  if (const detail::CodecRow* r = detail::row_of(c)) return *r;
   throw Error(ErrorCode::kInvalidArgument, "codec auto has no id");
 }
 
@@ -63,64 +52,22 @@ std::size_t measure(const Grid& grid, std::span<const double> v, Encoded& e) {
 
 Encoded encode_one(const Grid& grid, std::span<const double> v, const EncodeOptions& o,
                    Codec codec) {
+  const detail::CodecRow& r = row(codec);
   Encoded e;
   e.codec = codec;
-  e.codec_id = codec_id(codec);
-  e.tolerance = codec == Codec::kLossless ? 0.0 : o.tolerance;
+  e.codec_id = r.id;
+  e.tolerance = r.lossless ? 0.0 : o.tolerance;
   nlohmann::json params;
-  double zfp_accuracy = o.tolerance;
+  double accuracy = e.tolerance;  // what the encoder is asked for (tightened for a target)
   for (int attempt = 0;; ++attempt) {
     const auto t0 = Clock::now();
-    switch (codec) {
-      case Codec::kTiled: {
-        std::vector<std::uint32_t> shape = o.tile_shape;
-        if (shape.empty() && o.tile > 0) shape = {o.tile};
-        using L = EncodeOptions::Layout;
-        std::uint32_t edges[HJT_MAX_DIMS];
-        const bool layered = o.tiled_layout == L::kLayered ||
-                             (o.tiled_layout == L::kAuto && layered_bricks(grid, shape, edges));
-        e.payload = layered ? encode_tiled_layered(grid, v, o.tolerance, shape, o.tiled_prior)
-                            : encode_tiled(grid, v, o.tolerance, shape, o.tiled_prior);
-        hjt_tiled_header h;
-        std::memcpy(&h, e.payload.data(), sizeof h);
-        params = {{"tile", std::vector<std::uint32_t>(h.tile, h.tile + h.ndim)},
-                  {"layout", layered ? "layered" : "plain"},
-                  {"wrap_axes", h.wrap_axes},
-                  {"step", h.step},
-                  {"prior", (h.flags & HJT_TILED_PRIOR) != 0}};
-        if (layered) {
-          hjt_tiled_layers l;
-          std::memcpy(&l, e.payload.data() + sizeof h, sizeof l);
-          params["coarse_bytes"] = l.coarse_length;
-        }
-      } break;
-      case Codec::kBlockq:
-        e.payload = encode_blockq(grid, v, o.tolerance, o.block);
-        params = {{"block", o.block}, {"step", quant_step(o.tolerance)}};
-        break;
-      case Codec::kTt: {
-        std::string p;
-        e.payload = encode_tt(grid, v, o.tolerance, p);
-        params = nlohmann::json::parse(p);
-        break;
-      }
-      case Codec::kZfp:
-        e.payload = encode_zfp(grid, v, zfp_accuracy, o.zfp_block);
-        params = {{"block", o.zfp_block}, {"accuracy", zfp_accuracy}};
-        break;
-      case Codec::kLossless:
-        e.payload = encode_lossless(v);
-        params = {{"zstd_level", 9}};
-        break;
-      case Codec::kAuto:
-        break;
-    }
+    e.payload = r.encode(grid, v, o, accuracy, params);
     e.encode_seconds = seconds_since(t0);
     // zfp's accuracy mode is a target, not a guarantee: tighten it and try again.
-    if (codec == Codec::kZfp && attempt < 8) {
+    if (r.accuracy_target && attempt < 8) {
       measure(grid, v, e);
       if (e.max_error <= e.tolerance) break;
-      zfp_accuracy *= 0.5;
+      accuracy *= 0.5;
       continue;
     }
     verify(grid, v, e);
@@ -153,55 +100,41 @@ void verify(const Grid& grid, std::span<const double> v, Encoded& e) {
 }
 
 Codec parse_codec(const std::string& name) {
-  for (Codec c :
-       {Codec::kAuto, Codec::kTiled, Codec::kBlockq, Codec::kZfp, Codec::kTt, Codec::kLossless})
-    if (name == codec_name(c)) return c;
-  throw Error(ErrorCode::kInvalidArgument,
-              "unknown codec '" + name + "', expected auto, tiled, blockq, zfp, tt or lossless");
+  if (name == "auto") return Codec::kAuto;
+  std::string expected = "auto";
+  const auto rows = detail::codec_rows();
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (name == rows[i]->name) return rows[i]->codec;
+    expected += (i + 1 < rows.size() ? ", " : " or ") + std::string(rows[i]->name);
+  }
+  throw Error(ErrorCode::kInvalidArgument, "unknown codec '" + name + "', expected " + expected);
 }
 
 const char* codec_name(Codec c) {
-  switch (c) {
-    case Codec::kAuto:
-      return "auto";
-    case Codec::kTiled:
-      return "tiled";
-    case Codec::kBlockq:
-      return "blockq";
-    case Codec::kZfp:
-      return "zfp";
-    case Codec::kTt:
-      return "tt";
-    case Codec::kLossless:
-      return "lossless";
-  }
-  return "unknown";
+  if (c == Codec::kAuto) return "auto";
+  const detail::CodecRow* r = detail::row_of(c);
+  return r ? r->name : "unknown";
+}
+
+std::vector<std::string> codec_names() {
+  std::vector<std::string> names{"auto"};
+  for (const detail::CodecRow* r : detail::codec_rows()) names.emplace_back(r->name);
+  return names;
 }
 
 Codec codec_of_id(std::uint32_t id) {
-  switch (id) {
-    case HJT_CODEC_TILED:
-      return Codec::kTiled;
-    case HJT_CODEC_BLOCKQ:
-      return Codec::kBlockq;
-    case HJT_CODEC_TT:
-      return Codec::kTt;
-    case HJT_CODEC_ZFP:
-      return Codec::kZfp;
-    case HJT_CODEC_ZSTD:
-      return Codec::kLossless;
-  }
+  if (const detail::CodecRow* r = detail::row_of_id(id)) return r->codec;
   throw Error(ErrorCode::kFormat, "codec id " + std::to_string(id) + " is not a compressed codec");
 }
 
 bool runtime_decodable(Codec c) {
-  return c == Codec::kTiled || c == Codec::kBlockq || c == Codec::kTt;
+  const detail::CodecRow* r = detail::row_of(c);
+  return r && r->runtime_decodable;
 }
 
 std::vector<double> decode(const Grid& grid, std::uint32_t id,
                            std::span<const unsigned char> payload) {
-  if (id == HJT_CODEC_ZFP) return decode_zfp(grid, payload);
-  if (id == HJT_CODEC_ZSTD) return decode_lossless(grid, payload);
+  if (const detail::CodecRow* r = detail::row_of_id(id); r && r->decode) return r->decode(grid, payload);
   std::vector<std::uint32_t> shape;
   for (const Axis& a : grid.axes()) shape.push_back(static_cast<std::uint32_t>(a.n));
   std::vector<double> out(grid.size());
@@ -230,9 +163,10 @@ Encoded encode(const Grid& grid, std::span<const double> v, const EncodeOptions&
   if (o.codec != Codec::kAuto) return encode_one(grid, v, o, o.codec);
   Encoded best;
   bool have = false;
-  for (Codec c : {Codec::kTiled, Codec::kBlockq, Codec::kTt}) {
+  for (const detail::CodecRow* r : detail::codec_rows()) {  // the runtime codecs, in table order
+    if (!r->runtime_decodable) continue;
     try {
-      Encoded e = encode_one(grid, v, o, c);
+      Encoded e = encode_one(grid, v, o, r->codec);
       if (!have || e.payload.size() < best.payload.size()) best = std::move(e), have = true;
     } catch (const Error&) {  // a codec that cannot meet the bound is simply not a candidate
     }

@@ -7,6 +7,7 @@
 
 #include "blocks.hpp"
 #include "hjtab/compress/codec.hpp"
+#include "codec_table.hpp"
 #include "hjtab/error.hpp"
 #include "hjtab/nan_aware.hpp"
 
@@ -93,5 +94,22 @@ std::vector<unsigned char> encode_tt(const Grid& grid, std::span<const double> v
   params = nlohmann::json{{"ranks", best.rank}, {"relative_truncation", std::pow(10.0, good)}}.dump();
   return out;
 }
+
+namespace detail {
+namespace {
+
+std::vector<unsigned char> tt_row_encode(const Grid& grid, std::span<const double> v,
+                                         const EncodeOptions&, double tol, nlohmann::json& params) {
+  std::string p;
+  std::vector<unsigned char> payload = encode_tt(grid, v, tol, p);
+  params = nlohmann::json::parse(p);
+  return payload;
+}
+
+}  // namespace
+
+const CodecRow kTtRow = {Codec::kTt, "tt", HJT_CODEC_TT, true, false, false, tt_row_encode, nullptr};
+
+}  // namespace detail
 
 }  // namespace hjtab::compress

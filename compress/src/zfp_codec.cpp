@@ -1,14 +1,15 @@
 // ZFP codec (archival: the runtime does not decode it): libzfp fixed-accuracy per block, so a
-// block can be decoded alone; and LOSSLESS: a zstd frame of the float64 values.
+// block can be decoded alone.
 #include <zfp.h>
-#include <zstd.h>
 
 #include <algorithm>
 #include <cstring>
 
 #include "blocks.hpp"
+#include "codec_table.hpp"
 #include "hjtab/compress/codec.hpp"
 #include "hjtab/error.hpp"
+#include "hjtab/hjt_layout.h"
 
 namespace hjtab::compress {
 namespace {
@@ -107,19 +108,23 @@ std::vector<double> decode_zfp(const Grid& grid, std::span<const unsigned char> 
   return out;
 }
 
-std::vector<unsigned char> encode_lossless(std::span<const double> v) {
-  std::vector<unsigned char> out(ZSTD_compressBound(v.size_bytes()));
-  const std::size_t n = ZSTD_compress(out.data(), out.size(), v.data(), v.size_bytes(), 9);
-  if (ZSTD_isError(n)) throw Error(ErrorCode::kNumerical, std::string("lossless codec: ") + ZSTD_getErrorName(n));
-  out.resize(n);
-  return out;
+namespace detail {
+namespace {
+
+std::vector<unsigned char> zfp_row_encode(const Grid& grid, std::span<const double> v,
+                                          const EncodeOptions& o, double accuracy,
+                                          nlohmann::json& params) {
+  params = {{"block", o.zfp_block}, {"accuracy", accuracy}};
+  return encode_zfp(grid, v, accuracy, o.zfp_block);
 }
 
-std::vector<double> decode_lossless(const Grid& grid, std::span<const unsigned char> payload) {
-  std::vector<double> out(grid.size());
-  const std::size_t n = ZSTD_decompress(out.data(), out.size() * 8, payload.data(), payload.size());
-  if (ZSTD_isError(n) || n != out.size() * 8) throw Error(ErrorCode::kFormat, "lossless payload: zstd frame does not decode to the grid");
-  return out;
-}
+}  // namespace
+
+// Archival (the runtime decodes it only when built with HJTAB_RUNTIME_ZFP); zfp's accuracy is a
+// target: encode() tightens it until the measured error meets the tolerance.
+const CodecRow kZfpRow = {Codec::kZfp, "zfp", HJT_CODEC_ZFP, false, false, true, zfp_row_encode,
+                          decode_zfp};
+
+}  // namespace detail
 
 }  // namespace hjtab::compress

@@ -78,9 +78,7 @@ void register_compress(py::module_& m) {
       ".hjt with the verified payload, and the largest error measured over every node.\n"
       "tile: TILED edges, [] for the codec's default shape, [e] for all axes or one per axis.\n"
       "layout: TILED layered (coarse layer + bricks), plain (independent tiles) or auto.");
-  m.def("codecs", [] {
-    return std::vector<std::string>{"auto", "tiled", "blockq", "zfp", "tt", "lossless"};
-  });
+  m.def("codecs", [] { return compress::codec_names(); });  // the encoder's codec table
 }
 
 }  // namespace hjtab::python

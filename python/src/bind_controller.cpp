@@ -8,6 +8,7 @@
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "hjtab/error.hpp"
+#include "hjtab/hjt_layout.h"  // HJT_CLOUD_SE2 (hjtab.h no longer brings the layout)
 
 namespace hjtab::python {
 

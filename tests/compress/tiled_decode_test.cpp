@@ -29,15 +29,15 @@ struct Counts {
 // rows left at a NaN pattern) and requires equal bytes.
 void require_same(const unsigned char* p, const unsigned char* end, std::uint32_t ndim,
                   const std::uint32_t* ext, std::uint32_t wrap, double step,
-                  const std::int64_t* str, std::size_t span, const detail::ResidualModel* prior) {
+                  const std::int64_t* str, std::size_t span, const runtime::detail::ResidualModel* prior) {
   std::vector<double> ref(span, std::nan("7")), got(span, std::nan("7"));
-  detail::decode_tile_stream_reference(p, end, ndim, ext, wrap, step, ref.data(), str, prior);
+  runtime::detail::decode_tile_stream_reference(p, end, ndim, ext, wrap, step, ref.data(), str, prior);
   for (const bool avx2 : {true, false}) {  // the vector width this CPU runs, and 2 lanes
-    detail::tiled_decode_allow_avx2(avx2);
-    detail::decode_tile_stream(p, end, ndim, ext, wrap, step, got.data(), str, prior);
+    runtime::detail::tiled_decode_allow_avx2(avx2);
+    runtime::detail::decode_tile_stream(p, end, ndim, ext, wrap, step, got.data(), str, prior);
     REQUIRE(std::memcmp(ref.data(), got.data(), span * sizeof(double)) == 0);
   }
-  detail::tiled_decode_allow_avx2(true);
+  runtime::detail::tiled_decode_allow_avx2(true);
 }
 
 // Every tile of a TILED payload, as written, with each of the 16 mode bytes (so every predictor
@@ -54,13 +54,13 @@ Counts check_payload(const Grid& g, const std::vector<unsigned char>& payload, s
   }
   Counts c;
   // The model prior (HJT_TILED_PRIOR) between the index and the first tile, as hjt_open reads it.
-  detail::ResidualModel prior;
+  runtime::detail::ResidualModel prior;
   const bool has_prior = (h.flags & HJT_TILED_PRIOR) != 0;
   if (has_prior) {
     std::uint64_t first;
     std::memcpy(&first, payload.data() + sizeof h, 8);
     const std::size_t at = sizeof h + (h.tile_count + 1) * 8;
-    detail::decode_prior(payload.data() + at, payload.data() + first, prior);
+    runtime::detail::decode_prior(payload.data() + at, payload.data() + first, prior);
     ++c.prior_payloads;
   }
   for (std::uint32_t b = 0; b < h.tile_count; ++b) {
@@ -75,7 +75,7 @@ Counts check_payload(const Grid& g, const std::vector<unsigned char>& payload, s
     std::uint64_t beg, end;
     std::memcpy(&beg, payload.data() + sizeof h + 8 * b, 8);
     std::memcpy(&end, payload.data() + sizeof h + 8 * (b + 1), 8);
-    const std::uint32_t wrap = detail::wrap_mask(nd, ext, n, h.wrap_axes);
+    const std::uint32_t wrap = runtime::detail::wrap_mask(nd, ext, n, h.wrap_axes);
     std::int64_t padded[HJT_MAX_DIMS], tight[HJT_MAX_DIMS], sp = 1, st = 1;
     for (std::uint32_t k = nd; k-- > 0;) {
       padded[k] = sp, tight[k] = st;

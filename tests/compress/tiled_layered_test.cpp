@@ -50,7 +50,7 @@ struct Parts {
   std::vector<double> coarse;
   std::vector<std::vector<unsigned char>> bricks;
   std::vector<unsigned> predictors;
-  detail::ResidualModel prior;
+  runtime::detail::ResidualModel prior;
   bool has_prior = false;
 };
 
@@ -65,22 +65,22 @@ Parts take_apart(const Grid& g, const std::vector<unsigned char>& p) {
   for (std::uint32_t k = 0; k < nd; ++k) {
     r.n[k] = static_cast<std::uint32_t>(g.axis(k).n);
     const bool per = (r.h.wrap_axes >> k) & 1u;
-    r.cext[k] = detail::coarse_extent(r.n[k], per);
-    if (detail::layered_wraps(r.n[k], per)) r.wrap |= 1u << k, cper |= 1u << k;
+    r.cext[k] = runtime::detail::coarse_extent(r.n[k], per);
+    if (runtime::detail::layered_wraps(r.n[k], per)) r.wrap |= 1u << k, cper |= 1u << k;
     cn *= r.cext[k];
   }
   std::int64_t s = 1;
   for (std::uint32_t k = nd; k-- > 0;) r.cstr[k] = s, s *= r.cext[k];
   r.coarse.resize(cn);
   const unsigned char* at = p.data() + sizeof r.h + sizeof l;
-  detail::decode_tile_stream(at, at + l.coarse_length, nd, r.cext,
-                             detail::wrap_mask(nd, r.cext, r.cext, cper), r.h.step,
+  runtime::detail::decode_tile_stream(at, at + l.coarse_length, nd, r.cext,
+                             runtime::detail::wrap_mask(nd, r.cext, r.cext, cper), r.h.step,
                              r.coarse.data(), r.cstr);
   const unsigned char* idx = at + l.coarse_length;
   const unsigned char* prior = idx + l.index_length;
   const unsigned char* brick = prior + l.prior_length;
   r.has_prior = l.prior_length > 0;
-  if (r.has_prior) detail::decode_prior(prior, brick, r.prior);
+  if (r.has_prior) runtime::detail::decode_prior(prior, brick, r.prior);
   for (std::uint32_t b = 0; b < r.h.tile_count; ++b) {
     std::uint64_t entry = 0;  // length << 2 | predictor
     for (int shift = 0;; shift += 7) {
@@ -97,8 +97,8 @@ Parts take_apart(const Grid& g, const std::vector<unsigned char>& p) {
 }
 
 // Brick b's geometry as the runtime builds it.
-detail::BrickGeometry geometry(const Parts& r, std::uint32_t b) {
-  detail::BrickGeometry g{};
+runtime::detail::BrickGeometry geometry(const Parts& r, std::uint32_t b) {
+  runtime::detail::BrickGeometry g{};
   g.ndim = r.h.ndim;
   std::uint32_t rest = b;
   for (std::uint32_t k = g.ndim; k-- > 0;) {
@@ -121,7 +121,7 @@ std::size_t check_bricks(const Grid& grid, const std::vector<unsigned char>& pay
                          std::mt19937& rng) {
   const Parts r = take_apart(grid, payload);
   for (std::uint32_t b = 0; b < r.h.tile_count; ++b) {
-    const detail::BrickGeometry g = geometry(r, b);
+    const runtime::detail::BrickGeometry g = geometry(r, b);
     std::int64_t padded[HJT_MAX_DIMS], tight[HJT_MAX_DIMS], sp = 1, st = 1;
     for (std::uint32_t k = g.ndim; k-- > 0;) {
       padded[k] = sp, tight[k] = st;
@@ -139,15 +139,15 @@ std::size_t check_bricks(const Grid& grid, const std::vector<unsigned char>& pay
         std::vector<double> ref(static_cast<std::size_t>(span), std::nan("7"));
         std::vector<double> got = ref;
         const auto* prior = r.has_prior ? &r.prior : nullptr;
-        detail::decode_brick_stream_reference(s.data(), s.data() + s.size(), predictor, g,
+        runtime::detail::decode_brick_stream_reference(s.data(), s.data() + s.size(), predictor, g,
                                               r.h.step, ref.data(), str, prior);
         for (const bool avx2 : {true, false}) {
-          detail::tiled_decode_allow_avx2(avx2);
-          detail::decode_brick_stream(s.data(), s.data() + s.size(), predictor, g, r.h.step,
+          runtime::detail::tiled_decode_allow_avx2(avx2);
+          runtime::detail::decode_brick_stream(s.data(), s.data() + s.size(), predictor, g, r.h.step,
                                       got.data(), str, prior);
           REQUIRE(std::memcmp(ref.data(), got.data(), ref.size() * sizeof(double)) == 0);
         }
-        detail::tiled_decode_allow_avx2(true);
+        runtime::detail::tiled_decode_allow_avx2(true);
       }
     }
   }

@@ -13,7 +13,7 @@ if(TARGET hjtab::hjb)
   # The fast scan against a reference, on raw and compressed tables (internal entry points).
   if(TARGET hjtab::compress)
     hjtab_add_test(test_runtime_fast_scan SOURCES fast_scan_test.cpp
-      LIBS hjtab::runtime hjtab::formats hjtab::hjb hjtab::compress)
+      LIBS hjtab::runtime hjtab::formats hjtab::hjb hjtab::compress hjtab::runtime_testing)
     target_include_directories(test_runtime_fast_scan PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
   endif()
   # Its own executable: it replaces malloc to count allocations.

@@ -8,6 +8,7 @@
 #include "hjtab/compress/codec.hpp"
 #include "hjtab/hjb/models.hpp"
 #include "controller/scan_internal.h"
+#include "hjtab/runtime_testing.hpp"
 
 using namespace hjtab;
 using test::Handle;
@@ -94,9 +95,9 @@ void check_states(bool translate, const Handle& h, const double* weights,
     double s[3] = {ux(rng), uy(rng), up(rng)};
     if (trial % 5 == 0) s[2] = (trial % 10 ? 1 : -1) * (M_PI - 0.01 * trial / 5);  // near the seam
     if (trial % 7 == 0) s[0] *= 0.3, s[1] *= 0.3;                                  // well inside
-    const int path = detail::asmpc_fast_scores(h.ctrl, s, fast.data());
-    REQUIRE(path != detail::kFastNone);
-    (path == detail::kFastDirect ? n.direct : n.patch) += 1;
+    const int path = runtime::detail::asmpc_fast_scores(h.ctrl, s, fast.data());
+    REQUIRE(path != runtime::detail::kFastNone);
+    (path == runtime::detail::kFastDirect ? n.direct : n.patch) += 1;
     ++n.states;
     const double cs = std::cos(s[2]), sn = std::sin(s[2]);
     double best = INFINITY;
@@ -134,12 +135,12 @@ void check_states(bool translate, const Handle& h, const double* weights,
 void check_table(const std::filesystem::path& path, bool raw, bool translate = false,
                  bool grouped = false) {
   for (const int level : {2, 1, 0}) {  // AVX-512F, AVX2, portable (capped at this CPU's)
-    const int was = detail::fast3_simd_level(level);
+    const int was = runtime::testing::scan_simd_level(level);
     hjt_controller_options o;
     hjt_controller_default_options(&o);
     o.situation_mode = HJT_SITUATION_INTERPOLATED;
     Handle h = open_controller(path, &o);
-    CHECK(detail::fast3_grouped(h.ctrl) == grouped);
+    CHECK(runtime::detail::fast3_grouped(h.ctrl) == grouped);
     Counts n;
     const double one[2] = {1.0, 0.0};
     check_states(translate, h, one, {}, n);
@@ -150,7 +151,7 @@ void check_table(const std::filesystem::path& path, bool raw, bool translate = f
     REQUIRE(hjt_controller_set_obstacles(h.ctrl, obs.data(), 2) == HJT_OK);
     const double blend[2] = {(1 / 0.3) / (1 / 0.3 + 1 / 0.7), (1 / 0.7) / (1 / 0.3 + 1 / 0.7)};
     check_states(translate, h, blend, obs, n);
-    detail::fast3_simd_level(was);
+    runtime::testing::scan_simd_level(was);
     INFO("direct " << n.direct << " patch " << n.patch);
     CHECK(n.patch > 0);
     if (raw)
@@ -214,11 +215,11 @@ TEST_CASE("a step's patch spans the rotated cloud, not a disc of its radius",
   test::TempDir dir;
   Handle h = open_controller(write_table(dir, "tiled.hjt", 2));
   const double s[3] = {-5.0 + 8.5 * 0.25, -4.0 + 11.5 * 0.25, 0.0};
-  const std::uint64_t before = detail::tile_decode_count();
+  const std::uint64_t before = runtime::testing::tile_decode_count();
   hjt_asmpc_out out;
   REQUIRE(hjt_asmpc_step(h.ctrl, s, &out) >= 0);
-  CHECK(detail::tile_decode_count() - before == 2);
+  CHECK(runtime::testing::tile_decode_count() - before == 2);
   std::vector<double> fast(35);
-  CHECK(detail::asmpc_fast_scores(h.ctrl, s, fast.data()) == detail::kFastPatch);
-  CHECK(detail::tile_decode_count() - before == 2);  // the same box: the patch is reused
+  CHECK(runtime::detail::asmpc_fast_scores(h.ctrl, s, fast.data()) == runtime::detail::kFastPatch);
+  CHECK(runtime::testing::tile_decode_count() - before == 2);  // the same box: the patch is reused
 }

@@ -8,13 +8,13 @@
 
 namespace hjtab::compress::detail {
 
-using hjtab::detail::kAdaptShift;
-using hjtab::detail::kEscapeExponent;
-using hjtab::detail::kMagSlots;
-using hjtab::detail::kModelLevels;
-using hjtab::detail::kProbBits;
-using hjtab::detail::kTopValue;
-using hjtab::detail::ResidualModel;
+using hjtab::coding::kAdaptShift;
+using hjtab::coding::kEscapeExponent;
+using hjtab::coding::kMagSlots;
+using hjtab::coding::kModelLevels;
+using hjtab::coding::kProbBits;
+using hjtab::coding::kTopValue;
+using hjtab::coding::ResidualModel;
 
 class RangeEncoder {
  public:
@@ -90,7 +90,7 @@ class RangeEncoder {
 };
 
 // Codes one residual q (or an escaped verbatim value) in the decoder's context layout.
-inline void encode_residual(RangeEncoder& re, ResidualModel& m, hjtab::detail::ResidualContext& c,
+inline void encode_residual(RangeEncoder& re, ResidualModel& m, hjtab::coding::ResidualContext& c,
                             bool escape, std::int64_t q, double raw) {
   const int level = c.level >= kModelLevels ? kModelLevels - 1 : c.level;
   if (!escape && q == 0) {

@@ -7,6 +7,7 @@
 
 #include "blocks.hpp"
 #include "hjtab/compress/codec.hpp"
+#include "codec_table.hpp"
 #include "hjtab/error.hpp"
 #include "hjtab/coding/interp_order.h"
 #include "range_encoder.hpp"
@@ -39,9 +40,9 @@ struct TileCoder {
   std::vector<unsigned char> tile(std::size_t b, const std::vector<double>& orig, int mode,
                                   const detail::ResidualModel* prior,
                                   Counts* counts = nullptr) const {
-    const std::uint32_t wrap = hjtab::detail::wrap_mask(h.ndim, boxes[b].ext, n, h.wrap_axes);
+    const std::uint32_t wrap = hjtab::coding::wrap_mask(h.ndim, boxes[b].ext, n, h.wrap_axes);
     return encode_tile(grid.ndim(), boxes[b], wrap, orig, tol, h.step,
-                       mode % hjtab::detail::kPredictors, mode / hjtab::detail::kPredictors, prior,
+                       mode % hjtab::coding::kPredictors, mode / hjtab::coding::kPredictors, prior,
                        counts);
   }
   // Every tile, each with every predictor and step scheme; the smallest stream wins (the tile's
@@ -51,7 +52,7 @@ struct TileCoder {
     std::vector<std::vector<unsigned char>> streams(boxes.size());
     for (std::size_t b = 0; b < boxes.size(); ++b) {
       const std::vector<double> orig = values(b);
-      for (int mode = 0; mode < hjtab::detail::kPredictors * hjtab::detail::kStepSchemes; ++mode) {
+      for (int mode = 0; mode < hjtab::coding::kPredictors * hjtab::coding::kStepSchemes; ++mode) {
         auto s = tile(b, orig, mode, prior);
         if (mode == 0 || s.size() < streams[b].size()) streams[b] = std::move(s), modes[b] = mode;
       }
@@ -78,13 +79,13 @@ std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, std::uint3
                                        int predictor, int scheme, const ResidualModel* prior,
                                        Counts* counts, std::vector<double>* rec_out) {
   std::vector<unsigned char> out{static_cast<unsigned char>(predictor | (scheme << 2))};
-  double steps[hjtab::detail::kMaxLevels], inv[hjtab::detail::kMaxLevels];
-  hjtab::detail::level_steps(step, scheme, steps);
-  for (int l = 0; l < hjtab::detail::kMaxLevels; ++l) inv[l] = 1.0 / steps[l];
+  double steps[hjtab::coding::kMaxLevels], inv[hjtab::coding::kMaxLevels];
+  hjtab::coding::level_steps(step, scheme, steps);
+  for (int l = 0; l < hjtab::coding::kMaxLevels; ++l) inv[l] = 1.0 / steps[l];
   RangeEncoder re(out);
   ResidualModel model;
   start_model(re, model, prior, counts);
-  hjtab::detail::ResidualContext ctx{0, 0, 0, 0};
+  hjtab::coding::ResidualContext ctx{0, 0, 0, 0};
   std::int64_t str[HJT_MAX_DIMS];
   std::int64_t s = 1;
   for (std::size_t k = d; k-- > 0;) {
@@ -92,7 +93,7 @@ std::vector<unsigned char> encode_tile(std::size_t d, const Box& box, std::uint3
     s *= box.ext[k];
   }
   std::vector<double> rec(box.nodes);
-  hjtab::detail::interp_order(
+  hjtab::coding::interp_order(
       static_cast<std::uint32_t>(d), box.ext, str, predictor, wrap, rec.data(),
       [&](std::int64_t off, double pred, int level, double diff, bool has) {
         ctx.level = level;
@@ -111,21 +112,21 @@ std::vector<unsigned char> make_prior(const Counts& counts, ResidualModel& prior
   prior.reset();
   std::vector<unsigned char> out;
   RangeEncoder re(out);
-  std::uint16_t present[2] = {static_cast<std::uint16_t>(hjtab::detail::kProbInit),
-                              static_cast<std::uint16_t>(hjtab::detail::kProbInit)};
+  std::uint16_t present[2] = {static_cast<std::uint16_t>(hjtab::coding::kProbInit),
+                              static_cast<std::uint16_t>(hjtab::coding::kProbInit)};
   std::uint32_t prev = 0;
   std::uint16_t* probs = &prior.zero[0][0][0];
-  for (std::size_t i = 0; i < hjtab::detail::kModelProbs; ++i) {
+  for (std::size_t i = 0; i < hjtab::coding::kModelProbs; ++i) {
     const double n0 = counts[i][0], n1 = counts[i][1];
     const std::uint32_t has = n0 + n1 >= kPriorMinCount;
     re.bit(present[prev], has);
     prev = has;
     if (!has) continue;
     const double p0 = (n0 + 0.4) / (n0 + n1 + 0.8);  // probability of a 0 (the coder's `prob`)
-    const double top = (1u << hjtab::detail::kPriorBits) - 1;
+    const double top = (1u << hjtab::coding::kPriorBits) - 1;
     const auto q = static_cast<std::uint64_t>(std::min(top, std::floor(p0 * (top + 1))));
-    re.direct(q, hjtab::detail::kPriorBits);
-    probs[i] = hjtab::detail::prior_probability(q);
+    re.direct(q, hjtab::coding::kPriorBits);
+    probs[i] = hjtab::coding::prior_probability(q);
   }
   re.finish();
   return out;
@@ -168,7 +169,7 @@ std::vector<unsigned char> encode_tiled(const Grid& grid, std::span<const double
   // prior pays for itself (tiles then skip most of learning their contexts).
   std::vector<unsigned char> prior_bytes;
   if (prior_wanted) {
-    Counts counts(hjtab::detail::kModelProbs, {0u, 0u});
+    Counts counts(hjtab::coding::kModelProbs, {0u, 0u});
     for (std::size_t b = 0; b < boxes.size(); ++b)
       coder.tile(b, coder.values(b), modes[b], nullptr, &counts);
     detail::ResidualModel prior;
@@ -194,5 +195,43 @@ std::vector<unsigned char> encode_tiled(const Grid& grid, std::span<const double
   for (const auto& s : streams) out.insert(out.end(), s.begin(), s.end());
   return out;
 }
+
+// The TILED row: the layered layout where the edges allow it (or asked for), else plain tiles.
+namespace detail {
+namespace {
+
+std::vector<unsigned char> tiled_row_encode(const Grid& grid, std::span<const double> v,
+                                            const EncodeOptions& o, double tol,
+                                            nlohmann::json& params) {
+  std::vector<std::uint32_t> shape = o.tile_shape;
+  if (shape.empty() && o.tile > 0) shape = {o.tile};
+  using L = EncodeOptions::Layout;
+  std::uint32_t edges[HJT_MAX_DIMS];
+  const bool layered = o.tiled_layout == L::kLayered ||
+                       (o.tiled_layout == L::kAuto && layered_bricks(grid, shape, edges));
+  std::vector<unsigned char> payload =
+      layered ? encode_tiled_layered(grid, v, tol, shape, o.tiled_prior)
+              : encode_tiled(grid, v, tol, shape, o.tiled_prior);
+  hjt_tiled_header h;
+  std::memcpy(&h, payload.data(), sizeof h);
+  params = {{"tile", std::vector<std::uint32_t>(h.tile, h.tile + h.ndim)},
+            {"layout", layered ? "layered" : "plain"},
+            {"wrap_axes", h.wrap_axes},
+            {"step", h.step},
+            {"prior", (h.flags & HJT_TILED_PRIOR) != 0}};
+  if (layered) {
+    hjt_tiled_layers l;
+    std::memcpy(&l, payload.data() + sizeof h, sizeof l);
+    params["coarse_bytes"] = l.coarse_length;
+  }
+  return payload;
+}
+
+}  // namespace
+
+const CodecRow kTiledRow = {Codec::kTiled, "tiled", HJT_CODEC_TILED, true,   false,
+                            false,         tiled_row_encode, nullptr};
+
+}  // namespace detail
 
 }  // namespace hjtab::compress

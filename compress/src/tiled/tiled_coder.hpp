@@ -28,10 +28,10 @@ inline void start_model(RangeEncoder& re, ResidualModel& model, const ResidualMo
 
 // Codes node value x against its prediction (context ctx.level already set) and returns what the
 // decoder will reconstruct: pred + step * q within tol, else x itself sent verbatim.
-inline double code_node(RangeEncoder& re, ResidualModel& model, hjtab::detail::ResidualContext& ctx,
+inline double code_node(RangeEncoder& re, ResidualModel& model, hjtab::coding::ResidualContext& ctx,
                         double x, double pred, double diff, bool has, double step, double inv,
                         double tol) {
-  ctx.cls = hjtab::detail::context_class(diff, has, inv);
+  ctx.cls = hjtab::coding::context_class(diff, has, inv);
   ctx.convex = diff > 0;
   const double dq = (x - pred) * inv;
   if (std::fabs(dq) < kEscapeBound) {

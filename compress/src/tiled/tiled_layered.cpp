@@ -16,7 +16,7 @@ namespace {
 
 using detail::Box;
 using detail::Counts;
-using hjtab::detail::BrickGeometry;
+using hjtab::coding::BrickGeometry;
 
 // Default bricks: 8 nodes along an open axis; a periodic one whole up to 32 nodes, else in 32s.
 // 8 x 8 x 32 bricks keep the unicycle table above 200x while a 20 Hz AS-MPC run decodes about
@@ -42,10 +42,10 @@ std::vector<unsigned char> encode_brick(const BrickGeometry& g, const std::vecto
   std::int64_t s = 1;
   for (std::uint32_t k = g.ndim; k-- > 0;) str[k] = s, s *= g.ext[k];
   std::vector<double> rec(static_cast<std::size_t>(s));
-  hjtab::detail::fill_coarse_nodes(g, rec.data(), str);
+  hjtab::coding::fill_coarse_nodes(g, rec.data(), str);
   const double inv = 1.0 / step;
-  hjtab::detail::ResidualContext ctx{0, 0, 0, 0};
-  hjtab::detail::brick_order(g, predictor, rec.data(), str,
+  hjtab::coding::ResidualContext ctx{0, 0, 0, 0};
+  hjtab::coding::brick_order(g, predictor, rec.data(), str,
                              [&](std::int64_t off, double pred, int pass, double diff, bool has) {
                                ctx.level = pass;  // each pass its own contexts
                                return detail::code_node(re, model, ctx,
@@ -78,8 +78,8 @@ Coarse coarse_layer(const Grid& grid, std::span<const double> v) {
   std::uint64_t total = 1;
   for (std::size_t k = 0; k < d; ++k) {
     const auto n = static_cast<std::uint32_t>(grid.axis(k).n);
-    c.ext[k] = hjtab::detail::coarse_extent(n, grid.axis(k).periodic);
-    if (hjtab::detail::layered_wraps(n, grid.axis(k).periodic)) c.periodic |= 1u << k;
+    c.ext[k] = hjtab::coding::coarse_extent(n, grid.axis(k).periodic);
+    if (hjtab::coding::layered_wraps(n, grid.axis(k).periodic)) c.periodic |= 1u << k;
     total *= c.ext[k];
   }
   std::int64_t s = 1;
@@ -109,7 +109,7 @@ bool layered_bricks(const Grid& grid, std::span<const std::uint32_t> brick, std:
     e = std::min(e, n);
     if (e < 2 || (e % 2 != 0 && e != n)) return false;  // brick origins must be even
     edges[k] = e;
-    coarse *= hjtab::detail::coarse_extent(n, grid.axis(k).periodic);
+    coarse *= hjtab::coding::coarse_extent(n, grid.axis(k).periodic);
     nodes *= e;
   }
   return coarse <= kMaxStreamNodes && nodes <= kMaxStreamNodes;
@@ -141,14 +141,14 @@ std::vector<unsigned char> encode_tiled_layered(const Grid& grid, std::span<cons
   Box cbox{};
   cbox.nodes = c.values.size();
   for (std::size_t k = 0; k < d; ++k) cbox.ext[k] = c.ext[k];
-  const std::uint32_t cwrap = hjtab::detail::wrap_mask(h.ndim, c.ext, c.ext, c.periodic);
+  const std::uint32_t cwrap = hjtab::coding::wrap_mask(h.ndim, c.ext, c.ext, c.periodic);
   std::vector<unsigned char> coarse_stream;
   std::vector<double> coarse_rec;
-  for (int mode = 0; mode < hjtab::detail::kPredictors * hjtab::detail::kStepSchemes; ++mode) {
+  for (int mode = 0; mode < hjtab::coding::kPredictors * hjtab::coding::kStepSchemes; ++mode) {
     std::vector<double> rec;
     auto s = detail::encode_tile(d, cbox, cwrap, c.values, tol, h.step,
-                                 mode % hjtab::detail::kPredictors,
-                                 mode / hjtab::detail::kPredictors, nullptr, nullptr, &rec);
+                                 mode % hjtab::coding::kPredictors,
+                                 mode / hjtab::coding::kPredictors, nullptr, nullptr, &rec);
     if (mode == 0 || s.size() < coarse_stream.size())
       coarse_stream = std::move(s), coarse_rec = std::move(rec);
   }
@@ -160,7 +160,7 @@ std::vector<unsigned char> encode_tiled_layered(const Grid& grid, std::span<cons
   for (std::size_t k = 0; k < d; ++k) {
     g.n[k] = static_cast<std::uint32_t>(grid.axis(k).n);
     g.cstr[k] = c.str[k];
-    if (hjtab::detail::layered_wraps(g.n[k], grid.axis(k).periodic)) g.wrap |= 1u << k;
+    if (hjtab::coding::layered_wraps(g.n[k], grid.axis(k).periodic)) g.wrap |= 1u << k;
   }
   std::vector<std::vector<double>> values(boxes.size());
   for (std::size_t b = 0; b < boxes.size(); ++b)
@@ -180,7 +180,7 @@ std::vector<unsigned char> encode_tiled_layered(const Grid& grid, std::span<cons
             std::vector<int>(boxes.size(), 0)};
     for (std::size_t b = 0; b < boxes.size(); ++b) {
       const BrickGeometry gb = geometry(b);
-      for (int p = 0; p < hjtab::detail::kPredictors; ++p) {
+      for (int p = 0; p < hjtab::coding::kPredictors; ++p) {
         auto s = encode_brick(gb, values[b], tol, h.step, p, prior, nullptr);
         if (p == 0 || s.size() < r.streams[b].size())
           r.streams[b] = std::move(s), r.predictors[b] = p;
@@ -191,7 +191,7 @@ std::vector<unsigned char> encode_tiled_layered(const Grid& grid, std::span<cons
   Coded coded = all(nullptr);
   std::vector<unsigned char> prior_bytes;
   if (prior_wanted) {  // as the plain layout: a prior trained on the first encoding's decisions
-    Counts counts(hjtab::detail::kModelProbs, {0u, 0u});
+    Counts counts(hjtab::coding::kModelProbs, {0u, 0u});
     for (std::size_t b = 0; b < boxes.size(); ++b)
       encode_brick(geometry(b), values[b], tol, h.step, coded.predictors[b], nullptr, &counts);
     detail::ResidualModel prior;

@@ -6,8 +6,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "hjtab/hjt_layout.h"
-#include "hjtab/hjtab.h"
+#include "hjtab/hjt_types.h"
 
 #ifdef __cplusplus
 extern "C" {

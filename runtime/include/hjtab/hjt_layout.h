@@ -5,6 +5,8 @@
 
 #include <stdint.h>
 
+#include "hjtab/hjt_types.h" /* HJT_MAX_DIMS, HJT_CLOUD_MAX_CONTROLS, HJT_CLOUD_MAX_SEGMENTS */
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -18,7 +20,6 @@ extern "C" {
 #define HJT_ENDIAN_TAG 0x01020304u /* reads as 0x04030201 on a byte-swapped file */
 #define HJT_ALIGNMENT 64           /* every payload offset is a multiple of this */
 #define HJT_MAX_SECTIONS 65536u    /* a larger count is refused as absurd */
-#define HJT_MAX_DIMS 8
 #define HJT_NAME_SIZE 32
 #define HJT_UNIT_SIZE 16
 #define HJT_NO_SITUATION 0xFFFFFFFFu
@@ -175,8 +176,6 @@ typedef struct hjt_situations_header {
  * every segment (point_count * segment_count u32, padded to 8 bytes), and when ras_steps > 0 the
  * constant-control states at k * horizon / ras_steps, k = 1..ras_steps (alphabet_size * ras_steps *
  * state_dim f64, alphabet-major), then drift_count drift vectors (state_dim f64 each). Codec NONE. */
-#define HJT_CLOUD_MAX_CONTROLS 4
-#define HJT_CLOUD_MAX_SEGMENTS 8
 #define HJT_CLOUD_MAX_FAMILY 4
 #define HJT_CLOUD_SE2 1u       /* endpoints are rotated by psi and translated by (x, y) */
 #define HJT_CLOUD_TRANSLATE 2u /* endpoints are offsets added to every state coordinate */

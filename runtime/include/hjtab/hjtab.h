@@ -6,34 +6,11 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "hjtab/hjt_types.h" /* hjt_status, hjt_table, the API's array sizes */
+
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/* Every call reports through hjt_status; hjt_status_message() gives the text.
- * HJT_OUTSIDE is a warning: the value was written, following the out-of-domain policy. */
-typedef enum hjt_status {
-  HJT_OK = 0,
-  HJT_OUTSIDE = 1,
-  HJT_ERR_ARGUMENT = -1,     /* NULL pointer, bad index or option, non-finite or huge number */
-  HJT_ERR_IO = -2,           /* the file could not be opened, sized or mapped */
-  HJT_ERR_NO_MEMORY = -3,    /* allocation failed (open, cache, controller, automaton, decoder) or
-                                an open over hjt_open_options.max_memory */
-  HJT_ERR_TRUNCATED = -4,    /* shorter than its header says */
-  HJT_ERR_MAGIC = -5,        /* not a .hjt file */
-  HJT_ERR_VERSION = -6,      /* a format major version this runtime does not read */
-  HJT_ERR_ENDIAN = -7,       /* written with the other byte order */
-  HJT_ERR_HEADER_HASH = -8,  /* header or section table corrupted */
-  HJT_ERR_CHECKSUM = -9,     /* a section payload corrupted */
-  HJT_ERR_LAYOUT = -10,      /* an absurd or inconsistent size, offset, count or shape */
-  HJT_ERR_CODEC = -11,       /* a codec this runtime cannot decode */
-  HJT_ERR_MISSING = -12,     /* a required section is absent */
-  HJT_ERR_ALIGNMENT = -13    /* a caller buffer that is not 8-byte aligned */
-} hjt_status;
-
-const char* hjt_status_message(hjt_status status);
-
-typedef struct hjt_table hjt_table;
 
 /* Opens and fully validates a file (every checksum is verified here, once). Returns NULL on error.
  * `status` may be NULL. hjt_open_ex also writes a one-line detail (which section, which field). */
@@ -90,6 +67,8 @@ typedef struct hjt_section_view {
 } hjt_section_view;
 uint32_t hjt_section_count(const hjt_table* table);
 hjt_status hjt_section(const hjt_table* table, uint32_t index, hjt_section_view* view);
+/* The name of a codec id ("raw-f64", "tiled", ...: the runtime's codec table), NULL if unknown. */
+const char* hjt_codec_name(uint32_t codec);
 
 /* Value at a state x (hjt_ndim entries) by multilinear interpolation. Periodic axes wrap. Outside
  * a non-periodic axis the state is clamped to the box, the grid's outside_slope times the distance
@@ -126,6 +105,7 @@ hjt_status hjt_decode_payload(uint32_t codec, const void* payload, uint64_t leng
 } /* extern "C" */
 #endif
 
-#include "hjtab/hjt_controller.h" /* attainable-set MPC over the same tables */
+#include "hjtab/hjt_controller.h" /* attainable-set MPC over the same tables (no cycle: it
+                                      includes hjt_types.h, not this file) */
 
 #endif /* HJTAB_HJTAB_H */

@@ -6,7 +6,7 @@
 #include "hjtab/coding/range_decoder.h"
 #include "codec/tiled_rows.h"
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 namespace {
 
 using namespace rows;
@@ -166,4 +166,4 @@ void decode_brick_stream(const unsigned char* p, const unsigned char* end, unsig
   }
 }
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail

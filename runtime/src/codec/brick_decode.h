@@ -5,9 +5,13 @@
 
 #include "hjtab/coding/brick_order.h"
 
-namespace hjtab::detail {
+namespace hjtab::coding {
+struct ResidualModel;  // hjtab/coding/range_decoder.h
+}  // namespace hjtab::coding
 
-struct ResidualModel;  // range_decoder.h
+namespace hjtab::runtime::detail {
+
+using namespace hjtab::coding;  // the code shared with the encoder (hjtab::coding)
 
 // Decodes the brick stream [p, end) of brick g, coded with `predictor` (its index entry's low
 // bits; kPredictors and above read as linear), into out[sum idx_k * ostr_k] (local indices).
@@ -24,4 +28,4 @@ void decode_brick_stream_reference(const unsigned char* p, const unsigned char* 
                                    double* out, const std::int64_t* ostr,
                                    const ResidualModel* prior);
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail

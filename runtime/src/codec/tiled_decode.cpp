@@ -11,7 +11,7 @@
 #include "hjtab/coding/range_decoder.h"
 #include "codec/tiled_rows.h"
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 
 #if defined(__x86_64__) && defined(__GNUC__)
 namespace {
@@ -198,4 +198,4 @@ void decode_tile_stream_reference(const unsigned char* p, const unsigned char* e
                });
 }
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail

@@ -3,9 +3,13 @@
 #pragma once
 #include <cstdint>
 
-namespace hjtab::detail {
+namespace hjtab::coding {
+struct ResidualModel;  // hjtab/coding/range_decoder.h
+}  // namespace hjtab::coding
 
-struct ResidualModel;  // range_decoder.h
+namespace hjtab::runtime::detail {
+
+using namespace hjtab::coding;  // the code shared with the encoder (hjtab::coding)
 
 // Decodes the tile stream [p, end) (p at the mode byte; p == end: an empty stream) of a box with
 // extents ext[0..ndim) into out[sum idx_k * ostr_k]. wrap: the axes wrapping inside this tile
@@ -25,4 +29,4 @@ void decode_tile_stream_reference(const unsigned char* p, const unsigned char* e
 // Tests: false makes decode_tile_stream use the portable 2-lane path even where AVX2 exists.
 void tiled_decode_allow_avx2(bool allow);
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail

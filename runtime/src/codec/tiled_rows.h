@@ -9,7 +9,9 @@
 #include "hjtab/coding/interp_order.h"
 #include "hjtab/coding/range_decoder.h"
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
+
+using namespace hjtab::coding;  // the code shared with the encoder (hjtab::coding)
 
 // Whether the AVX2 lanes may run (set once from the CPU; tests turn it off).
 extern bool g_tiled_avx2;
@@ -233,4 +235,4 @@ class RowResiduals {
 };
 
 }  // namespace rows
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail

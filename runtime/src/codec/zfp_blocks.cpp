@@ -9,7 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 
 struct ZfpContext {
   zfp_stream* stream;
@@ -119,11 +119,11 @@ bool decode_zfp_block(const hjt_table* t, const ValueArray& va, std::uint64_t b,
   return zfp_decompress(z->stream, z->field) != 0;
 }
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail
 
 #else
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 
 ZfpContext* zfp_context_create(const hjt_table*) { return nullptr; }
 void zfp_context_destroy(ZfpContext*) {}
@@ -132,6 +132,6 @@ bool decode_zfp_block(const hjt_table*, const ValueArray&, std::uint64_t, ZfpCon
   return false;
 }
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail
 
 #endif  // HJTAB_RUNTIME_ZFP

@@ -4,7 +4,7 @@
 
 #include "controller/cloud_internal.h"
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 
 namespace {
 bool all_finite(const double* p, std::uint64_t n) {
@@ -132,4 +132,4 @@ std::uint32_t pick_cloud(const CloudView& v, const double* state) {
   return c;
 }
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail

@@ -6,7 +6,7 @@
 #include "hjtab/hjt_controller.h"
 #include "table/table_internal.h"
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 
 struct CloudView {
   hjt_cloud_header h;
@@ -47,24 +47,24 @@ constexpr std::uint32_t kMaxBlend = HJT_MAX_DIMS + 1;
 
 struct Fast3;  // scan3.cpp: bounds and patch buffers of the 3-D fast path
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail
 
 struct hjt_controller {
   const hjt_table* table;
-  hjtab::detail::CloudView cloud;
+  hjtab::runtime::detail::CloudView cloud;
   hjt_controller_options options;
   std::uint32_t table_ndim;
   std::uint32_t table_axes[HJT_MAX_DIMS];
   std::uint32_t blend_count;
-  std::uint32_t blend_situation[hjtab::detail::kMaxBlend];
-  double blend_weight[hjtab::detail::kMaxBlend];
+  std::uint32_t blend_situation[hjtab::runtime::detail::kMaxBlend];
+  double blend_weight[hjtab::runtime::detail::kMaxBlend];
   bool raw;  // every VALUES section is RAW_F64 / RAW_F32: the step reads them directly
   hjt_obstacle* obstacles;
   std::uint32_t obstacle_count;
   std::uint32_t* scratch_index;  // situation_count entries, for set_params
   double* scratch_distance;
   double* param_box;  // 2 * param_count: per parameter the swept [lo, hi], set_params clamps to it
-  hjtab::detail::Fast3* fast3;     // null when the fast path does not apply
+  hjtab::runtime::detail::Fast3* fast3;     // null when the fast path does not apply
   std::uint64_t blend_generation;  // bumped when the situation blend changes (patch reuse key)
   // The uniform drift velocity the steps add (the blend of the cloud's per-situation drifts, or
   // hjt_controller_set_drift's); drifting is false when it is zero, so steps skip the shift.

@@ -6,7 +6,7 @@
 
 #include "controller/scan_internal.h"
 
-using hjtab::detail::kMaxBlend;
+using hjtab::runtime::detail::kMaxBlend;
 
 namespace {
 
@@ -14,7 +14,7 @@ namespace {
 // stores one); the user's drift, once set, wins until it is cleared.
 void update_drift(hjt_controller* c) {
   if (c->drift_from_user) return;
-  const hjtab::detail::CloudView& v = c->cloud;
+  const hjtab::runtime::detail::CloudView& v = c->cloud;
   const std::uint32_t n = v.h.state_dim;
   c->drifting = false;
   for (std::uint32_t k = 0; k < HJT_MAX_DIMS; ++k) c->drift[k] = 0.0;
@@ -46,7 +46,7 @@ void hjt_controller_default_options(hjt_controller_options* o) {
 
 void hjt_controller_destroy(hjt_controller* c) {
   if (!c) return;
-  hjtab::detail::fast3_destroy(c);
+  hjtab::runtime::detail::fast3_destroy(c);
   std::free(c->obstacles);
   std::free(c->scratch_index);
   std::free(c->scratch_distance);
@@ -77,7 +77,7 @@ hjt_controller* hjt_controller_create(const hjt_table* t, const hjt_controller_o
   if (!c) return st = HJT_ERR_NO_MEMORY, nullptr;
   c->table = t;
   c->options = o;
-  st = hjtab::detail::parse_cloud(t, o.cloud, &c->cloud);
+  st = hjtab::runtime::detail::parse_cloud(t, o.cloud, &c->cloud);
   if (st != HJT_OK) return hjt_controller_destroy(c), nullptr;
   c->table_ndim = t->ndim;
   const std::uint32_t n = c->cloud.h.state_dim;
@@ -116,7 +116,7 @@ hjt_controller* hjt_controller_create(const hjt_table* t, const hjt_controller_o
     }
     c->param_box[2 * k] = lo, c->param_box[2 * k + 1] = hi;
   }
-  st = hjtab::detail::fast3_create(c);
+  st = hjtab::runtime::detail::fast3_create(c);
   if (st != HJT_OK) return hjt_controller_destroy(c), nullptr;
   update_drift(c);
   return c;
@@ -130,7 +130,7 @@ hjt_status hjt_controller_set_drift(hjt_controller* c, const double* velocity) {
     return HJT_OK;
   }
   const std::uint32_t n = c->cloud.h.state_dim;
-  if (!hjtab::detail::finite_state(velocity, n) || !hjtab::detail::drift_allowed(c->cloud, velocity))
+  if (!hjtab::runtime::detail::finite_state(velocity, n) || !hjtab::runtime::detail::drift_allowed(c->cloud, velocity))
     return HJT_ERR_ARGUMENT;
   c->drift_from_user = true;
   c->drifting = false;

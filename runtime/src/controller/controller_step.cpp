@@ -10,16 +10,16 @@
 
 namespace {
 
-using hjtab::detail::Best;
-using hjtab::detail::CloudView;
-using hjtab::detail::coordinate_form;
-using hjtab::detail::finite_state;
-using hjtab::detail::Form;
-using hjtab::detail::Frame;
-using hjtab::detail::penalties;
-using hjtab::detail::pose_axis;
-using hjtab::detail::RuntimeAxis;
-using hjtab::detail::transform_point;
+using hjtab::runtime::detail::Best;
+using hjtab::runtime::detail::CloudView;
+using hjtab::runtime::detail::coordinate_form;
+using hjtab::runtime::detail::finite_state;
+using hjtab::runtime::detail::Form;
+using hjtab::runtime::detail::Frame;
+using hjtab::runtime::detail::penalties;
+using hjtab::runtime::detail::pose_axis;
+using hjtab::runtime::detail::RuntimeAxis;
+using hjtab::runtime::detail::transform_point;
 
 struct AxisFast {
   double lo, hi, spacing, inv_spacing, n;
@@ -31,7 +31,7 @@ struct AxisFast {
 // Returns half the distance by which x lies outside a non-periodic axis (0 inside).
 inline double locate(const AxisFast& a, double x, std::uint64_t& o0, std::uint64_t& o1, double& w) {
   if (a.periodic) {
-    const double t = hjtab::detail::periodic_cells(x, a.lo, a.spacing, a.inv_spacing, a.n);
+    const double t = hjtab::runtime::detail::periodic_cells(x, a.lo, a.spacing, a.inv_spacing, a.n);
     std::uint32_t i = static_cast<std::uint32_t>(t);
     if (i > a.last) i = a.last;
     w = t - i;
@@ -39,7 +39,7 @@ inline double locate(const AxisFast& a, double x, std::uint64_t& o0, std::uint64
     o1 = (i == a.last ? 0 : i + 1) * a.stride;
     return 0.0;
   }
-  const double half = hjtab::detail::outside_half(x, a.lo, a.hi);
+  const double half = hjtab::runtime::detail::outside_half(x, a.lo, a.hi);
   if (x < a.lo) x = a.lo;
   if (x > a.hi) x = a.hi;
   const double t = (x - a.lo) * a.inv_spacing;
@@ -101,7 +101,7 @@ double multilinear_weighted(const T* v, const std::uint64_t* o0, const std::uint
 }
 
 double node_value(const hjt_table* t, std::uint32_t s, std::uint64_t index) {
-  const hjtab::detail::ValueArray& va = t->values[s];
+  const hjtab::runtime::detail::ValueArray& va = t->values[s];
   return va.codec == HJT_CODEC_RAW_F64
              ? static_cast<const double*>(va.data)[index]
              : static_cast<double>(static_cast<const float*>(va.data)[index]);
@@ -125,7 +125,7 @@ double value_generic(const hjt_controller* c, const AxisFast* ax, const double* 
     const std::uint32_t s = c->blend_situation[b];
     double vs;
     if (c->options.interpolation == HJT_INTERP_SIMPLEX) {
-      vs = hjtab::detail::simplex_value(c, s, q);  // simplex.h: d + 1 reads
+      vs = hjtab::runtime::detail::simplex_value(c, s, q);  // simplex.h: d + 1 reads
     } else if (c->raw) {
       double sum = 0.0;
       for (std::uint32_t corner = 0; corner < (1u << d); ++corner) {
@@ -145,7 +145,7 @@ double value_generic(const hjt_controller* c, const AxisFast* ax, const double* 
     }
     v += c->blend_weight[b] * vs;
   }
-  return outside ? v + t->outside_slope * (2.0 * hjtab::detail::scaled_norm(half, d)) : v;
+  return outside ? v + t->outside_slope * (2.0 * hjtab::runtime::detail::scaled_norm(half, d)) : v;
 }
 
 // One table axis of the hot loop in index units: t_j = a + b e1[j] + c e2[j] is the fractional
@@ -174,7 +174,7 @@ IndexForm index_form(const Form& f, const AxisFast& ax, const RuntimeAxis& ra) {
   r.periodic = ax.periodic;
   r.last_cell = static_cast<std::int32_t>(ax.last);
   if (r.periodic)  // once per step: the base wraps to [0, n), finite for any finite state
-    r.a = hjtab::detail::periodic_cells(f.a, ax.lo, ax.spacing, ax.inv_spacing, ax.n);
+    r.a = hjtab::runtime::detail::periodic_cells(f.a, ax.lo, ax.spacing, ax.inv_spacing, ax.n);
   return r;
 }
 
@@ -232,7 +232,7 @@ Best scan_fast(const hjt_controller* c, const Frame& f, const AxisFast* ax, cons
       double v = multilinear<T, D>(values, o0, o1, w);
       if (!std::isfinite(v)) v = multilinear_weighted<T, D>(values, o0, o1, w);  // rare
       if (out2 > 0)  // rescaled where the squares overflow (points beyond ~1e154)
-        v += slope * (out2 <= DBL_MAX ? std::sqrt(out2) : hjtab::detail::scaled_norm(e, D));
+        v += slope * (out2 <= DBL_MAX ? std::sqrt(out2) : hjtab::runtime::detail::scaled_norm(e, D));
       const std::uint32_t j = j0 + i;
       double score = cw * cost[j] + vw * v;
       if (obstacles)
@@ -307,19 +307,19 @@ void make_frame(const hjt_controller* c, std::uint32_t cloud, const double* stat
 
 }  // namespace
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 
 int asmpc_fast_scores(const hjt_controller* c, const double* state, double* scores) {
   if (!c || !state || !scores || !finite_state(state, c->cloud.h.state_dim)) return kFastNone;
   const std::uint32_t cloud = pick_cloud(c->cloud, state);
   double moved[HJT_MAX_DIMS];
   Frame f;
-  make_frame(c, cloud, hjtab::detail::drifted(c, state, c->cloud.h.horizon, moved), f);
+  make_frame(c, cloud, hjtab::runtime::detail::drifted(c, state, c->cloud.h.horizon, moved), f);
   Best best;
   return fast3_scan(c, cloud, f, best, scores);
 }
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail
 
 extern "C" {
 
@@ -328,9 +328,9 @@ hjt_status hjt_asmpc_step(const hjt_controller* c, const double* state, hjt_asmp
   const CloudView& v = c->cloud;
   const std::uint32_t n = v.h.state_dim;
   if (!finite_state(state, n)) return HJT_ERR_ARGUMENT;
-  const std::uint32_t cloud = hjtab::detail::pick_cloud(v, state);
+  const std::uint32_t cloud = hjtab::runtime::detail::pick_cloud(v, state);
   double moved[HJT_MAX_DIMS];
-  const double* base = hjtab::detail::drifted(c, state, v.h.horizon, moved);  // the current's share
+  const double* base = hjtab::runtime::detail::drifted(c, state, v.h.horizon, moved);  // the current's share
   Frame f;
   make_frame(c, cloud, base, f);
   const int px = pose_axis(v, 0), py = pose_axis(v, 1);
@@ -339,16 +339,16 @@ hjt_status hjt_asmpc_step(const hjt_controller* c, const double* state, hjt_asmp
   const double* cost = v.cost(cloud);
   Best best;
   const bool fast =
-      hjtab::detail::fast3_scan(c, cloud, f, best, nullptr) != hjtab::detail::kFastNone;
+      hjtab::runtime::detail::fast3_scan(c, cloud, f, best, nullptr) != hjtab::runtime::detail::kFastNone;
   bool done = fast;
   if (!done && c->raw && c->blend_count == 1 &&
       c->options.interpolation == HJT_INTERP_MULTILINEAR) {
-    const hjtab::detail::ValueArray& va = c->table->values[c->blend_situation[0]];
+    const hjtab::runtime::detail::ValueArray& va = c->table->values[c->blend_situation[0]];
     done = va.codec == HJT_CODEC_RAW_F64
                ? dispatch(c, f, ax, cost, static_cast<const double*>(va.data), best)
                : dispatch(c, f, ax, cost, static_cast<const float*>(va.data), best);
   }
-  if (!done) done = hjtab::detail::simplex_scan(c, f, cost, best);  // raw tables, simplex
+  if (!done) done = hjtab::runtime::detail::simplex_scan(c, f, cost, best);  // raw tables, simplex
   if (!done) best = scan_generic(c, f, ax, cost);
 
   // Describe the chosen point (recomputed once, so the loop above keeps nothing but the argmin).
@@ -403,9 +403,9 @@ hjt_status hjt_controller_attainable(const hjt_controller* c, const double* stat
   const CloudView& v = c->cloud;
   const std::uint32_t n = v.h.state_dim;
   if (!finite_state(state, n) || capacity < std::uint64_t{v.h.point_count} * n) return HJT_ERR_ARGUMENT;
-  const std::uint32_t cloud = hjtab::detail::pick_cloud(v, state);
+  const std::uint32_t cloud = hjtab::runtime::detail::pick_cloud(v, state);
   double p[HJT_MAX_DIMS], moved[HJT_MAX_DIMS];
-  const double* base = hjtab::detail::drifted(c, state, v.h.horizon, moved);
+  const double* base = hjtab::runtime::detail::drifted(c, state, v.h.horizon, moved);
   for (std::uint32_t j = 0; j < v.h.point_count; ++j) {
     for (std::uint32_t k = 0; k < n; ++k) p[k] = v.endpoints(cloud, k)[j];
     transform_point(v, base, p, out + std::uint64_t{j} * n);

@@ -9,11 +9,11 @@
 
 namespace {
 
-using hjtab::detail::CloudView;
-using hjtab::detail::drifted;
-using hjtab::detail::finite_state;
-using hjtab::detail::scaled_norm;
-using hjtab::detail::transform_point;
+using hjtab::runtime::detail::CloudView;
+using hjtab::runtime::detail::drifted;
+using hjtab::runtime::detail::finite_state;
+using hjtab::runtime::detail::scaled_norm;
+using hjtab::runtime::detail::transform_point;
 
 // Weighted distance between two states, wrapping the heading of SE(2) clouds.
 double state_distance(const hjt_controller* c, const double* a, const double* b) {
@@ -88,7 +88,7 @@ hjt_status hjt_rasmpc_substep(const hjt_controller* c, const hjt_asmpc_out* plan
   const CloudView& v = c->cloud;
   const std::uint32_t n = v.h.state_dim, nt = v.h.ras_steps, K = v.h.alphabet_size;
   if (nt == 0 || i < 1 || i > nt || !finite_state(state, n)) return HJT_ERR_ARGUMENT;
-  const std::uint32_t cloud = hjtab::detail::pick_cloud(v, state);
+  const std::uint32_t cloud = hjtab::runtime::detail::pick_cloud(v, state);
   const std::uint32_t remaining = nt - i;  // sub-steps left after this one
   double best = INFINITY;
   std::uint32_t best_a = 0;

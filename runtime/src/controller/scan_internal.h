@@ -6,7 +6,7 @@
 
 #include "controller/cloud_internal.h"
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 
 // z_j = a + b e1[j] + c e2[j]: one coordinate of a transformed cloud point.
 struct Form {
@@ -99,12 +99,9 @@ void fast3_destroy(hjt_controller* c);
 enum FastPath { kFastNone = 0, kFastDirect = 1, kFastPatch = 2 };
 int fast3_scan(const hjt_controller* c, std::uint32_t cloud, const Frame& f, Best& best,
                double* scores);
-// Selects the scan kernel: 0 portable, 1 AVX2, 2 AVX-512F (capped at what the CPU has; tests
-// check each); returns the previous level.
-int fast3_simd_level(int level);
 // Whether the controller's clouds have heading groups (the AVX-512F kernel scans by group).
 bool fast3_grouped(const hjt_controller* c);
 // The fast path's per-point scores at `state` (tests compare them with a reference evaluation).
 int asmpc_fast_scores(const hjt_controller* c, const double* state, double* scores);
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail

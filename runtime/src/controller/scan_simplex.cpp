@@ -6,20 +6,21 @@
 #include <cfloat>
 #include <cmath>
 
+#include "codec/codec_table.h"
 #include "table/locate.h"
 #include "controller/simplex.h"
 
 namespace {
 
-using hjtab::detail::Best;
-using hjtab::detail::Form;
-using hjtab::detail::Frame;
-using hjtab::detail::RuntimeAxis;
+using hjtab::runtime::detail::Best;
+using hjtab::runtime::detail::Form;
+using hjtab::runtime::detail::Frame;
+using hjtab::runtime::detail::RuntimeAxis;
 
 // The cell of x on axis a (clamped on a non-periodic axis): lower node i0, upper i1 (wrapped), w.
 inline void cell_of(const RuntimeAxis& a, double x, std::uint32_t& i0, std::uint32_t& i1, double& w) {
   if (a.periodic) {
-    const double t = hjtab::detail::periodic_cells(x, a.lo, a.spacing, a.inv_spacing, a.n);
+    const double t = hjtab::runtime::detail::periodic_cells(x, a.lo, a.spacing, a.inv_spacing, a.n);
     i0 = static_cast<std::uint32_t>(t);
     if (i0 > a.n - 1) i0 = a.n - 1;
     w = t - i0;
@@ -37,14 +38,14 @@ inline void cell_of(const RuntimeAxis& a, double x, std::uint32_t& i0, std::uint
 }
 
 template <int D>
-double raw_value(const hjtab::detail::ValueArray& va, std::uint64_t base, const std::uint64_t* step,
+double raw_value(const hjtab::runtime::detail::ValueArray& va, std::uint64_t base, const std::uint64_t* step,
                  const double* w) {
   return va.codec == HJT_CODEC_RAW_F64
-             ? hjtab::detail::kuhn_simplex<double, D>(static_cast<const double*>(va.data), base, step, w)
-             : hjtab::detail::kuhn_simplex<float, D>(static_cast<const float*>(va.data), base, step, w);
+             ? hjtab::runtime::detail::kuhn_simplex<double, D>(static_cast<const double*>(va.data), base, step, w)
+             : hjtab::runtime::detail::kuhn_simplex<float, D>(static_cast<const float*>(va.data), base, step, w);
 }
 
-double raw_value(const hjtab::detail::ValueArray& va, std::uint32_t d, std::uint64_t base,
+double raw_value(const hjtab::runtime::detail::ValueArray& va, std::uint32_t d, std::uint64_t base,
                  const std::uint64_t* step, const double* w) {
   switch (d) {
     case 1: return raw_value<1>(va, base, step, w);
@@ -64,15 +65,15 @@ double codec_value(const hjt_table* t, std::uint32_t s, const std::uint32_t* i0,
   const std::uint32_t d = t->ndim;
   std::uint32_t rank[HJT_MAX_DIMS], axis[HJT_MAX_DIMS] = {}, g[HJT_MAX_DIMS] = {};
   double sw[HJT_MAX_DIMS] = {};
-  hjtab::detail::kuhn_ranks<HJT_MAX_DIMS>(w, rank);  // entries d.. are -1: ranked last, unused
+  hjtab::runtime::detail::kuhn_ranks<HJT_MAX_DIMS>(w, rank);  // entries d.. are -1: ranked last, unused
   for (std::uint32_t k = 0; k < d; ++k) sw[rank[k]] = w[k], axis[rank[k]] = k, g[k] = i0[k];
-  const bool cached = hjtab::detail::cached_codec(t->values[s].codec);
+  const bool cached = hjtab::runtime::detail::cached_codec(t->values[s].codec);
   hjt_cache* cache = cached ? t->cache : nullptr;
   if (cached) pthread_mutex_lock(&cache->lock);  // as hjt_value: the shared cache is guarded
-  double sum = (1.0 - sw[0]) * hjtab::detail::node_value(t, cache, s, g);
+  double sum = (1.0 - sw[0]) * hjtab::runtime::detail::node_value(t, cache, s, g);
   for (std::uint32_t i = 0; i < d; ++i) {
     g[axis[i]] = i1[axis[i]];
-    sum += (i + 1 < d ? sw[i] - sw[i + 1] : sw[i]) * hjtab::detail::node_value(t, cache, s, g);
+    sum += (i + 1 < d ? sw[i] - sw[i + 1] : sw[i]) * hjtab::runtime::detail::node_value(t, cache, s, g);
   }
   if (cached) pthread_mutex_unlock(&cache->lock);
   return sum;
@@ -104,7 +105,7 @@ IndexAxis index_axis(const Form& f, const RuntimeAxis& ra, std::uint64_t stride)
   r.periodic = ra.periodic;
   r.last_cell = static_cast<std::int32_t>(ra.periodic ? ra.n - 1 : ra.n - 2);
   if (r.periodic)  // once per step: the base wraps to [0, n), finite for any finite state
-    r.a = hjtab::detail::periodic_cells(f.a, ra.lo, ra.spacing, ra.inv_spacing, ra.n);
+    r.a = hjtab::runtime::detail::periodic_cells(f.a, ra.lo, ra.spacing, ra.inv_spacing, ra.n);
   return r;
 }
 
@@ -199,12 +200,12 @@ Best scan(const hjt_controller* c, const Frame& f, const double* cost, const T* 
       if (any_bounded && out2[i] > 0) {  // rescaled where the squares overflow (beyond ~1e154)
         double ei[D];
         for (int k = 0; k < D; ++k) ei[k] = e[k][i];
-        v += slope * (out2[i] <= DBL_MAX ? std::sqrt(out2[i]) : hjtab::detail::scaled_norm(ei, D));
+        v += slope * (out2[i] <= DBL_MAX ? std::sqrt(out2[i]) : hjtab::runtime::detail::scaled_norm(ei, D));
       }
       const std::uint32_t j = j0 + i;
       double score = cw * cost[j] + vw * v;
       if (obstacles)
-        score += hjtab::detail::penalties(c, f.ox.a + f.ox.b * f.ox.e1[j] + f.ox.c * f.ox.e2[j],
+        score += hjtab::runtime::detail::penalties(c, f.ox.a + f.ox.b * f.ox.e1[j] + f.ox.c * f.ox.e2[j],
                                           f.oy.a + f.oy.b * f.oy.e1[j] + f.oy.c * f.oy.e2[j]);
       if (score < best.value) best.value = score, best.index = j;
     }
@@ -227,7 +228,7 @@ bool dispatch(const hjt_controller* c, const Frame& f, const double* cost, const
 
 }  // namespace
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 
 double simplex_value(const hjt_controller* c, std::uint32_t s, const double* q) {
   const hjt_table* t = c->table;
@@ -255,4 +256,4 @@ bool simplex_scan(const hjt_controller* c, const Frame& f, const double* cost, B
              : dispatch(c, f, cost, static_cast<const float*>(va.data), best);
 }
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail

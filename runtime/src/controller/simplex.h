@@ -8,7 +8,7 @@
 
 #include "controller/scan_internal.h"
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 
 // rank[k]: the place of axis k in decreasing order of w (equal fractions: the lower axis first).
 // Branch-free: the comparisons do not depend on earlier ones.
@@ -50,4 +50,4 @@ double simplex_value(const hjt_controller* c, std::uint32_t s, const double* q);
 // not apply (then nothing is written and the caller scans generically).
 bool simplex_scan(const hjt_controller* c, const Frame& f, const double* cost, Best& best);
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail

@@ -4,9 +4,10 @@
 
 #include <cstdlib>
 
+#include "codec/codec_table.h"
 #include "table/table_internal.h"
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 
 namespace {
 
@@ -87,15 +88,15 @@ void cache_destroy(hjt_cache* c) {
   std::free(c);
 }
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail
 
 extern "C" {
 
 hjt_cache* hjt_cache_create(const hjt_table* table, uint32_t slots) {
-  return hjtab::detail::cache_create(table, slots);
+  return hjtab::runtime::detail::cache_create(table, slots);
 }
 
-void hjt_cache_destroy(hjt_cache* cache) { hjtab::detail::cache_destroy(cache); }
+void hjt_cache_destroy(hjt_cache* cache) { hjtab::runtime::detail::cache_destroy(cache); }
 
 void hjt_cache_stats(const hjt_cache* cache, uint64_t* hits, uint64_t* decodes) {
   if (hits) *hits = 0;

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdint>
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 
 // Cells from lo of x on a periodic axis of n nodes, wrapped to [0, n).
 inline double periodic_cells(double x, double lo, double spacing, double inv_spacing, double n) {
@@ -41,4 +41,4 @@ inline double scaled_norm(const double* h, std::uint32_t n) {
   return m * std::sqrt(s);
 }
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail

@@ -11,12 +11,13 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "codec/codec_table.h"
 #include "table/table_internal.h"
 #include "table/xxh64.h"
 
 namespace {
 
-using hjtab::detail::xxh64;
+using hjtab::runtime::detail::xxh64;
 
 constexpr std::uint64_t kMaxNodes = 1ULL << 40;  // far beyond any table that fits in memory
 constexpr std::uint32_t kMaxSituations = HJT_MAX_SITUATIONS;
@@ -77,10 +78,10 @@ void free_table(hjt_table* t) {
   std::free(t->param_names);
   std::free(t->params);
   if (t->values)
-    for (std::uint32_t k = 0; k < t->situation_count; ++k) hjtab::detail::free_compressed(t->values[k]);
+    for (std::uint32_t k = 0; k < t->situation_count; ++k) hjtab::runtime::detail::free_compressed(t->values[k]);
   std::free(t->values);
   std::free(t->sections);
-  hjtab::detail::cache_destroy(t->cache);
+  hjtab::runtime::detail::cache_destroy(t->cache);
   if (t->mapping) munmap(t->mapping, t->mapping_size);
   std::free(t);
 }
@@ -172,12 +173,12 @@ bool parse_situations(hjt_table* t, const unsigned char* p, std::uint64_t len, B
   if (len != expect)
     return r.fail(HJT_ERR_LAYOUT, "SITUATIONS section is %llu bytes, expected %llu",
                   static_cast<unsigned long long>(len), static_cast<unsigned long long>(expect)), false;
-  const std::uint64_t bytes = std::uint64_t{sh.count} * sizeof(hjtab::detail::ValueArray) +
+  const std::uint64_t bytes = std::uint64_t{sh.count} * sizeof(hjtab::runtime::detail::ValueArray) +
                               std::uint64_t{sh.param_count} * (HJT_NAME_SIZE + 1) + std::uint64_t{sh.count} * sh.param_count * sizeof(double);
   if (!budget.take(bytes, "the situations", r)) return false;
   t->situation_count = sh.count;
   t->param_count = sh.param_count;
-  t->values = static_cast<hjtab::detail::ValueArray*>(std::calloc(sh.count, sizeof(hjtab::detail::ValueArray)));
+  t->values = static_cast<hjtab::runtime::detail::ValueArray*>(std::calloc(sh.count, sizeof(hjtab::runtime::detail::ValueArray)));
   if (sh.param_count > 0) {
     t->param_names = static_cast<char(*)[HJT_NAME_SIZE + 1]>(std::calloc(sh.param_count, HJT_NAME_SIZE + 1));
     t->params = static_cast<double*>(std::calloc(std::size_t{sh.count} * sh.param_count, sizeof(double)));
@@ -310,18 +311,19 @@ hjt_table* open_validated(const unsigned char* data, std::size_t size, void* map
       return bail(r.fail(HJT_ERR_LAYOUT, "section %u (VALUES) names situation %u of %u", i, s.situation, t->situation_count));
     if (t->values[s.situation].data) return bail(r.fail(HJT_ERR_LAYOUT, "section %u: a second VALUES section for situation %u", i, s.situation));
     const std::uint64_t elem = s.codec == HJT_CODEC_RAW_F64 ? 8 : s.codec == HJT_CODEC_RAW_F32 ? 4 : 0;
-    hjtab::detail::ValueArray va{};
+    hjtab::runtime::detail::ValueArray va{};
     va.data = data + s.offset;
     va.codec = s.codec;
+    va.ops = hjtab::runtime::detail::codec_ops(s.codec);
     va.length = s.length;
     if (elem == 0) {
-      if (s.codec < HJT_CODEC_TILED || s.codec > HJT_CODEC_ZSTD)
+      if (!va.ops || !va.ops->compressed)
         return bail(r.fail(HJT_ERR_CODEC, "section %u (VALUES, situation %u) has codec %u", i, s.situation, s.codec));
       if (s.decoded_length != t->node_count * 8)
         return bail(r.fail(HJT_ERR_LAYOUT, "section %u (VALUES, situation %u) decodes to %llu bytes, the grid needs %llu",
                            i, s.situation, static_cast<unsigned long long>(s.decoded_length), static_cast<unsigned long long>(t->node_count * 8)));
       std::uint64_t bytes = 0;
-      if (const char* why = hjtab::detail::check_compressed(t, va, &bytes))
+      if (const char* why = hjtab::runtime::detail::check_compressed(t, va, &bytes))
         return bail(r.fail(HJT_ERR_LAYOUT, "section %u (VALUES, situation %u, codec %u): %s", i, s.situation, s.codec, why));
       load_bytes += bytes;  // each < 2^36: no overflow over 2^16 sections
     } else if (s.length != t->node_count * elem || s.decoded_length != s.length) {
@@ -342,21 +344,21 @@ hjt_table* open_validated(const unsigned char* data, std::size_t size, void* map
   std::uint64_t tiles = 0, slot_values = 1;
   for (std::uint32_t k = 0; k < t->situation_count; ++k) {
     const auto& va = t->values[k];
-    if (!hjtab::detail::cached_codec(va.codec)) continue;
+    if (!hjtab::runtime::detail::cached_codec(va.codec)) continue;
     tiled = true;
     tiles += va.block_count;
     if (va.block_values > slot_values) slot_values = va.block_values;
   }
   if (tiled) {  // the shared cache: its slots, their keys and stamps, the tile map (cache.cpp)
-    const std::uint64_t slots = hjtab::detail::shared_cache_slots(t);
+    const std::uint64_t slots = hjtab::runtime::detail::shared_cache_slots(t);
     const std::uint64_t cache_bytes = slots * (slot_values * sizeof(double) + 2 * sizeof(std::uint64_t)) +
                                       (t->situation_count + 1) * sizeof(std::uint64_t) + tiles * sizeof(std::uint32_t);
     if (!budget.take(cache_bytes, "the decoded-tile cache", r)) return bail(nullptr);
   }
   for (std::uint32_t k = 0; k < t->situation_count; ++k)
-    if (!hjtab::detail::load_compressed(t, t->values[k]))
+    if (!hjtab::runtime::detail::load_compressed(t, t->values[k]))
       return bail(r.fail(HJT_ERR_NO_MEMORY, "cannot allocate the open-time state of situation %u (codec %u)", k, t->values[k].codec));
-  if (tiled && !(t->cache = hjtab::detail::cache_create(t, hjtab::detail::shared_cache_slots(t))))
+  if (tiled && !(t->cache = hjtab::runtime::detail::cache_create(t, hjtab::runtime::detail::shared_cache_slots(t))))
     return bail(r.fail(HJT_ERR_NO_MEMORY, "cannot allocate the decoded-tile cache"));
   if (r.status) *r.status = HJT_OK;
   if (r.detail && r.detail_size) r.detail[0] = '\0';

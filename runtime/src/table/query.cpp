@@ -5,25 +5,26 @@
 #include <cstring>
 
 #include "table/locate.h"
+#include "codec/codec_table.h"
 #include "table/table_internal.h"
 
 namespace {
 
-using hjtab::detail::RuntimeAxis;
+using hjtab::runtime::detail::RuntimeAxis;
 
 // Cell of x on one axis: lower node index i0, upper i1 (wrapped), weight w of the upper node.
 // Returns half the distance by which x lies outside a non-periodic axis (0 inside).
 inline double locate_axis(const RuntimeAxis& a, double x, std::uint32_t& i0, std::uint32_t& i1,
                           double& w) {
   if (a.periodic) {
-    const double t = hjtab::detail::periodic_cells(x, a.lo, a.spacing, a.inv_spacing, a.n);
+    const double t = hjtab::runtime::detail::periodic_cells(x, a.lo, a.spacing, a.inv_spacing, a.n);
     i0 = static_cast<std::uint32_t>(t);
     if (i0 > a.n - 1) i0 = a.n - 1;
     w = t - i0;
     i1 = i0 + 1 == a.n ? 0 : i0 + 1;
     return 0.0;
   }
-  const double half = hjtab::detail::outside_half(x, a.lo, a.hi);
+  const double half = hjtab::runtime::detail::outside_half(x, a.lo, a.hi);
   if (x < a.lo) x = a.lo;
   if (x > a.hi) x = a.hi;
   const double t = (x - a.lo) * a.inv_spacing;
@@ -105,14 +106,14 @@ namespace {
 // Kept out of line so the raw path of value_impl stays as small as before compression existed.
 __attribute__((noinline)) double compressed_blend(const hjt_table* t, hjt_cache* cache, std::uint32_t situation, const std::uint32_t* i0,
                         const std::uint32_t* i1, const double* w) {
-  const hjtab::detail::ValueArray& va = t->values[situation];
-  if (va.codec == HJT_CODEC_TT) return hjtab::detail::tt_interpolate(t, va, i0, i1, w);
+  const hjtab::runtime::detail::ValueArray& va = t->values[situation];
+  if (va.ops->cell) return va.ops->cell(t, va, i0, i1, w);  // TT: no decompression
   const std::uint32_t corners = 1u << t->ndim;
-  if (hjtab::detail::cached_codec(va.codec)) {  // one cache lookup per tile the cell touches
+  if (va.ops->cached) {  // one cache lookup per tile the cell touches
     double v;
     // Its lerps a + w (c - a) overflow where c - a does (values near DBL_MAX of both signs:
     // 0 * inf at a node): then the weighted corners below, as the raw path sums them.
-    if (hjtab::detail::tiled_cell(t, cache, situation, i0, i1, w, &v) && std::isfinite(v)) return v;
+    if (hjtab::runtime::detail::tiled_cell(t, cache, situation, i0, i1, w, &v) && std::isfinite(v)) return v;
   }
   double sum = 0.0;
   std::uint32_t g[HJT_MAX_DIMS];
@@ -123,7 +124,7 @@ __attribute__((noinline)) double compressed_blend(const hjt_table* t, hjt_cache*
       g[k] = upper ? i1[k] : i0[k];
       weight *= upper ? w[k] : 1.0 - w[k];
     }
-    sum += weight * hjtab::detail::node_value(t, cache, situation, g);
+    sum += weight * hjtab::runtime::detail::node_value(t, cache, situation, g);
   }
   return sum;
 }
@@ -142,13 +143,15 @@ hjt_status value_impl(const hjt_table* t, hjt_cache* cache, uint32_t situation, 
     lo[k] = l0[k] * t->strides[k];
     hi[k] = l1[k] * t->strides[k];
   }
-  const hjtab::detail::ValueArray& va = t->values[situation];
+  const hjtab::runtime::detail::ValueArray& va = t->values[situation];
   double v;
   if (va.codec == HJT_CODEC_RAW_F64) {
     v = blend(static_cast<const double*>(va.data), lo, hi, w, t->ndim);
   } else if (va.codec == HJT_CODEC_RAW_F32) {
     v = blend(static_cast<const float*>(va.data), lo, hi, w, t->ndim);
-  } else if (hjtab::detail::cached_codec(va.codec)) {  // TILED, ZFP with HJTAB_RUNTIME_ZFP
+  } else if (!va.ops) {  // never on an opened table (every situation has a VALUES codec)
+    return HJT_ERR_CODEC;
+  } else if (va.ops->cached) {  // TILED, ZFP with HJTAB_RUNTIME_ZFP
     if (cache) {
       if (cache->table != t) return HJT_ERR_ARGUMENT;
       v = compressed_blend(t, cache, situation, l0, l1, w);
@@ -159,7 +162,7 @@ hjt_status value_impl(const hjt_table* t, hjt_cache* cache, uint32_t situation, 
       v = compressed_blend(t, t->cache, situation, l0, l1, w);
       pthread_mutex_unlock(&t->cache->lock);
     }
-  } else if (va.codec == HJT_CODEC_BLOCKQ || va.codec == HJT_CODEC_TT) {
+  } else if (va.ops->decodes) {  // BLOCKQ, TT
     v = compressed_blend(t, nullptr, situation, l0, l1, w);
   } else {
     return HJT_ERR_CODEC;
@@ -168,7 +171,7 @@ hjt_status value_impl(const hjt_table* t, hjt_cache* cache, uint32_t situation, 
   // (e.g. a TILED step near DBL_MAX) lands here: refused rather than served.
   if (!std::isfinite(v)) return HJT_ERR_LAYOUT;
   if (outside) {
-    const double r = v + t->outside_slope * (2.0 * hjtab::detail::scaled_norm(half, t->ndim));
+    const double r = v + t->outside_slope * (2.0 * hjtab::runtime::detail::scaled_norm(half, t->ndim));
     if (!std::isfinite(r) && std::isfinite(v)) return HJT_ERR_ARGUMENT;  // too far: overflows
     *value = r;
     return HJT_OUTSIDE;
@@ -194,7 +197,7 @@ uint64_t hjt_node_count(const hjt_table* t) { return t ? t->node_count : 0; }
 
 hjt_status hjt_decode_values(const hjt_table* t, uint32_t situation, double* out, uint64_t count) {
   if (!t || !out || situation >= t->situation_count || count != t->node_count) return HJT_ERR_ARGUMENT;
-  const hjt_status st = hjtab::detail::decode_all(t, t->values[situation], out);
+  const hjt_status st = hjtab::runtime::detail::decode_all(t, t->values[situation], out);
   if (st != HJT_OK) return st;
   for (std::uint64_t i = 0; i < count; ++i)  // as hjt_value: a non-finite decode is refused
     if (!std::isfinite(out[i])) return HJT_ERR_LAYOUT;
@@ -213,14 +216,15 @@ hjt_status hjt_decode_payload(uint32_t codec, const void* payload, uint64_t leng
     t.strides[k] = t.node_count;
     t.node_count *= shape[k];
   }
-  hjtab::detail::ValueArray va{};
+  hjtab::runtime::detail::ValueArray va{};
   va.data = payload;
   va.codec = codec;
+  va.ops = hjtab::runtime::detail::codec_ops(codec);
   va.length = length;
-  if (codec != HJT_CODEC_RAW_F64 && codec != HJT_CODEC_RAW_F32 && hjtab::detail::parse_compressed(&t, va))
+  if (codec != HJT_CODEC_RAW_F64 && codec != HJT_CODEC_RAW_F32 && hjtab::runtime::detail::parse_compressed(&t, va))
     return HJT_ERR_LAYOUT;
-  const hjt_status st = hjtab::detail::decode_all(&t, va, out);
-  hjtab::detail::free_compressed(va);
+  const hjt_status st = hjtab::runtime::detail::decode_all(&t, va, out);
+  hjtab::runtime::detail::free_compressed(va);
   return st;
 }
 

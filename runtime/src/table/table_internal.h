@@ -8,9 +8,14 @@
 #include "hjtab/hjt_layout.h"
 #include "hjtab/hjtab.h"
 
-namespace hjtab::detail {
+namespace hjtab::coding {
+struct ResidualModel;  // hjtab/coding/range_decoder.h
+}  // namespace hjtab::coding
 
-struct ResidualModel;  // range_decoder.h
+namespace hjtab::runtime::detail {
+
+using namespace hjtab::coding;  // the code shared with the encoder (hjtab::coding)
+struct CodecOps;       // codec/codec_table.h
 
 struct RuntimeAxis {
   double lo, hi, spacing, inv_spacing;
@@ -24,6 +29,7 @@ struct RuntimeAxis {
 struct ValueArray {
   const void* data;
   std::uint32_t codec;  // HJT_CODEC_*
+  const CodecOps* ops;  // codec's row (codec_ops(codec)), set at open
   std::uint64_t length;
   std::uint32_t block[HJT_MAX_DIMS];       // TILED/BLOCKQ/ZFP block edge per axis
   std::uint32_t block_grid[HJT_MAX_DIMS];  // blocks per axis
@@ -53,12 +59,7 @@ inline constexpr bool kRuntimeZfp = true;
 #else
 inline constexpr bool kRuntimeZfp = false;
 #endif
-// Codecs whose blocks are decoded into a cache: TILED, and ZFP when the runtime decodes it.
-inline bool cached_codec(std::uint32_t codec) {
-  return codec == HJT_CODEC_TILED || (kRuntimeZfp && codec == HJT_CODEC_ZFP);
-}
-
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail
 
 // A decoded-tile cache: `slots` tiles of `slot_values` doubles, least-recently-used replacement.
 struct hjt_cache {
@@ -75,7 +76,7 @@ struct hjt_cache {
   // slot_of[number]: 0 = not cached, else its slot + 1 (a hit costs one load, whatever slots).
   std::uint64_t* tile_base;
   std::uint32_t* slot_of;
-  hjtab::detail::ZfpContext* zfp;  // libzfp state for ZFP blocks (HJTAB_RUNTIME_ZFP), else null
+  hjtab::runtime::detail::ZfpContext* zfp;  // libzfp state for ZFP blocks (HJTAB_RUNTIME_ZFP), else null
   pthread_mutex_t lock;  // hjt_value's guard of the shared cache: priority inheritance (cache.cpp)
 };
 
@@ -86,14 +87,14 @@ struct hjt_table {
   std::size_t mapping_size;
   std::uint32_t ndim;
   double outside_slope;
-  hjtab::detail::RuntimeAxis axes[HJT_MAX_DIMS];
+  hjtab::runtime::detail::RuntimeAxis axes[HJT_MAX_DIMS];
   std::uint64_t strides[HJT_MAX_DIMS];
   std::uint64_t node_count;
   std::uint32_t situation_count;
   std::uint32_t param_count;
   char (*param_names)[HJT_NAME_SIZE + 1];  // param_count entries
   double* params;                          // situation_count * param_count
-  hjtab::detail::ValueArray* values;       // situation_count entries
+  hjtab::runtime::detail::ValueArray* values;       // situation_count entries
   hjt_section_entry* sections;             // copied, so reads are aligned
   std::uint32_t section_count;
   const char* metadata;
@@ -101,7 +102,7 @@ struct hjt_table {
   hjt_cache* cache;  // shared cache for hjt_value on TILED situations (null if none)
 };
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 
 // Checks a compressed VALUES payload against the grid and fills the parsed fields of `va`, with
 // no allocation and no decoding; returns nullptr when it is consistent, else a static message for
@@ -129,9 +130,6 @@ const double* tile_data(const hjt_table* t, hjt_cache* cache, std::uint32_t situ
 // Multilinear interpolation of a TT situation at cell i0/i1 with weights w (no decompression).
 double tt_interpolate(const hjt_table* t, const ValueArray& va, const std::uint32_t* i0,
                       const std::uint32_t* i1, const double* w);
-// Tiles decoded into any cache of this process so far (the controller's private caches
-// included): benchmarks count the decodes of a closed loop with it.
-std::uint64_t tile_decode_count();
 hjt_cache* cache_create(const hjt_table* t, std::uint32_t slots);
 // The shared cache hjt_open allocates: HJT_DEFAULT_CACHE_SLOTS tiles, or as many more as fill
 // kSharedCacheBytes (small layered bricks: 64 of 8x8x32 rather than 8).
@@ -148,4 +146,4 @@ bool decode_zfp_block(const hjt_table* t, const ValueArray& va, std::uint64_t b,
                       double* out, const std::int64_t* ostr);
 void cache_destroy(hjt_cache* c);
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail

@@ -3,7 +3,7 @@
 
 #include <cstring>
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 namespace {
 constexpr std::uint64_t kP1 = 0x9E3779B185EBCA87ULL;
 constexpr std::uint64_t kP2 = 0xC2B2AE3D27D4EB4FULL;
@@ -77,4 +77,4 @@ std::uint64_t xxh64(const void* data, std::size_t length, std::uint64_t seed) {
   h ^= h >> 32;
   return h;
 }
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail

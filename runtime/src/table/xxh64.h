@@ -3,6 +3,6 @@
 #include <cstddef>
 #include <cstdint>
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 std::uint64_t xxh64(const void* data, std::size_t length, std::uint64_t seed);
 }

@@ -14,6 +14,7 @@ enum class Codec { kAuto, kTiled, kBlockq, kZfp, kTt, kLossless };
 
 Codec parse_codec(const std::string& name);  // throws hjtab::Error on an unknown name
 const char* codec_name(Codec codec);
+std::vector<std::string> codec_names();  // "auto" and every codec, as parse_codec reads them
 Codec codec_of_id(std::uint32_t codec_id);  // HJT_CODEC_* -> Codec
 // True when the onboard runtime decodes the codec (so hjt_value answers on it).
 bool runtime_decodable(Codec codec);

@@ -3,10 +3,11 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "codec/codec_table.h"
 #include "controller/scan3/scan3_groups.h"
 #include "controller/scan3/scan3_kernel.h"
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 
 namespace {
 
@@ -274,9 +275,7 @@ hjt_status fast3_create(hjt_controller* c) {
   for (std::uint32_t s = 0; s < t->situation_count; ++s) {
     const std::uint32_t codec = t->values[s].codec;
     tiled = tiled || codec == HJT_CODEC_TILED;
-    decodable = decodable &&
-                (codec == HJT_CODEC_RAW_F64 || codec == HJT_CODEC_RAW_F32 ||
-                 codec == HJT_CODEC_TILED || codec == HJT_CODEC_BLOCKQ || codec == HJT_CODEC_TT);
+    decodable = decodable && t->values[s].ops->patch;  // the codec table's patch flag
   }
   if (capacity > kMaxPatch || !decodable) return HJT_OK;
   // TILED: one patch slot with its own tile cache (concurrent steps beyond it take the general
@@ -346,7 +345,6 @@ void fast3_destroy(hjt_controller* c) {
   c->fast3 = nullptr;
 }
 
-int fast3_simd_level(int level) { return scan3_simd_level(level); }
 
 bool fast3_grouped(const hjt_controller* c) {
   return c->fast3 && c->fast3->groups && c->fast3->groups[0].count > 0;
@@ -481,4 +479,4 @@ int fast3_scan(const hjt_controller* c, std::uint32_t cloud, const Frame& f, Bes
   return kFastPatch;
 }
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail

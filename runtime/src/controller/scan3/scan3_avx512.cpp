@@ -8,7 +8,7 @@
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #include "controller/scan3/scan3_avx512_common.h"
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 
 namespace {
 
@@ -183,11 +183,11 @@ Best scan3_avx512(const hjt_controller* c, const KArgs& k, const float* v, const
   return dispatch(c, k, v, f, out, scores);
 }
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail
 
 #else
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 bool scan3_avx512_available() { return false; }
 Best scan3_avx512(const hjt_controller*, const KArgs&, const double*, const Frame&, bool, double*) {
   return {};
@@ -203,6 +203,6 @@ Best scan3_grouped_avx512(const hjt_controller*, const KArgs&, const float*, con
                           double*) {
   return {};
 }
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail
 
 #endif

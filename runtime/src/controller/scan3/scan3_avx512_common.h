@@ -10,12 +10,12 @@
 
 #define HJT_AVX512 __attribute__((target("avx512f")))
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 
 HJT_AVX512 inline __m512d lerp512(__m512d p, __m512d q, __m512d t) {
   return _mm512_add_pd(p, _mm512_mul_pd(t, _mm512_sub_pd(q, p)));
 }
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail
 
 #endif

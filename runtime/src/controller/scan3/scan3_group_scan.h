@@ -6,7 +6,7 @@
 #include "controller/scan3/scan3_groups.h"
 #include "controller/scan3/scan3_kernel.h"
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 
 // The kernel's cell function on one axis: truncation, capped at the last cell.
 inline double group_cell(const KAxis& x, double t) {
@@ -59,4 +59,4 @@ inline double group_direct_value(const KArgs& k, const T* v, std::uint32_t j, st
   return mix(mix(node(0), node(k.s0), w[0]), mix(node(k.s1), node(k.s0 + k.s1), w[0]), w[1]);
 }
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail

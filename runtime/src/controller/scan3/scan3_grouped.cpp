@@ -3,7 +3,7 @@
 // point reads its four bilinear corners from there instead of eight table nodes.
 #include "controller/scan3/scan3_group_scan.h"
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 
 namespace {
 
@@ -70,4 +70,4 @@ Best scan3_grouped(const hjt_controller* c, const KArgs& k, const float* v, cons
   return pick(c, k, v, f, scores);
 }
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail

@@ -7,7 +7,7 @@
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))  // else: scan3_avx512.cpp
 #include "controller/scan3/scan3_avx512_common.h"
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 
 namespace {
 
@@ -220,6 +220,6 @@ Best scan3_grouped_avx512(const hjt_controller* c, const KArgs& k, const float* 
   return pick(c, k, v, f, scores);
 }
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail
 
 #endif

@@ -3,7 +3,7 @@
 
 #include <cstdlib>
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 
 namespace {
 
@@ -154,4 +154,4 @@ void heading_groups_free(HeadingGroups& g) {
   g = HeadingGroups{};
 }
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail

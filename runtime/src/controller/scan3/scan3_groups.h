@@ -5,7 +5,7 @@
 
 #include "controller/cloud_internal.h"
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 
 struct HeadingGroups {
   std::uint32_t count = 0;           // groups; 0: the cloud has too few shared headings
@@ -36,4 +36,4 @@ void heading_groups_free(HeadingGroups& g);
 std::uint32_t planar_hull(const double* x, const double* y, std::uint32_t n, double* hx,
                           double* hy);
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail

@@ -5,7 +5,7 @@
 
 #include "controller/scan_internal.h"
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 
 struct KAxis {
   double a, b, c;  // t = a + b e1 + c e2 in node-index units of the array read
@@ -40,9 +40,10 @@ Best scan3_run(const hjt_controller* c, const KArgs& k, const double* v, const F
                double* scores);
 Best scan3_run(const hjt_controller* c, const KArgs& k, const float* v, const Frame& f, bool out,
                double* scores);
-// Selects the kernel: 0 portable, 1 AVX2, 2 AVX-512F, capped at what the CPU has; returns the
-// previous level.
-int scan3_simd_level(int level);
+// The kernel the scan runs: 0 portable, 1 AVX2, 2 AVX-512F; set from the CPU at start
+// (scan3_max_level). Only the test-support target (hjtab::runtime_testing) steps it down.
+extern int g_scan3_level;
+int scan3_max_level();
 
 // The point kernels' per-point inputs: e1, e2 of each axis (in[0..5]) and the running cost (in[6]).
 inline void kernel_inputs(const KArgs& k, const double* in[7]) {
@@ -123,4 +124,4 @@ Best scan3_avx512(const hjt_controller* c, const KArgs& k, const double* v, cons
 Best scan3_avx512(const hjt_controller* c, const KArgs& k, const float* v, const Frame& f, bool out,
                   double* scores);
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail

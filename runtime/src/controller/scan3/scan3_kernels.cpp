@@ -11,7 +11,7 @@
 // The vector helpers are inline; the ABI note about 32-byte vector returns does not apply.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
-namespace hjtab::detail {
+namespace hjtab::runtime::detail {
 
 namespace {
 
@@ -245,17 +245,6 @@ Best shaped(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f,
 }
 #endif
 
-// The kernel this CPU runs: 0 portable, 1 AVX2, 2 AVX-512F (tests step it down).
-int max_level() {
-#ifdef HJT_SCAN_AVX2
-  __builtin_cpu_init();  // this may run as a constructor: the CPU model may not be read yet
-  if (scan3_avx512_available()) return 2;
-  return __builtin_cpu_supports("avx2") != 0 ? 1 : 0;
-#else
-  return 0;
-#endif
-}
-int g_level = max_level();
 
 // V at point j read from the same array with the same sums (clamped, so valid anywhere).
 template <typename T>
@@ -301,10 +290,10 @@ template <typename T>
 Best run_kernel(const hjt_controller* c, const KArgs& k, const T* v, const Frame& f, bool out,
                 double* scores) {
 #ifdef HJT_SCAN_AVX2
-  if (g_level >= 2)
+  if (g_scan3_level >= 2)
     return k.grp && !out ? scan3_grouped_avx512(c, k, v, f, scores)
                          : scan3_avx512(c, k, v, f, out, scores);
-  if (g_level == 1) {
+  if (g_scan3_level == 1) {
     switch (kernel_shape(k)) {
       case kShapeSingle:
         return shaped<T, kShapeSingle>(c, k, v, f, out, scores);
@@ -337,10 +326,16 @@ Best scan3_run(const hjt_controller* c, const KArgs& k, const float* v, const Fr
   return run(c, k, v, f, out, scores);
 }
 
-int scan3_simd_level(int level) {
-  const int was = g_level, top = max_level();
-  g_level = level < 0 ? 0 : (level > top ? top : level);
-  return was;
+// The kernel this CPU runs: 0 portable, 1 AVX2, 2 AVX-512F (tests step it down).
+int scan3_max_level() {
+#ifdef HJT_SCAN_AVX2
+  __builtin_cpu_init();  // this may run as a constructor: the CPU model may not be read yet
+  if (scan3_avx512_available()) return 2;
+  return __builtin_cpu_supports("avx2") != 0 ? 1 : 0;
+#else
+  return 0;
+#endif
 }
+int g_scan3_level = scan3_max_level();
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::runtime::detail

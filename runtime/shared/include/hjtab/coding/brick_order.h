@@ -5,7 +5,7 @@
 
 #include "hjtab/coding/interp_order.h"
 
-namespace hjtab::detail {
+namespace hjtab::coding {
 
 // Along a periodic axis of even n the coarse layer (indices 2i) is periodic too and predictions
 // wrap around the axis; along any other axis they stop at its ends.
@@ -217,4 +217,4 @@ void brick_order(const BrickGeometry& g, int predictor, double* v, const std::in
   }
 }
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::coding

@@ -6,7 +6,7 @@
 
 #include "hjtab/hjt_layout.h"
 
-namespace hjtab::detail {
+namespace hjtab::coding {
 
 // Level-wise steps (as SZ3/QoZ): coarse nodes, few and predicting all others, get a finer step,
 // step / min(alpha^level, beta). The tile byte's bits 1-2 pick (alpha, beta); bit 0 is cubic.
@@ -239,4 +239,4 @@ void interp_order(std::uint32_t ndim, const std::uint32_t* e, const std::int64_t
   }
 }
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::coding

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <cstring>
 
-namespace hjtab::detail {
+namespace hjtab::coding {
 
 inline constexpr int kProbBits = 15;
 inline constexpr std::uint32_t kProbInit = 1u << (kProbBits - 1);
@@ -244,4 +244,4 @@ inline double decode_node(RangeDecoder& rd, ResidualModel& model, ResidualContex
   return pred + step * static_cast<double>(q);
 }
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::coding
