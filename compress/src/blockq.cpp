@@ -84,8 +84,9 @@ std::vector<unsigned char> blockq_row_encode(const Grid& grid, std::span<const d
 
 }  // namespace
 
-const CodecRow kBlockqRow = {Codec::kBlockq, "blockq", HJT_CODEC_BLOCKQ, true,   false,
-                             false,          blockq_row_encode, nullptr};
+const CodecRow kBlockqRow = {.codec = Codec::kBlockq, .name = "blockq", .id = HJT_CODEC_BLOCKQ,
+                             .runtime_decodable = true, .lossless = false, .accuracy_target = false,
+                             .encode = blockq_row_encode, .decode = nullptr};
 
 }  // namespace detail
 

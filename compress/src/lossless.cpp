@@ -34,8 +34,10 @@ std::vector<unsigned char> lossless_row_encode(const Grid&, std::span<const doub
 
 }  // namespace
 
-const CodecRow kLosslessRow = {Codec::kLossless, "lossless", HJT_CODEC_ZSTD, false, true, false,
-                               lossless_row_encode, decode_lossless};
+const CodecRow kLosslessRow = {.codec = Codec::kLossless, .name = "lossless", .id = HJT_CODEC_ZSTD,
+                               .runtime_decodable = false, .lossless = true,
+                               .accuracy_target = false, .encode = lossless_row_encode,
+                               .decode = decode_lossless};
 
 }  // namespace detail
 

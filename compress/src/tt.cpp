@@ -108,7 +108,9 @@ std::vector<unsigned char> tt_row_encode(const Grid& grid, std::span<const doubl
 
 }  // namespace
 
-const CodecRow kTtRow = {Codec::kTt, "tt", HJT_CODEC_TT, true, false, false, tt_row_encode, nullptr};
+const CodecRow kTtRow = {.codec = Codec::kTt, .name = "tt", .id = HJT_CODEC_TT,
+                         .runtime_decodable = true, .lossless = false, .accuracy_target = false,
+                         .encode = tt_row_encode, .decode = nullptr};
 
 }  // namespace detail
 

@@ -122,8 +122,9 @@ std::vector<unsigned char> zfp_row_encode(const Grid& grid, std::span<const doub
 
 // Archival (the runtime decodes it only when built with HJTAB_RUNTIME_ZFP); zfp's accuracy is a
 // target: encode() tightens it until the measured error meets the tolerance.
-const CodecRow kZfpRow = {Codec::kZfp, "zfp", HJT_CODEC_ZFP, false, false, true, zfp_row_encode,
-                          decode_zfp};
+const CodecRow kZfpRow = {.codec = Codec::kZfp, .name = "zfp", .id = HJT_CODEC_ZFP,
+                          .runtime_decodable = false, .lossless = false, .accuracy_target = true,
+                          .encode = zfp_row_encode, .decode = decode_zfp};
 
 }  // namespace detail
 

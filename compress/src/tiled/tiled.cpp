@@ -229,8 +229,9 @@ std::vector<unsigned char> tiled_row_encode(const Grid& grid, std::span<const do
 
 }  // namespace
 
-const CodecRow kTiledRow = {Codec::kTiled, "tiled", HJT_CODEC_TILED, true,   false,
-                            false,         tiled_row_encode, nullptr};
+const CodecRow kTiledRow = {.codec = Codec::kTiled, .name = "tiled", .id = HJT_CODEC_TILED,
+                            .runtime_decodable = true, .lossless = false, .accuracy_target = false,
+                            .encode = tiled_row_encode, .decode = nullptr};
 
 }  // namespace detail
 

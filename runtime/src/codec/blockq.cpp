@@ -95,7 +95,9 @@ hjt_status blockq_all(const hjt_table* t, const ValueArray& va, double* out) {
 
 }  // namespace
 
-const CodecOps kCodecBlockq = {HJT_CODEC_BLOCKQ, "blockq", true,     true,       false, true,
-                               check_blockq,     nullptr,  blockq_all, blockq_node, nullptr, nullptr};
+const CodecOps kCodecBlockq = {.id = HJT_CODEC_BLOCKQ, .name = "blockq", .compressed = true,
+                               .decodes = true, .cached = false, .patch = true,
+                               .check = check_blockq, .load = nullptr, .decode_all = blockq_all,
+                               .node = blockq_node, .cell = nullptr, .decode_block = nullptr};
 
 }  // namespace hjtab::runtime::detail

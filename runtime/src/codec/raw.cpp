@@ -29,13 +29,22 @@ double raw_node(const hjt_table* t, hjt_cache*, std::uint32_t situation, const s
 
 }  // namespace
 
-const CodecOps kCodecNone = {HJT_CODEC_NONE, "none", false, false, false, false,
-                             nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
-const CodecOps kCodecRawF64 = {HJT_CODEC_RAW_F64, "raw-f64", false, true, false, true, nullptr,
-                               nullptr, raw_all<double>, raw_node<double>, nullptr, nullptr};
-const CodecOps kCodecRawF32 = {HJT_CODEC_RAW_F32, "raw-f32", false, true, false, true, nullptr,
-                               nullptr, raw_all<float>, raw_node<float>, nullptr, nullptr};
-const CodecOps kCodecZstd = {HJT_CODEC_ZSTD, "zstd", true, false, false, false,
-                             nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
+const CodecOps kCodecNone = {.id = HJT_CODEC_NONE, .name = "none", .compressed = false,
+                             .decodes = false, .cached = false, .patch = false, .check = nullptr,
+                             .load = nullptr, .decode_all = nullptr, .node = nullptr,
+                             .cell = nullptr, .decode_block = nullptr};  // structured sections
+const CodecOps kCodecRawF64 = {.id = HJT_CODEC_RAW_F64, .name = "raw-f64", .compressed = false,
+                               .decodes = true, .cached = false, .patch = true, .check = nullptr,
+                               .load = nullptr, .decode_all = raw_all<double>,
+                               .node = raw_node<double>, .cell = nullptr, .decode_block = nullptr};
+const CodecOps kCodecRawF32 = {.id = HJT_CODEC_RAW_F32, .name = "raw-f32", .compressed = false,
+                               .decodes = true, .cached = false, .patch = true, .check = nullptr,
+                               .load = nullptr, .decode_all = raw_all<float>,
+                               .node = raw_node<float>, .cell = nullptr, .decode_block = nullptr};
+// Opaque to the runtime: opens (its checksum verified), never decoded here.
+const CodecOps kCodecZstd = {.id = HJT_CODEC_ZSTD, .name = "zstd", .compressed = true,
+                             .decodes = false, .cached = false, .patch = false, .check = nullptr,
+                             .load = nullptr, .decode_all = nullptr, .node = nullptr,
+                             .cell = nullptr, .decode_block = nullptr};
 
 }  // namespace hjtab::runtime::detail

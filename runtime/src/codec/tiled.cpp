@@ -196,7 +196,9 @@ hjt_status tiled_all(const hjt_table* t, const ValueArray& va, double* out) {
 
 }  // namespace
 
-const CodecOps kCodecTiled = {HJT_CODEC_TILED, "tiled", true, true, true, true, check_tiled,
-                              load_tiled, tiled_all, cached_node, nullptr, tiled_block};
+const CodecOps kCodecTiled = {.id = HJT_CODEC_TILED, .name = "tiled", .compressed = true,
+                              .decodes = true, .cached = true, .patch = true,
+                              .check = check_tiled, .load = load_tiled, .decode_all = tiled_all,
+                              .node = cached_node, .cell = nullptr, .decode_block = tiled_block};
 
 }  // namespace hjtab::runtime::detail

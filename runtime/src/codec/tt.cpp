@@ -98,7 +98,9 @@ double tt_interpolate(const hjt_table* t, const ValueArray& va, const std::uint3
   return x[0];
 }
 
-const CodecOps kCodecTt = {HJT_CODEC_TT, "tt",   true,   true,           false, true,
-                           check_tt,     nullptr, tt_all, tt_node, tt_interpolate, nullptr};
+const CodecOps kCodecTt = {.id = HJT_CODEC_TT, .name = "tt", .compressed = true, .decodes = true,
+                           .cached = false, .patch = true, .check = check_tt, .load = nullptr,
+                           .decode_all = tt_all, .node = tt_node, .cell = tt_interpolate,
+                           .decode_block = nullptr};
 
 }  // namespace hjtab::runtime::detail

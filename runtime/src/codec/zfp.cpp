@@ -36,8 +36,10 @@ hjt_status zfp_all(const hjt_table* t, const ValueArray& va, double* out) {
 
 }  // namespace
 
-const CodecOps kCodecZfp = {HJT_CODEC_ZFP, "zfp", true, kRuntimeZfp, kRuntimeZfp, false, check_zfp,
-                            nullptr, zfp_all, kRuntimeZfp ? cached_node : nullptr, nullptr,
-                            zfp_block};
+const CodecOps kCodecZfp = {.id = HJT_CODEC_ZFP, .name = "zfp", .compressed = true,
+                            .decodes = kRuntimeZfp, .cached = kRuntimeZfp, .patch = false,
+                            .check = check_zfp, .load = nullptr, .decode_all = zfp_all,
+                            .node = kRuntimeZfp ? cached_node : nullptr, .cell = nullptr,
+                            .decode_block = zfp_block};
 
 }  // namespace hjtab::runtime::detail
