@@ -15,7 +15,7 @@
 #include "hjtab/coding/interp_order.h"
 #include "tiled/range_encoder.hpp"
 using namespace hjtab;
-namespace D = hjtab::detail;
+namespace D = hjtab::coding;  // the encoder/decoder shared code (runtime/shared)
 namespace C = hjtab::compress::detail;
 constexpr double kEsc = 1125899906842624.0;
 long escapes = 0;
