@@ -9,7 +9,7 @@
 #include "hjtab/hjb/levelset/solver.hpp"
 
 using namespace hjtab;
-using namespace hjtab::levelset;
+using namespace hjtab::hjb::levelset;
 
 namespace {
 
@@ -54,7 +54,7 @@ void BM_Air3D(benchmark::State& state) {
 }
 
 // air3D written as a custom model (a hand-written CompiledModel, as the expression compiler
-// produces): the same problem and args as BM_Air3D, through levelset::Custom's tables.
+// produces): the same problem and args as BM_Air3D, through hjb::levelset::Custom's tables.
 void BM_Air3DCustom(benchmark::State& state) {
   const int s = static_cast<int>(state.range(0));
   const bool big = state.range(1) == 1;

@@ -146,14 +146,14 @@ void build_levelset(const BuildArgs& a, const hjb::BuildPlan& plan) {
     }
     progress.k = k;
     progress.start = progress.last = std::chrono::steady_clock::now();
-    levelset::SituationTables solved =
+    hjb::levelset::SituationTables solved =
         job.solve_times(plan, k, {&progress, &LevelSetProgress::on_step});
     for (std::size_t j = 0; j < nt; ++j) {
       tables[k * nt + j] = std::move(solved.tables[j]);
       job.store(k * nt + j, tables[k * nt + j]);
     }
     if (!a.quiet) {
-      const levelset::LevelSetSummary& s = solved.summary;
+      const hjb::levelset::LevelSetSummary& s = solved.summary;
       if (progress.tty) std::fprintf(stderr, "\r\033[K");
       std::fprintf(stderr,
                    "situation %zu/%zu: %zu steps to t = %.6g (%zu times kept), %.2f s, min %.6f, "

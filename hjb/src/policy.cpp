@@ -217,26 +217,26 @@ void insert_toml(toml::table& t, const std::string& key, const json& v) {
 
 // f(x, u, d) of the level-set models (their Hamiltonians in levelset/models.hpp are max/min of
 // p . f over these); a model added there without a line here is refused, not guessed.
-void ls_dynamics(const levelset::Air3D& m, std::span<const double> x, std::span<const double> u,
+void ls_dynamics(const hjb::levelset::Air3D& m, std::span<const double> x, std::span<const double> u,
                  std::span<const double> d, std::span<double> dx) {
   const double a = d.empty() ? 0.0 : d[0], b = u[0];
   dx[0] = -m.v_a + m.v_b * std::cos(x[2]) + a * x[1];
   dx[1] = m.v_b * std::sin(x[2]) - a * x[0];
   dx[2] = b - a;
 }
-void ls_dynamics(const levelset::Dubins& m, std::span<const double> x, std::span<const double> u,
+void ls_dynamics(const hjb::levelset::Dubins& m, std::span<const double> x, std::span<const double> u,
                  std::span<const double>, std::span<double> dx) {
   dx[0] = m.v * std::cos(x[2]);
   dx[1] = m.v * std::sin(x[2]);
   dx[2] = u[0];
 }
-void ls_dynamics(const levelset::Unicycle&, std::span<const double> x, std::span<const double> u,
+void ls_dynamics(const hjb::levelset::Unicycle&, std::span<const double> x, std::span<const double> u,
                  std::span<const double>, std::span<double> dx) {
   dx[0] = u[0] * std::cos(x[2]);
   dx[1] = u[0] * std::sin(x[2]);
   dx[2] = u[1];
 }
-void ls_dynamics(const levelset::Custom& m, std::span<const double> x, std::span<const double> u,
+void ls_dynamics(const hjb::levelset::Custom& m, std::span<const double> x, std::span<const double> u,
                  std::span<const double> d, std::span<double> dx) {
   m.dynamics(x, u, d, dx);
 }
@@ -246,9 +246,9 @@ void ls_dynamics(const M&, std::span<const double>, std::span<const double>,
   throw Error(ErrorCode::kInvalidArgument, "level-set model '" + std::string(M::kName) +
                                                "': no dynamics known to the trajectory code");
 }
-std::vector<std::string> ls_controls(const levelset::Air3D&) { return {"b"}; }
-std::vector<std::string> ls_controls(const levelset::Unicycle&) { return {"v", "omega"}; }
-std::vector<std::string> ls_controls(const levelset::Custom& m) { return m.control_names(); }
+std::vector<std::string> ls_controls(const hjb::levelset::Air3D&) { return {"b"}; }
+std::vector<std::string> ls_controls(const hjb::levelset::Unicycle&) { return {"v", "omega"}; }
+std::vector<std::string> ls_controls(const hjb::levelset::Custom& m) { return m.control_names(); }
 template <class M>
 std::vector<std::string> ls_controls(const M&) {
   return {"omega"};
@@ -308,7 +308,7 @@ Policy levelset_policy(const json& spec, const Grid& grid, const std::string& so
     for (const auto& [k, e] : spec["model"].items()) insert_toml(model, k, e);
     custom = read_custom_model(model, grid.axes(), source + " (stored spec)", "model");
   }
-  const levelset::LevelSetSpec s = levelset::parse_levelset_spec(
+  const hjb::levelset::LevelSetSpec s = hjb::levelset::parse_levelset_spec(
       section, source + " (stored spec)", 0, 0, custom ? &*custom : nullptr);
   return std::visit([&](const auto& m) { return ls_policy(m, s.problem.target, grid); }, s.model);
 }

@@ -96,10 +96,10 @@ Table Build::solve(std::size_t k, const hjb::SolveObserver& observer) const {
   return table;
 }
 
-levelset::SituationTables Build::solve_times(const hjb::BuildPlan& untimed, std::size_t k,
-                                             const levelset::SituationProgress& progress) const {
+hjb::levelset::SituationTables Build::solve_times(const hjb::BuildPlan& untimed, std::size_t k,
+                                             const hjb::levelset::SituationProgress& progress) const {
   maybe_inject_failure(k);
-  levelset::SituationTables solved = levelset::solve_situation_tables(
+  hjb::levelset::SituationTables solved = hjb::levelset::solve_situation_tables(
       untimed.situations[k].toml, untimed.source, untimed.grid, progress);
   const std::size_t nt = plan_.situations.size() / untimed.situations.size();
   for (std::size_t j = 0; j < solved.tables.size(); ++j)

@@ -22,7 +22,7 @@ TimedPlan time_axis_plan(const hjb::BuildPlan& plan) {
   std::vector<double> times;
   for (std::size_t k = 0; k < plan.situations.size(); ++k) {
     const std::vector<double> t =
-        levelset::situation_output_times(plan.situations[k].toml, plan.source);
+        hjb::levelset::situation_output_times(plan.situations[k].toml, plan.source);
     if (k == 0) times = t;
     if (t != times)
       throw Error(ErrorCode::kInvalidSpec,

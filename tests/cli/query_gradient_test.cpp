@@ -46,18 +46,18 @@ std::vector<std::vector<double>> query(const std::string& file, const std::strin
 TEST_CASE("query --gradient: the expanding circle's gradient is the radial unit vector",
           "[cli][query]") {
   // phi_t - |grad phi| = 0 from phi_0 = |x| - 0.5: phi(x, t) = |x| - 0.5 - t, grad = x / |x|.
-  levelset::LevelSetProblem prob;
+  hjb::levelset::LevelSetProblem prob;
   prob.grid = Grid({Axis{"x", -2, 2, 81, false, ""}, Axis{"y", -2, 2, 81, false, ""}});
   std::vector<double> x(2);
   for (std::size_t f = 0; f < prob.grid.size(); ++f) {
     prob.grid.node_coordinates(f, x);
     prob.target.push_back(std::hypot(x[0], x[1]) - 0.5);
   }
-  levelset::LevelSetOptions opt;
-  opt.set = levelset::SetKind::kReachSet;
+  hjb::levelset::LevelSetOptions opt;
+  opt.set = hjb::levelset::SetKind::kReachSet;
   opt.final_time = 0.4;
   opt.threads = 1;
-  const auto res = levelset::solve_levelset(Expansion2D{}, prob, opt);
+  const auto res = hjb::levelset::solve_levelset(Expansion2D{}, prob, opt);
   TempDir dir;
   const auto file = (dir / "circle.hjt").string();
   formats::write_hjt(file, Table(prob.grid, res.values.back(), "{}"));

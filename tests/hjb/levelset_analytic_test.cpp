@@ -8,7 +8,7 @@
 #include "levelset_test_models.hpp"
 
 using namespace hjtab;
-using namespace hjtab::levelset;
+using namespace hjtab::hjb::levelset;
 
 namespace {
 

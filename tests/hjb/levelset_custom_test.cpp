@@ -1,4 +1,4 @@
-// levelset::Custom: a hand-written CompiledModel (what the expression compiler produces) flown
+// hjb::levelset::Custom: a hand-written CompiledModel (what the expression compiler produces) flown
 // by the level-set solver gives the built-in models' numbers, a game's closed form with its
 // observed order, and the spec's `model = "custom"` end to end.
 #include <catch2/catch.hpp>
@@ -15,7 +15,7 @@
 #include "hjtab/hjb/levelset/spec.hpp"
 
 using namespace hjtab;
-using namespace hjtab::levelset;
+using namespace hjtab::hjb::levelset;
 using hjb::CompiledModel;
 using hjb::CustomBox;
 

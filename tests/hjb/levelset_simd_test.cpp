@@ -8,7 +8,7 @@
 #include "hjtab/hjb/simd_dispatch.hpp"
 
 using namespace hjtab;
-using namespace hjtab::levelset;
+using namespace hjtab::hjb::levelset;
 using hjtab::detail::SimdLevel;
 
 namespace {

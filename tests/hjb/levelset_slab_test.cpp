@@ -7,7 +7,7 @@
 #include "hjtab/hjb/levelset/models.hpp"
 
 using namespace hjtab;
-using namespace hjtab::levelset;
+using namespace hjtab::hjb::levelset;
 
 TEST_CASE("levelset slab: one slab process equals solve_levelset", "[hjb][levelset][slab]") {
   for (bool periodic : {true, false}) {

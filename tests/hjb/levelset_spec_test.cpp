@@ -8,7 +8,7 @@
 #include "hjtab/hjb/levelset/spec.hpp"
 
 using namespace hjtab;
-using namespace hjtab::levelset;
+using namespace hjtab::hjb::levelset;
 
 namespace {
 

@@ -112,7 +112,7 @@ TEST_CASE("spec limits: the level-set reader and --set are bounded the same way"
   for (int i = 0; i < 100; ++i) model = "{ a = " + model + " }";
   const std::string text = "[levelset]\nmodel = " + model + "\n";
   try {
-    hjtab::levelset::parse_levelset_spec_text(text, "ls.toml");
+    hjtab::hjb::levelset::parse_levelset_spec_text(text, "ls.toml");
     FAIL("the level-set reader accepted 100 nested inline tables");
   } catch (const Error& e) {
     CHECK(std::string(e.what()) == message_at("ls.toml", 2));

@@ -76,12 +76,12 @@ hi = 3.141592653589793
 n = 8
 periodic = true
 )";
-  CHECK_THROWS_WITH(levelset::parse_levelset_spec_text(
+  CHECK_THROWS_WITH(hjb::levelset::parse_levelset_spec_text(
                         head + "[levelset.target]\nshape = \"cylinder\"\ncenter = [0.0, nan, "
                                "0.0]\nradius = 1.0\nignore = [\"th\"]\n",
                         "l.toml"),
                     "l.toml: field 'levelset.target.center[1]': found nan, expected a finite number");
-  CHECK_THROWS_WITH(levelset::parse_levelset_spec_text(
+  CHECK_THROWS_WITH(hjb::levelset::parse_levelset_spec_text(
                         head + "[levelset.target]\nshape = \"cylinder\"\ncenter = [0.0, 0.0, "
                                "0.0]\nradius = inf\nignore = [\"th\"]\n",
                         "l.toml"),

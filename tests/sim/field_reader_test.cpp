@@ -73,7 +73,7 @@ center = [0.0, 0.0, 0.0]
 radius = 0.5
 ignore = ["th"]
 )";
-  return refusal([&] { hjtab::levelset::parse_levelset_spec_text(text, "ls.toml"); });
+  return refusal([&] { hjtab::hjb::levelset::parse_levelset_spec_text(text, "ls.toml"); });
 }
 
 const std::string kTable = "[table.model]\nname = 'unicycle'\n";
@@ -199,24 +199,24 @@ shape = "sphere"
 center = [0.0]
 radius = 0.5
 )";
-  CHECK(refusal([&] { hjtab::levelset::parse_levelset_spec_text(text, "ls.toml"); }) ==
+  CHECK(refusal([&] { hjtab::hjb::levelset::parse_levelset_spec_text(text, "ls.toml"); }) ==
         "ls.toml: field 'levelset.axes[0].periodic': found \"yes\", expected true or false");
   // A key of another shape: a sphere has no lo.
   std::string other = text;
   other.replace(other.find("periodic = \"yes\"\n"), 17, "");
   other += "lo = [0.0]\n";
-  CHECK(refusal([&] { hjtab::levelset::parse_levelset_spec_text(other, "ls.toml"); }) ==
+  CHECK(refusal([&] { hjtab::hjb::levelset::parse_levelset_spec_text(other, "ls.toml"); }) ==
         "ls.toml: field 'levelset.target.lo': unknown key; allowed here: center, radius, shape");
   // An integer field given a fraction, and an enum given a number.
   std::string frac = other;
   frac.replace(frac.find("lo = [0.0]\n"), 11, "");
   frac.replace(frac.find("n = 5"), 5, "n = 5.5");
-  CHECK(refusal([&] { hjtab::levelset::parse_levelset_spec_text(frac, "ls.toml"); }) ==
+  CHECK(refusal([&] { hjtab::hjb::levelset::parse_levelset_spec_text(frac, "ls.toml"); }) ==
         "ls.toml: field 'levelset.axes[0].n': found 5.5, expected an integer 4..999999999");
   std::string num = other;
   num.replace(num.find("lo = [0.0]\n"), 11, "");
   num.replace(num.find("final_time = 0.5"), 16, "final_time = 0.5\nscheme = 5");
-  CHECK(refusal([&] { hjtab::levelset::parse_levelset_spec_text(num, "ls.toml"); }) ==
+  CHECK(refusal([&] { hjtab::hjb::levelset::parse_levelset_spec_text(num, "ls.toml"); }) ==
         "ls.toml: field 'levelset.scheme': found 5, expected one of \"upwind1\", \"eno2\", "
         "\"eno3\", \"weno5\", \"eno1\"");
 }

@@ -21,11 +21,11 @@ namespace {
 
 SlabTable solve_levelset_slab_spec(const std::string& text, const std::string& source,
                                    const Grid& grid, SlabComm& comm, SlabLayout& layout) {
-  const levelset::LevelSetSpec spec =
+  const hjb::levelset::LevelSetSpec spec =
       detail::read_levelset_situation(text, source, &grid, &comm);
-  levelset::LevelSetResult r = std::visit(
+  hjb::levelset::LevelSetResult r = std::visit(
       [&](const auto& m) {
-        return levelset::solve_levelset_slab(m, spec.problem, spec.options, comm, &layout);
+        return hjb::levelset::solve_levelset_slab(m, spec.problem, spec.options, comm, &layout);
       },
       spec.model);
   SlabTable t;

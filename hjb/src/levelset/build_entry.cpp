@@ -18,7 +18,7 @@
 
 namespace hjtab::hjb::detail {
 
-levelset::LevelSetSpec read_levelset_situation(const std::string& situation_toml,
+hjb::levelset::LevelSetSpec read_levelset_situation(const std::string& situation_toml,
                                                const std::string& source, const Grid* grid,
                                                SlabComm* slab) {
   toml::table root;
@@ -58,7 +58,7 @@ levelset::LevelSetSpec read_levelset_situation(const std::string& situation_toml
     if (!with_grid.contains("grid")) with_grid.insert("grid", toml::table{{"axes", *section->get("axes")}});
     custom = read_custom_model_spec(with_grid, *mt, source);
   }
-  levelset::LevelSetSpec spec = levelset::parse_levelset_spec(*section, source, first, nodes,
+  hjb::levelset::LevelSetSpec spec = hjb::levelset::parse_levelset_spec(*section, source, first, nodes,
                                                               custom ? &*custom : nullptr);
   // A decomposed solve keeps the final time only (the time axis is the one-process build's).
   if (slab && !(spec.options.output_times.empty() ||
@@ -75,12 +75,12 @@ levelset::LevelSetSpec read_levelset_situation(const std::string& situation_toml
 
 namespace {
 
-std::string metadata_at(const levelset::LevelSetSpec& spec, const levelset::LevelSetResult& r,
+std::string metadata_at(const hjb::levelset::LevelSetSpec& spec, const hjb::levelset::LevelSetResult& r,
                         double time) {
   nlohmann::json meta = nlohmann::json::parse(r.summary.to_json());
   meta["solver"] = "levelset";
   meta["time"] = time;
-  meta["dissipation"] = std::string(levelset::to_string(spec.options.dissipation));
+  meta["dissipation"] = std::string(hjb::levelset::to_string(spec.options.dissipation));
   if (spec.options.time_to_reach) {
     meta["stored"] = "time_to_reach";
     meta["unreached"] = spec.unreached;
@@ -91,7 +91,7 @@ std::string metadata_at(const levelset::LevelSetSpec& spec, const levelset::Leve
 }
 
 // The time to reach within horizon `time`: nodes first reached later (or never) read unreached.
-Table time_to_reach_at(const levelset::LevelSetSpec& spec, const levelset::LevelSetResult& r,
+Table time_to_reach_at(const hjb::levelset::LevelSetSpec& spec, const hjb::levelset::LevelSetResult& r,
                        double time) {
   std::vector<double> v(r.time_to_reach);
   for (double& t : v)
@@ -101,12 +101,12 @@ Table time_to_reach_at(const levelset::LevelSetSpec& spec, const levelset::Level
 
 }  // namespace
 
-std::string levelset_metadata(const levelset::LevelSetSpec& spec,
-                              const levelset::LevelSetResult& r) {
+std::string levelset_metadata(const hjb::levelset::LevelSetSpec& spec,
+                              const hjb::levelset::LevelSetResult& r) {
   return metadata_at(spec, r, r.times.back());
 }
 
-Table levelset_table(const levelset::LevelSetSpec& spec, const levelset::LevelSetResult& r) {
+Table levelset_table(const hjb::levelset::LevelSetSpec& spec, const hjb::levelset::LevelSetResult& r) {
   if (spec.options.time_to_reach) return time_to_reach_at(spec, r, r.times.back());
   return Table(r.grid, r.values.back(), levelset_metadata(spec, r));
 }
@@ -148,20 +148,20 @@ void validate_levelset(const std::string& situation_toml, const std::string& sou
 
 // One table a situation: V at the final time, or the time to reach (not reached within
 // final_time reads `unreached`) when the section asks for time_to_reach. A time axis needs
-// levelset::solve_situation_tables (the one-process `hjtab build` calls it).
+// hjb::levelset::solve_situation_tables (the one-process `hjtab build` calls it).
 Table solve_levelset_spec(const std::string& situation_toml, const std::string& source, const Grid& grid,
                           const SolveObserver& /*observer: one solve, no sweeps to report*/) {
-  const levelset::LevelSetSpec spec = read_levelset_situation(situation_toml, source, &grid);
-  if (levelset::detail::march_times(spec.options).size() > 1)
+  const hjb::levelset::LevelSetSpec spec = read_levelset_situation(situation_toml, source, &grid);
+  if (hjb::levelset::detail::march_times(spec.options).size() > 1)
     throw Error(ErrorCode::kInvalidSpec,
                 source + ": field 'levelset.output_times': several times are stored by the "
                          "one-process `hjtab build` only; leave output_times out here");
-  return levelset_table(spec, levelset::run_levelset_spec(spec));
+  return levelset_table(spec, hjb::levelset::run_levelset_spec(spec));
 }
 
 }  // namespace hjtab::hjb::detail
 
-namespace hjtab::levelset {
+namespace hjtab::hjb::levelset {
 
 std::vector<double> situation_output_times(const std::string& situation_toml,
                                            const std::string& source) {
@@ -187,4 +187,4 @@ SituationTables solve_situation_tables(const std::string& situation_toml, const 
   return out;
 }
 
-}  // namespace hjtab::levelset
+}  // namespace hjtab::hjb::levelset

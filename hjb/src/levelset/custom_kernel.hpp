@@ -12,7 +12,7 @@
 
 #include "custom_tables.hpp"
 
-namespace hjtab::levelset::detail {
+namespace hjtab::hjb::levelset::detail {
 
 // The tables in the kernel's precision (shared, not copied, in double).
 template <class R>
@@ -211,4 +211,4 @@ struct CustomAt {
   }
 };
 
-}  // namespace hjtab::levelset::detail
+}  // namespace hjtab::hjb::levelset::detail

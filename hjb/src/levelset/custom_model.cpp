@@ -1,4 +1,4 @@
-// levelset::Custom: the checks of a CompiledModel, its optimal control and disturbance at a
+// hjb::levelset::Custom: the checks of a CompiledModel, its optimal control and disturbance at a
 // point, and the dispatch of a solve to the instantiation of its dimension.
 #include "hjtab/hjb/levelset/custom_model.hpp"
 
@@ -12,7 +12,7 @@
 #include "hjtab/error.hpp"
 #include "hjtab/hjb/levelset/spec.hpp"
 
-namespace hjtab::levelset {
+namespace hjtab::hjb::levelset {
 namespace {
 
 [[noreturn]] void refuse(const std::string& field, const std::string& what) {
@@ -242,4 +242,4 @@ AnyModel make_custom_levelset_model(hjb::CompiledModel model, ControlMode mode,
   return make_custom(std::move(model), mode, options);
 }
 
-}  // namespace hjtab::levelset
+}  // namespace hjtab::hjb::levelset

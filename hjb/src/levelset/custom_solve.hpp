@@ -7,7 +7,7 @@
 #include "custom_tables.hpp"
 #include "hjtab/hjb/distributed/slab.hpp"
 
-namespace hjtab::levelset::detail {
+namespace hjtab::hjb::levelset::detail {
 
 template <std::size_t D>
 LevelSetResult solve_custom(const std::shared_ptr<const CustomTables>& tables,
@@ -17,4 +17,4 @@ LevelSetResult solve_custom_slab(const std::shared_ptr<const CustomTables>& tabl
                                  const LevelSetProblem& prob, const LevelSetOptions& opt,
                                  hjb::SlabComm& comm, hjb::SlabLayout* layout_out);
 
-}  // namespace hjtab::levelset::detail
+}  // namespace hjtab::hjb::levelset::detail

@@ -1,10 +1,10 @@
 // The level-set solves of a 2-state Custom model (one dimension per file: compile time).
 #include "custom_solve_impl.hpp"
 
-namespace hjtab::levelset::detail {
+namespace hjtab::hjb::levelset::detail {
 template LevelSetResult solve_custom<2>(const std::shared_ptr<const CustomTables>&,
                                          const LevelSetProblem&, const LevelSetOptions&);
 template LevelSetResult solve_custom_slab<2>(const std::shared_ptr<const CustomTables>&,
                                               const LevelSetProblem&, const LevelSetOptions&,
                                               hjb::SlabComm&, hjb::SlabLayout*);
-}  // namespace hjtab::levelset::detail
+}  // namespace hjtab::hjb::levelset::detail

@@ -6,7 +6,7 @@
 #include "hjtab/hjb/distributed/levelset_slab.hpp"
 #include "hjtab/hjb/levelset/solver.hpp"
 
-namespace hjtab::levelset::detail {
+namespace hjtab::hjb::levelset::detail {
 
 template <std::size_t D>
 LevelSetResult solve_custom(const std::shared_ptr<const CustomTables>& tables,
@@ -34,4 +34,4 @@ LevelSetResult solve_custom_slab(const std::shared_ptr<const CustomTables>& tabl
                              layout_out);
 }
 
-}  // namespace hjtab::levelset::detail
+}  // namespace hjtab::hjb::levelset::detail

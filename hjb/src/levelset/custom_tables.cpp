@@ -9,7 +9,7 @@
 
 #include "hjtab/error.hpp"
 
-namespace hjtab::levelset::detail {
+namespace hjtab::hjb::levelset::detail {
 namespace {
 
 using hjb::CompiledModel;
@@ -297,4 +297,4 @@ CustomTables build_custom_tables(const Custom& model, const Grid& g) {
   return t;
 }
 
-}  // namespace hjtab::levelset::detail
+}  // namespace hjtab::hjb::levelset::detail

@@ -8,7 +8,7 @@
 #include "hjtab/hjb/levelset/custom_model.hpp"
 #include "hjtab/tables/grid.hpp"
 
-namespace hjtab::levelset::detail {
+namespace hjtab::hjb::levelset::detail {
 
 struct CustomTables {
   // kAffine: f = a(x) + B(x) u + E(x) d over boxes, optimum per component at a vertex (exact).
@@ -51,4 +51,4 @@ std::vector<double> custom_box_samples(const std::vector<hjb::CustomBox>& box, s
 // model's states, translation axes on which f does vary) and picks the kernel.
 CustomTables build_custom_tables(const Custom& model, const Grid& grid);
 
-}  // namespace hjtab::levelset::detail
+}  // namespace hjtab::hjb::levelset::detail

@@ -8,7 +8,7 @@
 
 #include "hjtab/error.hpp"
 
-namespace hjtab::levelset {
+namespace hjtab::hjb::levelset {
 namespace {
 
 template <class E, std::size_t N>
@@ -137,4 +137,4 @@ std::string LevelSetSummary::to_json() const {
   return o.str();
 }
 
-}  // namespace hjtab::levelset
+}  // namespace hjtab::hjb::levelset

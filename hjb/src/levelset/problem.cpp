@@ -8,7 +8,7 @@
 #include "hjtab/hjb/levelset/models.hpp"
 #include "hjtab/hjb/levelset/solver.hpp"
 
-namespace hjtab::levelset {
+namespace hjtab::hjb::levelset {
 
 std::vector<Boundary> LevelSetProblem::resolved_boundary() const {
   if (!boundary.empty()) return boundary;
@@ -137,4 +137,4 @@ std::vector<double> march_times(const LevelSetOptions& opt) {
 }
 
 }  // namespace detail
-}  // namespace hjtab::levelset
+}  // namespace hjtab::hjb::levelset

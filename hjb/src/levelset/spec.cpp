@@ -12,7 +12,7 @@
 #include "hjtab/hjb/spec_fields.hpp"
 #include "hjtab/hjb/toml_limits.hpp"
 
-namespace hjtab::levelset {
+namespace hjtab::hjb::levelset {
 namespace {
 
 using hjb::Fields;
@@ -291,4 +291,4 @@ LevelSetResult run_levelset_spec(const LevelSetSpec& spec) {
                     spec.model);
 }
 
-}  // namespace hjtab::levelset
+}  // namespace hjtab::hjb::levelset

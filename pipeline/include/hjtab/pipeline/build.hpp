@@ -66,8 +66,8 @@ class Build {
   Table solve(std::size_t k, const hjb::SolveObserver& observer = {}) const;
   // Level set with kept times: situation k of the untimed plan, one table per time (stamped for
   // situations k * times .. of the timed plan this Build holds).
-  levelset::SituationTables solve_times(const hjb::BuildPlan& untimed, std::size_t k,
-                                        const levelset::SituationProgress& progress = {}) const;
+  hjb::levelset::SituationTables solve_times(const hjb::BuildPlan& untimed, std::size_t k,
+                                        const hjb::levelset::SituationProgress& progress = {}) const;
   // Collective over `comm` (--decompose): this rank's slabs of situation k.
   hjb::SlabTable solve_slab(std::size_t k, hjb::SlabComm& comm, hjb::SlabLayout& layout) const;
 

@@ -15,7 +15,7 @@
 #include "hjtab/hjb/distributed/slab.hpp"
 #include "hjtab/hjb/levelset/solver.hpp"
 
-namespace hjtab::levelset {
+namespace hjtab::hjb::levelset {
 
 // The decomposed counterpart of solve_levelset (double precision): detail::Engine on the owned
 // slabs plus a 3-slab halo, with the step lengths of detail::solve. Every rank gets its owned
@@ -112,4 +112,4 @@ LevelSetResult solve_levelset_slab(const Model& model, const LevelSetProblem& pr
   return res;
 }
 
-}  // namespace hjtab::levelset
+}  // namespace hjtab::hjb::levelset

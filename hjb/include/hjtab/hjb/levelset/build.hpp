@@ -8,7 +8,7 @@
 #include "hjtab/hjb/levelset/options.hpp"
 #include "hjtab/tables/table.hpp"
 
-namespace hjtab::levelset {
+namespace hjtab::hjb::levelset {
 
 // The kept times of the situation's [levelset] section when it lists output_times (ascending,
 // final_time appended when missing); empty when it lists none (one table, no time axis).
@@ -31,4 +31,4 @@ struct SituationTables {
 SituationTables solve_situation_tables(const std::string& situation_toml, const std::string& source,
                                        const Grid& grid, const SituationProgress& progress = {});
 
-}  // namespace hjtab::levelset
+}  // namespace hjtab::hjb::levelset

@@ -18,7 +18,7 @@ class SlabComm;
 struct SlabLayout;
 }  // namespace hjtab::hjb
 
-namespace hjtab::levelset {
+namespace hjtab::hjb::levelset {
 
 // How the costate enters the Lax-Friedrichs bound of an affine model. kState: alpha_k(x) =
 // |a_k| + sum_j |B_kj| r_j + sum_l |E_kl| r_l, the exact bound of |f_k| over the boxes (ToolboxLS's
@@ -73,4 +73,4 @@ LevelSetResult solve_levelset_slab(const Custom& model, const LevelSetProblem& p
                                    const LevelSetOptions& opt, hjb::SlabComm& comm,
                                    hjb::SlabLayout* layout_out = nullptr);
 
-}  // namespace hjtab::levelset
+}  // namespace hjtab::hjb::levelset

@@ -18,7 +18,7 @@
 #include "hjtab/hjb/levelset/stencil.hpp"
 #include "hjtab/hjb/simd_dispatch.hpp"
 
-namespace hjtab::levelset::detail {
+namespace hjtab::hjb::levelset::detail {
 
 // A kernel whose bound depends on the costate: alpha_range(x, idx, pmin, pmax, a) writes per axis
 // the max of |dH/dp_d| over the box pmin <= p <= pmax (ToolboxLS's partialFunc with derivMin/Max).
@@ -447,4 +447,4 @@ class Engine : private ::hjtab::detail::LineDispatch<Engine<Kernel, R, D>, R> {
   double dt_ = 0.0;
 };
 
-}  // namespace hjtab::levelset::detail
+}  // namespace hjtab::hjb::levelset::detail

@@ -10,7 +10,7 @@
 
 #include "hjtab/tables/grid.hpp"
 
-namespace hjtab::levelset {
+namespace hjtab::hjb::levelset {
 
 // Sign of the control's optimisation: kMin for reaching a target (the control minimises the
 // value), kMax for avoiding it. The disturbance always plays the opposite role.
@@ -159,4 +159,4 @@ struct Unicycle {
   }
 };
 
-}  // namespace hjtab::levelset
+}  // namespace hjtab::hjb::levelset

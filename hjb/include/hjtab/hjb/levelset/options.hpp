@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-namespace hjtab::levelset {
+namespace hjtab::hjb::levelset {
 
 enum class Scheme { kUpwind1, kEno2, kEno3, kWeno5 };  // one-sided spatial derivatives
 // Lax-Friedrichs alpha as ToolboxLS's artificialDissipation*: GLF (at each node, over the costate
@@ -86,4 +86,4 @@ struct LevelSetSummary {
   std::string to_json() const;         // for Table metadata
 };
 
-}  // namespace hjtab::levelset
+}  // namespace hjtab::hjb::levelset

@@ -8,7 +8,7 @@
 #include "hjtab/hjb/levelset/options.hpp"
 #include "hjtab/tables/table.hpp"
 
-namespace hjtab::levelset {
+namespace hjtab::hjb::levelset {
 
 struct LevelSetProblem {
   Grid grid;
@@ -49,4 +49,4 @@ std::vector<double> optimal_control_at(const Model& model, const Table& table,
   return model.optimal_control(x, p);
 }
 
-}  // namespace hjtab::levelset
+}  // namespace hjtab::hjb::levelset

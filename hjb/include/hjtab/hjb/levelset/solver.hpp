@@ -15,7 +15,7 @@
 #include "hjtab/hjb/levelset/engine.hpp"
 #include "hjtab/hjb/levelset/problem.hpp"
 
-namespace hjtab::levelset {
+namespace hjtab::hjb::levelset {
 namespace detail {
 
 int stages_of(Integrator integrator);
@@ -118,4 +118,4 @@ LevelSetResult solve_levelset(const Model& model, const LevelSetProblem& prob,
   return detail::solve<Model, double>(model, prob, opt);
 }
 
-}  // namespace hjtab::levelset
+}  // namespace hjtab::hjb::levelset

@@ -11,7 +11,7 @@
 #include "hjtab/hjb/levelset/models.hpp"
 #include "hjtab/hjb/levelset/problem.hpp"
 
-namespace hjtab::levelset {
+namespace hjtab::hjb::levelset {
 
 using AnyModel = std::variant<Air3D, Dubins, Unicycle, Custom>;
 
@@ -54,4 +54,4 @@ LevelSetSpec parse_levelset_spec_text(std::string_view toml_text,
                                       const std::string& source = "spec");
 LevelSetResult run_levelset_spec(const LevelSetSpec& spec);
 
-}  // namespace hjtab::levelset
+}  // namespace hjtab::hjb::levelset

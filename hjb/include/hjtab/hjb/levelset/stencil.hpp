@@ -7,7 +7,7 @@
 #include "hjtab/hjb/levelset/options.hpp"
 #include "hjtab/hjb/simd_dispatch.hpp"
 
-namespace hjtab::levelset::detail {
+namespace hjtab::hjb::levelset::detail {
 
 using hjtab::detail::simd_level;
 using hjtab::detail::SimdLevel;
@@ -165,4 +165,4 @@ inline void window_sweep(Scheme scheme, const R* const* r, R* __restrict left,
   }
 }
 
-}  // namespace hjtab::levelset::detail
+}  // namespace hjtab::hjb::levelset::detail
