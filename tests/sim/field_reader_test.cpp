@@ -108,8 +108,8 @@ TEST_CASE("field reader: bad scenarios name the file, field, value and what is a
         "s.toml: field 'controller.ras_steps': found 2.5, expected an integer >= 0");
   // [table]: the model is required, and its parameters are hjb's (type and range).
   CHECK(scenario("[table]\nsolver = 'sl'\n" + kVehicle) ==
-        "s.toml: field 'table.model': found nothing, expected a [table.model] table: unicycle or "
-        "auv_kinematic");
+        "s.toml: field 'table.model': found nothing, expected a [table.model] table: unicycle, "
+        "auv_kinematic or auv3dof");
   CHECK(scenario("[table.model]\nname = 'unicycle'\nvmax = true\n" + kVehicle) ==
         "s.toml: field 'table.model.vmax': found true, expected a number");
   CHECK(scenario("[table.model]\nname = 'auv_kinematic'\nrmax = -0.5\n" + kVehicle) ==
