@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "hjtab/error.hpp"
+#include "spec/json_toml.hpp"
 #include "hjtab/hjb/custom/custom_model.hpp"
 #include "hjtab/hjb/custom/spec_reader.hpp"
 #include "hjtab/hjb/levelset/custom_model.hpp"
@@ -186,34 +187,7 @@ Policy sl_policy(const M& model, const json& spec, const Grid& grid) {
 
 // ---- level-set tables: the [levelset] section read by its own parser ---------------------------
 
-// JSON (as hjtab build stored the TOML) back into TOML nodes for the level-set spec parser.
-void insert_toml(toml::table& t, const std::string& key, const json& v);
-toml::array to_toml_array(const json& a) {
-  toml::array out;
-  for (const json& e : a) {
-    toml::table one;
-    insert_toml(one, "v", e);
-    if (const toml::node* n = one.get("v")) out.push_back(*n);
-  }
-  return out;
-}
-void insert_toml(toml::table& t, const std::string& key, const json& v) {
-  if (v.is_boolean())
-    t.insert(key, v.get<bool>());
-  else if (v.is_number_integer())
-    t.insert(key, v.get<std::int64_t>());
-  else if (v.is_number())
-    t.insert(key, v.get<double>());
-  else if (v.is_string())
-    t.insert(key, v.get<std::string>());
-  else if (v.is_array())
-    t.insert(key, to_toml_array(v));
-  else if (v.is_object()) {
-    toml::table sub;
-    for (const auto& [k, e] : v.items()) insert_toml(sub, k, e);
-    t.insert(key, std::move(sub));
-  }
-}
+using detail::insert_toml;  // the metadata's JSON spec back into TOML (spec/json_toml.hpp)
 
 // f(x, u, d) of the level-set models (their Hamiltonians in levelset/models.hpp are max/min of
 // p . f over these); a model added there without a line here is refused, not guessed.

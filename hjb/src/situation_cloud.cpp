@@ -10,6 +10,7 @@
 #include <toml++/toml.h>
 
 #include "hjtab/error.hpp"
+#include "spec/json_toml.hpp"
 #include "hjtab/hjb/custom/custom_model.hpp"
 #include "hjtab/hjb/custom/spec_reader.hpp"
 #include "hjtab/hjt_layout.h"
@@ -64,34 +65,7 @@ json situation_model_json(const json& meta, const std::vector<double>& parameter
   return spec["model"];
 }
 
-// JSON (as hjtab build stored the TOML) back into TOML, for the custom-model reader.
-void insert_toml(toml::table& t, const std::string& key, const json& v);
-toml::array to_toml_array(const json& a) {
-  toml::array out;
-  for (const json& e : a) {
-    toml::table one;
-    insert_toml(one, "v", e);
-    if (const toml::node* n = one.get("v")) out.push_back(*n);
-  }
-  return out;
-}
-void insert_toml(toml::table& t, const std::string& key, const json& v) {
-  if (v.is_boolean())
-    t.insert(key, v.get<bool>());
-  else if (v.is_number_integer())
-    t.insert(key, v.get<std::int64_t>());
-  else if (v.is_number())
-    t.insert(key, v.get<double>());
-  else if (v.is_string())
-    t.insert(key, v.get<std::string>());
-  else if (v.is_array())
-    t.insert(key, to_toml_array(v));
-  else if (v.is_object()) {
-    toml::table sub;
-    for (const auto& [k, e] : v.items()) insert_toml(sub, k, e);
-    t.insert(key, std::move(sub));
-  }
-}
+using detail::insert_toml;  // the metadata's JSON spec back into TOML (spec/json_toml.hpp)
 
 // Whether two still-water models have the same dynamics and control box: compared at states
 // spread over a few units around the reference, for every alphabet control.
