@@ -26,7 +26,7 @@
 #include "hjtab/formats/atomic_file.hpp"
 #include "set_description.hpp"
 
-namespace hjtab::detail {
+namespace hjtab::formats::detail {
 // The stream being loaded, so counts can be checked against the bytes that remain.
 struct LoadContext {
   std::istream* in = nullptr;
@@ -48,7 +48,7 @@ void check_count(std::uint64_t n, std::uint64_t limit, const char* field) {
     corrupt(std::string("field '") + field + "' count " + std::to_string(n) +
             " exceeds the bytes left (truncated)");
 }
-}  // namespace hjtab::detail
+}  // namespace hjtab::formats::detail
 
 BOOST_SERIALIZATION_SPLIT_FREE(hjtab::Axis)
 BOOST_SERIALIZATION_SPLIT_FREE(hjtab::TableSet)
@@ -81,7 +81,7 @@ void load_text(Ar& ar, const char* name, std::string& s) {
   } else {
     std::uint64_t n = 0;
     ar >> make_nvp("length", n);
-    hjtab::detail::check_count(n, std::uint64_t{1} << 30, name);
+    hjtab::formats::detail::check_count(n, std::uint64_t{1} << 30, name);
     s.assign(static_cast<std::size_t>(n), '\0');
     ar >> make_nvp(name, make_binary_object(s.data(), s.size()));
   }
@@ -100,7 +100,7 @@ void save(Ar& ar, const hjtab::Axis& a, unsigned) {
 template <class Ar>
 void load(Ar& ar, hjtab::Axis& a, unsigned version) {
   if (version < 1 || version > 1)
-    hjtab::detail::corrupt("Axis record version " + std::to_string(version) +
+    hjtab::formats::detail::corrupt("Axis record version " + std::to_string(version) +
                            " unsupported (1 expected)");
   std::uint64_t n = 0;
   std::uint32_t periodic = 0;
@@ -109,9 +109,9 @@ void load(Ar& ar, hjtab::Axis& a, unsigned version) {
       make_nvp("periodic", periodic);
   load_text(ar, "unit", a.unit);
   if (periodic > 1)
-    hjtab::detail::corrupt("field 'periodic' = " + std::to_string(periodic) + ", expected 0 or 1");
+    hjtab::formats::detail::corrupt("field 'periodic' = " + std::to_string(periodic) + ", expected 0 or 1");
   if (n > (std::uint64_t{1} << 30))
-    hjtab::detail::corrupt("field 'n' = " + std::to_string(n) + ", expected 2 .. 2^30");
+    hjtab::formats::detail::corrupt("field 'n' = " + std::to_string(n) + ", expected 2 .. 2^30");
   a.n = static_cast<std::size_t>(n);
   a.periodic = periodic != 0;
 }
@@ -138,9 +138,9 @@ void save(Ar& ar, const hjtab::TableSet& set, unsigned) {
 
 template <class Ar>
 void load(Ar& ar, hjtab::TableSet& set, unsigned version) {
-  using hjtab::detail::check_count;
+  using hjtab::formats::detail::check_count;
   if (version < 1 || version > hjtab::formats::kArchiveVersion)
-    hjtab::detail::corrupt("TableSet record version " + std::to_string(version) +
+    hjtab::formats::detail::corrupt("TableSet record version " + std::to_string(version) +
                            " is newer than this release reads (1 .. " +
                            std::to_string(hjtab::formats::kArchiveVersion) + ")");
   std::uint64_t ndim = 0, npar = 0, nsit = 0;
@@ -157,7 +157,7 @@ void load(Ar& ar, hjtab::TableSet& set, unsigned version) {
   ar >> make_nvp("situation_count", nsit);
   check_count(nsit, std::uint64_t{1} << 24, "situation_count");
   // The writer refuses empty sets, so a reader that returned one would hand on a corrupt file.
-  if (nsit == 0) hjtab::detail::corrupt("field 'situation_count' = 0, expected at least 1");
+  if (nsit == 0) hjtab::formats::detail::corrupt("field 'situation_count' = 0, expected at least 1");
   for (std::uint64_t k = 0; k < nsit; ++k) {
     std::vector<double> params(names.size());
     ar >> make_nvp("parameters", make_array(params.data(), params.size()));
@@ -172,7 +172,7 @@ void load(Ar& ar, hjtab::TableSet& set, unsigned version) {
   load_text(ar, "metadata", out.metadata_json);
   ar >> make_nvp("outside_slope", out.outside_slope) >> make_nvp("end_marker", end);
   if (end != kEndMarker)
-    hjtab::detail::corrupt("field 'end_marker' = " + std::to_string(end) + ", expected " +
+    hjtab::formats::detail::corrupt("field 'end_marker' = " + std::to_string(end) + ", expected " +
                            std::to_string(kEndMarker) + " (truncated or corrupt)");
   set = std::move(out);
 }

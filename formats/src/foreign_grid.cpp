@@ -72,7 +72,7 @@ ForeignGrid parse_foreign_grid(const std::string& grid, const std::string& perio
 
 }  // namespace hjtab::formats
 
-namespace hjtab::detail {
+namespace hjtab::formats::detail {
 
 namespace {
 Error format_error(const std::string& file, const std::string& what) {
@@ -259,4 +259,4 @@ TableSet foreign_set(const ForeignAxes& g, std::vector<std::vector<double>> valu
   return set;
 }
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::formats::detail

@@ -10,7 +10,7 @@
 #include "hjtab/error.hpp"
 #include "hjtab/formats/text_checks.hpp"
 
-namespace hjtab::detail {
+namespace hjtab::formats::detail {
 
 namespace {
 Error format_error(const std::string& file, const std::string& what) {
@@ -259,4 +259,4 @@ TableSet single_table_set(Grid grid, std::vector<double> values, const std::stri
   return set;
 }
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::formats::detail

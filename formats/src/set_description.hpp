@@ -10,7 +10,7 @@
 #include "hjtab/formats/foreign_grid.hpp"
 #include "hjtab/tables/table.hpp"
 
-namespace hjtab::detail {
+namespace hjtab::formats::detail {
 
 // {"hjtab_layout":1, "axes":[{name,lo,hi,n,periodic,unit}], "parameter_names", "parameters",
 //  "metadata", "situation_metadata", "outside_slope"}
@@ -84,4 +84,4 @@ TableSet foreign_set(const ForeignAxes& g, std::vector<std::vector<double>> valu
 // Throws when --grid/--periodic are given for a file that carries hjtab's own description.
 void refuse_grid_option(const formats::ForeignGrid& option, const std::string& file);
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::formats::detail

@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <cstring>
 
-namespace hjtab::detail {
+namespace hjtab::hjb::detail {
 
 namespace {
 
@@ -53,4 +53,4 @@ const char* to_string(SimdLevel level) {
   }
 }
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::hjb::detail

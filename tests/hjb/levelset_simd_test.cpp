@@ -9,12 +9,12 @@
 
 using namespace hjtab;
 using namespace hjtab::hjb::levelset;
-using hjtab::detail::SimdLevel;
+using hjtab::hjb::detail::SimdLevel;
 
 namespace {
 
 std::vector<double> solve_air3d(Scheme scheme, Integrator integrator, SimdLevel level) {
-  hjtab::detail::set_simd_level(level);
+  hjtab::hjb::detail::set_simd_level(level);
   LevelSetProblem prob;
   prob.grid = Grid({Axis{"x", -6, 20, 27, false, ""}, Axis{"y", -10, 10, 21, false, ""},
                     Axis{"psi", 0, 2 * M_PI, 24, true, "rad"}});
@@ -34,7 +34,7 @@ std::vector<double> solve_air3d(Scheme scheme, Integrator integrator, SimdLevel 
 }  // namespace
 
 TEST_CASE("SIMD levels of the level-set kernels agree", "[hjb][levelset][simd]") {
-  const SimdLevel detected = hjtab::detail::detect_simd_level();
+  const SimdLevel detected = hjtab::hjb::detail::detect_simd_level();
   const auto [scheme, integrator] = GENERATE(table<Scheme, Integrator>(
       {{Scheme::kUpwind1, Integrator::kEuler}, {Scheme::kEno2, Integrator::kRk2},
        {Scheme::kEno3, Integrator::kRk3}, {Scheme::kWeno5, Integrator::kRk3}}));
@@ -48,13 +48,13 @@ TEST_CASE("SIMD levels of the level-set kernels agree", "[hjb][levelset][simd]")
       order_gap = std::max(order_gap, std::abs(eno2[i] - base[i]));
   }
   for (SimdLevel level : {SimdLevel::kAvx2, SimdLevel::kAvx512}) {
-    if (hjtab::detail::set_simd_level(level) != level) continue;  // the CPU lacks it
+    if (hjtab::hjb::detail::set_simd_level(level) != level) continue;  // the CPU lacks it
     const std::vector<double> wide = solve_air3d(scheme, integrator, level);
     REQUIRE(wide.size() == base.size());
     double worst = 0;
     for (std::size_t i = 0; i < base.size(); ++i)
       worst = std::max(worst, std::abs(wide[i] - base[i]));
-    INFO(to_string(scheme) << " at " << hjtab::detail::to_string(level) << ": max |diff| " << worst
+    INFO(to_string(scheme) << " at " << hjtab::hjb::detail::to_string(level) << ": max |diff| " << worst
                            << ", ENO2-ENO3 gap " << order_gap);
     // Only fused multiply-adds and the order of rounding differ, so WENO5 (smooth weights)
     // agrees to round-off. ENO3 picks a stencil by comparing differences: where two are equal
@@ -67,5 +67,5 @@ TEST_CASE("SIMD levels of the level-set kernels agree", "[hjb][levelset][simd]")
     else
       CHECK(worst < 1e-10);
   }
-  hjtab::detail::set_simd_level(detected);
+  hjtab::hjb::detail::set_simd_level(detected);
 }

@@ -3,7 +3,7 @@
 #pragma once
 #include <atomic>
 
-namespace hjtab::detail {
+namespace hjtab::hjb::detail {
 
 enum class SimdLevel { kBaseline, kAvx2, kAvx512 };
 
@@ -20,7 +20,7 @@ SimdLevel set_simd_level(SimdLevel level);
 
 const char* to_string(SimdLevel level);
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::hjb::detail
 
 #if defined(__GNUC__) && defined(__x86_64__)
 #define HJTAB_TARGET_AVX512 \
@@ -33,7 +33,7 @@ const char* to_string(SimdLevel level);
 
 #include <cstddef>
 
-namespace hjtab::detail {
+namespace hjtab::hjb::detail {
 
 // The per-line dispatch the level-set engines share (one process and slabs): Derived's
 // always-inline line_body compiled once per vector level, the level picked per line at run time.
@@ -67,4 +67,4 @@ class LineDispatch {
   const Derived& self() const { return static_cast<const Derived&>(*this); }
 };
 
-}  // namespace hjtab::detail
+}  // namespace hjtab::hjb::detail

@@ -58,8 +58,8 @@ inline constexpr std::size_t kStencilHalo = 3;  // WENO5 reads nodes c-2..c+3 of
 // [begin, end) of axis 0, its arrays hold window() slabs and the owned ones start at off_, and
 // each stage exchanges the halo first (the only difference in the per-node code is that offset).
 template <class Kernel, class R, std::size_t D>
-class Engine : private ::hjtab::detail::LineDispatch<Engine<Kernel, R, D>, R> {
-  friend class ::hjtab::detail::LineDispatch<Engine, R>;  // it compiles line_body per vector level
+class Engine : private ::hjtab::hjb::detail::LineDispatch<Engine<Kernel, R, D>, R> {
+  friend class ::hjtab::hjb::detail::LineDispatch<Engine, R>;  // it compiles line_body per vector level
 
  public:
   Engine(const Kernel& kernel, const LevelSetProblem& prob, const LevelSetOptions& opt,

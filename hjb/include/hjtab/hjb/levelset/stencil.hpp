@@ -9,8 +9,8 @@
 
 namespace hjtab::hjb::levelset::detail {
 
-using hjtab::detail::simd_level;
-using hjtab::detail::SimdLevel;
+using hjtab::hjb::detail::simd_level;
+using hjtab::hjb::detail::SimdLevel;
 
 template <class R>
 [[gnu::always_inline]] inline R smaller_abs(R a, R b) {
