@@ -46,6 +46,8 @@ struct Auv3dof {
   double m11() const { return m - x_udot; }
   double m22() const { return m - y_vdot; }
   double m33() const { return izz - n_rdot; }
+  double max_thrust() const { return std::max(std::abs(tau_u[0]), std::abs(tau_u[1])); }
+  double max_moment() const { return std::max(std::abs(tau_r[0]), std::abs(tau_r[1])); }
 
   void dynamics(const double* x, const double* c, double* dx) const {
     const double u = x[3], v = x[4], r = x[5];
@@ -61,6 +63,14 @@ struct Auv3dof {
   std::array<double, 2> control_lower() const { return {tau_u[0], tau_r[0]}; }
   std::array<double, 2> control_upper() const { return {tau_u[1], tau_r[1]}; }
 
+  // Bounds on |u'|, |v'|, |r'| over the domain (|u| <= u_bound, ...) and the control box.
+  std::array<double, 3> velocity_rate_bounds() const {
+    const double U = u_bound, V = v_bound, R = r_bound, a = m11(), b = m22(), c = m33();
+    return {(max_thrust() + b * V * R + std::abs(x_uu) * U * U) / a,
+            (a * U * R + std::abs(y_vv) * V * V) / b,
+            (max_moment() + std::abs(a - b) * U * V + std::abs(n_rr) * R * R) / c};
+  }
+
   // Frobenius norm of the entrywise bound of the Jacobian on the domain (>= its 2-norm).
   double lipschitz_bound() const {
     const double U = u_bound, V = v_bound, R = r_bound, a = m11(), b = m22(), c = m33();
@@ -73,12 +83,8 @@ struct Auv3dof {
     return std::sqrt(f);
   }
   double speed_bound() const {
-    const double U = u_bound, V = v_bound, R = r_bound, a = m11(), b = m22(), c = m33();
-    const double tu = std::max(std::abs(tau_u[0]), std::abs(tau_u[1]));
-    const double tr = std::max(std::abs(tau_r[0]), std::abs(tau_r[1]));
-    const double du = (tu + b * V * R + std::abs(x_uu) * U * U) / a;
-    const double dv = (a * U * R + std::abs(y_vv) * V * V) / b;
-    const double dr = (tr + std::abs(a - b) * U * V + std::abs(n_rr) * R * R) / c;
+    const double U = u_bound, V = v_bound, R = r_bound;
+    const auto [du, dv, dr] = velocity_rate_bounds();
     const double pos = std::hypot(U, V) + std::hypot(current[0], current[1]);
     return std::sqrt(pos * pos + R * R + du * du + dv * dv + dr * dr);
   }
@@ -90,11 +96,7 @@ struct Auv3dof {
   // rows large (|Y_vv|) and their velocities' rates small, it is several times smaller.
   double drift_rate_bound() const {
     const double U = u_bound, V = v_bound, R = r_bound, a = m11(), b = m22(), c = m33();
-    const double tu = std::max(std::abs(tau_u[0]), std::abs(tau_u[1]));
-    const double tr = std::max(std::abs(tau_r[0]), std::abs(tau_r[1]));
-    const double du = (tu + b * V * R + std::abs(x_uu) * U * U) / a;
-    const double dv = (a * U * R + std::abs(y_vv) * V * V) / b;
-    const double dr = (tr + std::abs(a - b) * U * V + std::abs(n_rr) * R * R) / c;
+    const auto [du, dv, dr] = velocity_rate_bounds();
     const double s = std::hypot(U, V);
     const double rows[6] = {
         s * R + du + dv,  // x' = u cos psi - v sin psi + wx: |d/dpsi| <= |(u, v)|, |d/du|, |d/dv| <= 1
@@ -116,9 +118,7 @@ struct Auv3dof {
   // fixed point and checked with a small margin; the model unchanged when no box inside the stated
   // domain passes.
   Auv3dof on_reachable_box(const double* x0, double horizon) const {
-    const double a = m11(), b = m22(), c = m33();
-    const double tu = std::max(std::abs(tau_u[0]), std::abs(tau_u[1]));
-    const double tr = std::max(std::abs(tau_r[0]), std::abs(tau_r[1]));
+    const double a = m11(), b = m22(), c = m33(), tu = max_thrust(), tr = max_moment();
     const double w0[3] = {std::abs(x0[3]), std::abs(x0[4]), std::abs(x0[5])};
     const double drag[3] = {std::abs(x_uu), std::abs(y_vv), std::abs(n_rr)};
     const auto reach = [&](const double* w, double* out) {
