@@ -53,19 +53,6 @@ class SlabComm {
   virtual void send_right(const std::vector<unsigned char>& bytes) = 0;
 };
 
-// One file written by every rank at its own offsets (MPI-IO, or one process): a temporary beside
-// the target that commit() renames onto it, so a crash leaves no half-written target.
-class SlabFile {
- public:
-  virtual ~SlabFile() = default;
-  // Collective: every rank calls it the same number of times (n may be 0).
-  virtual void write_all(std::uint64_t offset, const unsigned char* data, std::size_t n) = 0;
-  // This rank alone.
-  virtual void write(std::uint64_t offset, const unsigned char* data, std::size_t n) = 0;
-  virtual void commit() = 0;  // collective: flush to storage, close, rename onto the target
-};
-
-// One process: the periodic halo wraps onto the rank's own slabs.
 // The lowest of the ranks' node indices (`none` where a rank has none): every rank gets it, so a
 // refusal is collective and no rank waits in a later reduction for one that threw.
 inline std::size_t lowest_node(SlabComm& comm, std::size_t mine, std::size_t none) {
