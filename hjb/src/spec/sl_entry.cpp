@@ -23,12 +23,15 @@ void validate_semi_lagrangian(const std::string& text, const std::string& source
     // checked against it before any situation is solved; 2 nodes stand for any n.
     std::vector<Axis> axes(nd);
     for (std::size_t k = 0; k < nd; ++k) {
-      axes[k] = Axis{"a" + std::to_string(k), 0, 1, 2, false, ""};
+      axes[k] = Axis{std::to_string(k).insert(0, 1, 'a'), 0, 1, 2, false, ""};  // GCC 12 -Wrestrict on "a" + s
       const toml::table* t = grid_axes->get(k)->as_table();
-      const std::optional<double> lo = t ? t->get("lo") ? t->get("lo")->value<double>() : std::nullopt : std::nullopt;
-      const std::optional<double> hi = t ? t->get("hi") ? t->get("hi")->value<double>() : std::nullopt : std::nullopt;
-      if (lo && hi && *hi > *lo && std::isfinite(*hi - *lo)) {
-        axes[k].lo = *lo, axes[k].hi = *hi;
+      const auto bound = [t](const char* key) {
+        const toml::node* n = t ? t->get(key) : nullptr;
+        return n ? n->value<double>() : std::nullopt;
+      };
+      const double lo = bound("lo").value_or(NAN), hi = bound("hi").value_or(NAN);
+      if (hi > lo && std::isfinite(hi - lo)) {  // false for a missing (NaN) bound
+        axes[k].lo = lo, axes[k].hi = hi;
         axes[k].periodic = t->get("periodic") && t->get("periodic")->value<bool>().value_or(false);
       }
     }
